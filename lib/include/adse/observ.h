@@ -1,0 +1,54 @@
+/*
+ * adse/observ.h - observability of the SfM problem and the unconstrained
+ * active law (paper (11), (12)).
+ *
+ * lambda_ij = u_ij^T P_ij u_ij (the only eigenvalue of Omega Omega^T);
+ * lambda-bar = (sum lambda^p)^(1/p), p < 0 (paper: -5), a smooth minimum.
+ * lambda is floored at lambda_floor before the negative power (flagged).
+ * Everything in the yaw frame of the computing agent. Reentrant; no state.
+ */
+#ifndef ADSE_OBSERV_H
+#define ADSE_OBSERV_H
+
+#include "adse/linalg.h"
+#include "adse/status.h"
+
+/* lambda_ij = |P_ij u_ij|^2 for unit beta_ij. */
+adse_real_t adse_observ_lambda(adse_vec3_t beta_ij, adse_vec3_t u_ij);
+
+/* max(lambda, floor)^p. *floored (may be NULL) tells whether the floor acted. */
+adse_real_t adse_observ_pow(adse_real_t lambda, adse_real_t p, adse_real_t floor, bool *floored);
+
+/* lambda-bar = sum_pow^(1/p) for sum_pow > 0; 0 for sum_pow <= 0 or non-finite. */
+adse_real_t adse_observ_lambda_bar(adse_real_t sum_pow, adse_real_t p);
+
+/*
+ * One edge's contribution to (d lambda-bar / d u_i)^T:
+ *   -2 min(1, (lambda_ij / lambda_bar)^(p-1)) P_ij u_ij
+ * The factor is capped at 1 since a true lambda-bar never exceeds any
+ * lambda_ij; the cap only acts on a (consensus) estimate of lambda-bar that
+ * is too large. *capped (may be NULL) tells whether it acted. Zero vector
+ * when lambda_bar <= 0.
+ */
+adse_vec3_t adse_observ_grad_edge(adse_vec3_t beta_ij, adse_vec3_t u_ij, adse_real_t lambda_bar, adse_real_t p,
+                                  adse_real_t lambda_floor, bool *capped);
+
+typedef struct {
+    adse_real_t k_nu;       /* speed-norm gain of (12) (paper: 10) [1/s] */
+    adse_real_t nu_star;    /* desired nu = |u|^2/2 (paper: 0.25) [m^2/s^2] */
+    adse_real_t k_lambda;   /* gradient gain of (12) (paper: 15) */
+} adse_active_params_t;
+
+adse_status_t adse_active_params_check(const adse_active_params_t *prm);
+
+/*
+ * One Euler step of (12): u_i <- u_i + dt * u_i_dot with
+ *   u_dot = -(k_nu/2) (nu - nu*)/nu u + k_lambda (I - u u^T/(2 nu)) grad.
+ * ADSE_W_DEGENERATE and *u_next = u_i when |u_i| is ~0 (the law is undefined
+ * there). The speed term is integrated exactly along u, so |u| approaches
+ * sqrt(2 nu*) without overshoot whatever dt is.
+ */
+adse_status_t adse_active_step(adse_vec3_t *u_next, adse_vec3_t u_i, adse_vec3_t grad, const adse_active_params_t *prm,
+                               adse_real_t dt_s);
+
+#endif /* ADSE_OBSERV_H */

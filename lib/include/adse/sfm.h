@@ -1,0 +1,56 @@
+/*
+ * adse/sfm.h - the inverse-depth SfM observer (8) of one reciprocal edge,
+ * with the paper's gain design H = V C V^T, C = diag(2 sqrt(alpha lambda), h, h).
+ *
+ * For the 1x3 Omega = u_ij^T P_ij this is H = h I + (2 sqrt(alpha lambda) - h) v v^T,
+ * v = Omega^T/|Omega|. When lambda <= lambda_floor, v is undefined and H = h I
+ * (the defined fallback; counted, status ADSE_W_DEGENERATE).
+ * chi_hat is bounded to [chi_min, chi_max] (finite-time escape under weak
+ * excitation, design.md sect. 3); each bound hit is counted (ADSE_W_CLAMPED).
+ *
+ * Frames: everything in the yaw frame of the owner i. Explicit Euler.
+ * Cost: ~60 flops + one sqrt per call. Reentrant; no allocation.
+ */
+#ifndef ADSE_SFM_H
+#define ADSE_SFM_H
+
+#include "adse/linalg.h"
+#include "adse/status.h"
+
+typedef struct {
+    adse_real_t alpha;         /* gain alpha of (8), > 0 (paper: 10) */
+    adse_real_t h;             /* the two free eigenvalues of H, > 0 (paper: 10) [1/s] */
+    adse_real_t chi_min;       /* lower bound of chi_hat, > 0 [1/m] */
+    adse_real_t chi_max;       /* upper bound of chi_hat, > chi_min [1/m] */
+    adse_real_t lambda_floor;  /* below this lambda, H = h I [m^2/s^2] */
+} adse_sfm_params_t;
+
+typedef struct {
+    adse_vec3_t beta_hat;      /* estimated bearing (not renormalised) */
+    adse_real_t chi_hat;       /* estimated inverse distance [1/m] */
+    adse_vec3_t xi;            /* last innovation beta_hat - beta */
+    adse_real_t lambda;        /* last lambda_ij = u^T P u */
+    uint32_t n_degenerate;     /* calls with lambda <= lambda_floor */
+    uint32_t n_clamped;        /* calls where chi_hat hit a bound */
+} adse_sfm_t;
+
+/* ADSE_E_PARAM if a parameter is out of range. */
+adse_status_t adse_sfm_params_check(const adse_sfm_params_t *prm);
+
+/* beta_hat(0) = beta0, chi_hat(0) = chi0 (clamped into range), counters zeroed. */
+void adse_sfm_init(adse_sfm_t *s, const adse_sfm_params_t *prm, adse_vec3_t beta0, adse_real_t chi0);
+
+/*
+ * One Euler step of (8) over dt_s with the current bearing beta (unit),
+ * relative velocity u_ij = Rz(psi_ij) u_j - u_i and own yaw rate w_i.
+ * Updates xi and lambda first (at the pre-step state), then integrates.
+ * Returns ADSE_OK, ADSE_W_DEGENERATE or ADSE_W_CLAMPED (state is updated in
+ * all three cases). Inputs must be finite (the caller validates).
+ */
+adse_status_t adse_sfm_step(adse_sfm_t *s, const adse_sfm_params_t *prm, adse_vec3_t beta, adse_vec3_t u_ij,
+                            adse_real_t w_i, adse_real_t dt_s);
+
+/* The gain H (symmetric 3x3) used for a given bearing and relative velocity. */
+adse_mat3_t adse_sfm_gain(const adse_sfm_params_t *prm, adse_vec3_t beta, adse_vec3_t u_ij);
+
+#endif /* ADSE_SFM_H */

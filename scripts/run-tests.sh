@@ -1,0 +1,35 @@
+#!/bin/sh
+# Run test binaries, tally them, and print one closing line.
+#   run-tests.sh GROUP BIN...   run each binary (cmocka or any program: exit 0 = pass)
+#   run-tests.sh summary        print the totals of every group run so far
+# Results accumulate in build/test-results (one line per binary).
+set -u
+R=${ADSE_TEST_RESULTS:-build/test-results}
+mkdir -p "$(dirname "$R")"
+if [ "${1:-}" = "summary" ]; then
+    [ -f "$R" ] || { echo "no tests were run" >&2; exit 1; }
+    p=$(awk '{p+=$2} END {print p+0}' "$R"); f=$(awk '{f+=$3} END {print f+0}' "$R")
+    echo "== test summary (by test case) =="
+    awk '{printf "  %-60s %4d passed %4d failed\n", $1, $2, $3}' "$R"
+    echo "adse: $p passed, $f failed"
+    rm -f "$R"
+    [ "$f" -eq 0 ] && [ "$p" -gt 0 ]
+    exit $?
+fi
+group=$1; shift
+rc=0
+for bin in "$@"; do
+    log=$bin.log
+    echo "== [$group] $bin"
+    if "$bin" >"$log" 2>&1; then st=0; else st=$?; fi
+    cat "$log"
+    # cmocka prints "[  PASSED  ] N test(s)." and "[  FAILED  ] N test(s), listed below:"
+    np=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+    nf=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+    [ -n "$np" ] || { if [ "$st" -eq 0 ]; then np=1; else np=0; fi; }
+    [ -n "$nf" ] || { if [ "$st" -eq 0 ]; then nf=0; else nf=1; fi; }
+    if [ "$st" -ne 0 ] && [ "$nf" -eq 0 ]; then nf=1; fi
+    echo "$bin $np $nf" >> "$R"
+    [ "$st" -eq 0 ] || rc=1
+done
+exit $rc
