@@ -1,0 +1,86 @@
+/*
+ * adse_msg_lcm.c - adse_msg_t <-> adse.agent_msg (lcm-gen) conversion.
+ */
+#include "adse_msg_lcm.h"
+
+#include <string.h>
+#include "adse_agent_msg.h"
+
+/* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
+typedef char check_nbr_size[(sizeof(((adse_agent_msg *)0)->bearing_id) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+typedef char check_cons_size[(sizeof(((adse_agent_msg *)0)->cons_x) / sizeof(float) == ADSE_CONS_CHANNELS) ? 1 : -1];
+
+static void to_wire(adse_agent_msg *w, const adse_msg_t *m)
+{
+    int k, c;
+    memset(w, 0, sizeof *w);
+    w->sender = (int8_t)m->sender;
+    w->seq = (int32_t)m->seq;
+    w->t_us = m->t_us;
+    w->pose[0] = (float)m->pose.p.x; w->pose[1] = (float)m->pose.p.y; w->pose[2] = (float)m->pose.p.z;
+    w->pose[3] = (float)m->pose.psi;
+    w->pose_rate[0] = (float)m->p_dot.x; w->pose_rate[1] = (float)m->p_dot.y; w->pose_rate[2] = (float)m->p_dot.z;
+    w->pose_rate[3] = (float)m->psi_dot;
+    w->vel[0] = (float)m->u_b.x; w->vel[1] = (float)m->u_b.y; w->vel[2] = (float)m->u_b.z; w->vel[3] = (float)m->w;
+    w->n_bearings = (int8_t)m->n_bearings;
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
+        w->bearing_id[k] = (int8_t)m->bearing_id[k];
+        w->bearing[k][0] = (float)m->bearing[k].x; w->bearing[k][1] = (float)m->bearing[k].y;
+        w->bearing[k][2] = (float)m->bearing[k].z;
+        w->bearing_rate[k][0] = (float)m->bearing_rate[k].x; w->bearing_rate[k][1] = (float)m->bearing_rate[k].y;
+        w->bearing_rate[k][2] = (float)m->bearing_rate[k].z;
+        w->chi_hat[k] = (float)m->chi_hat[k];
+    }
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
+        w->cons_x[c] = (float)m->cons[c].x;
+        w->cons_z[c] = (float)m->cons[c].z;
+    }
+}
+
+static adse_vec3_t v3f(const float *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
+
+int adse_msg_encode(uint8_t *buf, size_t cap, const adse_msg_t *m)
+{
+    adse_agent_msg w;
+    int n;
+    if (buf == NULL || m == NULL || cap < (size_t)ADSE_MSG_WIRE_SIZE) return ADSE_WIRE_E_SIZE;
+    to_wire(&w, m);
+    n = adse_agent_msg_encode(buf, 0, ADSE_MSG_WIRE_SIZE, &w);
+    return n == ADSE_MSG_WIRE_SIZE ? n : ADSE_WIRE_E_SIZE;
+}
+
+uint64_t adse_msg_fingerprint(void) { return (uint64_t)__adse_agent_msg_get_hash(); }
+
+adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len)
+{
+    adse_agent_msg w;
+    adse_msg_t r;
+    int k, c;
+    int64_t hash = 0;
+    if (buf == NULL || m == NULL || len != (size_t)ADSE_MSG_WIRE_SIZE) return ADSE_WIRE_E_SIZE;
+    if (__int64_t_decode_array(buf, 0, 8, &hash, 1) != 8) return ADSE_WIRE_E_SIZE;
+    if ((uint64_t)hash != adse_msg_fingerprint()) return ADSE_WIRE_E_FINGERPRINT;
+    if (adse_agent_msg_decode(buf, 0, (int)len, &w) != ADSE_MSG_WIRE_SIZE) return ADSE_WIRE_E_SIZE;
+    if (w.sender < 0 || w.n_bearings < 0 || w.seq < 0) return ADSE_WIRE_E_FIELD;
+    memset(&r, 0, sizeof r);
+    r.sender = (uint8_t)w.sender;
+    r.seq = (uint32_t)w.seq;
+    r.t_us = w.t_us;
+    r.pose.p = v3f(w.pose); r.pose.psi = (adse_real_t)w.pose[3];
+    r.p_dot = v3f(w.pose_rate); r.psi_dot = (adse_real_t)w.pose_rate[3];
+    r.u_b = v3f(w.vel); r.w = (adse_real_t)w.vel[3];
+    r.n_bearings = (uint8_t)w.n_bearings;
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
+        if (w.bearing_id[k] < 0) return ADSE_WIRE_E_FIELD;
+        r.bearing_id[k] = (uint8_t)w.bearing_id[k];
+        r.bearing[k] = v3f(w.bearing[k]);
+        r.bearing_rate[k] = v3f(w.bearing_rate[k]);
+        r.chi_hat[k] = (adse_real_t)w.chi_hat[k];
+    }
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
+        r.cons[c].x = (adse_real_t)w.cons_x[c];
+        r.cons[c].z = (adse_real_t)w.cons_z[c];
+    }
+    *m = r;
+    return ADSE_WIRE_OK;
+}
