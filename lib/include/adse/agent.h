@@ -144,6 +144,7 @@ typedef struct {
     uint64_t n_chi_clamped;
     uint64_t n_grad_capped;
     uint64_t n_loc_substep_limited;
+    uint64_t n_loc_degenerate;
     uint64_t n_speed_degenerate;
 } adse_agent_counters_t;
 

@@ -13,15 +13,40 @@
  * D_lk; this is the sign that converges, see tests).
  *
  * Integration: explicit Euler, automatically sub-stepped (neighbours held)
- * when dt exceeds the local stability bound 1/rho, rho estimated from the
- * gains and the estimated distances; k_L = 100 at 2 ms is near that bound for
- * short distances. Reentrant; no allocation.
+ * when dt exceeds the local stability bound. The stiffness of agent i's own
+ * 4 coordinates is bounded, at the start of the step, by
+ *   rho = k_L [ sum_out (1/d^2 + |beta_hat_xy|^2) + sum_in 1/d^2 ]
+ *       + k_d sum_dist max(0, 3 |p_hat_ij|^2 - d_ij^2)
+ * (per edge the bearing curvature is 1/d^2 at the solution and at most
+ * 2/sqrt(3) d^-2 anywhere; 3|p|^2 - d^2 is the largest eigenvalue of the
+ * Hessian of (|p|^2 - d^2)^2 / 4), and n = ceil(dt rho / ADSE_LOC_SUBSTEP_C)
+ * sub-steps of dt/n are taken, n <= max_substeps. With c = 1 every local mode
+ * has h lambda <= 1.16 < 2 and does not overshoot near the solution. At
+ * k_L = 100, dt = 2 ms a single edge needs sub-steps below d = sqrt(k_L dt)
+ * = 0.45 m; on the 6-agent test team at 0.2 - 0.6 m, plain Euler stalls at
+ * e_L ~ 0.5 while the sub-stepped filter (<= 8 sub-steps) converges as at
+ * nominal size (tests). With neighbours held, each agent's linearised update
+ * contracts for any stiffness; the team's synchronous update behaves like a
+ * damped block-Jacobi iteration.
+ *
+ * Estimated distances are floored at d_min in 1/d (and in rho); an edge whose
+ * two estimates are closer than ADSE_LOC_COINCIDENT_M has no bearing and is
+ * skipped (ADSE_W_DEGENERATE). All neighbour data, bearings and distances
+ * must be finite (the caller validates); n_out, n_in, n_dist in
+ * [0, ADSE_MAX_NEIGHBORS]. Cost per edge per sub-step: ~45 flops, a sqrt, 2 divisions; one
+ * sin/cos pair per sub-step plus one per in-edge per call. Reentrant; no
+ * allocation; self is written only on success (ADSE_OK or a warning).
  */
 #ifndef ADSE_LOCALIZE_H
 #define ADSE_LOCALIZE_H
 
 #include "adse/linalg.h"
 #include "adse/status.h"
+
+/* Sub-step safety constant c (< 2): each sub-step has h rho <= c. */
+#define ADSE_LOC_SUBSTEP_C ADSE_R(1.0)
+/* Estimates closer than this have no defined bearing [m]. */
+#define ADSE_LOC_COINCIDENT_M ADSE_R(1e-6)
 
 typedef struct {
     adse_vec3_t p;        /* position estimate [m], shared estimation frame */
@@ -53,12 +78,16 @@ typedef struct {
     int substeps;             /* sub-steps used by the last call */
 } adse_loc_rate_t;
 
+/* ADSE_OK when k_L >= 0, k_d >= 0 (finite), d_min > 0 (finite), max_substeps >= 1; else ADSE_E_PARAM. */
 adse_status_t adse_loc_params_check(const adse_loc_params_t *prm);
 
 /*
  * Rate of agent i's estimate at 'self' (no integration).
  * out: n_out bearings i measures; in: n_in bearings others measure of i;
  * dist: n_dist virtual distances. u_i yaw-frame velocity, w_i yaw rate.
+ * The bearing part is k_L times the gradient w.r.t. (p_i, psi_i) of
+ * sum_edges beta_hat . beta_meas (agent i's rows of k_L B^W(q_hat)^T beta);
+ * the distance part is -k_d times the gradient of sum (|p_hat_ij|^2 - d^2)^2/4.
  */
 void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_params_t *prm, adse_pose_t self,
                    adse_vec3_t u_i, adse_real_t w_i,
@@ -68,8 +97,13 @@ void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_para
 /*
  * Integrate agent i's estimate over dt_s (sub-stepping as needed); psi
  * wrapped to [-pi, pi). rate (may be NULL) receives the rate at the start and
- * the sub-step count. ADSE_W_CLAMPED when max_substeps limited the
- * sub-stepping (the step is still taken).
+ * the sub-step count whenever the step is attempted (ADSE_OK or ADSE_W_*); it
+ * is untouched on ADSE_E_*. ADSE_W_CLAMPED when max_substeps limited the
+ * sub-stepping (the step is still taken); ADSE_W_DEGENERATE when an edge
+ * was skipped for coincident estimates, or when the step would have made the
+ * estimate non-finite (then self is left unchanged). ADSE_E_DT for dt_s not
+ * finite and > 0, ADSE_E_VEL_NONFINITE for non-finite u_i / w_i, ADSE_E_PARAM
+ * for invalid params: nothing changed.
  */
 adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm,
                             adse_vec3_t u_i, adse_real_t w_i,

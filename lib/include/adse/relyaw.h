@@ -14,8 +14,10 @@
 /*
  * *psi_ij_rad in [-pi, pi) from unit bearings beta_ij (yaw frame of i) and
  * beta_ji (yaw frame of j). Returns ADSE_W_DEGENERATE, *psi_ij_rad untouched,
- * when the horizontal norm of either bearing is below min_xy (> 0).
- * ADSE_E_BEARING_NONFINITE on non-finite input.
+ * when the horizontal norm of either bearing is below min_xy.
+ * ADSE_E_BEARING_NONFINITE on a non-finite bearing, ADSE_E_PARAM unless
+ * min_xy > 0 (finite); *psi_ij_rad untouched on both. Bearings need not be
+ * exactly unit: only the directions of their horizontal parts are used.
  */
 adse_status_t adse_relyaw(adse_real_t *psi_ij_rad, adse_vec3_t beta_ij, adse_vec3_t beta_ji, adse_real_t min_xy);
 

@@ -9,6 +9,9 @@
  * excitation, design.md sect. 3); each bound hit is counted (ADSE_W_CLAMPED).
  *
  * Frames: everything in the yaw frame of the owner i. Explicit Euler.
+ * With the paper's gains the fastest mode of (17) is h = 10 1/s (and
+ * 2 sqrt(alpha lambda) along v), so dt = 2 ms is far inside the Euler
+ * stability limit 2/max(h, 2 sqrt(alpha lambda)).
  * Cost: ~60 flops + one sqrt per call. Reentrant; no allocation.
  */
 #ifndef ADSE_SFM_H
@@ -22,7 +25,7 @@ typedef struct {
     adse_real_t h;             /* the two free eigenvalues of H, > 0 (paper: 10) [1/s] */
     adse_real_t chi_min;       /* lower bound of chi_hat, > 0 [1/m] */
     adse_real_t chi_max;       /* upper bound of chi_hat, > chi_min [1/m] */
-    adse_real_t lambda_floor;  /* below this lambda, H = h I [m^2/s^2] */
+    adse_real_t lambda_floor;  /* lambda <= this: H = h I, > 0 (e.g. 1e-6) [m^2/s^2] */
 } adse_sfm_params_t;
 
 typedef struct {
@@ -34,7 +37,7 @@ typedef struct {
     uint32_t n_clamped;        /* calls where chi_hat hit a bound */
 } adse_sfm_t;
 
-/* ADSE_E_PARAM if a parameter is out of range. */
+/* ADSE_E_PARAM unless alpha > 0, h > 0, 0 < chi_min < chi_max, lambda_floor > 0, all finite. */
 adse_status_t adse_sfm_params_check(const adse_sfm_params_t *prm);
 
 /* beta_hat(0) = beta0, chi_hat(0) = chi0 (clamped into range), counters zeroed. */
@@ -44,13 +47,17 @@ void adse_sfm_init(adse_sfm_t *s, const adse_sfm_params_t *prm, adse_vec3_t beta
  * One Euler step of (8) over dt_s with the current bearing beta (unit),
  * relative velocity u_ij = Rz(psi_ij) u_j - u_i and own yaw rate w_i.
  * Updates xi and lambda first (at the pre-step state), then integrates.
- * Returns ADSE_OK, ADSE_W_DEGENERATE or ADSE_W_CLAMPED (state is updated in
- * all three cases). Inputs must be finite (the caller validates).
+ * Returns ADSE_OK, ADSE_W_DEGENERATE (lambda <= lambda_floor) or
+ * ADSE_W_CLAMPED (chi_hat was bounded; takes precedence when both happen,
+ * each counter counts its own event); the state is updated in all three.
+ * ADSE_E_DT (nothing changed) if !(dt_s > 0). Inputs must be finite and
+ * beta unit (the caller validates).
  */
 adse_status_t adse_sfm_step(adse_sfm_t *s, const adse_sfm_params_t *prm, adse_vec3_t beta, adse_vec3_t u_ij,
                             adse_real_t w_i, adse_real_t dt_s);
 
-/* The gain H (symmetric 3x3) used for a given bearing and relative velocity. */
+/* The gain H (symmetric 3x3) used for a given bearing and relative velocity
+ * (eigenvalues 2 sqrt(alpha lambda) along v and h, h orthogonal to it; h I at the floor). */
 adse_mat3_t adse_sfm_gain(const adse_sfm_params_t *prm, adse_vec3_t beta, adse_vec3_t u_ij);
 
 #endif /* ADSE_SFM_H */

@@ -1,0 +1,115 @@
+/*
+ * host_sim/autopilot.c - cascaded velocity / attitude / rate controller. Contract and the
+ * gain design in autopilot.h.
+ */
+#include "autopilot.h"
+
+#include <math.h>
+
+void hs_autopilot_params_default(hs_autopilot_params_t *ap)
+{
+    /* Repeated real poles, see autopilot.h: horizontal at -16, vertical -16, yaw -12 rad/s. */
+    const double p_xy = 16.0, p_z = 16.0, p_yaw = 12.0;
+    ap->bw_torque_xy_rad_s = 4.0 * p_xy;
+    ap->k_rate_xy_1_s = 1.5 * p_xy;
+    ap->k_att_1_s = p_xy * 2.0 / 3.0;
+    ap->k_vel_xy_1_s = 0.25 * p_xy;
+    ap->bw_thrust_rad_s = 2.0 * p_z;
+    ap->k_vel_z_1_s = 0.5 * p_z;
+    ap->bw_torque_z_rad_s = 2.0 * p_yaw;
+    ap->k_rate_yaw_1_s = 0.5 * p_yaw;
+    ap->tilt_max_rad = 0.6;      /* ~34 deg */
+    ap->thrust_z_min_frac = 0.1;
+}
+
+void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
+                            const double x[HS_QUAD_NX], const double u_sp_b[3], double w_sp_rad_s,
+                            double rotor_cmd[4])
+{
+    const double *v = &x[HS_QUAD_V_W];
+    const double *om = &x[HS_QUAD_OMEGA_B];
+    const double *J = qp->J_kgm2;
+    const double m = qp->mass_kg;
+    double R[9];
+    hs_quat_to_rot(&x[HS_QUAD_Q], R);
+
+    /* ---- velocity loop, in the yaw frame ---- */
+    const double rxy2 = R[0] * R[0] + R[3] * R[3]; /* cos^2(theta) */
+    const double rxy = sqrt(rxy2);
+    const double cpsi = rxy > 1e-9 ? R[0] / rxy : 1.0;
+    const double spsi = rxy > 1e-9 ? R[3] / rxy : 0.0;
+    const double u0 = cpsi * v[0] + spsi * v[1];
+    const double u1 = -spsi * v[0] + cpsi * v[1];
+    /* the yaw rate rotates a constant yaw-frame setpoint in W: d/dt Rz u = Rz (w e3 x u) */
+    const double a0 = ap->k_vel_xy_1_s * (u_sp_b[0] - u0) - w_sp_rad_s * u_sp_b[1];
+    const double a1 = ap->k_vel_xy_1_s * (u_sp_b[1] - u1) + w_sp_rad_s * u_sp_b[0];
+    const double a2 = ap->k_vel_z_1_s * (u_sp_b[2] - v[2]);
+    double F[3];
+    F[0] = m * (cpsi * a0 - spsi * a1) + qp->c_drag_Ns_m * v[0];
+    F[1] = m * (spsi * a0 + cpsi * a1) + qp->c_drag_Ns_m * v[1];
+    F[2] = m * (a2 + qp->g_m_s2) + qp->c_drag_Ns_m * v[2];
+
+    /* thrust-vector limits: never push down, tilt at most tilt_max */
+    const double fz_min = ap->thrust_z_min_frac * m * qp->g_m_s2;
+    if (F[2] < fz_min) {
+        F[2] = fz_min;
+    }
+    const double fh = sqrt(F[0] * F[0] + F[1] * F[1]);
+    const double fh_max = F[2] * tan(ap->tilt_max_rad);
+    if (fh > fh_max) {
+        F[0] *= fh_max / fh;
+        F[1] *= fh_max / fh;
+    }
+    const double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    const double bz[3] = {R[2], R[5], R[8]}; /* z_B in W */
+    double thrust = F[0] * bz[0] + F[1] * bz[1] + F[2] * bz[2];
+    if (thrust < 0.0) {
+        thrust = 0.0;
+    }
+
+    /* ---- attitude loop: tilt error as angle-axis, z_B -> F/|F| ---- */
+    const double d[3] = {F[0] / fn, F[1] / fn, F[2] / fn};
+    const double e_w[3] = {bz[1] * d[2] - bz[2] * d[1], bz[2] * d[0] - bz[0] * d[2],
+                           bz[0] * d[1] - bz[1] * d[0]};
+    const double s_ang = sqrt(e_w[0] * e_w[0] + e_w[1] * e_w[1] + e_w[2] * e_w[2]);
+    const double c_ang = bz[0] * d[0] + bz[1] * d[1] + bz[2] * d[2];
+    /* angle/sin(angle) -> 1 as the angle -> 0 */
+    const double scale = s_ang > 1e-12 ? atan2(s_ang, c_ang) / s_ang : 1.0;
+    /* into B: R^T e_w (its z component is 0 since e_w is normal to z_B) */
+    const double eb0 = scale * (R[0] * e_w[0] + R[3] * e_w[1] + R[6] * e_w[2]);
+    const double eb1 = scale * (R[1] * e_w[0] + R[4] * e_w[1] + R[7] * e_w[2]);
+    double om_sp[3];
+    om_sp[0] = ap->k_att_1_s * eb0;
+    om_sp[1] = ap->k_att_1_s * eb1;
+    /* exact yaw kinematics (quad.h): psi' = (R33 w_z + R32 w_y) / (R11^2 + R21^2) */
+    const double r33 = R[8] > 0.2 ? R[8] : 0.2;
+    om_sp[2] = (w_sp_rad_s * rxy2 - R[7] * om_sp[1]) / r33;
+
+    /* ---- rate loop -> desired wrench ---- */
+    const double al0 = ap->k_rate_xy_1_s * (om_sp[0] - om[0]);
+    const double al1 = ap->k_rate_xy_1_s * (om_sp[1] - om[1]);
+    const double al2 = ap->k_rate_yaw_1_s * (om_sp[2] - om[2]);
+    const double h0 = J[0] * om[0], h1 = J[1] * om[1], h2 = J[2] * om[2];
+    double w_sp[4];
+    w_sp[0] = thrust;
+    w_sp[1] = J[0] * al0 + (om[1] * h2 - om[2] * h1);
+    w_sp[2] = J[1] * al1 + (om[2] * h0 - om[0] * h2);
+    w_sp[3] = J[2] * al2 + (om[0] * h1 - om[1] * h0);
+
+    /* ---- wrench loop around the motor lag, then the mixer ---- */
+    double w_now[4], w_cmd[4], w_sq[4];
+    hs_quad_wrench(qp, &x[HS_QUAD_ROTOR_W], w_now);
+    const double kt[4] = {ap->bw_thrust_rad_s * qp->tau_motor_s, ap->bw_torque_xy_rad_s * qp->tau_motor_s,
+                          ap->bw_torque_xy_rad_s * qp->tau_motor_s, ap->bw_torque_z_rad_s * qp->tau_motor_s};
+    for (int k = 0; k < 4; ++k) {
+        w_cmd[k] = w_now[k] + kt[k] * (w_sp[k] - w_now[k]);
+    }
+    hs_quad_mix(qp, w_cmd, w_sq);
+    const double lo = qp->w_min_rad_s * qp->w_min_rad_s, hi = qp->w_max_rad_s * qp->w_max_rad_s;
+    for (int i = 0; i < 4; ++i) {
+        double s = w_sq[i];
+        s = s < lo ? lo : s;
+        s = s > hi ? hi : s;
+        rotor_cmd[i] = sqrt(s);
+    }
+}

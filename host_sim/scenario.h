@@ -1,0 +1,69 @@
+/*
+ * scenario.h - what a host_sim run is made of, and how it is read.
+ *
+ * Scenarios are JSON documents (parsed with jansson); the built-in ones
+ * (paper-1, paper-2, ...) are compiled in and go through the same parser, so a
+ * custom file has exactly the built-ins' format. See host_sim/README.md.
+ */
+#ifndef HS_SCENARIO_H
+#define HS_SCENARIO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdbool.h>
+
+#include "adse/agent.h"
+#include "adse/rigidity.h"
+
+#define HS_MAX_EDGES (ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS)
+
+typedef struct {
+    double p_w[3];          /* true initial position [m] */
+    double psi_rad;         /* true initial yaw */
+    double p_hat0[3];       /* initial estimate, shared estimation frame */
+    double psi_hat0_rad;
+} hs_agent_init_t;
+
+typedef struct {
+    int latency_ticks;      /* >= 1: sent at tick k, delivered at k + latency */
+    double loss;            /* probability a message is dropped, [0, 1) */
+    double duplicate;       /* probability a message is delivered twice, [0, 1) */
+} hs_link_t;
+
+typedef struct {
+    char name[64];
+    char description[256];
+    int n_agents;
+    hs_agent_init_t agent[ADSE_MAX_AGENTS];
+    int n_edges;
+    adse_edge_t edge[HS_MAX_EDGES];     /* directed sensing edges (i measures j) */
+    double duration_s;
+    uint64_t seed;
+    int64_t tick_us;                    /* control/communication tick (2000) */
+    int64_t frame_us;                   /* camera period (20000) */
+    int log_every;                      /* timeseries row every N ticks */
+    double bearing_noise_rad;           /* std of angular bearing noise on the sphere */
+    double velocity_noise_mps;          /* std of velocity noise per axis */
+    double fov_half_angle_rad;          /* 0: omnidirectional */
+    double rtol, atol;                  /* CVODE tolerances */
+    hs_link_t link;
+    adse_params_t params;               /* agent parameters (paper defaults + overrides) */
+} hs_scenario_t;
+
+/* Names of the built-in scenarios, NULL-terminated. */
+const char *const *hs_scenario_builtin_names(void);
+const char *hs_scenario_builtin_description(const char *name);
+
+/*
+ * Load a built-in by name, or a JSON file by path. On error returns -1 and
+ * writes a message naming the source, the field, the value and what was
+ * expected into err.
+ */
+int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, size_t errlen);
+int hs_scenario_load_file(hs_scenario_t *sc, const char *path, char *err, size_t errlen);
+int hs_scenario_load_string(hs_scenario_t *sc, const char *json, const char *source, char *err, size_t errlen);
+
+/* The JSON text of a built-in (for `host_sim show`), NULL if unknown. */
+const char *hs_scenario_builtin_json(const char *name);
+
+#endif /* HS_SCENARIO_H */

@@ -1,0 +1,530 @@
+/*
+ * world.c - the host_sim scheduler, sensors, bus and metrics (see world.h).
+ */
+#include "world.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "adse/agent.h"
+#include "adse/rigidity.h"
+#include "adse_msg_lcm.h"
+#include "autopilot.h"
+#include "fleet.h"
+#include "quad.h"
+
+#define CHI_CONV_THRESHOLD 0.01 /* 1/m, Sect. V */
+#define BUS_SLOTS 64            /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
+
+/* ------------------------------------------------------------------ random streams */
+
+typedef struct { uint64_t s; } rng_t;
+
+static uint64_t rng_u64(rng_t *r)
+{
+    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+static double rng_uniform(rng_t *r) { return ((double)(rng_u64(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+static double rng_normal(rng_t *r)
+{
+    const double u1 = rng_uniform(r), u2 = rng_uniform(r);
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+/* An independent stream per (seed, purpose, a, b): adding agents changes no other stream. */
+static rng_t rng_stream(uint64_t seed, uint64_t purpose, uint64_t a, uint64_t b)
+{
+    rng_t r;
+    r.s = seed * 0x9E3779B97F4A7C15ull ^ (purpose << 48) ^ (a << 24) ^ b;
+    (void)rng_u64(&r);
+    return r;
+}
+
+/* ------------------------------------------------------------------ small 3D helpers (double, world side) */
+
+static void v3_sub(const double *a, const double *b, double *o) { o[0] = a[0] - b[0]; o[1] = a[1] - b[1]; o[2] = a[2] - b[2]; }
+static double v3_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static double v3_norm(const double *a) { return sqrt(v3_dot(a, a)); }
+/* o = R^T a (R row-major) */
+static void mat_tmul(const double *R, const double *a, double *o)
+{
+    int i;
+    for (i = 0; i < 3; ++i) o[i] = R[0 + i] * a[0] + R[3 + i] * a[1] + R[6 + i] * a[2];
+}
+/* o = R a */
+static void mat_mul(const double *R, const double *a, double *o)
+{
+    int i;
+    for (i = 0; i < 3; ++i) o[i] = R[3 * i] * a[0] + R[3 * i + 1] * a[1] + R[3 * i + 2] * a[2];
+}
+/* o = Rz(psi)^T a */
+static void rotz_t(double psi, const double *a, double *o)
+{
+    const double c = cos(psi), s = sin(psi);
+    o[0] = c * a[0] + s * a[1];
+    o[1] = -s * a[0] + c * a[1];
+    o[2] = a[2];
+}
+static adse_vec3_t to_v3(const double *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
+
+/* Rotate unit b by a random angle ~ N(0, sigma) about a random axis orthogonal to it. */
+static void perturb_bearing(double *b, double sigma, rng_t *r)
+{
+    double a[3], ax[3], n, ang, c, s, k;
+    int i;
+    if (sigma <= 0.0) return;
+    a[0] = rng_normal(r); a[1] = rng_normal(r); a[2] = rng_normal(r);
+    k = v3_dot(a, b);
+    for (i = 0; i < 3; ++i) ax[i] = a[i] - k * b[i];
+    n = v3_norm(ax);
+    if (n < 1e-12) return;
+    for (i = 0; i < 3; ++i) ax[i] /= n;
+    ang = sigma * rng_normal(r);
+    c = cos(ang); s = sin(ang);
+    /* rotation of b about ax (ax orthogonal to b): b cos + (ax x b) sin */
+    {
+        const double cr[3] = { ax[1] * b[2] - ax[2] * b[1], ax[2] * b[0] - ax[0] * b[2], ax[0] * b[1] - ax[1] * b[0] };
+        for (i = 0; i < 3; ++i) b[i] = b[i] * c + cr[i] * s;
+    }
+}
+
+/* ------------------------------------------------------------------ bus */
+
+typedef struct {
+    int64_t deliver_us;
+    uint8_t from;
+    uint8_t bytes[ADSE_MSG_WIRE_SIZE];
+} bus_msg_t;
+
+typedef struct {
+    bus_msg_t slot[BUS_SLOTS];
+    int n;
+} inbox_t;
+
+/* ------------------------------------------------------------------ run */
+
+typedef struct {
+    const hs_scenario_t *sc;
+    int n;
+    adse_agent_t agent[ADSE_MAX_AGENTS];
+    adse_agent_input_t in[ADSE_MAX_AGENTS];
+    adse_agent_output_t out[ADSE_MAX_AGENTS];
+    inbox_t inbox[ADSE_MAX_AGENTS];
+    uint32_t comm[ADSE_MAX_AGENTS];      /* bit j: i and j communicate */
+    rng_t sensor_rng[ADSE_MAX_AGENTS];
+    rng_t link_rng[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];
+    int n_recip;
+    adse_edge_t recip[HS_MAX_EDGES];     /* i < j */
+    int owner_slot[HS_MAX_EDGES];        /* slot of j in agent i's telemetry */
+    /* truth at the current tick */
+    double p_w[ADSE_MAX_AGENTS][3], v_w[ADSE_MAX_AGENTS][3], R[ADSE_MAX_AGENTS][9], psi[ADSE_MAX_AGENTS];
+    adse_real_t *rig_work;
+    size_t rig_work_len;
+} world_t;
+
+static int build_agents(world_t *w, char *err, size_t errlen)
+{
+    const hs_scenario_t *sc = w->sc;
+    int i, e;
+    uint8_t flags[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];
+    memset(flags, 0, sizeof flags);
+    for (e = 0; e < sc->n_edges; ++e) {
+        flags[sc->edge[e].i][sc->edge[e].j] |= ADSE_NBR_SENSES;
+        flags[sc->edge[e].j][sc->edge[e].i] |= ADSE_NBR_SENSED;
+    }
+    w->n_recip = 0;
+    for (i = 0; i < w->n; ++i) {
+        adse_agent_config_t cfg;
+        adse_status_t st;
+        int j;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.id = (uint8_t)i;
+        for (j = 0; j < w->n; ++j) {
+            if (flags[i][j] == 0u) continue;
+            cfg.nbr[cfg.n_nbrs].id = (uint8_t)j;
+            cfg.nbr[cfg.n_nbrs].flags = flags[i][j];
+            cfg.n_nbrs++;
+            w->comm[i] |= 1u << j;
+            if (i < j && flags[i][j] == (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) {
+                w->recip[w->n_recip].i = (uint8_t)i;
+                w->recip[w->n_recip].j = (uint8_t)j;
+                w->owner_slot[w->n_recip] = cfg.n_nbrs - 1;
+                w->n_recip++;
+            }
+        }
+        cfg.pose0.p = to_v3(sc->agent[i].p_hat0);
+        cfg.pose0.psi = (adse_real_t)sc->agent[i].psi_hat0_rad;
+        cfg.seed = rng_u64(&(rng_t){ sc->seed ^ ((uint64_t)0x5EED << 32) ^ (uint64_t)i });
+        st = adse_agent_init(&w->agent[i], &sc->params, &cfg);
+        if (st != ADSE_OK) {
+            snprintf(err, errlen, "scenario %s: agent %d: adse_agent_init: %s", sc->name, i, adse_status_str(st));
+            return -1;
+        }
+        w->sensor_rng[i] = rng_stream(sc->seed, 1, (uint64_t)i, 0);
+        for (j = 0; j < w->n; ++j) w->link_rng[i][j] = rng_stream(sc->seed, 2, (uint64_t)i, (uint64_t)j);
+    }
+    return 0;
+}
+
+static void read_truth(world_t *w, const hs_fleet_t *fleet)
+{
+    int i, k;
+    for (i = 0; i < w->n; ++i) {
+        const double *x = hs_fleet_state(fleet, i);
+        for (k = 0; k < 3; ++k) {
+            w->p_w[i][k] = x[HS_QUAD_P_W + k];
+            w->v_w[i][k] = x[HS_QUAD_V_W + k];
+        }
+        hs_quat_to_rot(x + HS_QUAD_Q, w->R[i]);
+        w->psi[i] = hs_quat_yaw(x + HS_QUAD_Q);
+    }
+}
+
+/* Own-motion sensing: yaw-frame velocity, yaw rate (from the true state + noise). */
+static void sense_motion(world_t *w, const hs_fleet_t *fleet, int i, adse_agent_input_t *in)
+{
+    const double *x = hs_fleet_state(fleet, i);
+    double u[3];
+    int k;
+    hs_quad_u_b(x, u);
+    for (k = 0; k < 3 && w->sc->velocity_noise_mps > 0.0; ++k) u[k] += w->sc->velocity_noise_mps * rng_normal(&w->sensor_rng[i]);
+    in->u_b = to_v3(u);
+    in->w = (adse_real_t)hs_quad_yaw_rate(x + HS_QUAD_Q, x + HS_QUAD_OMEGA_B);
+}
+
+/* Camera: bearing in the body frame, then de-rotated with the attitude to the yaw frame (2). */
+static void sense_camera(world_t *w, int i, int64_t t_us, adse_agent_input_t *in)
+{
+    const hs_scenario_t *sc = w->sc;
+    int e;
+    in->has_frame = true;
+    in->frame_t_us = t_us;
+    in->n_bearings = 0;
+    for (e = 0; e < sc->n_edges; ++e) {
+        double d[3], b_body[3], b_world[3], b_yaw[3], n;
+        int k;
+        if (sc->edge[e].i != i) continue;
+        v3_sub(w->p_w[sc->edge[e].j], w->p_w[i], d);
+        n = v3_norm(d);
+        for (k = 0; k < 3; ++k) d[k] /= n;
+        mat_tmul(w->R[i], d, b_body);
+        /* optional field of view: a cone about the body x axis */
+        if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) continue;
+        perturb_bearing(b_body, sc->bearing_noise_rad, &w->sensor_rng[i]);
+        mat_mul(w->R[i], b_body, b_world);
+        rotz_t(w->psi[i], b_world, b_yaw);
+        n = v3_norm(b_yaw);
+        for (k = 0; k < 3; ++k) b_yaw[k] /= n;
+        in->bearing[in->n_bearings].id = sc->edge[e].j;
+        in->bearing[in->n_bearings].beta = to_v3(b_yaw);
+        in->n_bearings++;
+    }
+}
+
+/* Deliver what is due at t to agent i's input (newest per sender; the rest counted). */
+static void deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_result_t *res)
+{
+    inbox_t *box = &w->inbox[i];
+    int k, m = 0;
+    in->n_msgs = 0;
+    for (k = 0; k < box->n; ++k) {
+        bus_msg_t *b = &box->slot[k];
+        adse_msg_t msg;
+        int s, dup = -1;
+        if (b->deliver_us > t_us) {
+            box->slot[m++] = *b;
+            continue;
+        }
+        if (adse_msg_decode(&msg, b->bytes, sizeof b->bytes) != ADSE_WIRE_OK ||
+            adse_agent_check_msg(&w->agent[i], &w->sc->params, &msg, t_us) != ADSE_OK) {
+            res->n_msgs_rejected++;
+            continue;
+        }
+        for (s = 0; s < (int)in->n_msgs; ++s) if (in->msg[s].sender == msg.sender) dup = s;
+        if (dup >= 0) {
+            /* a duplicate or an older one in the same batch: keep the newest */
+            res->n_msgs_rejected++;
+            if (msg.t_us > in->msg[dup].t_us) in->msg[dup] = msg;
+            continue;
+        }
+        in->msg[in->n_msgs++] = msg;
+    }
+    box->n = m;
+}
+
+static int send_all(world_t *w, int i, int64_t t_us, hs_result_t *res, char *err, size_t errlen)
+{
+    uint8_t bytes[ADSE_MSG_WIRE_SIZE];
+    int j;
+    const hs_link_t *lk = &w->sc->link;
+    if (adse_msg_encode(bytes, sizeof bytes, &w->out[i].msg) != ADSE_MSG_WIRE_SIZE) {
+        snprintf(err, errlen, "agent %d: message encoding failed", i);
+        return -1;
+    }
+    for (j = 0; j < w->n; ++j) {
+        int copies = 1, c;
+        rng_t *r = &w->link_rng[i][j];
+        if ((w->comm[i] & (1u << j)) == 0u) continue;
+        res->n_msgs_sent++;
+        /* the link model draws its numbers whether or not they act, so loss
+         * and duplication settings do not shift each other's streams */
+        {
+            const double u_loss = rng_uniform(r), u_dup = rng_uniform(r);
+            if (u_loss < lk->loss) { res->n_msgs_lost++; continue; }
+            if (u_dup < lk->duplicate) { copies = 2; res->n_msgs_duplicated++; }
+        }
+        for (c = 0; c < copies; ++c) {
+            inbox_t *box = &w->inbox[j];
+            if (box->n >= BUS_SLOTS) {
+                snprintf(err, errlen, "bus: inbox of agent %d overflowed (latency too long?)", j);
+                return -1;
+            }
+            box->slot[box->n].deliver_us = t_us + (int64_t)lk->latency_ticks * w->sc->tick_us;
+            box->slot[box->n].from = (uint8_t)i;
+            memcpy(box->slot[box->n].bytes, bytes, sizeof bytes);
+            box->n++;
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ metrics */
+
+typedef struct {
+    double chi[HS_MAX_EDGES], chi_hat[HS_MAX_EDGES], lambda[HS_MAX_EDGES];
+    double lambda_bar, lambda_1;
+    double e_L, lambda6B, scale_err;
+} metrics_t;
+
+static void metrics_fast(world_t *w, metrics_t *m)
+{
+    const double p = (double)w->sc->params.p;
+    double sum = 0.0;
+    int e;
+    m->lambda_1 = INFINITY;
+    for (e = 0; e < w->n_recip; ++e) {
+        const int i = w->recip[e].i, j = w->recip[e].j;
+        const adse_nbr_telemetry_t *t = &w->out[i].tel.nbr[w->owner_slot[e]];
+        double d[3], dv[3], b, dn;
+        int k;
+        v3_sub(w->p_w[j], w->p_w[i], d);
+        dn = v3_norm(d);
+        v3_sub(w->v_w[j], w->v_w[i], dv);
+        m->chi[e] = 1.0 / dn;
+        m->chi_hat[e] = t->sfm_active ? (double)t->chi_hat : 0.0;
+        /* lambda_ij = |P (v_j - v_i)|^2: rotation invariant, so in W */
+        b = v3_dot(dv, d) / dn;
+        m->lambda[e] = 0.0;
+        for (k = 0; k < 3; ++k) {
+            const double pk = dv[k] - b * d[k] / dn;
+            m->lambda[e] += pk * pk;
+        }
+        sum += pow(fmax(m->lambda[e], 1e-12), p);
+        if (m->lambda[e] < m->lambda_1) m->lambda_1 = m->lambda[e];
+    }
+    m->lambda_bar = w->n_recip > 0 ? pow(sum, 1.0 / p) : 0.0;
+}
+
+static void metrics_slow(world_t *w, metrics_t *m)
+{
+    const hs_scenario_t *sc = w->sc;
+    double e2 = 0.0, serr = 0.0;
+    int e, i, j, k;
+    adse_vec3_t pv[ADSE_MAX_AGENTS];
+    adse_real_t psv[ADSE_MAX_AGENTS];
+    adse_rigidity_info_t info;
+    for (e = 0; e < sc->n_edges; ++e) {
+        const int a = sc->edge[e].i, b = sc->edge[e].j;
+        const adse_pose_t *pa = &w->out[a].tel.pose, *pb = &w->out[b].tel.pose;
+        double dh[3], d[3], bh[3], bt[3], nh, nt;
+        dh[0] = (double)pb->p.x - (double)pa->p.x;
+        dh[1] = (double)pb->p.y - (double)pa->p.y;
+        dh[2] = (double)pb->p.z - (double)pa->p.z;
+        rotz_t((double)pa->psi, dh, bh);
+        v3_sub(w->p_w[b], w->p_w[a], d);
+        rotz_t(w->psi[a], d, bt);
+        nh = v3_norm(bh);
+        nt = v3_norm(bt);
+        for (k = 0; k < 3; ++k) {
+            const double x = bh[k] / nh - bt[k] / nt;
+            e2 += x * x;
+        }
+    }
+    m->e_L = sqrt(e2);
+    for (i = 0; i < w->n; ++i) {
+        for (j = i + 1; j < w->n; ++j) {
+            const adse_pose_t *pa = &w->out[i].tel.pose, *pb = &w->out[j].tel.pose;
+            double dh[3], d[3], r;
+            dh[0] = (double)pb->p.x - (double)pa->p.x;
+            dh[1] = (double)pb->p.y - (double)pa->p.y;
+            dh[2] = (double)pb->p.z - (double)pa->p.z;
+            v3_sub(w->p_w[j], w->p_w[i], d);
+            r = fabs(v3_norm(dh) / v3_norm(d) - 1.0);
+            if (r > serr) serr = r;
+        }
+    }
+    m->scale_err = serr;
+    for (i = 0; i < w->n; ++i) {
+        pv[i] = to_v3(w->p_w[i]);
+        psv[i] = (adse_real_t)w->psi[i];
+    }
+    if (adse_rigidity_analyze(&info, pv, psv, w->n, sc->edge, sc->n_edges, ADSE_R(1e-5), w->rig_work,
+                              w->rig_work_len) >= 0) {
+        m->lambda6B = (double)info.lambda6;
+    } else {
+        m->lambda6B = 0.0;
+    }
+}
+
+static void csv_header(world_t *w, FILE *f)
+{
+    int e, i;
+    fprintf(f, "t_s");
+    for (e = 0; e < w->n_recip; ++e) {
+        const int a = w->recip[e].i, b = w->recip[e].j;
+        fprintf(f, ",chi_%d_%d,chihat_%d_%d,chitilde_%d_%d,lambda_%d_%d", a, b, a, b, a, b, a, b);
+    }
+    fprintf(f, ",lambda_bar,lambda_1,lambda_bar_est_0,E_est_0,e_L,lambda6B,scale_err");
+    for (i = 0; i < w->n; ++i) fprintf(f, ",speed_%d", i);
+    fprintf(f, "\n");
+}
+
+static void csv_row(world_t *w, FILE *f, int64_t t_us, const metrics_t *m)
+{
+    int e, i;
+    fprintf(f, "%.3f", (double)t_us * 1e-6);
+    for (e = 0; e < w->n_recip; ++e) {
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g", m->chi[e], m->chi_hat[e], m->chi_hat[e] - m->chi[e], m->lambda[e]);
+    }
+    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", m->lambda_bar, m->lambda_1, (double)w->out[0].tel.lambda_bar,
+            (double)w->out[0].tel.energy, m->e_L, m->lambda6B, m->scale_err);
+    for (i = 0; i < w->n; ++i) fprintf(f, ",%.9g", (double)adse_v3_norm(w->in[i].u_b));
+    fprintf(f, "\n");
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t *res, char *err, size_t errlen)
+{
+    world_t *w = calloc(1, sizeof *w);
+    hs_quad_params_t qp;
+    hs_autopilot_params_t ap;
+    hs_fleet_t *fleet = NULL;
+    double x0[ADSE_MAX_AGENTS * HS_QUAD_NX];
+    const double duration_s = opt->duration_s > 0.0 ? opt->duration_s : sc->duration_s;
+    const int64_t n_ticks = (int64_t)llround(duration_s * 1e6 / (double)sc->tick_us);
+    int64_t k;
+    double t0, last_bad_s = 0.0, lam_sum = 0.0, lmin_sum = 0.0;
+    bool ever_bad_at_end = false;
+    metrics_t m;
+    int i, rc = -1;
+
+    memset(res, 0, sizeof *res);
+    memset(&m, 0, sizeof m);
+    if (w == NULL) { snprintf(err, errlen, "out of memory"); return -1; }
+    w->sc = sc;
+    w->n = sc->n_agents;
+    w->rig_work_len = ADSE_RIGIDITY_WORK_LEN(ADSE_MAX_AGENTS, HS_MAX_EDGES);
+    w->rig_work = malloc(w->rig_work_len * sizeof *w->rig_work);
+    if (w->rig_work == NULL) { snprintf(err, errlen, "out of memory"); goto done; }
+    if (build_agents(w, err, errlen) != 0) goto done;
+
+    hs_quad_params_default(&qp);
+    hs_autopilot_params_default(&ap);
+    memset(x0, 0, sizeof x0);
+    for (i = 0; i < w->n; ++i) {
+        double *x = x0 + i * HS_QUAD_NX;
+        const double h = hs_quad_hover_rotor_speed(&qp);
+        int r;
+        memcpy(x + HS_QUAD_P_W, sc->agent[i].p_w, sizeof(double) * 3);
+        x[HS_QUAD_Q + 0] = cos(sc->agent[i].psi_rad / 2.0);
+        x[HS_QUAD_Q + 3] = sin(sc->agent[i].psi_rad / 2.0);
+        for (r = 0; r < 4; ++r) x[HS_QUAD_ROTOR_W + r] = h;
+    }
+    fleet = hs_fleet_create(w->n, &qp, &ap, x0, sc->rtol, sc->atol, err, errlen);
+    if (fleet == NULL) goto done;
+
+    res->n_recip = w->n_recip;
+    for (i = 0; i < w->n_recip; ++i) snprintf(res->edge_name[i], sizeof res->edge_name[i], "%d-%d", w->recip[i].i, w->recip[i].j);
+    res->lambda6B_min = INFINITY;
+    if (opt->csv) csv_header(w, opt->csv);
+
+    t0 = wall_now();
+    for (k = 0; k <= n_ticks; ++k) {
+        const int64_t t_us = k * sc->tick_us;
+        const bool frame = t_us % sc->frame_us == 0;
+        bool bad = false;
+        int e;
+
+        read_truth(w, fleet);
+        for (i = 0; i < w->n; ++i) {
+            adse_agent_input_t *in = &w->in[i];
+            in->t_us = t_us;
+            sense_motion(w, fleet, i, in);
+            in->has_frame = false;
+            in->n_bearings = 0;
+            if (frame) sense_camera(w, i, t_us, in);
+            deliver(w, i, t_us, in, res);
+        }
+        if (frame) res->n_frames++;
+        for (i = 0; i < w->n; ++i) {
+            const adse_status_t st = adse_agent_step(&w->agent[i], &sc->params, &w->in[i], &w->out[i]);
+            if (st < 0) {
+                snprintf(err, errlen, "t = %.3f s: agent %d rejected its input: %s", (double)t_us * 1e-6, i,
+                         adse_status_str(st));
+                goto done;
+            }
+            if (st > 0) res->n_warn_ticks++;
+        }
+        for (i = 0; i < w->n; ++i) {
+            double u[3];
+            if (send_all(w, i, t_us, res, err, errlen) != 0) goto done;
+            u[0] = (double)w->out[i].u_cmd_b.x;
+            u[1] = (double)w->out[i].u_cmd_b.y;
+            u[2] = (double)w->out[i].u_cmd_b.z;
+            hs_fleet_set_setpoint(fleet, i, u, (double)w->out[i].w_cmd);
+        }
+
+        metrics_fast(w, &m);
+        lam_sum += m.lambda_bar;
+        lmin_sum += m.lambda_1;
+        for (e = 0; e < w->n_recip; ++e) bad |= fabs(m.chi_hat[e] - m.chi[e]) >= CHI_CONV_THRESHOLD;
+        if (bad) last_bad_s = (double)t_us * 1e-6 + (double)sc->tick_us * 1e-6;
+        ever_bad_at_end = bad;
+        if (k % sc->log_every == 0 || k == n_ticks) {
+            metrics_slow(w, &m);
+            if (m.lambda6B < res->lambda6B_min) res->lambda6B_min = m.lambda6B;
+            if (opt->csv) csv_row(w, opt->csv, t_us, &m);
+        }
+        if (k == n_ticks) break;
+        if (hs_fleet_advance(fleet, t_us + sc->tick_us) != 0) {
+            snprintf(err, errlen, "t = %.3f s: CVODE failed to integrate the fleet", (double)t_us * 1e-6);
+            goto done;
+        }
+    }
+    res->wall_s = wall_now() - t0;
+    res->sim_s = (double)n_ticks * (double)sc->tick_us * 1e-6;
+    res->rtf = res->wall_s > 0.0 ? res->sim_s / res->wall_s : 0.0;
+    res->t_conv_s = ever_bad_at_end ? -1.0 : last_bad_s;
+    res->lambda_bar_mean = lam_sum / (double)(n_ticks + 1);
+    res->lambda_min_mean = lmin_sum / (double)(n_ticks + 1);
+    res->e_L_final = m.e_L;
+    res->scale_err_final = m.scale_err;
+    for (i = 0; i < w->n_recip; ++i) res->chi_tilde_final[i] = m.chi_hat[i] - m.chi[i];
+    res->rhs_evals = 0;
+    rc = 0;
+done:
+    if (fleet) hs_fleet_destroy(fleet);
+    free(w->rig_work);
+    free(w);
+    return rc;
+}

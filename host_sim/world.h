@@ -1,0 +1,53 @@
+/*
+ * world.h - one host_sim run: N quadrotors (CVODE), their sensors, the agents
+ * (adse_agent_step, the same code as the firmware), the message bus, and the
+ * metrics of design.md sect. 6.
+ *
+ * Per tick k (t = k * tick_us), in this fixed order:
+ *   1. read the true states at t;
+ *   2. camera frames due at t (every frame_us) -> bearings in the body frame,
+ *      de-rotated to the yaw frame with the measured attitude;
+ *   3. messages due at t are decoded, checked and handed to their receivers;
+ *   4. agents step in id order;
+ *   5. their messages are encoded (LCM bytes) and queued for t + latency;
+ *   6. the velocity / yaw-rate commands go to the autopilots;
+ *   7. metrics and the timeseries row for t;
+ *   8. all vehicles are integrated to t + tick.
+ * Deterministic: integer microsecond time, seeded per-agent and per-link
+ * random streams (adding an agent does not change another agent's noise).
+ */
+#ifndef HS_WORLD_H
+#define HS_WORLD_H
+
+#include <stdio.h>
+#include "scenario.h"
+
+typedef struct {
+    double t_conv_s;          /* < 0: never converged */
+    double lambda_bar_mean;
+    double lambda_min_mean;
+    double e_L_final;
+    double lambda6B_min;
+    double scale_err_final;
+    double sim_s;
+    double wall_s;
+    double rtf;
+    int n_recip;
+    double chi_tilde_final[HS_MAX_EDGES];
+    char edge_name[HS_MAX_EDGES][16];
+    unsigned long long n_msgs_sent, n_msgs_lost, n_msgs_duplicated, n_msgs_rejected, n_frames;
+    unsigned long long n_warn_ticks;
+    unsigned long long rhs_evals;
+} hs_result_t;
+
+typedef struct {
+    FILE *csv;                /* timeseries sink, NULL: none */
+    FILE *record;             /* optional firmware replay recording (agent record_agent), NULL: none */
+    int record_agent;
+    double duration_s;        /* overrides the scenario's when > 0 */
+} hs_run_opts_t;
+
+/* Run the scenario. 0 on success; -1 with a message in err on failure. */
+int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t *res, char *err, size_t errlen);
+
+#endif /* HS_WORLD_H */

@@ -1,0 +1,59 @@
+/* consensus.c - PI dynamic average consensus (Freeman, Yang, Lynch, CDC 2006; design.md [31]). */
+#include <math.h>
+#include "adse/consensus.h"
+
+adse_status_t adse_consensus_params_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int max_degree)
+{
+    adse_real_t mu_max, damp;
+
+    ADSE_ASSERT(prm != NULL);
+    if (prm == NULL) return ADSE_E_PARAM;
+    if (!isfinite(dt_s) || !(dt_s > ADSE_R(0.0))) return ADSE_E_DT;
+    /* gamma > 0 is what pulls the average of x onto the average of r; gamma = 0
+     * would leave the average of x frozen at its initial value. */
+    if (!isfinite(prm->gamma) || !(prm->gamma > ADSE_R(0.0))) return ADSE_E_PARAM;
+    if (!isfinite(prm->k_p) || !(prm->k_p >= ADSE_R(0.0))) return ADSE_E_PARAM;
+    if (!isfinite(prm->k_i) || !(prm->k_i >= ADSE_R(0.0))) return ADSE_E_PARAM;
+    if (max_degree < 0) return ADSE_E_PARAM;
+
+    /* Laplacian eigenvalues lie in [0, 2 max_degree] (Gershgorin). Per mode mu,
+     * Euler maps s to 1 + dt s; with z^2 + (a dt - 2) z + (1 - a dt + b dt^2),
+     * a = gamma + k_p mu, b = k_i^2 mu^2, Jury asks |1 - a dt + b dt^2| < 1 and
+     * 4 - 2 a dt + b dt^2 > 0. dt b < a is a convex quadratic in mu, negative at
+     * mu = 0, so checking it at mu_max covers the whole range; a dt < 2 at
+     * mu_max bounds the rest (and the mu = 0 mode, 1 - gamma dt). */
+    mu_max = ADSE_R(2.0) * (adse_real_t)max_degree;
+    damp = prm->gamma + prm->k_p * mu_max;
+    if (!(dt_s * damp < ADSE_R(2.0))) return ADSE_E_PARAM;
+    if (!(dt_s * prm->k_i * prm->k_i * mu_max * mu_max < damp)) return ADSE_E_PARAM;
+    return ADSE_OK;
+}
+
+void adse_consensus_init(adse_consensus_t *c, adse_real_t x0)
+{
+    ADSE_ASSERT(c != NULL);
+    c->x = x0;
+    c->z = ADSE_R(0.0);
+}
+
+void adse_consensus_step(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                         const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s)
+{
+    adse_real_t sx = ADSE_R(0.0), sz = ADSE_R(0.0), x_dot, z_dot;
+    int j;
+
+    ADSE_ASSERT(c != NULL && prm != NULL);
+    ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
+    /* Laplacian rows: sum_j (x_i - x_j) and sum_j (z_i - z_j). */
+    for (j = 0; j < n_nbrs; ++j) {
+        sx += c->x - nbrs[j].x;
+        sz += c->z - nbrs[j].z;
+    }
+    /* [31] PI estimator: x' = gamma (r - x) - k_p L x + k_i L z, z' = -k_i L x.
+     * Symmetric L makes sum_i z_i invariant, hence avg(x)' = gamma (avg r - avg x)
+     * whatever the initial x, z. Both rates from the old (x, z): plain Euler. */
+    x_dot = prm->gamma * (r - c->x) - prm->k_p * sx + prm->k_i * sz;
+    z_dot = -prm->k_i * sx;
+    c->x += dt_s * x_dot;
+    c->z += dt_s * z_dot;
+}

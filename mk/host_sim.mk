@@ -1,0 +1,19 @@
+# host_sim: the scheduler, sensors, bus, scenarios and CLI, on libhostdyn.a
+# (vehicles + CVODE, mk/hostdyn.mk), libadse.a and libadse_msg.a.
+HS_SRC := host_sim/main.c host_sim/scenario.c host_sim/world.c
+HS_HDR := $(wildcard host_sim/*.h)
+HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L -Ihost_sim -Ilib/msg -I$(GEN_DIR)
+HS_LIBS := $(B)/host/libhostdyn.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
+HS_LDLIBS := -ljansson -lsundials_cvode -lsundials_nvecserial -lm
+
+$(B)/host/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -c $< -o $@
+
+$(B)/bin/host_sim: $(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(HS_SRC)) $(HS_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
+
+host_sim: $(B)/bin/host_sim
+.PHONY: host_sim
+ALL_EXTRA += $(B)/bin/host_sim

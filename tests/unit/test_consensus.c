@@ -1,0 +1,267 @@
+/*
+ * test_consensus.c - PI dynamic average consensus (adse/consensus.h).
+ *
+ * All tests run on the ring of 6 nodes C6: connected, degree 2, Laplacian
+ * eigenvalues {0, 1, 1, 3, 3, 4}. Its largest eigenvalue 4 = 2 * max_degree
+ * attains the Gershgorin bound used by adse_consensus_params_check, so the
+ * stability check is tight on this graph and can be tested both ways.
+ * Nodes are updated synchronously (every step from the previous states).
+ */
+#include "adse_test.h"
+#include "adse/consensus.h"
+
+#define N 6
+#define DT ADSE_R(0.002)
+
+static const adse_consensus_params_t PRM = { ADSE_R(1.0), ADSE_R(1.0), ADSE_R(2.0) }; /* gamma, k_p, k_i */
+
+/* One synchronous step of the ring; r[i] inputs. */
+static void ring_step(adse_consensus_t *c, const adse_consensus_params_t *prm, const adse_real_t *r, adse_real_t dt)
+{
+    adse_consensus_t old[N], nb[2];
+    int i;
+    for (i = 0; i < N; ++i) old[i] = c[i];
+    for (i = 0; i < N; ++i) {
+        nb[0] = old[(i + 1) % N];
+        nb[1] = old[(i + N - 1) % N];
+        c[i] = old[i];
+        adse_consensus_step(&c[i], prm, r[i], nb, 2, dt);
+    }
+}
+
+static double mean_of(const adse_real_t *r)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < N; ++i) s += (double)r[i];
+    return s / N;
+}
+
+static double sum_z(const adse_consensus_t *c)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < N; ++i) s += (double)c[i].z;
+    return s;
+}
+
+/* Constant inputs, x_i(0) = r_i, z = 0: every x_i -> avg r and sum z stays put. */
+static void test_constant_inputs_converge_to_average(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("consensus_constant", 11u);
+    adse_consensus_t c[N];
+    adse_real_t r[N];
+    double avg, z0, zdrift = 0.0;
+    int i, k;
+    (void)state;
+    for (i = 0; i < N; ++i) {
+        r[i] = (adse_real_t)adse_test_rng_range(&rng, -5.0, 5.0);
+        adse_consensus_init(&c[i], r[i]);
+    }
+    avg = mean_of(r);
+    z0 = sum_z(c);
+    /* 20 s: the slowest mode of C6 with these gains decays as exp(-t) (mu = 0:
+     * rate gamma = 1; mu = 1: s^2 + 2 s + 4, Re s = -1), so the initial error
+     * (<= 10) is below 1e-7 at the end. */
+    for (k = 0; k < 10000; ++k) {
+        ring_step(c, &PRM, r, DT);
+        zdrift = fmax(zdrift, fabs(sum_z(c) - z0));
+    }
+    /* Tolerance: the decay above leaves ~2e-8 (double); float rounding of x
+     * (~1e-7 relative per step on |x| <= 5, damped by gamma) measured ~1e-6. */
+    for (i = 0; i < N; ++i) ADSE_ASSERT_NEAR(c[i].x, avg, ADSE_TEST_TOL(2e-5, 1e-7));
+    /* sum z is invariant exactly in exact arithmetic (L symmetric); the drift is
+     * rounding only: measured 1.2e-5 (float), 7e-15 (double) over 10^4 steps. */
+    printf("[ info     ] max |sum z - sum z0| over the run = %.3g\n", zdrift);
+    ADSE_ASSERT_NEAR(zdrift, 0.0, ADSE_TEST_TOL(1e-4, 1e-11));
+}
+
+/* Arbitrary initial x and z: same limit (robust to initialisation). */
+static void test_arbitrary_initial_state_converges(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("consensus_init", 23u);
+    adse_consensus_t c[N];
+    adse_real_t r[N];
+    double avg, z0, sx0 = 0.0;
+    int i, k;
+    (void)state;
+    for (i = 0; i < N; ++i) {
+        r[i] = (adse_real_t)adse_test_rng_range(&rng, -1.0, 1.0);
+        c[i].x = (adse_real_t)adse_test_rng_range(&rng, -20.0, 20.0);
+        c[i].z = (adse_real_t)adse_test_rng_range(&rng, -20.0, 20.0);
+        sx0 += (double)c[i].x;
+    }
+    avg = mean_of(r);
+    z0 = sum_z(c);
+    /* The start must actually be wrong for the test to mean anything. */
+    assert_true(fabs((double)c[0].x - avg) > 0.5);
+    /* 30 s: initial error <= ~60 (z enters through k_i L z), decaying as exp(-t):
+     * 60 e^-30 ~ 6e-12. */
+    for (k = 0; k < 15000; ++k) ring_step(c, &PRM, r, DT);
+    /* Tolerances as in the constant-input test, scaled by the 4x larger states. */
+    for (i = 0; i < N; ++i) ADSE_ASSERT_NEAR(c[i].x, avg, ADSE_TEST_TOL(1e-4, 1e-9));
+    ADSE_ASSERT_NEAR(sum_z(c), z0, ADSE_TEST_TOL(1e-3, 1e-10));
+}
+
+/* Complex helpers for the frequency response (C99 complex is avoided to keep the
+ * tests independent of <complex.h>). */
+static double gain_mode(double gamma, double k_p, double k_i, double mu, double w)
+{
+    /* x = gamma s / (s^2 + (gamma + k_p mu) s + k_i^2 mu^2) r at s = j w. */
+    const double re = k_i * k_i * mu * mu - w * w, im = (gamma + k_p * mu) * w;
+    return gamma * w / sqrt(re * re + im * im);
+}
+
+/*
+ * Time-varying inputs r_i = a_i + A sin(w t + phi_i). Decompose r into the
+ * average (mu = 0) and the disagreement (mu > 0). Linear, so in steady state:
+ *  - avg x follows avg r through gamma / (s + gamma): error amplitude
+ *    |avg r|_amp * w / sqrt(w^2 + gamma^2)  (<= |d(avg r)/dt| / gamma);
+ *  - each disagreement mode mu appears in x through G_mu(s) = gamma s / (s^2 +
+ *    (gamma + k_p mu) s + k_i^2 mu^2), ~ gamma w / (k_i mu)^2 at low w.
+ * So |x_i - avg r| <= E_avg + max_mu |G_mu(j w)| * ||c_perp||_2, with c_perp the
+ * complex amplitude vector of the disagreement. The constants a_i decay.
+ */
+static void test_tracks_time_varying_average(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("consensus_tracking", 37u);
+    const double A = 1.0, w = 0.5, gamma = (double)PRM.gamma, k_p = (double)PRM.k_p, k_i = (double)PRM.k_i;
+    const double mus[3] = { 1.0, 3.0, 4.0 };
+    double a[N], phi[N], cre[N], cim[N], mre = 0.0, mim = 0.0, perp = 0.0, gmax = 0.0, bound, err_max = 0.0;
+    adse_consensus_t c[N];
+    adse_real_t r[N];
+    int i, k;
+    (void)state;
+    for (i = 0; i < N; ++i) {
+        a[i] = adse_test_rng_range(&rng, -1.0, 1.0);
+        phi[i] = adse_test_rng_range(&rng, 0.0, 6.283185307179586);
+        cre[i] = A * cos(phi[i]);
+        cim[i] = A * sin(phi[i]);
+        mre += cre[i] / N;
+        mim += cim[i] / N;
+        adse_consensus_init(&c[i], (adse_real_t)a[i]);
+    }
+    for (i = 0; i < N; ++i) perp += (cre[i] - mre) * (cre[i] - mre) + (cim[i] - mim) * (cim[i] - mim);
+    perp = sqrt(perp);
+    for (i = 0; i < 3; ++i) gmax = fmax(gmax, gain_mode(gamma, k_p, k_i, mus[i], w));
+    bound = sqrt(mre * mre + mim * mim) * w / sqrt(w * w + gamma * gamma) + gmax * perp;
+
+    /* 40 s; transients (rate >= 1/s) are below 1e-8 after 20 s, where measuring starts. */
+    for (k = 1; k <= 20000; ++k) {
+        const double t = (double)k * (double)DT;
+        double ravg = 0.0;
+        for (i = 0; i < N; ++i) {
+            /* inputs at the start of the step (Euler holds them over the step) */
+            r[i] = (adse_real_t)(a[i] + A * sin(w * (t - (double)DT) + phi[i]));
+        }
+        ring_step(c, &PRM, r, DT);
+        if (k < 10000) continue;
+        for (i = 0; i < N; ++i) ravg += a[i] / N + A * sin(w * t + phi[i]) / N;
+        for (i = 0; i < N; ++i) err_max = fmax(err_max, fabs((double)c[i].x - ravg));
+    }
+    printf("[ info     ] tracking: max error %.4g, derived bound %.4g (|avg r'|/gamma = %.4g)\n", err_max, bound,
+           sqrt(mre * mre + mim * mim) * w / gamma);
+    /* The bound is an exact steady-state amplitude per component; 3% covers the
+     * Euler discretisation at w dt = 1e-3 and the triangle inequality is the
+     * only slack. Also require the bound to be informative (error >= 30% of it),
+     * so that a filter that tracks nothing cannot pass by luck. */
+    ADSE_ASSERT_NEAR(err_max, 0.0, 1.03 * bound);
+    ADSE_ASSERT_NEAR(err_max, bound, 0.7 * bound);
+}
+
+/* Runs the ring from an alternating start (the mu = 4 mode, the one that goes
+ * unstable first) and returns max |x_i - avg r| after n steps. */
+static double run_alternating(const adse_consensus_params_t *prm, adse_real_t dt, int n)
+{
+    adse_consensus_t c[N];
+    adse_real_t r[N];
+    double e = 0.0;
+    int i, k;
+    for (i = 0; i < N; ++i) {
+        r[i] = ADSE_R(0.0);
+        c[i].x = (i % 2) ? ADSE_R(1.0) : ADSE_R(-1.0);
+        c[i].z = ADSE_R(0.0);
+    }
+    for (k = 0; k < n; ++k) ring_step(c, prm, r, dt);
+    for (i = 0; i < N; ++i) e = fmax(e, fabs((double)c[i].x));
+    return e;
+}
+
+static void test_params_check_matches_stability(void **state)
+{
+    /* Integral-limited gains: condition (a) dt k_i^2 mu^2 < gamma + k_p mu at
+     * mu = 4 gives dt < 3/1600 = 1.875 ms; (b) would allow 667 ms. */
+    const adse_consensus_params_t pi = { ADSE_R(1.0), ADSE_R(0.5), ADSE_R(10.0) };
+    /* Proportional-limited: (b) dt (1 + 100 * 4) < 2 -> dt < 4.988 ms. */
+    const adse_consensus_params_t pp = { ADSE_R(1.0), ADSE_R(100.0), ADSE_R(0.0) };
+    adse_consensus_params_t bad = PRM;
+    double e_ok, e_bad;
+    (void)state;
+
+    assert_int_equal(adse_consensus_params_check(&pi, ADSE_R(0.0016), 2), ADSE_OK);
+    assert_int_equal(adse_consensus_params_check(&pi, ADSE_R(0.0022), 2), ADSE_E_PARAM);
+    /* The check says what the simulation does. Per-step modulus at 2.2 ms is
+     * sqrt(1 - a dt + b dt^2) = 1.00057 (grows e^11 in 20000 steps); at 1.6 ms
+     * 0.99965 (decays e^-7). Thresholds 1e2 and 1e-2 sit between. */
+    e_ok = run_alternating(&pi, ADSE_R(0.0016), 20000);
+    e_bad = run_alternating(&pi, ADSE_R(0.0022), 20000);
+    printf("[ info     ] alternating mode after 20000 steps: %.3g at 1.6 ms, %.3g at 2.2 ms\n", e_ok, e_bad);
+    ADSE_ASSERT_NEAR(e_ok, 0.0, 1e-2);
+    assert_true(e_bad > 1e2);
+
+    assert_int_equal(adse_consensus_params_check(&pp, ADSE_R(0.0049), 2), ADSE_OK);
+    assert_int_equal(adse_consensus_params_check(&pp, ADSE_R(0.0051), 2), ADSE_E_PARAM);
+    e_ok = run_alternating(&pp, ADSE_R(0.0049), 500);
+    e_bad = run_alternating(&pp, ADSE_R(0.0051), 500);
+    /* moduli |1 - 401 dt|: 0.9649 and 1.0451, i.e. e^-18 and e^+22 after 500
+     * steps (few enough that float does not overflow to inf/NaN). */
+    ADSE_ASSERT_NEAR(e_ok, 0.0, 1e-2);
+    assert_true(e_bad > 1e2);
+
+    /* Degree 0: only gamma dt < 2 matters. */
+    assert_int_equal(adse_consensus_params_check(&pi, ADSE_R(1.9), 0), ADSE_OK);
+    assert_int_equal(adse_consensus_params_check(&pi, ADSE_R(2.1), 0), ADSE_E_PARAM);
+
+    /* Hostile inputs. */
+    assert_int_equal(adse_consensus_params_check(&PRM, ADSE_R(0.0), 2), ADSE_E_DT);
+    assert_int_equal(adse_consensus_params_check(&PRM, ADSE_R(-0.002), 2), ADSE_E_DT);
+    assert_int_equal(adse_consensus_params_check(&PRM, (adse_real_t)NAN, 2), ADSE_E_DT);
+    assert_int_equal(adse_consensus_params_check(&PRM, DT, -1), ADSE_E_PARAM);
+    bad.gamma = ADSE_R(0.0);
+    assert_int_equal(adse_consensus_params_check(&bad, DT, 2), ADSE_E_PARAM);
+    bad = PRM;
+    bad.k_i = ADSE_R(-1.0);
+    assert_int_equal(adse_consensus_params_check(&bad, DT, 2), ADSE_E_PARAM);
+    bad = PRM;
+    bad.k_p = (adse_real_t)INFINITY;
+    assert_int_equal(adse_consensus_params_check(&bad, DT, 2), ADSE_E_PARAM);
+    /* The default-ish gains used above pass at 2 ms for degree up to 5. */
+    assert_int_equal(adse_consensus_params_check(&PRM, DT, 5), ADSE_OK);
+}
+
+static void test_init_and_isolated_node(void **state)
+{
+    adse_consensus_t c;
+    int k;
+    (void)state;
+    adse_consensus_init(&c, ADSE_R(3.0));
+    ADSE_ASSERT_NEAR(c.x, 3.0, 0.0);
+    ADSE_ASSERT_NEAR(c.z, 0.0, 0.0);
+    /* No neighbours: x' = gamma (r - x), a first-order lag; after 10 s at
+     * gamma = 1 the error is 5 e^-10 = 2.3e-4 (Euler: (1 - 0.002)^5000 -> 2.26e-4). */
+    for (k = 0; k < 5000; ++k) adse_consensus_step(&c, &PRM, ADSE_R(-2.0), NULL, 0, DT);
+    ADSE_ASSERT_NEAR(c.x, -2.0 + 5.0 * pow(1.0 - 0.002, 5000.0), ADSE_TEST_TOL(1e-5, 1e-12));
+    ADSE_ASSERT_NEAR(c.z, 0.0, 0.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_constant_inputs_converge_to_average),
+        cmocka_unit_test(test_arbitrary_initial_state_converges),
+        cmocka_unit_test(test_tracks_time_varying_average),
+        cmocka_unit_test(test_params_check_matches_stability),
+        cmocka_unit_test(test_init_and_isolated_node),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
