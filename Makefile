@@ -106,8 +106,12 @@ include mk/msg.mk
 
 # ---------------------------------------------------------------- aggregate
 all: lib $(ALL_EXTRA)
-test: $(DEPS_STAMP) test-unit $(TEST_EXTRA)
-	@sh scripts/run-tests.sh summary
+# One result file per `make test`; the summary prints the closing line and fails on any failure.
+test: $(DEPS_STAMP)
+	@rm -f $(B)/test-results
+	@$(MAKE) --no-print-directory -k test-all; rc=$$?; sh scripts/run-tests.sh summary && exit $$rc
+test-all: test-unit $(TEST_EXTRA)
+.PHONY: test-all
 check: $(DEPS_STAMP) check-lib lib-m4f $(CHECK_EXTRA)
 .PHONY: all test check
 

@@ -6,16 +6,18 @@
 
 #include <math.h>
 
-void hs_autopilot_params_default(hs_autopilot_params_t *ap)
+void hs_autopilot_params_default(hs_autopilot_params_t *ap, const hs_quad_params_t *qp)
 {
-    /* Repeated real poles, see autopilot.h: horizontal at -16, vertical -16, yaw -12 rad/s. */
+    /* Repeated real poles (autopilot.h): horizontal and vertical at -16, yaw rate at -12
+     * rad/s, matching the polynomials with the drag rate c = c_drag / m included. */
     const double p_xy = 16.0, p_z = 16.0, p_yaw = 12.0;
-    ap->bw_torque_xy_rad_s = 4.0 * p_xy;
-    ap->k_rate_xy_1_s = 1.5 * p_xy;
-    ap->k_att_1_s = p_xy * 2.0 / 3.0;
-    ap->k_vel_xy_1_s = 0.25 * p_xy;
-    ap->bw_thrust_rad_s = 2.0 * p_z;
-    ap->k_vel_z_1_s = 0.5 * p_z;
+    const double c = qp->c_drag_Ns_m / qp->mass_kg;
+    ap->bw_torque_xy_rad_s = 4.0 * p_xy - c;
+    ap->k_rate_xy_1_s = 6.0 * p_xy * p_xy / ap->bw_torque_xy_rad_s - c;
+    ap->k_att_1_s = 4.0 * p_xy * p_xy * p_xy / (ap->bw_torque_xy_rad_s * ap->k_rate_xy_1_s) - c;
+    ap->k_vel_xy_1_s = p_xy * p_xy * p_xy * p_xy / (ap->bw_torque_xy_rad_s * ap->k_rate_xy_1_s * ap->k_att_1_s);
+    ap->bw_thrust_rad_s = 2.0 * p_z - c;
+    ap->k_vel_z_1_s = p_z * p_z / ap->bw_thrust_rad_s;
     ap->bw_torque_z_rad_s = 2.0 * p_yaw;
     ap->k_rate_yaw_1_s = 0.5 * p_yaw;
     ap->tilt_max_rad = 0.6;      /* ~34 deg */

@@ -49,7 +49,8 @@ typedef struct {
     double thrust_z_min_frac;  /* vertical force floor, fraction of m g (never push down) */
 } hs_autopilot_params_t;
 
-void hs_autopilot_params_default(hs_autopilot_params_t *ap);
+/* Gains placed for the given vehicle (its drag rate c_drag / m enters the polynomials). */
+void hs_autopilot_params_default(hs_autopilot_params_t *ap, const hs_quad_params_t *qp);
 
 /*
  * Rotor speed commands [rad/s] (within [w_min, w_max]) for state x (quad.h layout) and the

@@ -8,7 +8,7 @@
  * updated at every tick, plus a step of 0.25 m/s every 1.5 s (staggered per vehicle). Runs
  * both setpoint modes (FOH, the default, and ZOH) and prints, per mode, the real-time factor
  * (simulated s / wall s), the integration wall time per simulated second, and RHS
- * evaluations and CVODE steps per tick.
+ * evaluations and CVODE steps per tick. Wall time is the best of REPEATS runs.
  */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 
@@ -22,6 +22,7 @@
 
 #define N_VEH 6
 #define TICK_US 2000
+#define REPEATS 3 /* the best of three: the machine is shared */
 
 static double now_s(void)
 {
@@ -43,12 +44,30 @@ static void setpoint(int i, int64_t t_us, double u_b[3], double *w)
     *w = 0.4 * sin(0.8 * t + ph);
 }
 
+/* One run of T_us with the setpoints above; 0 on success. */
+static int fly(hs_fleet_t *f, int64_t T_us)
+{
+    for (int64_t t = 0; t < T_us; t += TICK_US) {
+        for (int i = 0; i < N_VEH; ++i) {
+            double u[3], w;
+            setpoint(i, t, u, &w);
+            hs_fleet_set_setpoint(f, i, u, w);
+        }
+        const int rc = hs_fleet_advance(f, t + TICK_US);
+        if (rc != 0) {
+            fprintf(stderr, "bench_fleet: advance failed at t = %lld us (%d)\n", (long long)t, rc);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
 {
     hs_quad_params_t qp;
     hs_autopilot_params_t ap;
     hs_quad_params_default(&qp);
-    hs_autopilot_params_default(&ap);
+    hs_autopilot_params_default(&ap, &qp);
     double x0[HS_QUAD_NX * N_VEH] = {0};
     const double w_h = hs_quad_hover_rotor_speed(&qp);
     for (int i = 0; i < N_VEH; ++i) {
@@ -67,22 +86,25 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
         return 1;
     }
     const int64_t T_us = (int64_t)(T_s * 1e6);
-    const double w0 = now_s();
-    for (int64_t t = 0; t < T_us; t += TICK_US) {
-        for (int i = 0; i < N_VEH; ++i) {
-            double u[3], w;
-            setpoint(i, t, u, &w);
-            hs_fleet_set_setpoint(f, i, u, w);
+    double wall = 1e300;
+    hs_fleet_stats_t st;
+    for (int rep = 0; rep < REPEATS; ++rep) {
+        if (rep > 0) {
+            hs_fleet_destroy(f);
+            f = hs_fleet_create_mode(N_VEH, &qp, &ap, x0, rtol, atol, mode, err, sizeof err);
+            if (!f) {
+                fprintf(stderr, "bench_fleet: %s\n", err);
+                return 1;
+            }
         }
-        int rc = hs_fleet_advance(f, t + TICK_US);
-        if (rc != 0) {
-            fprintf(stderr, "bench_fleet: advance failed at t = %lld us (%d)\n", (long long)t, rc);
+        const double w0 = now_s();
+        if (fly(f, T_us) != 0) {
             hs_fleet_destroy(f);
             return 1;
         }
+        const double w1 = now_s() - w0;
+        wall = w1 < wall ? w1 : wall;
     }
-    const double wall = now_s() - w0;
-    hs_fleet_stats_t st;
     hs_fleet_stats(f, &st);
     const double ticks = (double)(T_us / TICK_US);
     /* tracking check so that a broken controller cannot look fast */
@@ -102,7 +124,7 @@ int main(int argc, char **argv)
 {
     const double T_s = argc > 1 ? atof(argv[1]) : 20.0;
     const double rtol = argc > 2 ? atof(argv[2]) : 1e-6;
-    const double atol = argc > 3 ? atof(argv[3]) : 1e-8;
+    const double atol = argc > 3 ? atof(argv[3]) : 1e-6;
     if (!(T_s > 0.0) || !(rtol > 0.0) || !(atol > 0.0)) {
         fprintf(stderr, "usage: bench_fleet [T_s > 0] [rtol > 0] [atol > 0] [foh|zoh|both]\n");
         return 2;

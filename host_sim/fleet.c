@@ -433,7 +433,6 @@ hs_fleet_t *hs_fleet_create_mode(int n, const hs_quad_params_t *qp, const hs_aut
     if (flag == CV_SUCCESS) {
         flag = CVodeSetMaxNumSteps(f->cvode, 100000);
     }
-    if (getenv("MAXORD")) CVodeSetMaxOrd(f->cvode, atoi(getenv("MAXORD")));
     if (flag != CV_SUCCESS) {
         FAIL("CVODE setup failed (flag %d)", flag);
     }

@@ -118,6 +118,9 @@ static int write_summary(const char *path, const hs_scenario_t *sc, uint64_t see
     json_object_set_new(o, "msgs_lost", json_integer((json_int_t)r->n_msgs_lost));
     json_object_set_new(o, "msgs_duplicated", json_integer((json_int_t)r->n_msgs_duplicated));
     json_object_set_new(o, "msgs_rejected", json_integer((json_int_t)r->n_msgs_rejected));
+    json_object_set_new(o, "msgs_delivered", json_integer((json_int_t)r->n_msgs_delivered));
+    json_object_set_new(o, "msg_age_min_us", json_integer((json_int_t)r->msg_age_min_us));
+    json_object_set_new(o, "msg_age_max_us", json_integer((json_int_t)r->msg_age_max_us));
     json_object_set_new(o, "warning_ticks", json_integer((json_int_t)r->n_warn_ticks));
     rc = json_dump_file(o, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
     json_decref(o);

@@ -26,7 +26,7 @@
  */
 static const char BASE_JSON[] =
     "{"
-    "\"duration_s\": 20.0, \"seed\": 1, \"tick_us\": 2000, \"frame_us\": 20000, \"log_every\": 5,"
+    "\"duration_s\": 20.0, \"seed\": 1, \"tick_us\": 2000, \"frame_us\": 20000, \"log_every\": 25,"
     "\"agents\": ["
     " {\"p\": [0.0, 0.0, 1.0],  \"psi_deg\": 0,    \"p_hat0\": [0.3, -0.2, 1.9],  \"psi_hat0_deg\": 10},"
     " {\"p\": [2.0, 0.4, 1.3],  \"psi_deg\": 35,   \"p_hat0\": [3.4, 1.1, 2.0],   \"psi_hat0_deg\": 25},"

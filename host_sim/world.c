@@ -252,6 +252,9 @@ static void deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_
             continue;
         }
         in->msg[in->n_msgs++] = msg;
+        res->n_msgs_delivered++;
+        if (res->n_msgs_delivered == 1 || t_us - msg.t_us < res->msg_age_min_us) res->msg_age_min_us = t_us - msg.t_us;
+        if (res->n_msgs_delivered == 1 || t_us - msg.t_us > res->msg_age_max_us) res->msg_age_max_us = t_us - msg.t_us;
     }
     box->n = m;
 }

@@ -1,0 +1,30 @@
+# The main job, scenario tests and benchmarks.
+OUT ?= out
+HOST_SIM := $(B)/bin/host_sim
+
+# make run: paper-1 and paper-2 with their plots and a comparison table in out/.
+run: $(DEPS_STAMP) $(HOST_SIM)
+	@mkdir -p $(OUT)
+	$(HOST_SIM) run --scenario paper-1 --out $(OUT)/paper-1
+	$(HOST_SIM) run --scenario paper-2 --out $(OUT)/paper-2
+	$(PYTHON) tools/plot_fig3.py --case1 $(OUT)/paper-1 --case2 $(OUT)/paper-2 --out $(OUT)/fig3.png
+	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 --markdown $(OUT)/comparison.md
+	@echo "results: $(OUT)/paper-1 $(OUT)/paper-2, plot: $(OUT)/fig3.png, table: $(OUT)/comparison.md"
+.PHONY: run
+
+# Scenario tests: the CLI contract, then the paper-level outcomes.
+test-scenario: $(HOST_SIM)
+	@sh scripts/run-tests.sh cmd scenario-cli -- sh tests/scenario/test_cli.sh $(HOST_SIM)
+	@sh scripts/run-tests.sh cmd scenario-paper -- sh tests/scenario/test_paper.sh $(HOST_SIM) $(PYTHON)
+.PHONY: test-scenario
+TEST_EXTRA += test-scenario
+
+test-tools:
+	@sh scripts/run-tests.sh cmd tools -- $(PYTHON) tools/test_tools.py
+.PHONY: test-tools
+TEST_EXTRA += test-tools
+
+# make bench: real-time factor of paper-1 (6 agents, 20 s simulated), best of 3.
+bench: $(DEPS_STAMP) $(HOST_SIM) $(B)/bin/bench_fleet
+	@sh scripts/bench.sh $(HOST_SIM) $(B)/bin/bench_fleet
+.PHONY: bench

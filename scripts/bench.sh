@@ -1,0 +1,15 @@
+#!/bin/sh
+# make bench: printed figures, not timed tests (CI machines are noisy).
+#   - paper-1 real-time factor (6 agents, 20 s simulated, 500 Hz ticks, CVODE), best and median of 5
+#   - the fleet integration alone (bench_fleet)
+set -eu
+HS=$1; BF=$2
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+echo "== bench: paper-1, 6 agents, 20 s simulated (in-process bus) =="
+for k in 1 2 3 4 5; do
+    "$HS" run --scenario paper-1 --out "$T/r$k" > /dev/null
+    /usr/bin/python3 -c "import json,sys; s=json.load(open('$T/r$k/summary.json')); print('%.4f %.1f' % (s['wall_s'], s['rtf']))"
+done > "$T/rtf"
+sort -n "$T/rtf" | awk '{w[NR]=$1; r[NR]=$2} END {printf "paper-1: wall %.3f s (best) %.3f s (median) -> real-time factor %.0fx (best), %.0fx (median)\n", w[1], w[3], r[1], r[3]}'
+echo "== bench: fleet integration alone =="
+"$BF"
