@@ -138,7 +138,12 @@ static adse_vec3_t rng_unit(uint64_t *s)
 {
     adse_vec3_t v;
     do {
-        v = adse_v3(rng_normal(s), rng_normal(s), rng_normal(s));
+        /* one draw per statement: argument evaluation order is unspecified in
+         * C, and host and target compilers do differ */
+        const adse_real_t x = rng_normal(s);
+        const adse_real_t y = rng_normal(s);
+        const adse_real_t z = rng_normal(s);
+        v = adse_v3(x, y, z);
     } while (!adse_v3_normalize(&v, v, ADSE_R(1e-3)));
     return v;
 }
@@ -328,7 +333,8 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_real_t w_i;
     int64_t dt_us;
     int k, c, n_out = 0, n_in = 0, n_dist = 0, n_cons = 0;
-    nbr_view_t view[ADSE_MAX_NEIGHBORS];
+    nbr_view_t v_buf;
+    const nbr_view_t *v = &v_buf;
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
     adse_loc_bearing_t loc_out[ADSE_MAX_NEIGHBORS], loc_in[ADSE_MAX_NEIGHBORS];
     adse_loc_dist_t loc_dist[ADSE_MAX_NEIGHBORS];
@@ -353,9 +359,12 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         n->have_msg = true;
         self->counters.n_msgs++;
     }
+    /* Neighbour views (messages extrapolated to now) are recomputed where used
+     * rather than kept for all neighbours: the stack budget of the tick is
+     * 1.5 KiB on the flight controller. */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        view_of(&view[k], &self->nbr[k], self->cfg.id, in->t_us, prm);
-        if (self->nbr[k].have_msg && !view[k].fresh) self->counters.n_msgs_ignored++;
+        view_of(&v_buf, &self->nbr[k], self->cfg.id, in->t_us, prm);
+        if (self->nbr[k].have_msg && !v->fresh) self->counters.n_msgs_ignored++;
     }
 
     /* ---- bearings: the frame if one arrived, else the held bearing propagated with (7) ---- */
@@ -387,8 +396,9 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     /* ---- per neighbour: relative yaw, u_ij, SfM (8) + energy (10), lambda (11) ---- */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
-        const nbr_view_t *v = &view[k];
-        adse_real_t psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
+        adse_real_t psi_ij;
+        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
+        psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
         adse_real_t chi;
         bool metric;
 
@@ -453,7 +463,8 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
         n_cons = 0;
         for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-            if (view[k].fresh) cons_nbr[n_cons++] = self->nbr[k].msg.cons[c];
+            const adse_nbr_state_t *n = &self->nbr[k];
+            if (n->have_msg && in->t_us - n->msg.t_us <= prm->max_msg_age_us) cons_nbr[n_cons++] = n->msg.cons[c];
         }
         adse_consensus_step(&self->cons[c], &prm->cons, cons_in[c], cons_nbr, n_cons, dt_s);
     }
@@ -470,7 +481,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     /* ---- localization filter (6) ---- */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         const adse_nbr_state_t *n = &self->nbr[k];
-        const nbr_view_t *v = &view[k];
+        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
         if (!v->fresh) continue;
         if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
             loc_out[n_out].nbr = v->pose;

@@ -23,6 +23,8 @@ checks = [
     ("paper-1 scale_err_final <= 0.01", p1["scale_err_final"] <= 0.01, p1["scale_err_final"]),
     ("paper-1 e_L_final <= 1e-3", p1["e_L_final"] <= 1e-3, p1["e_L_final"]),
     ("paper-1 lambda6B_min > 0", p1["lambda6B_min"] > 0, p1["lambda6B_min"]),
+    ("paper-2 t_conv_s null or >= 1.5x paper-1's", p2["t_conv_s"] is None or p2["t_conv_s"] >= 1.5 * p1["t_conv_s"],
+     p2["t_conv_s"]),
     ("lambda_bar_mean ratio >= 8", p1["lambda_bar_mean"] >= 8 * p2["lambda_bar_mean"], p1["lambda_bar_mean"] / p2["lambda_bar_mean"]),
     ("frames: 50 per simulated second", p1["frames"] == 50 * round(p1["duration_s"]) + 1, p1["frames"]),
     ("message latency exactly one tick", p1["msg_age_min_us"] == 2000 and p1["msg_age_max_us"] == 2000,
@@ -36,9 +38,9 @@ for name, good, val in checks:
 sys.exit(1 if bad else 0)
 PYEOF
 
-# Case 2 converges later than case 1. Per seed this varies with the random
-# motion (measured, seeds 1-8: ratio 1.1x to 2.5x); asserted on the mean over
-# 8 seeds, where the issue's 1.5x holds (measured 1.76x).
+# Case 2 converges later than case 1 on the default seed (above) and on
+# average: per seed the ratio varies with the random motion (measured, seeds
+# 1-8: 1.0x to 4.2x), so over 8 seeds the mean must keep the 1.5x (measured 1.95x).
 for s in 1 2 3 4 5 6 7 8; do
     "$HS" run --scenario paper-1 --seed $s --out "$T/s1_$s" > /dev/null || ko "paper-1 seed $s"
     "$HS" run --scenario paper-2 --seed $s --out "$T/s2_$s" > /dev/null || ko "paper-2 seed $s"
