@@ -46,7 +46,7 @@ static void usage(FILE *f)
             "  --duration S          simulated seconds, in (0, 3600] (default: the scenario's)\n"
             "  --out DIR             output folder (default: out/NAME); created if missing\n"
             "  --record-agent I      also record agent I's input stream for the firmware replay\n"
-            "                        (DIR/replay_agent_I.bin)\n"
+            "                        (DIR/replay_agent_I.adri)\n"
             "\n"
             "outputs in DIR: timeseries.csv (columns: host_sim/README.md), summary.json (metrics).\n"
             "exit codes: 0 ok, 1 run failed, 2 bad usage or input.\n");
@@ -138,7 +138,7 @@ static int cmd_run(int argc, char **argv)
     hs_scenario_t *sc = calloc(1, sizeof *sc);
     hs_result_t res;
     hs_run_opts_t opt;
-    FILE *csv = NULL, *recf = NULL;
+    FILE *csv = NULL;
     int k, rc;
 
     if (sc == NULL) { fprintf(stderr, "host_sim: out of memory\n"); return 1; }
@@ -207,38 +207,27 @@ static int cmd_run(int argc, char **argv)
     snprintf(csv_tmp, sizeof csv_tmp, "%s/.timeseries.csv.tmp", out);
     snprintf(sum_path, sizeof sum_path, "%s/summary.json", out);
     snprintf(sum_tmp, sizeof sum_tmp, "%s/.summary.json.tmp", out);
-    snprintf(rec_path, sizeof rec_path, "%s/replay_agent_%llu.bin", out, rec);
-    snprintf(rec_tmp, sizeof rec_tmp, "%s/.replay_agent_%llu.bin.tmp", out, rec);
+    snprintf(rec_path, sizeof rec_path, "%s/replay_agent_%llu.adri", out, rec);
+    snprintf(rec_tmp, sizeof rec_tmp, "%s/.replay_agent_%llu.adri.tmp", out, rec);
     csv = fopen(csv_tmp, "w");
     if (csv == NULL) {
         fprintf(stderr, "host_sim: --out '%s': cannot write %s (%s)\n", out, csv_tmp, strerror(errno));
         free(sc);
         return EXIT_USAGE;
     }
-    if (have_rec) {
-        recf = fopen(rec_tmp, "wb");
-        if (recf == NULL) {
-            fprintf(stderr, "host_sim: cannot write %s (%s)\n", rec_tmp, strerror(errno));
-            fclose(csv);
-            remove(csv_tmp);
-            free(sc);
-            return EXIT_USAGE;
-        }
-    }
     memset(&opt, 0, sizeof opt);
     opt.csv = csv;
-    opt.record = recf;
+    opt.record_path = have_rec ? rec_tmp : NULL;
     opt.record_agent = (int)rec;
     opt.duration_s = duration;
     rc = hs_world_run(sc, &opt, &res, err, sizeof err);
     if (fclose(csv) != 0 && rc == 0) { snprintf(err, sizeof err, "writing %s failed", csv_tmp); rc = -1; }
-    if (recf && fclose(recf) != 0 && rc == 0) { snprintf(err, sizeof err, "writing %s failed", rec_tmp); rc = -1; }
     if (rc == 0 && write_summary(sum_tmp, sc, sc->seed, &res) != 0) {
         snprintf(err, sizeof err, "writing %s failed", sum_tmp);
         rc = -1;
     }
     if (rc == 0 && (rename(csv_tmp, csv_path) != 0 || rename(sum_tmp, sum_path) != 0 ||
-                    (recf && rename(rec_tmp, rec_path) != 0))) {
+                    (have_rec && rename(rec_tmp, rec_path) != 0))) {
         snprintf(err, sizeof err, "renaming outputs into %s failed (%s)", out, strerror(errno));
         remove(csv_path);
         rc = -1;
@@ -246,7 +235,7 @@ static int cmd_run(int argc, char **argv)
     if (rc != 0) {
         remove(csv_tmp);
         remove(sum_tmp);
-        if (recf) remove(rec_tmp);
+        if (have_rec) remove(rec_tmp);
         fprintf(stderr, "host_sim: %s: %s\n", sc->name, err);
         free(sc);
         return 1;

@@ -14,6 +14,7 @@
 #include "autopilot.h"
 #include "fleet.h"
 #include "quad.h"
+#include "replay_write.h"
 
 #define CHI_CONV_THRESHOLD 0.01 /* 1/m, Sect. V */
 #define BUS_SLOTS 64            /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
@@ -124,6 +125,8 @@ typedef struct {
     double p_w[ADSE_MAX_AGENTS][3], v_w[ADSE_MAX_AGENTS][3], R[ADSE_MAX_AGENTS][9], psi[ADSE_MAX_AGENTS];
     adse_real_t *rig_work;
     size_t rig_work_len;
+    int rec_agent;                       /* agent whose inputs are recorded, -1: none */
+    adse_replay_in_t rec;                /* its record of the current tick */
 } world_t;
 
 static int build_agents(world_t *w, char *err, size_t errlen)
@@ -239,6 +242,7 @@ static void deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_
             box->slot[m++] = *b;
             continue;
         }
+        if (i == w->rec_agent) (void)adse_replay_in_add_rx(&w->rec, b->bytes, sizeof b->bytes);
         if (adse_msg_decode(&msg, b->bytes, sizeof b->bytes) != ADSE_WIRE_OK ||
             adse_agent_check_msg(&w->agent[i], &w->sc->params, &msg, t_us) != ADSE_OK) {
             res->n_msgs_rejected++;
@@ -257,6 +261,41 @@ static void deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_
         if (res->n_msgs_delivered == 1 || t_us - msg.t_us > res->msg_age_max_us) res->msg_age_max_us = t_us - msg.t_us;
     }
     box->n = m;
+}
+
+/* The recorded agent's tick as its HAL would have seen it (body frame, attitude, LCM bytes). */
+static void record_tick(world_t *w, const hs_fleet_t *fleet, int64_t t_us)
+{
+    const int i = w->rec_agent;
+    const double *x = hs_fleet_state(fleet, i);
+    const double *R = w->R[i];
+    adse_replay_in_t *r = &w->rec;
+    double v_b[3];
+    const float roll = (float)atan2(R[7], R[8]), pitch = (float)-asin(fmax(-1.0, fmin(1.0, R[6])));
+    int k;
+    mat_tmul(R, w->v_w[i], v_b);
+    r->state_valid = true;
+    r->state.t_us = t_us;
+    for (k = 0; k < 3; ++k) {
+        r->state.v_b[k] = (float)v_b[k];
+        r->state.rate_b[k] = (float)x[HS_QUAD_OMEGA_B + k];
+    }
+    r->state.roll_rad = roll;
+    r->state.pitch_rad = pitch;
+    r->state.yaw_rad = (float)w->psi[i];
+    r->has_frame = w->in[i].has_frame;
+    if (r->has_frame) {
+        r->frame.t_us = w->in[i].frame_t_us;
+        r->frame.roll_rad = roll;
+        r->frame.pitch_rad = pitch;
+        r->frame.n = w->in[i].n_bearings;
+        for (k = 0; k < (int)w->in[i].n_bearings; ++k) {
+            const float y[3] = { (float)w->in[i].bearing[k].beta.x, (float)w->in[i].bearing[k].beta.y,
+                                 (float)w->in[i].bearing[k].beta.z };
+            r->frame.b[k].id = w->in[i].bearing[k].id;
+            adse_replay_yaw_to_body(r->frame.b[k].beta_b, y, roll, pitch);
+        }
+    }
 }
 
 static int send_all(world_t *w, int i, int64_t t_us, hs_result_t *res, char *err, size_t errlen)
@@ -429,6 +468,8 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     double t0, last_bad_s = 0.0, lam_sum = 0.0, lmin_sum = 0.0;
     bool ever_bad_at_end = false;
     metrics_t m;
+    adse_replay_writer_t writer;
+    bool writer_open = false;
     int i, rc = -1;
 
     memset(res, 0, sizeof *res);
@@ -440,6 +481,15 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     w->rig_work = malloc(w->rig_work_len * sizeof *w->rig_work);
     if (w->rig_work == NULL) { snprintf(err, errlen, "out of memory"); goto done; }
     if (build_agents(w, err, errlen) != 0) goto done;
+    w->rec_agent = -1;
+    if (opt->record_path != NULL) {
+        if (adse_replay_writer_open(&writer, opt->record_path, &sc->params, &w->agent[opt->record_agent].cfg) != 0) {
+            snprintf(err, errlen, "cannot write the replay recording %s", opt->record_path);
+            goto done;
+        }
+        writer_open = true;
+        w->rec_agent = opt->record_agent;
+    }
 
     hs_quad_params_default(&qp);
     hs_autopilot_params_default(&ap);
@@ -469,6 +519,7 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
         int e;
 
         read_truth(w, fleet);
+        if (w->rec_agent >= 0) adse_replay_in_clear(&w->rec, t_us);
         for (i = 0; i < w->n; ++i) {
             adse_agent_input_t *in = &w->in[i];
             in->t_us = t_us;
@@ -479,6 +530,13 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
             deliver(w, i, t_us, in, res);
         }
         if (frame) res->n_frames++;
+        if (w->rec_agent >= 0) {
+            record_tick(w, fleet, t_us);
+            if (adse_replay_writer_tick(&writer, &w->rec) != 0) {
+                snprintf(err, errlen, "writing the replay recording failed");
+                goto done;
+            }
+        }
         for (i = 0; i < w->n; ++i) {
             const adse_status_t st = adse_agent_step(&w->agent[i], &sc->params, &w->in[i], &w->out[i]);
             if (st < 0) {
@@ -526,6 +584,10 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     res->rhs_evals = 0;
     rc = 0;
 done:
+    if (writer_open && adse_replay_writer_close(&writer) != 0 && rc == 0) {
+        snprintf(err, errlen, "writing the replay recording %s failed", opt->record_path);
+        rc = -1;
+    }
     if (fleet) hs_fleet_destroy(fleet);
     free(w->rig_work);
     free(w);

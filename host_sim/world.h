@@ -44,7 +44,7 @@ typedef struct {
 
 typedef struct {
     FILE *csv;                /* timeseries sink, NULL: none */
-    FILE *record;             /* optional firmware replay recording (agent record_agent), NULL: none */
+    const char *record_path;  /* optional firmware replay recording of agent record_agent, NULL: none */
     int record_agent;
     double duration_s;        /* overrides the scenario's when > 0 */
 } hs_run_opts_t;

@@ -2,8 +2,8 @@
 # (vehicles + CVODE, mk/hostdyn.mk), libadse.a and libadse_msg.a.
 HS_SRC := host_sim/main.c host_sim/scenario.c host_sim/world.c
 HS_HDR := $(wildcard host_sim/*.h)
-HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L -Ihost_sim -Ilib/msg -I$(GEN_DIR)
-HS_LIBS := $(B)/host/libhostdyn.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
+HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L -Ihost_sim -Ilib/msg -I$(GEN_DIR) -Ifirmware/include -Ifirmware/replay
+HS_LIBS := $(B)/host/libhostdyn.a $(B)/firmware/host/libadse_replay.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
 HS_LDLIBS := -ljansson -lsundials_cvode -lsundials_nvecserial -lm
 
 $(B)/host/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) | $(DEPS_STAMP)

@@ -1,0 +1,225 @@
+/*
+ * main.c - qemu-mps2-an386 board: replays a recorded input stream through
+ * the firmware loop, SysTick-paced at 2 ms, and writes the output stream
+ * (adse_replay.h), both host files through semihosting.
+ *
+ *   qemu-system-arm -M mps2-an386 -nographic \
+ *       -semihosting-config enable=on,target=native -kernel adse.elf \
+ *       [-icount shift=0] -append "IN.adri OUT.adro"
+ * (without -append: replay_in.adri / replay_out.adro in QEMU's cwd).
+ *
+ * Measures, per tick, the SysTick counts spent inside adse_loop_tick. SysTick
+ * runs from the processor clock (CLKSOURCE=1), which QEMU models as the
+ * board's 25 MHz SYSCLK derived from its virtual clock. Under -icount shift=0
+ * the virtual clock advances exactly 1 ns per executed instruction, so one
+ * SysTick count = 40 instructions; a calibration loop of known length at boot
+ * checks that factor (printed). Without -icount the figures are host-time
+ * noise and are flagged as such.
+ *
+ * Stack: the unused stack is painted at boot; after the run the lowest
+ * overwritten word gives the measured high-water mark below the tick's entry.
+ *
+ * Exit status: 0 done, 1 I/O or format error, 2 loop init refused.
+ */
+#include <stdint.h>
+#include <string.h>
+#include "adse_replay.h"
+#include "cm4.h"
+#include "loop.h"
+#include "replay_hal.h"
+#include "semihost.h"
+
+#define TICK_HZ 500u
+#define SYSCLK_HZ 25000000u
+#define RELOAD (SYSCLK_HZ / TICK_HZ - 1u)
+#define PAINT 0xA5A5A5A5u
+
+extern uint32_t __stack_bottom[];
+
+static volatile uint32_t systicks;
+static uint8_t inbuf[ADSE_REPLAY_IN_REC_SIZE];
+static uint8_t outbuf[ADSE_REPLAY_OUT_REC_SIZE];
+static adse_replay_in_t rec;
+static adse_replay_out_t orec;
+static char cmdline[256];
+
+void SysTick_Handler(void) { systicks++; }
+
+/*
+ * (interrupt count, counter) read consistently. QEMU reads CVR = 0 at the
+ * instant of the reload whose interrupt is already counted: that is the start
+ * of the new period, i.e. RELOAD + 1 counts before the next 0.
+ */
+static void snapshot(uint32_t *t, uint32_t *c)
+{
+    do {
+        *t = systicks;
+        *c = SYST_CVR;
+    } while (*t != systicks);
+    if (*c == 0u) *c = RELOAD + 1u;
+}
+
+/* Elapsed SysTick counts since (t0, c0), wrap-safe across reloads. */
+static uint32_t counts_since(uint32_t t0, uint32_t c0)
+{
+    uint32_t t1, c1;
+    snapshot(&t1, &c1);
+    return (t1 - t0) * (RELOAD + 1u) + c0 - c1;
+}
+
+/* Exactly 2 * n + small-constant instructions. */
+static void __attribute__((noinline)) spin(uint32_t n)
+{
+    __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+static void paint_stack(void)
+{
+    volatile uint32_t here;
+    uint32_t *p = __stack_bottom;
+    uint32_t *lim = (uint32_t *)((uintptr_t)&here - 256u);
+    while (p < lim) *p++ = PAINT;
+}
+
+static uintptr_t stack_low_water(void)
+{
+    const uint32_t *p = __stack_bottom;
+    while (*p == PAINT) ++p;
+    return (uintptr_t)p;
+}
+
+static void say(const char *k, uint64_t v)
+{
+    sh_puts(k);
+    sh_put_u64(v);
+    sh_puts("\n");
+}
+
+/* Split the command line into at most 3 words (QEMU passes "KERNEL ARGS..."). */
+static int words(char *s, char **w, int max)
+{
+    int n = 0;
+    while (*s != '\0' && n < max) {
+        while (*s == ' ') *s++ = '\0';
+        if (*s == '\0') break;
+        w[n++] = s;
+        while (*s != '\0' && *s != ' ') ++s;
+    }
+    return n;
+}
+
+int main(void)
+{
+    uint8_t hdr[ADSE_REPLAY_IN_HDR_SIZE];
+    uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE];
+    adse_params_t prm;
+    adse_agent_config_t cfg;
+    const char *in_path = "replay_in.adri", *out_path = "replay_out.adro";
+    char *w[3];
+    int nw, fi, fo;
+    uint32_t n = 0, t0, c0, cal, cmin = UINT32_MAX, cmax = 0, imax = 0;
+    uint64_t csum = 0;
+    uintptr_t sp_entry;
+    adse_status_t s;
+
+    SYST_RVR = RELOAD;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+
+    /* Calibration: 400000 instructions of spin at tick start. */
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    spin(200000u);
+    cal = counts_since(t0, c0);
+
+    if (sh_cmdline(cmdline, sizeof cmdline) == 0) {
+        nw = words(cmdline, w, 3);
+        if (nw >= 3) {
+            in_path = w[1];
+            out_path = w[2];
+        } else if (nw == 2 && strstr(w[0], ".elf") == NULL) {
+            in_path = w[0];
+            out_path = w[1];
+        }
+    }
+    fi = sh_open(in_path, SH_MODE_RB);
+    if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u || adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+        sh_puts("adse-fw: cannot read replay header from ");
+        sh_puts(in_path);
+        sh_puts("\n");
+        sh_exit(1);
+    }
+    s = adse_loop_init(&prm, &cfg);
+    if (s != ADSE_OK) {
+        sh_puts("adse-fw: adse_loop_init: ");
+        sh_puts(adse_status_str(s));
+        sh_puts("\n");
+        sh_exit(2);
+    }
+    fo = sh_open(out_path, SH_MODE_WB);
+    adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
+    if (fo < 0 || sh_write(fo, ohdr, sizeof ohdr) != 0u) {
+        sh_puts("adse-fw: cannot write ");
+        sh_puts(out_path);
+        sh_puts("\n");
+        sh_exit(1);
+    }
+
+    paint_stack();
+    {
+        volatile uint32_t marker;
+        sp_entry = (uintptr_t)&marker;
+    }
+    for (;;) {
+        const size_t left = sh_read(fi, inbuf, sizeof inbuf);
+        uint32_t c;
+        if (left == sizeof inbuf) break; /* end of stream */
+        if (left != 0u || adse_replay_get_in(&rec, inbuf, n) != ADSE_REPLAY_OK) {
+            sh_puts("adse-fw: bad or partial record\n");
+            sh_exit(1);
+        }
+        adse_replay_hal_feed(&rec);
+        __asm volatile("wfi"); /* the 2 ms tick */
+        snapshot(&t0, &c0);
+        (void)adse_loop_tick();
+        c = counts_since(t0, c0);
+        csum += c;
+        if (c < cmin) cmin = c;
+        if (c > cmax) {
+            cmax = c;
+            imax = n;
+        }
+        adse_replay_out_fill(&orec, n);
+        adse_replay_put_out(outbuf, &orec);
+        if (sh_write(fo, outbuf, sizeof outbuf) != 0u) {
+            sh_puts("adse-fw: write failed\n");
+            sh_exit(1);
+        }
+        n++;
+    }
+    (void)sh_close(fi);
+    (void)sh_close(fo);
+
+    {
+        const adse_loop_counters_t *k = adse_loop_counters();
+        /* cal counts for 400000 (+ ~10) instructions: instructions per count = 400000 / cal. */
+        const uint32_t ipc = cal != 0u ? (400000u + cal / 2u) / cal : 0u;
+        say("adse-fw: ticks ", n);
+        say("adse-fw: steps_ok ", k->n_steps_ok);
+        say("adse-fw: steps_warn ", k->n_steps_warn);
+        say("adse-fw: steps_rejected ", k->n_steps_rejected);
+        say("adse-fw: rx_frames ", k->n_rx);
+        say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
+        say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
+        say("adse-fw: calib_counts_per_400000_insn ", cal);
+        say("adse-fw: insn_per_systick_count ", ipc);
+        if (n > 0u) {
+            say("adse-fw: tick_insn_max ", (uint64_t)cmax * ipc);
+            say("adse-fw: tick_insn_max_at ", imax);
+            say("adse-fw: tick_insn_mean ", (csum * ipc) / n);
+            say("adse-fw: tick_insn_min ", (uint64_t)cmin * ipc);
+        }
+        say("adse-fw: stack_hwm_below_tick_entry_bytes ", (uint64_t)(sp_entry - stack_low_water()));
+    }
+    sh_exit(0);
+}

@@ -1,0 +1,118 @@
+/*
+ * board.c - STM32F405 (1 MiB flash, 128 KiB SRAM + 64 KiB CCM) port skeleton.
+ *
+ * Links the real loop and lib for the real chip; it is not run here. Every
+ * function marked PORTING POINT is a stub to replace with the flight
+ * controller's drivers (see firmware/README.md). As shipped, the state read
+ * reports "no estimate", so the loop commands hover every tick and never
+ * steps the agent: safe on a bench.
+ *
+ * Clock: the reset default (16 MHz HSI, no PLL). PORTING POINT: configure
+ * the PLL for 168 MHz and set CORE_HZ accordingly.
+ */
+#include <stdint.h>
+#include <string.h>
+#include "adse_hal.h"
+#include "cm4.h"
+#include "loop.h"
+
+#define CORE_HZ 16000000u
+#define TICK_HZ 500u
+#define RELOAD (CORE_HZ / TICK_HZ - 1u)
+
+static volatile uint32_t systicks;
+static volatile uint32_t tick_pending;
+
+void SysTick_Handler(void)
+{
+    systicks++;
+    tick_pending = 1u;
+}
+
+int64_t adse_hal_time_us(void)
+{
+    uint32_t t, c;
+    do {
+        t = systicks;
+        c = SYST_CVR;
+    } while (t != systicks);
+    return (int64_t)t * (int64_t)(1000000u / TICK_HZ) + (int64_t)((RELOAD - c) / (CORE_HZ / 1000000u));
+}
+
+/* PORTING POINT: copy the autopilot's latest attitude/velocity estimate. */
+bool adse_hal_state_read(adse_hal_state_t *out)
+{
+    (void)out;
+    return false;
+}
+
+/* PORTING POINT: hand over the newest frame from the vision pipeline (ISR/DMA double buffer). */
+bool adse_hal_camera_poll(adse_hal_frame_t *out, uint32_t *n_dropped)
+{
+    (void)out;
+    (void)n_dropped;
+    return false;
+}
+
+/* PORTING POINT: pop one frame from the radio driver's receive ring. */
+int adse_hal_radio_recv(uint8_t *buf, size_t cap)
+{
+    (void)buf;
+    (void)cap;
+    return 0;
+}
+
+/* PORTING POINT: copy into the radio driver's transmit ring. */
+int adse_hal_radio_send(const uint8_t *buf, size_t len)
+{
+    (void)buf;
+    (void)len;
+    return 0;
+}
+
+/* PORTING POINT: forward to the low-level velocity/yaw-rate controller. */
+void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s)
+{
+    (void)u_y;
+    (void)yaw_rate_rad_s;
+}
+
+/*
+ * PORTING POINT: this agent's configuration (id, neighbours, initial
+ * estimate) - from a parameter store or a build-time table per vehicle.
+ */
+static void agent_config(adse_agent_config_t *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->id = 0;
+    cfg->n_nbrs = 1;
+    cfg->nbr[0].id = 1;
+    cfg->nbr[0].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    cfg->pose0.p = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
+    cfg->seed = 1u;
+}
+
+int main(void)
+{
+    static adse_params_t prm; /* static: keep main's stack small */
+    static adse_agent_config_t cfg;
+    adse_params_default(&prm);
+    prm.n_agents = 2;
+    agent_config(&cfg);
+    if (adse_loop_init(&prm, &cfg) != ADSE_OK) {
+        for (;;) __asm volatile("bkpt #1"); /* configuration error: stop */
+    }
+    SYST_RVR = RELOAD;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+    for (;;) {
+        /* Sleep until the tick; PRIMASK closes the check-then-sleep race (WFI still wakes). */
+        __asm volatile("cpsid i" ::: "memory");
+        while (tick_pending == 0u) {
+            __asm volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory");
+        }
+        tick_pending = 0u;
+        __asm volatile("cpsie i" ::: "memory");
+        (void)adse_loop_tick();
+    }
+}

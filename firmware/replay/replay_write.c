@@ -1,0 +1,76 @@
+/*
+ * replay_write.c - host-side replay stream writer (replay_write.h).
+ */
+#include "replay_write.h"
+
+#include <math.h>
+#include <string.h>
+
+int adse_replay_writer_open(adse_replay_writer_t *w, const char *path, const adse_params_t *prm,
+                            const adse_agent_config_t *cfg)
+{
+    uint8_t hdr[ADSE_REPLAY_IN_HDR_SIZE];
+    memset(w, 0, sizeof *w);
+    w->f = fopen(path, "wb");
+    if (w->f == NULL) {
+        w->err = -1;
+        return -1;
+    }
+    adse_replay_put_in_header(hdr, prm, cfg);
+    if (fwrite(hdr, 1, sizeof hdr, w->f) != sizeof hdr) w->err = -1;
+    return w->err;
+}
+
+int adse_replay_writer_tick(adse_replay_writer_t *w, const adse_replay_in_t *rec)
+{
+    adse_replay_in_t r;
+    if (w->f == NULL || w->err != 0) return -1;
+    if (rec->n_rx > ADSE_REPLAY_MAX_RX || (rec->has_frame && rec->frame.n > ADSE_MAX_NEIGHBORS)) {
+        w->err = -1;
+        return -1;
+    }
+    r = *rec;
+    r.index = w->n_records;
+    adse_replay_put_in(w->buf, &r);
+    if (fwrite(w->buf, 1, sizeof w->buf, w->f) != sizeof w->buf) {
+        w->err = -1;
+        return -1;
+    }
+    w->n_records++;
+    return 0;
+}
+
+int adse_replay_writer_close(adse_replay_writer_t *w)
+{
+    int rc = w->err;
+    if (w->f != NULL && fclose(w->f) != 0) rc = -1;
+    w->f = NULL;
+    return rc;
+}
+
+void adse_replay_in_clear(adse_replay_in_t *rec, int64_t t_us)
+{
+    memset(rec, 0, sizeof *rec);
+    rec->t_us = t_us;
+}
+
+int adse_replay_in_add_rx(adse_replay_in_t *rec, const uint8_t *bytes, size_t len)
+{
+    if (rec->n_rx >= ADSE_REPLAY_MAX_RX || len > ADSE_REPLAY_RX_CAP) return -1;
+    memcpy(rec->rx[rec->n_rx], bytes, len);
+    rec->rx_len[rec->n_rx] = (uint16_t)len;
+    rec->n_rx++;
+    return 0;
+}
+
+void adse_replay_yaw_to_body(float v_b[3], const float v_y[3], float roll_rad, float pitch_rad)
+{
+    const float cr = cosf(roll_rad), sr = sinf(roll_rad);
+    const float cp = cosf(pitch_rad), sp = sinf(pitch_rad);
+    /* Ry(pitch)^T v_y, then Rx(roll)^T of that. */
+    const float x1 = cp * v_y[0] - sp * v_y[2];
+    const float z1 = sp * v_y[0] + cp * v_y[2];
+    v_b[0] = x1;
+    v_b[1] = cr * v_y[1] + sr * z1;
+    v_b[2] = -sr * v_y[1] + cr * z1;
+}

@@ -1,0 +1,179 @@
+/*
+ * loop.c - the fixed-rate adse loop. Contract in loop.h, HAL in adse_hal.h.
+ *
+ * Why the shape: adse_agent_input_t carries up to ADSE_MAX_NEIGHBORS whole
+ * messages (about 1.6 KiB) and the agent state is several KiB, so every big
+ * object lives in the single static instance below and the tick's own stack
+ * stays a few hundred bytes.
+ */
+#include "loop.h"
+
+#include <math.h>
+#include <string.h>
+#include "adse_hal.h"
+#include "adse_msg_lcm.h"
+
+typedef struct {
+    adse_params_t prm;
+    adse_agent_t agent;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    adse_msg_t rx_msg;
+    adse_hal_state_t st;
+    adse_hal_frame_t frame;
+    uint8_t rx_buf[ADSE_MSG_WIRE_SIZE + 1]; /* one spare byte: a longer frame is detected, not truncated */
+    uint8_t tx_buf[ADSE_MSG_WIRE_SIZE];
+    uint32_t hal_frames_dropped;
+    adse_loop_counters_t cnt;
+    adse_loop_report_t rep;
+    bool ready;
+} loop_t;
+
+static loop_t L;
+
+adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad)
+{
+    const float cr = cosf(roll_rad), sr = sinf(roll_rad);
+    const float cp = cosf(pitch_rad), sp = sinf(pitch_rad);
+    /* Rx(roll) v_b, then Ry(pitch) of that. */
+    const float y1 = cr * v_b[1] - sr * v_b[2];
+    const float z1 = sr * v_b[1] + cr * v_b[2];
+    return adse_v3((adse_real_t)(cp * v_b[0] + sp * z1), (adse_real_t)y1, (adse_real_t)(-sp * v_b[0] + cp * z1));
+}
+
+static bool attitude_ok(float roll_rad, float pitch_rad)
+{
+    /* |pitch| < 80 deg keeps 1/cos(pitch) of the yaw-rate map bounded. */
+    return isfinite(roll_rad) && isfinite(pitch_rad) && fabsf(pitch_rad) < 1.396f;
+}
+
+adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t *cfg)
+{
+    adse_status_t s;
+    memset(&L, 0, sizeof L);
+    if (prm == NULL || cfg == NULL) return ADSE_E_PARAM;
+    L.prm = *prm;
+    s = adse_agent_init(&L.agent, &L.prm, cfg);
+    L.ready = (s == ADSE_OK);
+    L.rep.status = ADSE_E_STATE;
+    L.rep.out = &L.out;
+    return s;
+}
+
+/* Decode, screen and de-duplicate every frame waiting in the radio. */
+static void receive(int64_t now_us)
+{
+    int k;
+    L.in.n_msgs = 0;
+    for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
+        int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
+        uint8_t j;
+        if (n == 0) break;
+        L.cnt.n_rx++;
+        if (n != ADSE_MSG_WIRE_SIZE) {
+            L.cnt.n_rx_size++;
+            continue;
+        }
+        if (adse_msg_decode(&L.rx_msg, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
+            L.cnt.n_rx_decode++;
+            continue;
+        }
+        if (adse_agent_check_msg(&L.agent, &L.prm, &L.rx_msg, now_us) != ADSE_OK) {
+            L.cnt.n_rx_invalid++;
+            continue;
+        }
+        /* The step refuses two messages of one sender in a batch: keep the newest. */
+        for (j = 0; j < L.in.n_msgs; ++j) {
+            if (L.in.msg[j].sender == L.rx_msg.sender) break;
+        }
+        if (j < L.in.n_msgs) {
+            L.cnt.n_rx_superseded++;
+            if (L.rx_msg.t_us > L.in.msg[j].t_us) L.in.msg[j] = L.rx_msg;
+        } else if (L.in.n_msgs < ADSE_MAX_NEIGHBORS) {
+            L.in.msg[L.in.n_msgs++] = L.rx_msg;
+        } else {
+            L.cnt.n_rx_invalid++; /* unreachable: check_msg admits neighbours only */
+        }
+    }
+}
+
+static void camera(void)
+{
+    uint8_t k;
+    L.in.has_frame = false;
+    L.in.n_bearings = 0;
+    if (!adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) return;
+    L.cnt.n_frames_dropped = L.hal_frames_dropped;
+    if (L.frame.n > ADSE_MAX_NEIGHBORS || !attitude_ok(L.frame.roll_rad, L.frame.pitch_rad)) {
+        L.cnt.n_frame_bad++;
+        return;
+    }
+    L.in.has_frame = true;
+    L.in.frame_t_us = L.frame.t_us;
+    L.in.n_bearings = L.frame.n;
+    for (k = 0; k < L.frame.n; ++k) {
+        L.in.bearing[k].id = L.frame.b[k].id;
+        L.in.bearing[k].beta = adse_loop_derotate(L.frame.b[k].beta_b, L.frame.roll_rad, L.frame.pitch_rad);
+    }
+}
+
+static void command(const float u[3], float w)
+{
+    L.rep.u_cmd_y[0] = u[0];
+    L.rep.u_cmd_y[1] = u[1];
+    L.rep.u_cmd_y[2] = u[2];
+    L.rep.w_cmd = w;
+    adse_hal_setpoint(L.rep.u_cmd_y, w);
+}
+
+adse_status_t adse_loop_tick(void)
+{
+    static const float hover[3] = {0.0f, 0.0f, 0.0f};
+    const int64_t now_us = adse_hal_time_us();
+    adse_status_t s;
+    float u[3];
+
+    L.cnt.n_ticks++;
+    L.rep.t_us = now_us;
+    if (!L.ready) {
+        L.rep.status = ADSE_E_STATE;
+        command(hover, 0.0f);
+        return ADSE_E_STATE;
+    }
+    receive(now_us);
+    camera();
+    if (!adse_hal_state_read(&L.st) || !attitude_ok(L.st.roll_rad, L.st.pitch_rad)) {
+        L.cnt.n_state_invalid++;
+        L.rep.status = ADSE_E_STATE;
+        command(hover, 0.0f);
+        return ADSE_E_STATE;
+    }
+    L.in.t_us = now_us;
+    L.in.u_b = adse_loop_derotate(L.st.v_b, L.st.roll_rad, L.st.pitch_rad);
+    /* Euler-angle kinematics: yaw rate = (q sin(roll) + r cos(roll)) / cos(pitch). */
+    L.in.w = (adse_real_t)((L.st.rate_b[1] * sinf(L.st.roll_rad) + L.st.rate_b[2] * cosf(L.st.roll_rad)) /
+                           cosf(L.st.pitch_rad));
+
+    s = adse_agent_step(&L.agent, &L.prm, &L.in, &L.out);
+    L.rep.status = s;
+    if (s < 0) {
+        /* Rejected input: the agent is unchanged and *out unspecified. Hover, send nothing. */
+        L.cnt.n_steps_rejected++;
+        command(hover, 0.0f);
+        return s;
+    }
+    if (s == ADSE_OK) L.cnt.n_steps_ok++; else L.cnt.n_steps_warn++;
+    u[0] = (float)L.out.u_cmd_b.x;
+    u[1] = (float)L.out.u_cmd_b.y;
+    u[2] = (float)L.out.u_cmd_b.z;
+    command(u, (float)L.out.w_cmd);
+    if (adse_msg_encode(L.tx_buf, sizeof L.tx_buf, &L.out.msg) != ADSE_MSG_WIRE_SIZE ||
+        adse_hal_radio_send(L.tx_buf, ADSE_MSG_WIRE_SIZE) != 0) {
+        L.cnt.n_tx_fail++;
+    }
+    return s;
+}
+
+const adse_loop_report_t *adse_loop_report(void) { return &L.rep; }
+const adse_loop_counters_t *adse_loop_counters(void) { return &L.cnt; }
+const adse_agent_t *adse_loop_agent(void) { return &L.agent; }

@@ -1,0 +1,70 @@
+/*
+ * loop.h - the fixed-rate adse loop (design.md sect. 1, 2): every tick
+ * (2 ms nominal) it reads the HAL (adse_hal.h), decodes and screens the
+ * received LCM frames, de-rotates the camera bearings and own velocity into
+ * the yaw frame, runs adse_agent_step, sends the velocity/yaw-rate setpoint
+ * and broadcasts the encoded outgoing message.
+ *
+ * Storage: one loop instance in static storage inside loop.c (the agent state
+ * is several KiB; nothing of it is on the stack). No dynamic memory. Not
+ * reentrant: call adse_loop_tick from one context only (the tick task or the
+ * main loop woken by the tick interrupt), never from the interrupt itself if
+ * the radio/camera interrupts share data with it without the HAL's own
+ * hand-over.
+ *
+ * Cost per tick: one adse_agent_step, up to ADSE_LOOP_MAX_RX decodes, one
+ * encode; see `make firmware-report` for measured figures.
+ */
+#ifndef ADSE_LOOP_H
+#define ADSE_LOOP_H
+
+#include <stdint.h>
+#include "adse/agent.h"
+
+/* Received frames handled per tick at most (the rest wait for the next tick). */
+#define ADSE_LOOP_MAX_RX 16
+
+typedef struct {
+    uint64_t n_ticks;            /* adse_loop_tick calls */
+    uint64_t n_steps_ok;         /* steps that returned ADSE_OK */
+    uint64_t n_steps_warn;       /* steps that returned ADSE_W_* */
+    uint64_t n_steps_rejected;   /* steps that returned a negative status (hover commanded) */
+    uint64_t n_state_invalid;    /* adse_hal_state_read returned false (step skipped, hover) */
+    uint64_t n_rx;               /* frames received */
+    uint64_t n_rx_size;          /* dropped: too long or not ADSE_MSG_WIRE_SIZE bytes */
+    uint64_t n_rx_decode;        /* dropped: LCM fingerprint/field error */
+    uint64_t n_rx_invalid;       /* dropped: adse_agent_check_msg refused (bad field, unknown, stale...) */
+    uint64_t n_rx_superseded;    /* dropped: a newer message from the same sender in the same tick */
+    uint64_t n_frames_dropped;   /* camera frames dropped by the HAL (overrun) */
+    uint64_t n_frame_bad;        /* camera frames with too many detections or a bad attitude (dropped) */
+    uint64_t n_tx_fail;          /* adse_hal_radio_send refused */
+} adse_loop_counters_t;
+
+/* What the last tick did (a view for telemetry/replay; valid until the next tick). */
+typedef struct {
+    int64_t t_us;                /* tick time */
+    adse_status_t status;        /* adse_agent_step's status, or ADSE_E_STATE when the step was skipped */
+    float u_cmd_y[3];            /* setpoint sent [m/s], yaw frame */
+    float w_cmd;                 /* [rad/s] */
+    const adse_agent_output_t *out; /* the step's output (meaningful when status >= 0) */
+} adse_loop_report_t;
+
+/*
+ * Validate params/config and initialise the static instance
+ * (adse_agent_init's status; the loop is unusable when it is not ADSE_OK).
+ * *prm is copied.
+ */
+adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t *cfg);
+
+/* One tick (see the file comment). Returns the step status, as in the report. */
+adse_status_t adse_loop_tick(void);
+
+const adse_loop_report_t *adse_loop_report(void);
+const adse_loop_counters_t *adse_loop_counters(void);
+/* The agent (read-only: telemetry, debugging). */
+const adse_agent_t *adse_loop_agent(void);
+
+/* Exposed for tests: v_y = Ry(pitch) Rx(roll) v_b (see adse_hal.h). */
+adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad);
+
+#endif /* ADSE_LOOP_H */

@@ -1,0 +1,144 @@
+# Firmware: the fixed-rate loop + HAL + board ports (firmware/README.md).
+#
+#   make firmware          both images under $(B)/firmware/<board>/ (ELF, map, size report),
+#                          allocator-symbol check; plus the host replay runner
+#   make firmware-report   flash / static RAM of lib + loop, worst-case tick stack,
+#                          instructions per tick under QEMU -icount (FW_STREAM=IN.adri to
+#                          measure a host_sim recording instead of the synthetic stream)
+#   make test-target       QEMU image vs host replay runner on the same stream (tests/target/)
+
+FW_OUT := $(B)/firmware
+FW_BOARDS := qemu-mps2-an386 stm32f405
+QEMU_ARM ?= qemu-system-arm
+FW_QEMU := $(QEMU_ARM) -M mps2-an386 -nographic -semihosting-config enable=on,target=native
+
+FW_INC := -Ifirmware/include -Ifirmware/src -Ilib/msg -I$(B)/gen
+FW_CROSS_CFLAGS := $(CROSS_CFLAGS) $(FW_INC) -Ifirmware/boards/common
+FW_LDFLAGS := $(CROSS_ARCH) -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lfirmware/boards/common
+FW_LIBS := $(B)/m4f/libadse_msg.a $(B)/m4f/libadse.a -lm -lc -lgcc
+FW_HDR := $(wildcard firmware/include/*.h firmware/src/*.h firmware/boards/common/*.h) $(LIB_HDR) lib/msg/adse_msg_lcm.h
+
+# Allocator symbols that must not be in an image (defined or referenced).
+FW_ALLOC_RE := ' (malloc|free|calloc|realloc|reallocf|memalign|valloc|pvalloc|aligned_alloc|posix_memalign|_malloc_r|_free_r|_calloc_r|_realloc_r|_memalign_r|_sbrk|_sbrk_r|sbrk|__malloc_lock|_malloc_trim_r|mallinfo)$$'
+
+# The cross-built codec includes <lcm/lcm_coretypes.h> (header-only); the cross compiler does
+# not search /usr/include, so give it a directory holding just that header.
+# (mk/msg.mk's m4f rules would be the better home for this.)
+FW_LCM_HDR := $(firstword $(wildcard $(shell pkg-config --variable=includedir lcm 2>/dev/null)/lcm/lcm_coretypes.h) /usr/include/lcm/lcm_coretypes.h)
+FW_LCM_INC := $(abspath $(FW_OUT)/lcm-include)
+$(FW_LCM_INC)/lcm/lcm_coretypes.h: $(FW_LCM_HDR)
+	@mkdir -p $(@D)
+	cp $< $@
+$(B)/m4f/msg/gen_agent_msg.o $(B)/m4f/msg/adse_msg_lcm.o: export C_INCLUDE_PATH := $(FW_LCM_INC)
+$(B)/m4f/msg/gen_agent_msg.o $(B)/m4f/msg/adse_msg_lcm.o: | $(FW_LCM_INC)/lcm/lcm_coretypes.h
+
+# ---------------------------------------------------------------- cross objects
+# Board-independent firmware sources, built once for the M4F.
+FW_CORE := loop replay_fmt replay_hal
+$(FW_OUT)/m4f/%.o: firmware/src/%.c $(FW_HDR) $(B)/gen/.stamp
+	@mkdir -p $(@D)
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -c $< -o $@
+
+# $(call fw_board,board,board sources (basenames under firmware/boards/<board>/),core objs,num_irq)
+define fw_board
+$(FW_OUT)/$(1)/obj/%.o: firmware/boards/$(1)/%.c $(FW_HDR) $(wildcard firmware/boards/$(1)/*.h)
+	@mkdir -p $$(@D)
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -Ifirmware/boards/$(1) -c $$< -o $$@
+$(FW_OUT)/$(1)/obj/cm4_startup.o: firmware/boards/common/cm4_startup.c
+	@mkdir -p $$(@D)
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -DADSE_BOARD_NUM_IRQ=$(4) -c $$< -o $$@
+FW_OBJS_$(1) := $(FW_OUT)/$(1)/obj/cm4_startup.o $(addprefix $(FW_OUT)/$(1)/obj/,$(addsuffix .o,$(2))) \
+                $(addprefix $(FW_OUT)/m4f/,$(addsuffix .o,$(3)))
+$(FW_OUT)/$(1)/adse-$(1).elf: $$(FW_OBJS_$(1)) $(B)/m4f/libadse.a $(B)/m4f/libadse_msg.a \
+        firmware/boards/$(1)/link.ld firmware/boards/common/cm4.ld.inc
+	$(CROSS_CC) $(FW_LDFLAGS) -T firmware/boards/$(1)/link.ld -Wl,-Map=$(FW_OUT)/$(1)/adse-$(1).map \
+	    $$(FW_OBJS_$(1)) $(FW_LIBS) -o $$@
+	@if arm-none-eabi-nm $$@ | grep -E $$(FW_ALLOC_RE); then \
+	    echo "error: $$@ contains allocator symbols (above)" >&2; rm -f $$@; exit 1; fi
+	@$(CROSS_SIZE) -A $$@ > $(FW_OUT)/$(1)/size.txt
+	@$(CROSS_SIZE) $$@ >> $(FW_OUT)/$(1)/size.txt
+	@echo "== $(1): $$@ (no allocator symbol)"; $(CROSS_SIZE) $$@
+endef
+$(eval $(call fw_board,qemu-mps2-an386,main semihost,$(FW_CORE),32))
+$(eval $(call fw_board,stm32f405,board,loop,96))
+
+FW_ELFS := $(foreach b,$(FW_BOARDS),$(FW_OUT)/$(b)/adse-$(b).elf)
+FW_QEMU_ELF := $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.elf
+
+# ---------------------------------------------------------------- host side
+FW_HOST_SRC := firmware/src/loop.c firmware/src/replay_fmt.c firmware/src/replay_hal.c
+FW_HOST_CFLAGS := $(HOST_CFLAGS) $(FW_INC) -Ifirmware/replay
+$(FW_OUT)/host/replay_host: firmware/replay/replay_host.c $(FW_HOST_SRC) $(FW_HDR) \
+        $(B)/host/libadse.a $(B)/host/libadse_msg.a
+	@mkdir -p $(@D)
+	$(CC) $(FW_HOST_CFLAGS) firmware/replay/replay_host.c $(FW_HOST_SRC) \
+	    $(B)/host/libadse_msg.a $(B)/host/libadse.a -lm -o $@
+# What host_sim links to record a stream.
+$(FW_OUT)/host/libadse_replay.a: firmware/replay/replay_write.c firmware/src/replay_fmt.c $(FW_HDR) \
+        firmware/replay/replay_write.h $(B)/gen/.stamp
+	@mkdir -p $(@D)/obj
+	$(CC) $(FW_HOST_CFLAGS) -c firmware/replay/replay_write.c -o $(@D)/obj/replay_write.o
+	$(CC) $(FW_HOST_CFLAGS) -c firmware/src/replay_fmt.c -o $(@D)/obj/replay_fmt.o
+	@rm -f $@
+	$(AR) rcs $@ $(@D)/obj/replay_write.o $(@D)/obj/replay_fmt.o
+
+firmware: $(FW_ELFS) $(FW_OUT)/host/replay_host $(FW_OUT)/host/libadse_replay.a
+.PHONY: firmware
+
+# ---------------------------------------------------------------- on-target test
+FW_T := $(FW_OUT)/test
+$(FW_T)/make_stream: tests/target/make_stream.c $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse.a \
+        $(B)/host/libadse_msg.a $(FW_HDR)
+	@mkdir -p $(@D)
+	$(CC) $(FW_HOST_CFLAGS) $< $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse_msg.a $(B)/host/libadse.a \
+	    -lm -o $@
+$(FW_T)/compare_replay: tests/target/compare_replay.c $(FW_OUT)/host/libadse_replay.a $(FW_HDR) \
+        tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(FW_HOST_CFLAGS) -Itests/support $< $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse_msg.a \
+	    $(B)/host/libadse.a -lcmocka -lm -o $@
+# The test program run-tests.sh runs: a wrapper with the paths baked in.
+# (rewritten every time: FW_STREAM may change between runs)
+$(FW_T)/target_replay: tests/target/run_replay.sh $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host \
+        $(FW_T)/make_stream $(FW_T)/compare_replay fw-force
+	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s %s\n' tests/target/run_replay.sh "$(FW_QEMU)" \
+	    $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_T)/run \
+	    "$(FW_STREAM)" > $@
+	@chmod +x $@
+# A recorded paper-1 stream of agent 0 (one of the agents with the most
+# neighbours: 4), 4 s simulated = 2000 ticks, through QEMU and the host runner.
+FW_PAPER1 := $(FW_T)/paper1/replay_agent_0.adri
+$(FW_PAPER1): $(B)/bin/host_sim
+	@$(B)/bin/host_sim run --scenario paper-1 --duration 4 --record-agent 0 --out $(FW_T)/paper1 > /dev/null
+$(FW_T)/target_paper1: tests/target/run_replay.sh $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host \
+        $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_PAPER1)
+	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s %s\n' tests/target/run_replay.sh "$(FW_QEMU)" \
+	    $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_T)/run-paper1 \
+	    $(FW_PAPER1) > $@
+	@chmod +x $@
+test-target: $(FW_T)/target_replay $(FW_T)/target_paper1
+	@sh scripts/run-tests.sh target $(FW_T)/target_replay $(FW_T)/target_paper1
+.PHONY: test-target fw-force
+fw-force:
+TEST_EXTRA += test-target
+
+# ---------------------------------------------------------------- report
+FW_STREAM ?=
+firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
+	@mkdir -p $(FW_OUT)/report
+	@if [ -n "$(FW_STREAM)" ]; then cp "$(FW_STREAM)" $(FW_OUT)/report/in.adri; \
+	 else cp $(FW_PAPER1) $(FW_OUT)/report/in.adri; echo "== stream: paper-1, agent 0 (4 neighbours), 4 s"; fi
+	@$(FW_QEMU) -icount shift=0,sleep=off -kernel $(FW_QEMU_ELF) \
+	    -append "$(FW_OUT)/report/in.adri $(FW_OUT)/report/out.adro" > $(FW_OUT)/report/qemu.txt 2>&1
+	@$(PYTHON) firmware/tools/size_report.py $(FW_OUT)/stm32f405/adse-stm32f405.map \
+	    $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
+	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --json $(FW_OUT)/report/stack.json
+	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --exclude __kernel_rem_pio2f \
+	    --json $(FW_OUT)/report/stack-alt.json > /dev/null
+	@echo "== instructions per tick (QEMU mps2-an386, -icount shift=0; firmware/README.md)"
+	@grep -E 'ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/qemu.txt | sed 's/^adse-fw: /  /'
+	@$(PYTHON) firmware/tools/size_report.py --summary $(FW_OUT)/stm32f405/adse-stm32f405.map \
+	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json --stack-alt $(FW_OUT)/report/stack-alt.json
+.PHONY: firmware-report
+FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
+    --su-dir $(B)/m4f/msg --root adse_loop_tick
