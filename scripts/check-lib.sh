@@ -10,7 +10,12 @@ bad_inc=$(grep -rhoE '#include[[:space:]]*<[^>]+>' lib/include lib/src | sed 's/
           | grep -vE '^<(math|stdint|stdbool|stddef|string)\.h>$' || true)
 if [ -n "$bad_inc" ]; then say "check-lib: lib/ includes headers outside <math.h> <stdint.h> <stdbool.h> <stddef.h> <string.h>:"; say "$bad_inc"; fail=1; fi
 
-bad_call=$(grep -rnE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts|fopen|time|clock|clock_gettime|gettimeofday|rand|srand|exit|abort)[[:space:]]*\(' lib/src lib/include || true)
+# code only: comments are stripped by the preprocessor first (-fpreprocessed keeps macros unexpanded)
+bad_call=$(for f in lib/src/*.c lib/include/adse/*.h; do
+    gcc -fpreprocessed -dD -E -P "$f" 2>/dev/null \
+      | grep -nE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|snprintf|puts|fopen|time|clock|clock_gettime|gettimeofday|rand|srand|exit|abort)[[:space:]]*\(' \
+      | sed "s|^|$f: |"
+done)
 if [ -n "$bad_call" ]; then say "check-lib: lib/ allocates, prints, reads a clock or exits:"; say "$bad_call"; fail=1; fi
 
 bad_static=$(grep -rnE '^[[:space:]]*static[[:space:]]+([a-z_0-9]+[[:space:]]+)*[a-z_0-9]+[[:space:]]+[a-z_0-9\[\]]+[[:space:]]*(=|;)' lib/src | grep -v 'const' || true)
