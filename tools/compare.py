@@ -1,0 +1,194 @@
+#!/usr/bin/python3
+"""Compare the summary metrics of several host_sim runs.
+
+usage: compare.py DIR1 DIR2 ... [--markdown FILE]
+
+Prints a table (rows: metric, columns: run's scenario) of DIR/summary.json
+values, then derived lines relative to the first run:
+  t_conv ratio          (run k / first)   -- null t_conv_s means "never" (+inf)
+  lambda_bar_mean ratio (first / run k)
+With --markdown FILE the same content is also written as Markdown (written to a
+temporary file and renamed, so FILE is never half-written).
+Exit codes: 0 ok, 2 bad usage or a missing/malformed summary.json field.
+"""
+
+import argparse
+import math
+import os
+import sys
+
+sys.dont_write_bytecode = True  # keep tools/ free of __pycache__
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import runio  # noqa: E402
+from runio import RunError  # noqa: E402
+
+# Fields every summary.json must carry (name -> allow null).
+REQUIRED = (("t_conv_s", True), ("lambda_bar_mean", False))
+# Preferred row order; any other numeric top-level field is appended after these.
+ORDER = ("seed", "duration_s", "t_conv_s", "lambda_bar_mean", "lambda_min_mean", "e_L_final", "e_F_final",
+         "lambda6B_min", "scale_err_final", "wall_s", "rtf")
+SKIP = ("scenario", "chi_tilde_final")
+
+
+class Run(object):
+    def __init__(self, run_dir):
+        self.dir = run_dir
+        self.path = runio.summary_path(run_dir)
+        s = runio.load_summary(run_dir)
+        self.summary = s
+        sc = s.get("scenario")
+        if not isinstance(sc, str) or not sc:
+            raise RunError("%s: field 'scenario' is %r, expected a non-empty string" % (self.path, sc))
+        self.scenario = sc
+        for key, nullable in REQUIRED:
+            if key not in s:
+                raise RunError("%s: field '%s' not found (expected a number%s)"
+                               % (self.path, key, " or null" if nullable else ""))
+            if s[key] is None and not nullable:
+                raise RunError("%s: field '%s' is null, expected a number" % (self.path, key))
+        self.values = {}
+        for key, v in s.items():
+            if key in SKIP:
+                continue
+            if v is not None and not runio.is_number(v):
+                raise RunError("%s: field '%s' is %s %r, expected a number or null"
+                               % (self.path, key, type(v).__name__, v))
+            self.values[key] = runio.metric(s, key, self.path)
+        ct = s.get("chi_tilde_final", {})
+        if ct is None:
+            ct = {}
+        if not isinstance(ct, dict):
+            raise RunError("%s: field 'chi_tilde_final' is %s, expected an object {edge: number}"
+                           % (self.path, type(ct).__name__))
+        self.chi_tilde = {}
+        for edge, v in ct.items():
+            if not runio.is_number(v):
+                raise RunError("%s: field 'chi_tilde_final.%s' is %s %r, expected a number"
+                               % (self.path, edge, type(v).__name__, v))
+            self.chi_tilde[edge] = float(v)
+
+
+def fmt(key, v, raw=None):
+    """Format one table cell; raw is the JSON value (ints stay ints)."""
+    if v is None:
+        return "n/a"
+    if math.isinf(v) and key in runio.NULL_IS_INF:
+        return "never"
+    if isinstance(raw, int) and not isinstance(raw, bool):
+        return "%d" % raw
+    return "%.4g" % v
+
+
+def ratio_text(num, den, what_num, what_den):
+    """num / den with never(+inf)/zero awareness -> (text, value or None)."""
+    if num is None or den is None:
+        return "n/a (metric missing)", None
+    if math.isinf(num) and math.isinf(den):
+        return "n/a (neither %s nor %s converged)" % (what_num, what_den), None
+    if math.isinf(num):
+        return "inf (%s never converged)" % what_num, math.inf
+    if math.isinf(den):
+        return "0 (%s never converged)" % what_den, 0.0
+    if den == 0.0:
+        return ("n/a (both zero)", None) if num == 0.0 else ("inf (%s is zero)" % what_den, math.inf)
+    r = num / den
+    return "%.3f" % r, r
+
+
+def build(runs):
+    """Return (header, rows, derived) where rows are [metric, v1, v2, ...] lists of strings."""
+    labels = [r.scenario for r in runs]
+    if len(set(labels)) != len(labels):
+        labels = ["%s (%s)" % (r.scenario, r.dir) for r in runs]
+    keys = [k for k in ORDER if any(k in r.values for r in runs)]
+    for r in runs:
+        for k in r.values:
+            if k not in keys:
+                keys.append(k)
+    rows = []
+    for k in keys:
+        rows.append([k] + [fmt(k, r.values[k], r.summary.get(k)) if k in r.values else "-" for r in runs])
+    edges = []
+    for r in runs:
+        for e in r.chi_tilde:
+            if e not in edges:
+                edges.append(e)
+    if edges:
+        rows.append(["max|chi_tilde_final|"] +
+                    ["%.4g" % max(abs(x) for x in r.chi_tilde.values()) if r.chi_tilde else "-" for r in runs])
+        for e in edges:
+            rows.append(["chi_tilde_final[%s]" % e] +
+                        ["%.4g" % r.chi_tilde[e] if e in r.chi_tilde else "-" for r in runs])
+    derived = []
+    first = runs[0]
+    for k, r in enumerate(runs[1:], start=1):
+        t, _ = ratio_text(r.values.get("t_conv_s"), first.values.get("t_conv_s"), labels[k], labels[0])
+        derived.append(("t_conv ratio (%s / %s)" % (labels[k], labels[0]), t))
+        t, _ = ratio_text(first.values.get("lambda_bar_mean"), r.values.get("lambda_bar_mean"), labels[0],
+                          labels[k])
+        derived.append(("lambda_bar_mean ratio (%s / %s)" % (labels[0], labels[k]), t))
+    return ["metric"] + labels, rows, derived
+
+
+def render_text(header, rows, derived):
+    table = [header] + rows
+    w = [max(len(row[c]) for row in table) for c in range(len(header))]
+    lines = []
+    for n, row in enumerate(table):
+        cells = [row[0].ljust(w[0])] + [row[c].rjust(w[c]) for c in range(1, len(row))]
+        lines.append("  ".join(cells).rstrip())
+        if n == 0:
+            lines.append("  ".join("-" * x for x in w))
+    if derived:
+        lines.append("")
+        wd = max(len(a) for a, _ in derived)
+        for a, b in derived:
+            lines.append("%s: %s" % (a.ljust(wd), b))
+    return "\n".join(lines) + "\n"
+
+
+def md_cell(s):
+    return s.replace("|", "\\|")
+
+
+def render_markdown(header, rows, derived, dirs):
+    out = ["# adse run comparison", ""]
+    out.append("Runs: " + ", ".join("`%s`" % d for d in dirs))
+    out.append("")
+    out.append("| " + " | ".join(md_cell(h) for h in header) + " |")
+    out.append("|" + "|".join(["---"] + ["---:"] * (len(header) - 1)) + "|")
+    for row in rows:
+        out.append("| " + " | ".join(md_cell(c) for c in row) + " |")
+    if derived:
+        out.append("")
+        out.append("| derived | value |")
+        out.append("|---|---:|")
+        for a, b in derived:
+            out.append("| %s | %s |" % (md_cell(a), md_cell(b)))
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description="Compare summary.json metrics of host_sim runs.")
+    ap.add_argument("dirs", nargs="+", metavar="DIR", help="run folders (host_sim run --out DIR)")
+    ap.add_argument("--markdown", metavar="FILE", help="also write the comparison as a Markdown file")
+    args = ap.parse_args(argv)
+    try:
+        runs = [Run(d) for d in args.dirs]
+    except RunError as e:
+        sys.stderr.write("compare.py: error: %s\n" % e)
+        return runio.EXIT_USAGE
+    header, rows, derived = build(runs)
+    text = render_text(header, rows, derived)
+    if args.markdown:
+        try:
+            runio.atomic_write_text(args.markdown, render_markdown(header, rows, derived, args.dirs))
+        except OSError as e:
+            sys.stderr.write("compare.py: error: %s: cannot write the Markdown file: %s\n" % (args.markdown, e))
+            return runio.EXIT_USAGE
+    sys.stdout.write(text)
+    return runio.EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

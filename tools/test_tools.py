@@ -1,0 +1,293 @@
+#!/usr/bin/python3
+"""Self-test of the adse tools (compare.py, check_metrics.py, plot_fig3.py).
+
+Builds tiny synthetic run folders in a temporary directory and runs each tool
+as a subprocess. Usage: /usr/bin/python3 tools/test_tools.py [-v]
+Exit code non-zero if any test fails.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+COMPARE = os.path.join(HERE, "compare.py")
+CHECK = os.path.join(HERE, "check_metrics.py")
+PLOT = os.path.join(HERE, "plot_fig3.py")
+
+
+def summary(**kw):
+    s = {
+        "scenario": "paper-1", "seed": 1, "duration_s": 2.0, "t_conv_s": 2.0,
+        "lambda_bar_mean": 1.0, "lambda_min_mean": 1.2, "e_L_final": 1e-4, "e_F_final": None,
+        "lambda6B_min": 0.002, "scale_err_final": 1e-4, "wall_s": 0.1, "rtf": 20.0,
+        "chi_tilde_final": {"0-1": -1e-5, "1-2": 2e-5}, "frames": 11, "msgs_sent": 100,
+        "msgs_lost": 0, "warning_ticks": 0,
+    }
+    s.update(kw)
+    return s
+
+
+def timeseries(n=50, drop=(), scale=1.0):
+    edges = ("0_1", "1_2")
+    cols = ["t_s"]
+    for e in edges:
+        cols += ["chi_" + e, "chihat_" + e, "chitilde_" + e, "lambda_" + e]
+    cols += ["lambda_bar", "lambda_1", "lambda_bar_est_0", "E_est_0", "e_L", "lambda6B", "scale_err",
+             "speed_0", "speed_1", "speed_2"]
+    lines = []
+    for k in range(n):
+        t = 0.04 * k
+        row = {"t_s": t}
+        for m, e in enumerate(edges):
+            chi = 0.5 - 0.1 * m
+            err = -chi * (0.2 ** (t * scale))
+            row.update({"chi_" + e: chi, "chihat_" + e: chi + err, "chitilde_" + e: err,
+                        "lambda_" + e: scale * (0.1 + t)})
+        row.update({"lambda_bar": scale * (0.08 + t) if k else 0.0, "lambda_1": scale * (0.1 + t),
+                    "lambda_bar_est_0": 0.0, "E_est_0": 0.0, "e_L": 0.5 * 0.3 ** t, "lambda6B": 0.01 + 0.001 * t,
+                    "scale_err": 0.1, "speed_0": 0.7, "speed_1": 0.7, "speed_2": 0.7})
+        lines.append(row)
+    keep = [c for c in cols if c not in drop]
+    out = [",".join(keep)]
+    for row in lines:
+        out.append(",".join("%.9g" % row[c] for c in keep))
+    return "\n".join(out) + "\n"
+
+
+def run(script, *args):
+    p = subprocess.run([sys.executable, script] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       universal_newlines=True, env=dict(os.environ, MPLBACKEND="Agg"))
+    return p.returncode, p.stdout, p.stderr
+
+
+class ToolTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="adse_tools_test_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def make_run(self, name, summ=None, csv=None, raw_summary=None):
+        d = os.path.join(self.tmp, name)
+        os.makedirs(d)
+        if raw_summary is not None:
+            with open(os.path.join(d, "summary.json"), "w") as f:
+                f.write(raw_summary)
+        elif summ is not None:
+            with open(os.path.join(d, "summary.json"), "w") as f:
+                json.dump(summ, f)
+        if csv is not None:
+            with open(os.path.join(d, "timeseries.csv"), "w") as f:
+                f.write(csv)
+        return d
+
+
+class CompareTest(ToolTest):
+    def test_ratios_and_markdown(self):
+        a = self.make_run("a", summary(t_conv_s=2.0, lambda_bar_mean=1.0))
+        b = self.make_run("b", summary(scenario="paper-2", t_conv_s=3.0, lambda_bar_mean=0.125))
+        md = os.path.join(self.tmp, "cmp.md")
+        rc, out, err = run(COMPARE, a, b, "--markdown", md)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("paper-1", out)
+        self.assertIn("paper-2", out)
+        self.assertRegex(out, r"t_conv ratio \(paper-2 / paper-1\)\s*: 1\.500")
+        self.assertRegex(out, r"lambda_bar_mean ratio \(paper-1 / paper-2\)\s*: 8\.000")
+        with open(md) as f:
+            text = f.read()
+        self.assertIn("| metric | paper-1 | paper-2 |", text)
+        self.assertIn("| t_conv_s | 2 | 3 |", text)
+        self.assertIn("| t_conv ratio (paper-2 / paper-1) | 1.500 |", text)
+        self.assertIn("| lambda_bar_mean ratio (paper-1 / paper-2) | 8.000 |", text)
+        self.assertEqual([x for x in os.listdir(self.tmp) if x.startswith(".")], [])  # no temp file left
+
+    def test_never_aware_ratios(self):
+        a = self.make_run("a", summary(t_conv_s=2.0))
+        b = self.make_run("b", summary(scenario="paper-2", t_conv_s=None))
+        rc, out, err = run(COMPARE, a, b)
+        self.assertEqual(rc, 0, err)
+        self.assertRegex(out, r"t_conv_s\s+2\s+never")
+        self.assertRegex(out, r"t_conv ratio \(paper-2 / paper-1\)\s*: inf \(paper-2 never converged\)")
+        rc, out, err = run(COMPARE, b, a)
+        self.assertEqual(rc, 0, err)
+        self.assertRegex(out, r"t_conv ratio \(paper-1 / paper-2\)\s*: 0 \(paper-2 never converged\)")
+        c = self.make_run("c", summary(scenario="paper-3", t_conv_s=None))
+        rc, out, err = run(COMPARE, b, c)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("n/a (neither", out)
+
+    def test_duplicate_scenarios_get_distinct_columns(self):
+        a = self.make_run("a", summary())
+        b = self.make_run("b", summary(seed=2))
+        rc, out, err = run(COMPARE, a, b)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("paper-1 (%s)" % a, out)
+        self.assertIn("paper-1 (%s)" % b, out)
+
+    def test_missing_summary_exit2_and_nothing_written(self):
+        a = self.make_run("a", summary())
+        b = self.make_run("b", None)
+        md = os.path.join(self.tmp, "cmp.md")
+        with open(md, "w") as f:
+            f.write("old\n")
+        rc, out, err = run(COMPARE, a, b, "--markdown", md)
+        self.assertEqual(rc, 2)
+        self.assertIn(os.path.join(b, "summary.json"), err)
+        self.assertIn("not found", err)
+        self.assertEqual(out, "")
+        with open(md) as f:
+            self.assertEqual(f.read(), "old\n")
+
+    def test_missing_folder_exit2(self):
+        rc, _, err = run(COMPARE, os.path.join(self.tmp, "nope"))
+        self.assertEqual(rc, 2)
+        self.assertIn("run folder not found", err)
+
+    def test_malformed_fields_exit2(self):
+        a = self.make_run("a", summary())
+        cases = [
+            ("b", summary(lambda_bar_mean="fast"), "'lambda_bar_mean'", "expected a number"),
+            ("c", summary(lambda_bar_mean=None), "'lambda_bar_mean'", "expected a number"),
+            ("d", {k: v for k, v in summary().items() if k != "t_conv_s"}, "'t_conv_s'", "not found"),
+            ("e", summary(chi_tilde_final={"0-1": "x"}), "chi_tilde_final.0-1", "expected a number"),
+            ("f", summary(scenario=3), "'scenario'", "expected a non-empty string"),
+        ]
+        for name, s, field, what in cases:
+            d = self.make_run(name, s)
+            rc, out, err = run(COMPARE, a, d)
+            self.assertEqual(rc, 2, name)
+            self.assertIn(os.path.join(d, "summary.json"), err)
+            self.assertIn(field, err)
+            self.assertIn(what, err)
+        d = self.make_run("g", raw_summary="{not json")
+        rc, _, err = run(COMPARE, d)
+        self.assertEqual(rc, 2)
+        self.assertIn("not valid JSON", err)
+
+
+class CheckMetricsTest(ToolTest):
+    def test_pass_and_fail(self):
+        a = self.make_run("a", summary(t_conv_s=2.0, e_L_final=5e-4))
+        rc, out, err = run(CHECK, a, "--max", "t_conv_s=4.162", "--min", "lambda6B_min=0",
+                           "--max", "e_L_final=1e-3")
+        self.assertEqual(rc, 0, out + err)
+        self.assertEqual(out.count("PASS"), 3)
+        self.assertIn("measured 2", out)
+        rc, out, err = run(CHECK, a, "--max", "t_conv_s=1.5", "--max", "e_L_final=1e-3")
+        self.assertEqual(rc, 1)
+        self.assertRegex(out, r"FAIL\s+t_conv_s <= 1.5: measured 2\b")
+        self.assertRegex(out, r"PASS\s+e_L_final <= 0.001")
+        self.assertIn("2 checks, 1 passed, 1 failed", out)
+
+    def test_dotted_key(self):
+        a = self.make_run("a", summary())
+        rc, out, _ = run(CHECK, a, "--max", "chi_tilde_final.1-2=1e-5")
+        self.assertEqual(rc, 1)
+        self.assertIn("measured 2e-05", out)
+
+    def test_null_t_conv_is_infinity(self):
+        a = self.make_run("a", summary(t_conv_s=None))
+        rc, out, _ = run(CHECK, a, "--max", "t_conv_s=100")
+        self.assertEqual(rc, 1)
+        self.assertIn("measured +inf", out)
+        rc, out, _ = run(CHECK, a, "--min", "t_conv_s=100")
+        self.assertEqual(rc, 0, out)
+
+    def test_other_null_fails(self):
+        a = self.make_run("a", summary(e_F_final=None))
+        rc, out, _ = run(CHECK, a, "--max", "e_F_final=1")
+        self.assertEqual(rc, 1)
+        self.assertIn("null", out)
+
+    def test_ratios(self):
+        a = self.make_run("a", summary(lambda_bar_mean=1.0, t_conv_s=2.0))
+        b = self.make_run("b", summary(lambda_bar_mean=0.1, t_conv_s=None))
+        rc, out, _ = run(CHECK, "--ratio-min", "%s:%s:lambda_bar_mean=8" % (a, b))
+        self.assertEqual(rc, 0, out)
+        self.assertRegex(out, r"PASS\s+lambda_bar_mean ratio >= 8: measured 10 ")
+        rc, out, _ = run(CHECK, "--ratio-min", "%s:%s:lambda_bar_mean=12" % (a, b))
+        self.assertEqual(rc, 1)
+        self.assertIn("FAIL", out)
+        # b never converged: b/a = +inf passes a min, a/b = 0 fails a min
+        rc, out, _ = run(CHECK, "--ratio-min", "%s:%s:t_conv_s=1.5" % (b, a))
+        self.assertEqual(rc, 0, out)
+        self.assertIn("measured +inf", out)
+        rc, out, _ = run(CHECK, "--ratio-min", "%s:%s:t_conv_s=0.5" % (a, b))
+        self.assertEqual(rc, 1)
+        rc, out, _ = run(CHECK, "--ratio-max", "%s:%s:t_conv_s=1" % (b, b))
+        self.assertEqual(rc, 1)
+        self.assertIn("undefined", out)
+
+    def test_usage_and_input_errors_exit2(self):
+        a = self.make_run("a", summary())
+        for args, what in [
+            ((a,), "no checks given"),
+            ((a, "--max", "t_conv_s"), "expected KEY=VALUE"),
+            ((a, "--max", "t_conv_s=abc"), "is not a number"),
+            (("--max", "t_conv_s=1"), "needs a run folder"),
+            (("--ratio-min", "%s:t_conv_s=1" % a), "expected DIR_A:DIR_B:KEY=VALUE"),
+            ((a, "--max", "no_such_field=1"), "field 'no_such_field' not found"),
+            ((os.path.join(self.tmp, "nope"), "--max", "t_conv_s=1"), "run folder not found"),
+            ((self.make_run("b", summary(rtf="x")), "--max", "rtf=1"), "expected a number or null"),
+        ]:
+            rc, out, err = run(CHECK, *args)
+            self.assertEqual(rc, 2, args)
+            self.assertIn(what, err, args)
+            self.assertNotIn("PASS", out)
+
+
+class PlotTest(ToolTest):
+    def test_png_written_deterministic(self):
+        a = self.make_run("a", summary(), timeseries())
+        b = self.make_run("b", summary(scenario="paper-2", t_conv_s=None), timeseries(scale=0.3))
+        png1 = os.path.join(self.tmp, "f1.png")
+        png2 = os.path.join(self.tmp, "f2.png")
+        for png in (png1, png2):
+            rc, out, err = run(PLOT, "--case1", a, "--case2", b, "--out", png, "--label1", "active")
+            self.assertEqual(rc, 0, err)
+        with open(png1, "rb") as f:
+            data = f.read()
+        self.assertEqual(data[:8], b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(len(data), 10000)
+        with open(png2, "rb") as f:
+            self.assertEqual(f.read(), data, "same inputs must give the same PNG bytes")
+
+    def test_optional_column_missing_skips_panel(self):
+        a = self.make_run("a", summary(), timeseries(drop=("lambda6B",)))
+        b = self.make_run("b", summary(), timeseries(drop=("lambda6B",)))
+        png = os.path.join(self.tmp, "f.png")
+        rc, _, err = run(PLOT, "--case1", a, "--case2", b, "--out", png)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("panel skipped", err)
+        self.assertIn("lambda6B", err)
+        self.assertTrue(os.path.isfile(png))
+
+    def test_missing_folder_or_column_exit2(self):
+        a = self.make_run("a", summary(), timeseries())
+        png = os.path.join(self.tmp, "f.png")
+        rc, _, err = run(PLOT, "--case1", a, "--case2", os.path.join(self.tmp, "nope"), "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn("run folder not found", err)
+        b = self.make_run("b", summary(), timeseries(drop=("t_s",)))
+        rc, _, err = run(PLOT, "--case1", a, "--case2", b, "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn("column 't_s' not found", err)
+        self.assertIn(os.path.join(b, "timeseries.csv"), err)
+        c = self.make_run("c", summary(), "t_s,speed_0\n0,1\n0.1,1\n")
+        rc, _, err = run(PLOT, "--case1", c, "--case2", c, "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn("none of the Fig. 3 columns", err)
+        d = self.make_run("d", summary(), "t_s,e_L\n0,1\n0.1\n")
+        rc, _, err = run(PLOT, "--case1", a, "--case2", d, "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn("line 3 has 1 fields, expected 2", err)
+        self.assertFalse(os.path.exists(png))
+
+
+if __name__ == "__main__":
+    unittest.main()
