@@ -6,7 +6,24 @@
 
 #include <math.h>
 
-void hs_autopilot_params_default(hs_autopilot_params_t *ap, const hs_quad_params_t *qp)
+/* Rotor speed below which the motor-lag linearisation uses this value [rad/s]. */
+#define W_FLOOR_RAD_S 50.0
+
+/* Largest s in [0, 1] with lo <= base_i + s add_i <= hi wherever base_i itself is inside. */
+static double fit_scale(const double base[4], const double add[4], double lo, double hi)
+{
+    double s = 1.0;
+    for (int i = 0; i < 4; ++i) {
+        if (add[i] > 0.0 && base[i] + s * add[i] > hi) {
+            s = base[i] < hi ? (hi - base[i]) / add[i] : 0.0;
+        } else if (add[i] < 0.0 && base[i] + s * add[i] < lo) {
+            s = base[i] > lo ? (lo - base[i]) / add[i] : 0.0;
+        }
+    }
+    return s;
+}
+
+void hs_autopilot_params_for(hs_autopilot_params_t *ap, const hs_quad_params_t *qp)
 {
     /* Repeated real poles (autopilot.h): horizontal and vertical at -16, yaw rate at -12
      * rad/s, matching the polynomials with the drag rate c = c_drag / m included. */
@@ -21,7 +38,15 @@ void hs_autopilot_params_default(hs_autopilot_params_t *ap, const hs_quad_params
     ap->bw_torque_z_rad_s = 2.0 * p_yaw;
     ap->k_rate_yaw_1_s = 0.5 * p_yaw;
     ap->tilt_max_rad = 0.6;      /* ~34 deg */
+    ap->rate_max_xy_rad_s = 4.0; /* ~230 deg/s, PX4's default is 220 deg/s */
     ap->thrust_z_min_frac = 0.1;
+}
+
+void hs_autopilot_params_default(hs_autopilot_params_t *ap)
+{
+    hs_quad_params_t qp;
+    hs_quad_params_default(&qp);
+    hs_autopilot_params_for(ap, &qp);
 }
 
 void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
@@ -64,10 +89,11 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     }
     const double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
     const double bz[3] = {R[2], R[5], R[8]}; /* z_B in W */
-    double thrust = F[0] * bz[0] + F[1] * bz[1] + F[2] * bz[2];
-    if (thrust < 0.0) {
-        thrust = 0.0;
-    }
+    /* Collective thrust: the vertical force asked for, whatever the current tilt
+     * (T = F_z / z_B,z): the vertical channel stays decoupled from the tilt transient, and
+     * the horizontal force becomes F_z tan(tilt), the g theta of the linear design. */
+    const double bzz = bz[2] > 0.5 ? bz[2] : 0.5;
+    const double thrust = F[2] / bzz;
 
     /* ---- attitude loop: tilt error as angle-axis, z_B -> F/|F| ---- */
     const double d[3] = {F[0] / fn, F[1] / fn, F[2] / fn};
@@ -83,6 +109,13 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     double om_sp[3];
     om_sp[0] = ap->k_att_1_s * eb0;
     om_sp[1] = ap->k_att_1_s * eb1;
+    /* limit the tilt rate (PX4 MC_ROLLRATE_MAX, MC_PITCHRATE_MAX): with saturated torques, a
+     * faster rotation could not be stopped at the target and the attitude would overshoot */
+    const double om_xy = sqrt(om_sp[0] * om_sp[0] + om_sp[1] * om_sp[1]);
+    if (om_xy > ap->rate_max_xy_rad_s) {
+        om_sp[0] *= ap->rate_max_xy_rad_s / om_xy;
+        om_sp[1] *= ap->rate_max_xy_rad_s / om_xy;
+    }
     /* exact yaw kinematics (quad.h): psi' = (R33 w_z + R32 w_y) / (R11^2 + R21^2) */
     const double r33 = R[8] > 0.2 ? R[8] : 0.2;
     om_sp[2] = (w_sp_rad_s * rxy2 - R[7] * om_sp[1]) / r33;
@@ -98,20 +131,54 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     w_sp[2] = J[1] * al1 + (om[2] * h0 - om[0] * h2);
     w_sp[3] = J[2] * al2 + (om[0] * h1 - om[1] * h0);
 
-    /* ---- wrench loop around the motor lag, then the mixer ---- */
-    double w_now[4], w_cmd[4], w_sq[4];
+    /* ---- wrench loop around the motor lag, then the mixer ----
+     * Target wrench W_tgt = W + bw tau_m (W_sp - W) from the wrench W the rotors produce now;
+     * its squared rotor speeds w2_tgt = A^-1 W_tgt. Rotor i obeys w_i' = (w_cmd_i - w_i)/tau_m,
+     * i.e. (w_i^2)' = 2 w_i (w_cmd_i - w_i)/tau_m, so w_cmd_i = w_i + (w2_tgt_i - w_i^2)/(2 w_i)
+     * gives (w^2)' = (w2_tgt - w^2)/tau_m and, unsaturated, exactly W' = bw (W_sp - W). */
+    double w_now[4];
     hs_quad_wrench(qp, &x[HS_QUAD_ROTOR_W], w_now);
     const double kt[4] = {ap->bw_thrust_rad_s * qp->tau_motor_s, ap->bw_torque_xy_rad_s * qp->tau_motor_s,
                           ap->bw_torque_xy_rad_s * qp->tau_motor_s, ap->bw_torque_z_rad_s * qp->tau_motor_s};
+    double tgt[4];
     for (int k = 0; k < 4; ++k) {
-        w_cmd[k] = w_now[k] + kt[k] * (w_sp[k] - w_now[k]);
+        tgt[k] = w_now[k] + kt[k] * (w_sp[k] - w_now[k]);
     }
-    hs_quad_mix(qp, w_cmd, w_sq);
+    /* Saturation (like PX4's mixer without airmode): roll/pitch first (scaled only if even
+     * their spread does not fit), then the collective, shifted into the room left, then as
+     * much yaw as fits. A quadrotor that cannot hold its attitude cannot hold anything. */
     const double lo = qp->w_min_rad_s * qp->w_min_rad_s, hi = qp->w_max_rad_s * qp->w_max_rad_s;
+    double rp[4], yaw[4], w2[4];
+    const double d_rp[4] = {0.0, tgt[1], tgt[2], 0.0}, d_y[4] = {0.0, 0.0, 0.0, tgt[3]};
+    hs_quad_mix(qp, d_rp, rp);
+    hs_quad_mix(qp, d_y, yaw);
+    double rp_min = rp[0], rp_max = rp[0];
+    for (int i = 1; i < 4; ++i) {
+        rp_min = rp[i] < rp_min ? rp[i] : rp_min;
+        rp_max = rp[i] > rp_max ? rp[i] : rp_max;
+    }
+    if (rp_max - rp_min > hi - lo) {
+        const double s = (hi - lo) / (rp_max - rp_min);
+        for (int i = 0; i < 4; ++i) {
+            rp[i] *= s;
+        }
+        rp_min *= s;
+        rp_max *= s;
+    }
+    double coll = tgt[0] / (4.0 * qp->k_f); /* the collective part is equal on all rotors */
+    coll = coll < lo - rp_min ? lo - rp_min : coll;
+    coll = coll > hi - rp_max ? hi - rp_max : coll;
     for (int i = 0; i < 4; ++i) {
-        double s = w_sq[i];
-        s = s < lo ? lo : s;
-        s = s > hi ? hi : s;
-        rotor_cmd[i] = sqrt(s);
+        w2[i] = rp[i] + coll;
+    }
+    const double s_y = fit_scale(w2, yaw, lo, hi);
+    for (int i = 0; i < 4; ++i) {
+        const double w = x[HS_QUAD_ROTOR_W + i];
+        /* below W_FLOOR the linearisation is ill-conditioned; there it is only a gain change */
+        const double w_lin = w > W_FLOOR_RAD_S ? w : W_FLOOR_RAD_S;
+        double c = w + (w2[i] + s_y * yaw[i] - w * w) / (2.0 * w_lin);
+        c = c < qp->w_min_rad_s ? qp->w_min_rad_s : c;
+        c = c > qp->w_max_rad_s ? qp->w_max_rad_s : c;
+        rotor_cmd[i] = c;
     }
 }

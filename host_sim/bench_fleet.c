@@ -67,7 +67,7 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
     hs_quad_params_t qp;
     hs_autopilot_params_t ap;
     hs_quad_params_default(&qp);
-    hs_autopilot_params_default(&ap, &qp);
+    hs_autopilot_params_for(&ap, &qp);
     double x0[HS_QUAD_NX * N_VEH] = {0};
     const double w_h = hs_quad_hover_rotor_speed(&qp);
     for (int i = 0; i < N_VEH; ++i) {

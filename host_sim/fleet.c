@@ -6,9 +6,10 @@
  * Jacobian and about one or two right-hand sides per step (design.md sect. 7: BDF with a
  * dense Jacobian was ~25x slower).
  *
- * Why FOH is the default: see fleet.h and the figures printed by bench_fleet. With the
- * setpoint ramped, the right-hand side is continuous in t, so CVODE keeps its step size and
- * order across ticks; with ZOH every tick restarts the method at order 1.
+ * Why FOH is the default: with the setpoint ramped, the right-hand side is continuous in t,
+ * so CVODE keeps its step size and order across ticks (~1.3 steps and ~1.5 RHS per 2 ms
+ * tick); with ZOH every tick restarts the method at order 1 (~6 steps, ~15 RHS per tick).
+ * bench_fleet, 6 vehicles, rtol = atol = 1e-6: FOH ~400x real time, ZOH ~135x.
  */
 #include "fleet.h"
 
@@ -27,7 +28,6 @@ struct hs_fleet {
     hs_fleet_mode_t mode;
     hs_quad_params_t qp;
     hs_autopilot_params_t ap;
-    double rtol, atol;
 
     SUNContext ctx;
     void *cvode;
@@ -388,8 +388,6 @@ hs_fleet_t *hs_fleet_create_mode(int n, const hs_quad_params_t *qp, const hs_aut
     f->mode = mode;
     f->qp = *qp;
     f->ap = *ap;
-    f->rtol = rtol;
-    f->atol = atol;
 
     if (SUNContext_Create(NULL, &f->ctx) != 0) {
         f->ctx = NULL;
