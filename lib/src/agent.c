@@ -14,6 +14,11 @@
 #include "adse/relyaw.h"
 
 #define AGENT_MAGIC 0xAD5E0A61u
+/* Time stamps are accepted in [0, 2^62] us (146,000 years): differences of two
+ * accepted stamps can then never overflow int64_t, whatever arrives on the wire. */
+#define T_MAX_US ((int64_t)1 << 62)
+
+static bool t_ok(int64_t t_us) { return t_us >= 0 && t_us <= T_MAX_US; }
 
 /* ------------------------------------------------------------------ params */
 
@@ -230,7 +235,7 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
     if (st != ADSE_OK) return st;
     k = slot_of(self, m->sender);
     if (k < 0) return ADSE_E_UNKNOWN_ID;
-    if (m->t_us > now_us) return ADSE_E_MSG_STALE;
+    if (!t_ok(m->t_us) || m->t_us > now_us) return ADSE_E_MSG_STALE;
     if (self->nbr[k].have_msg && m->t_us <= self->nbr[k].msg.t_us) return ADSE_E_MSG_STALE;
     return ADSE_OK;
 }
@@ -241,6 +246,7 @@ static adse_status_t validate(const adse_agent_t *self, const adse_params_t *prm
     uint32_t seen = 0u;
 
     if (self->magic != AGENT_MAGIC) return ADSE_E_STATE;
+    if (!t_ok(in->t_us)) return ADSE_E_DT;
     if (self->started) {
         const int64_t dt_us = in->t_us - self->t_prev_us;
         if (dt_us <= 0 || dt_us > prm->max_dt_us) return ADSE_E_DT;
@@ -248,7 +254,7 @@ static adse_status_t validate(const adse_agent_t *self, const adse_params_t *prm
     if (!adse_v3_isfinite(in->u_b) || !isfinite(in->w)) return ADSE_E_VEL_NONFINITE;
     if (in->has_frame) {
         if (in->n_bearings > ADSE_MAX_NEIGHBORS) return ADSE_E_COUNT;
-        if (in->frame_t_us > in->t_us || in->frame_t_us <= self->last_frame_t_us ||
+        if (!t_ok(in->frame_t_us) || in->frame_t_us > in->t_us || in->frame_t_us <= self->last_frame_t_us ||
             in->t_us - in->frame_t_us > prm->max_dt_us) {
             return ADSE_E_FRAME_TIME;
         }

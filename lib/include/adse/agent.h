@@ -112,7 +112,7 @@ typedef struct {
 } adse_bearing_meas_t;
 
 typedef struct {
-    int64_t t_us;                     /* tick time, strictly increasing */
+    int64_t t_us;                     /* tick time, strictly increasing, in [0, 2^62] us */
     adse_vec3_t u_b;                  /* measured own yaw-frame velocity [m/s] */
     adse_real_t w;                    /* measured own yaw rate [rad/s] */
     bool has_frame;                   /* a camera frame arrived since the last tick */
