@@ -430,43 +430,36 @@ static int parse_root(ctx_t *c, hs_scenario_t *sc, json_t *root)
     return 0;
 }
 
-int hs_scenario_load_string(hs_scenario_t *sc, const char *json, const char *source, char *err, size_t errlen)
+/* Parse a loaded document (root may be NULL: je then says why) and release it. */
+static int parse_doc(hs_scenario_t *sc, json_t *root, const json_error_t *je, const char *source, char *err,
+                     size_t errlen)
 {
-    json_error_t je;
-    json_t *root = json_loads(json, JSON_REJECT_DUPLICATES, &je);
     ctx_t c;
     int rc;
+    if (root == NULL) {
+        snprintf(err, errlen, "scenario %s: line %d, column %d: %s (expected a JSON object)", source, je->line,
+                 je->column, je->text);
+        return -1;
+    }
     c.source = source;
     c.buf = err;
     c.len = errlen;
     c.failed = 0;
-    if (root == NULL) {
-        snprintf(err, errlen, "scenario %s: line %d, column %d: %s (expected a JSON object)", source, je.line, je.column,
-                 je.text);
-        return -1;
-    }
     rc = parse_root(&c, sc, root);
     json_decref(root);
     return rc;
 }
 
+int hs_scenario_load_string(hs_scenario_t *sc, const char *json, const char *source, char *err, size_t errlen)
+{
+    json_error_t je;
+    return parse_doc(sc, json_loads(json, JSON_REJECT_DUPLICATES, &je), &je, source, err, errlen);
+}
+
 int hs_scenario_load_file(hs_scenario_t *sc, const char *path, char *err, size_t errlen)
 {
     json_error_t je;
-    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &je);
-    ctx_t c;
-    int rc;
-    c.source = path;
-    c.buf = err;
-    c.len = errlen;
-    c.failed = 0;
-    if (root == NULL) {
-        snprintf(err, errlen, "scenario %s: line %d, column %d: %s", path, je.line, je.column, je.text);
-        return -1;
-    }
-    rc = parse_root(&c, sc, root);
-    json_decref(root);
-    return rc;
+    return parse_doc(sc, json_load_file(path, JSON_REJECT_DUPLICATES, &je), &je, path, err, errlen);
 }
 
 /* Built-in = base configuration + name, motion and description. */
@@ -484,26 +477,15 @@ static json_t *builtin_doc(const builtin_t *b)
 int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, size_t errlen)
 {
     const builtin_t *b = find_builtin(name);
-    json_t *root;
-    ctx_t c;
-    int rc;
+    json_error_t je;
     if (b == NULL) {
         snprintf(err, errlen, "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, hold; "
                  "see 'host_sim list', or pass a JSON file with --scenario-file)", name);
         return -1;
     }
-    root = builtin_doc(b);
-    if (root == NULL) {
-        snprintf(err, errlen, "scenario %s: internal error: built-in JSON does not parse", name);
-        return -1;
-    }
-    c.source = name;
-    c.buf = err;
-    c.len = errlen;
-    c.failed = 0;
-    rc = parse_root(&c, sc, root);
-    json_decref(root);
-    return rc;
+    memset(&je, 0, sizeof je);
+    snprintf(je.text, sizeof je.text, "internal error: the built-in base JSON does not parse");
+    return parse_doc(sc, builtin_doc(b), &je, name, err, errlen);
 }
 
 const char *hs_scenario_builtin_json(const char *name)

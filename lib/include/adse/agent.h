@@ -116,7 +116,7 @@ typedef struct {
     adse_vec3_t u_b;                  /* measured own yaw-frame velocity [m/s] */
     adse_real_t w;                    /* measured own yaw rate [rad/s] */
     bool has_frame;                   /* a camera frame arrived since the last tick */
-    int64_t frame_t_us;               /* its exposure time (<= t_us) */
+    int64_t frame_t_us;               /* exposure instant, not after t_us */
     uint8_t n_bearings;
     adse_bearing_meas_t bearing[ADSE_MAX_NEIGHBORS];
     uint8_t n_msgs;                   /* messages received since the last tick */
