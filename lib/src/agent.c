@@ -365,14 +365,6 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         n->have_msg = true;
         self->counters.n_msgs++;
     }
-    /* Neighbour views (messages extrapolated to now) are recomputed where used
-     * rather than kept for all neighbours: the stack budget of the tick is
-     * 1.5 KiB on the flight controller. */
-    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        view_of(&v_buf, &self->nbr[k], self->cfg.id, in->t_us, prm);
-        if (self->nbr[k].have_msg && !v->fresh) self->counters.n_msgs_ignored++;
-    }
-
     /* ---- bearings: the frame if one arrived, else the held bearing propagated with (7) ---- */
     if (in->has_frame) {
         const adse_real_t late_s = (adse_real_t)(in->t_us - in->frame_t_us) * ADSE_R(1e-6);
@@ -399,14 +391,17 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         }
     }
 
-    /* ---- per neighbour: relative yaw, u_ij, SfM (8) + energy (10), lambda (11) ---- */
+    /* ---- per neighbour: relative yaw, u_ij, SfM (8) + energy (10), lambda (11),
+     *      the held bearing's rate (7) and this neighbour's terms of (6) ----
+     * One pass, one view (message extrapolated to now) at a time: holding the
+     * views of all neighbours would not fit the tick's 1.5 KiB stack budget. */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
-        adse_real_t psi_ij;
-        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
-        psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
-        adse_real_t chi;
+        adse_real_t psi_ij, chi;
         bool metric;
+        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
+        if (n->have_msg && !v->fresh) self->counters.n_msgs_ignored++;
+        psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
 
         if (n->reciprocal && n->have_bearing && v->fresh && v->has_beta_back) {
             st = adse_relyaw(&n->psi_ij, n->beta, v->beta_back, prm->relyaw_min_xy);
@@ -449,10 +444,27 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
 
         /* rate of the held bearing for the next ticks, (7) */
         chi = chi_of(n, v, self->pose, prm, &metric);
-        (void)metric;
         if (n->have_bearing) {
             n->beta_rate = adse_v3_add(adse_v3_neg(adse_v3_scale(adse_v3_skew_e3(n->beta), w_i)),
                                        adse_v3_scale(adse_v3_project(n->beta, u_ij[k]), chi));
+        }
+
+        /* this neighbour's terms of (6) */
+        if (!v->fresh) continue;
+        if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
+            loc_out[n_out].nbr = v->pose;
+            loc_out[n_out].beta_meas = n->beta;
+            n_out++;
+        }
+        if ((n->cfg.flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
+            loc_in[n_in].nbr = v->pose;
+            loc_in[n_in].beta_meas = v->beta_back;
+            n_in++;
+        }
+        if (n->reciprocal && metric) {
+            loc_dist[n_dist].p_nbr = v->pose.p;
+            loc_dist[n_dist].d = ADSE_R(1.0) / chi;
+            n_dist++;
         }
     }
 
@@ -485,30 +497,6 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     }
 
     /* ---- localization filter (6) ---- */
-    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        const adse_nbr_state_t *n = &self->nbr[k];
-        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
-        if (!v->fresh) continue;
-        if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
-            loc_out[n_out].nbr = v->pose;
-            loc_out[n_out].beta_meas = n->beta;
-            n_out++;
-        }
-        if ((n->cfg.flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
-            loc_in[n_in].nbr = v->pose;
-            loc_in[n_in].beta_meas = v->beta_back;
-            n_in++;
-        }
-        if (n->reciprocal) {
-            bool metric;
-            const adse_real_t chi = chi_of(n, v, self->pose, prm, &metric);
-            if (metric) {
-                loc_dist[n_dist].p_nbr = v->pose.p;
-                loc_dist[n_dist].d = ADSE_R(1.0) / chi;
-                n_dist++;
-            }
-        }
-    }
     /* The pose published for this tick is the estimate at in->t_us, with the rate
      * computed from this tick's measurements; the state then advances to the
      * next tick (explicit Euler). Receivers extrapolate it by its age. */
