@@ -2,6 +2,7 @@
  * main.c - the host_sim command line.
  *
  *   host_sim run (--scenario NAME | --scenario-file FILE) [--seed N] [--duration S] [--out DIR]
+ *                [--transport inproc|lcm [--lcm-url URL] [--spawn-agents|--wait-agents] [--lcm-log FILE]]
  *   host_sim list
  *   host_sim show NAME
  *   host_sim --help
@@ -23,11 +24,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cli.h"
+#include "replay.h"
 #include "scenario.h"
+#include "transport.h"
 #include "world.h"
 
 #define EXIT_USAGE 2
 
+#ifndef HS_CLI_NO_MAIN
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -47,10 +52,22 @@ static void usage(FILE *f)
             "  --out DIR             output folder (default: out/NAME); created if missing\n"
             "  --record-agent I      also record agent I's input stream for the firmware replay\n"
             "                        (DIR/replay_agent_I.adri)\n"
+            "  --transport T         inproc (default): agents step inside host_sim;\n"
+            "                        lcm: one adse_agent process per agent over LCM, lockstep on simulated\n"
+            "                        time, same results (channels: host_sim/README.md, 'LCM channels')\n"
+            "  --lcm-url URL         LCM URL (default: udpm://239.255.76.67:PORT?ttl=0, a port of this run's own)\n"
+            "  --spawn-agents        start the agents as child processes (default with --transport lcm)\n"
+            "  --wait-agents         wait for agents started elsewhere: adse_agent --id I --lcm-url URL\n"
+            "                        --scenario NAME --seed N (on this host or another on the same network)\n"
+            "  --agent-timeout S     how long to wait for the agents' READY and for each tick (default 10)\n"
+            "  --agent-bin PATH      the agent program to spawn (default: adse_agent next to host_sim)\n"
+            "  --lcm-log FILE        LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\n"
+            "                        adse_replay)\n"
             "\n"
             "outputs in DIR: timeseries.csv (columns: host_sim/README.md), summary.json (metrics).\n"
             "exit codes: 0 ok, 1 run failed, 2 bad usage or input.\n");
 }
+#endif
 
 static int parse_u32(const char *s, unsigned long long max, unsigned long long *out)
 {
@@ -127,7 +144,7 @@ static int write_summary(const char *path, const hs_scenario_t *sc, uint64_t see
     return rc;
 }
 
-static int cmd_run(int argc, char **argv)
+int hs_cli_run(int argc, char **argv)
 {
     const char *name = NULL, *file = NULL, *out = NULL;
     unsigned long long seed = 0, rec = 0;
@@ -140,6 +157,14 @@ static int cmd_run(int argc, char **argv)
     hs_run_opts_t opt;
     FILE *csv = NULL;
     int k, rc;
+    const char *transport = "inproc", *lcm_url = NULL, *lcm_log = NULL, *agent_bin = NULL, *replay_log = NULL;
+    bool spawn_flag = false, wait_flag = false;
+    double agent_timeout = 10.0;
+    char seed_str[32], log_tmp[HS_PATH_MAX];
+    const char *agent_args[8];
+    hs_lcm_opts_t lo;
+    hs_lcm_world_t *lcm = NULL;
+    hs_replay_t *replay = NULL;
 
     if (sc == NULL) { fprintf(stderr, "host_sim: out of memory\n"); return 1; }
     for (k = 0; k < argc; ++k) {
@@ -171,7 +196,28 @@ static int cmd_run(int argc, char **argv)
             }
             have_rec = true;
             ++k;
-        } else {
+        } else if (strcmp(a, "--transport") == 0 && v) {
+            if (strcmp(v, "inproc") != 0 && strcmp(v, "lcm") != 0) {
+                fprintf(stderr, "host_sim: --transport '%s': expected inproc or lcm\n", v);
+                free(sc);
+                return EXIT_USAGE;
+            }
+            transport = v;
+            ++k;
+        } else if (strcmp(a, "--agent-timeout") == 0 && v) {
+            if (parse_seconds(v, &agent_timeout) != 0) {
+                fprintf(stderr, "host_sim: --agent-timeout '%s': expected seconds in (0, 3600]\n", v);
+                free(sc);
+                return EXIT_USAGE;
+            }
+            ++k;
+        } else if (strcmp(a, "--lcm-url") == 0 && v) { lcm_url = v; ++k; }
+        else if (strcmp(a, "--lcm-log") == 0 && v) { lcm_log = v; ++k; }
+        else if (strcmp(a, "--agent-bin") == 0 && v) { agent_bin = v; ++k; }
+        else if (strcmp(a, "--replay-log") == 0 && v) { replay_log = v; ++k; }
+        else if (strcmp(a, "--spawn-agents") == 0) spawn_flag = true;
+        else if (strcmp(a, "--wait-agents") == 0) wait_flag = true;
+        else {
             fprintf(stderr, "host_sim run: unknown or incomplete option '%s' (see 'host_sim --help')\n", a);
             free(sc);
             return EXIT_USAGE;
@@ -189,6 +235,21 @@ static int cmd_run(int argc, char **argv)
         return EXIT_USAGE;
     }
     if (have_seed) sc->seed = seed;
+    if (strcmp(transport, "lcm") != 0 && (lcm_url || lcm_log || agent_bin || spawn_flag || wait_flag)) {
+        fprintf(stderr, "host_sim run: --lcm-url, --lcm-log, --agent-bin, --spawn-agents and --wait-agents need --transport lcm\n");
+        free(sc);
+        return EXIT_USAGE;
+    }
+    if (spawn_flag && wait_flag) {
+        fprintf(stderr, "host_sim run: give at most one of --spawn-agents and --wait-agents\n");
+        free(sc);
+        return EXIT_USAGE;
+    }
+    if (replay_log != NULL && (strcmp(transport, "lcm") == 0 || have_rec || duration > 0.0)) {
+        fprintf(stderr, "host_sim run: a replay takes its transport and duration from the log (no --transport, --duration, --record-agent)\n");
+        free(sc);
+        return EXIT_USAGE;
+    }
     if (have_rec && (int)rec >= sc->n_agents) {
         fprintf(stderr, "host_sim: --record-agent %llu: the scenario has agents 0 to %d\n", rec, sc->n_agents - 1);
         free(sc);
@@ -216,11 +277,65 @@ static int cmd_run(int argc, char **argv)
         return EXIT_USAGE;
     }
     memset(&opt, 0, sizeof opt);
+    if (replay_log != NULL) {
+        replay = hs_replay_open(replay_log, sc, err, sizeof err);
+        if (replay == NULL) {
+            fprintf(stderr, "%s: %s\n", hs_cli_name, err);
+            fclose(csv);
+            remove(csv_tmp);
+            free(sc);
+            return EXIT_USAGE;
+        }
+    }
+    if (strcmp(transport, "lcm") == 0) {
+        snprintf(seed_str, sizeof seed_str, "%llu", (unsigned long long)sc->seed);
+        agent_args[0] = name ? "--scenario" : "--scenario-file";
+        agent_args[1] = name ? name : file;
+        agent_args[2] = "--seed";
+        agent_args[3] = seed_str;
+        agent_args[4] = NULL;
+        memset(&lo, 0, sizeof lo);
+        lo.url = lcm_url;
+        lo.wait_agents = wait_flag;
+        lo.agent_bin = agent_bin;
+        lo.agent_args = agent_args;
+        lo.timeout_s = agent_timeout;
+        if (lcm_log != NULL) {
+            snprintf(log_tmp, sizeof log_tmp, "%s.tmp", lcm_log);
+            lo.log_path = log_tmp;
+        }
+        lcm = hs_lcm_world_open(&lo, err, sizeof err);
+        if (lcm == NULL) {
+            fprintf(stderr, "host_sim: %s\n", err);
+            fclose(csv);
+            remove(csv_tmp);
+            free(sc);
+            return EXIT_USAGE;
+        }
+        if (wait_flag)
+            fprintf(stderr, "host_sim: waiting for %d agents on %s (adse_agent --id I --lcm-url '%s' %s %s --seed %s)\n",
+                    sc->n_agents, hs_lcm_world_url(lcm), hs_lcm_world_url(lcm), agent_args[0], agent_args[1], seed_str);
+    }
+    opt.lcm = lcm;
+    opt.replay = replay;
     opt.csv = csv;
     opt.record_path = have_rec ? rec_tmp : NULL;
     opt.record_agent = (int)rec;
     opt.duration_s = duration;
     rc = hs_world_run(sc, &opt, &res, err, sizeof err);
+    if (lcm != NULL) {
+        char cerr[512];
+        if (hs_lcm_world_close(lcm, rc == 0, stderr, cerr, sizeof cerr) != 0 && rc == 0) {
+            snprintf(err, sizeof err, "%s", cerr);
+            rc = -1;
+        }
+        if (lcm_log != NULL && rc == 0 && rename(log_tmp, lcm_log) != 0) {
+            snprintf(err, sizeof err, "--lcm-log '%s': cannot rename %s into place (%s)", lcm_log, log_tmp, strerror(errno));
+            rc = -1;
+        }
+        if (lcm_log != NULL && rc != 0) remove(log_tmp);
+    }
+    if (replay != NULL) hs_replay_close(replay, stderr);
     if (fclose(csv) != 0 && rc == 0) { snprintf(err, sizeof err, "writing %s failed", csv_tmp); rc = -1; }
     if (rc == 0 && write_summary(sum_tmp, sc, sc->seed, &res) != 0) {
         snprintf(err, sizeof err, "writing %s failed", sum_tmp);
@@ -236,7 +351,7 @@ static int cmd_run(int argc, char **argv)
         remove(csv_tmp);
         remove(sum_tmp);
         if (have_rec) remove(rec_tmp);
-        fprintf(stderr, "host_sim: %s: %s\n", sc->name, err);
+        fprintf(stderr, "%s: %s: %s\n", hs_cli_name, sc->name, err);
         free(sc);
         return 1;
     }
@@ -247,6 +362,9 @@ static int cmd_run(int argc, char **argv)
     free(sc);
     return 0;
 }
+
+#ifndef HS_CLI_NO_MAIN
+const char *hs_cli_name = "host_sim";
 
 int main(int argc, char **argv)
 {
@@ -274,7 +392,8 @@ int main(int argc, char **argv)
         free((void *)j);
         return 0;
     }
-    if (strcmp(argv[1], "run") == 0) return cmd_run(argc - 2, argv + 2);
+    if (strcmp(argv[1], "run") == 0) return hs_cli_run(argc - 2, argv + 2);
     fprintf(stderr, "host_sim: unknown command '%s' (expected run, list, show or --help)\n", argv[1]);
     return EXIT_USAGE;
 }
+#endif /* HS_CLI_NO_MAIN */

@@ -11,39 +11,18 @@
 #include "adse/agent.h"
 #include "adse/rigidity.h"
 #include "adse_msg_lcm.h"
+#include "agents.h"
 #include "autopilot.h"
 #include "fleet.h"
 #include "quad.h"
+#include "replay.h"
 #include "replay_write.h"
+#include "rng.h"
+#include "rx.h"
+#include "transport.h"
 
 #define CHI_CONV_THRESHOLD 0.01 /* 1/m, Sect. V */
 #define BUS_SLOTS 64            /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
-
-/* ------------------------------------------------------------------ random streams */
-
-typedef struct { uint64_t s; } rng_t;
-
-static uint64_t rng_u64(rng_t *r)
-{
-    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-static double rng_uniform(rng_t *r) { return ((double)(rng_u64(r) >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
-static double rng_normal(rng_t *r)
-{
-    const double u1 = rng_uniform(r), u2 = rng_uniform(r);
-    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
-}
-/* An independent stream per (seed, purpose, a, b): adding agents changes no other stream. */
-static rng_t rng_stream(uint64_t seed, uint64_t purpose, uint64_t a, uint64_t b)
-{
-    rng_t r;
-    r.s = seed * 0x9E3779B97F4A7C15ull ^ (purpose << 48) ^ (a << 24) ^ b;
-    (void)rng_u64(&r);
-    return r;
-}
 
 /* ------------------------------------------------------------------ small 3D helpers (double, world side) */
 
@@ -127,41 +106,36 @@ typedef struct {
     size_t rig_work_len;
     int rec_agent;                       /* agent whose inputs are recorded, -1: none */
     adse_replay_in_t rec;                /* its record of the current tick */
+    /* the wire messages due to each agent this tick (what the bus hands over, either transport) */
+    uint8_t rx[ADSE_MAX_AGENTS][HS_RX_MAX][ADSE_MSG_WIRE_SIZE];
+    int n_rx[ADSE_MAX_AGENTS];
+    hs_rx_stats_t rx_st[ADSE_MAX_AGENTS];
+    adse_status_t status[ADSE_MAX_AGENTS];
+    uint64_t digest[ADSE_MAX_AGENTS];    /* hs_agent_digest per agent (LCM: agents must match) */
+    hs_lcm_world_t *lcm;                 /* LCM transport, NULL: in-process */
 } world_t;
 
 static int build_agents(world_t *w, char *err, size_t errlen)
 {
     const hs_scenario_t *sc = w->sc;
-    int i, e;
-    uint8_t flags[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];
-    memset(flags, 0, sizeof flags);
-    for (e = 0; e < sc->n_edges; ++e) {
-        flags[sc->edge[e].i][sc->edge[e].j] |= ADSE_NBR_SENSES;
-        flags[sc->edge[e].j][sc->edge[e].i] |= ADSE_NBR_SENSED;
-    }
+    int i;
     w->n_recip = 0;
     for (i = 0; i < w->n; ++i) {
         adse_agent_config_t cfg;
         adse_status_t st;
-        int j;
-        memset(&cfg, 0, sizeof cfg);
-        cfg.id = (uint8_t)i;
-        for (j = 0; j < w->n; ++j) {
-            if (flags[i][j] == 0u) continue;
-            cfg.nbr[cfg.n_nbrs].id = (uint8_t)j;
-            cfg.nbr[cfg.n_nbrs].flags = flags[i][j];
-            cfg.n_nbrs++;
+        int j, s;
+        hs_agent_config(sc, i, &cfg);
+        w->digest[i] = hs_agent_digest(&sc->params, &cfg);
+        for (s = 0; s < (int)cfg.n_nbrs; ++s) {
+            j = cfg.nbr[s].id;
             w->comm[i] |= 1u << j;
-            if (i < j && flags[i][j] == (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) {
+            if (i < j && cfg.nbr[s].flags == (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) {
                 w->recip[w->n_recip].i = (uint8_t)i;
                 w->recip[w->n_recip].j = (uint8_t)j;
-                w->owner_slot[w->n_recip] = cfg.n_nbrs - 1;
+                w->owner_slot[w->n_recip] = s;
                 w->n_recip++;
             }
         }
-        cfg.pose0.p = to_v3(sc->agent[i].p_hat0);
-        cfg.pose0.psi = (adse_real_t)sc->agent[i].psi_hat0_rad;
-        cfg.seed = rng_u64(&(rng_t){ sc->seed ^ ((uint64_t)0x5EED << 32) ^ (uint64_t)i });
         st = adse_agent_init(&w->agent[i], &sc->params, &cfg);
         if (st != ADSE_OK) {
             snprintf(err, errlen, "scenario %s: agent %d: adse_agent_init: %s", sc->name, i, adse_status_str(st));
@@ -228,39 +202,53 @@ static void sense_camera(world_t *w, int i, int64_t t_us, adse_agent_input_t *in
     }
 }
 
-/* Deliver what is due at t to agent i's input (newest per sender; the rest counted). */
-static void deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_result_t *res)
+/* res's message counters += st (the in-process bus and the LCM replies count alike) */
+static void add_rx_stats(hs_result_t *res, const hs_rx_stats_t *st)
+{
+    hs_rx_stats_t acc;
+    acc.n_delivered = res->n_msgs_delivered;
+    acc.n_rejected = res->n_msgs_rejected;
+    acc.age_min_us = res->msg_age_min_us;
+    acc.age_max_us = res->msg_age_max_us;
+    hs_rx_stats_add(&acc, st);
+    res->n_msgs_delivered = acc.n_delivered;
+    res->n_msgs_rejected = acc.n_rejected;
+    res->msg_age_min_us = acc.age_min_us;
+    res->msg_age_max_us = acc.age_max_us;
+}
+
+/*
+ * Hand agent i what is due at t: the wire messages in delivery order into
+ * w->rx[i] (the LCM transport carries exactly these); in-process they are
+ * judged here against the agent's state (hs_rx_filter, as the agent process
+ * does), the newest per sender kept, the rest counted.
+ */
+static int deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_result_t *res, char *err, size_t errlen)
 {
     inbox_t *box = &w->inbox[i];
     int k, m = 0;
-    in->n_msgs = 0;
+    w->n_rx[i] = 0;
     for (k = 0; k < box->n; ++k) {
         bus_msg_t *b = &box->slot[k];
-        adse_msg_t msg;
-        int s, dup = -1;
         if (b->deliver_us > t_us) {
             box->slot[m++] = *b;
             continue;
         }
         if (i == w->rec_agent) (void)adse_replay_in_add_rx(&w->rec, b->bytes, sizeof b->bytes);
-        if (adse_msg_decode(&msg, b->bytes, sizeof b->bytes) != ADSE_WIRE_OK ||
-            adse_agent_check_msg(&w->agent[i], &w->sc->params, &msg, t_us) != ADSE_OK) {
-            res->n_msgs_rejected++;
-            continue;
+        if (w->n_rx[i] >= HS_RX_MAX) {
+            snprintf(err, errlen, "bus: more than %d messages due to agent %d at t = %.3f s", HS_RX_MAX, i, (double)t_us * 1e-6);
+            return -1;
         }
-        for (s = 0; s < (int)in->n_msgs; ++s) if (in->msg[s].sender == msg.sender) dup = s;
-        if (dup >= 0) {
-            /* a duplicate or an older one in the same batch: keep the newest */
-            res->n_msgs_rejected++;
-            if (msg.t_us > in->msg[dup].t_us) in->msg[dup] = msg;
-            continue;
-        }
-        in->msg[in->n_msgs++] = msg;
-        res->n_msgs_delivered++;
-        if (res->n_msgs_delivered == 1 || t_us - msg.t_us < res->msg_age_min_us) res->msg_age_min_us = t_us - msg.t_us;
-        if (res->n_msgs_delivered == 1 || t_us - msg.t_us > res->msg_age_max_us) res->msg_age_max_us = t_us - msg.t_us;
+        memcpy(w->rx[i][w->n_rx[i]++], b->bytes, sizeof b->bytes);
     }
     box->n = m;
+    if (w->lcm == NULL) {
+        hs_rx_stats_t st;
+        memset(&st, 0, sizeof st);
+        hs_rx_filter(&w->agent[i], &w->sc->params, t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])w->rx[i], w->n_rx[i], in, &st);
+        add_rx_stats(res, &st);
+    }
+    return 0;
 }
 
 /* The recorded agent's tick as its HAL would have seen it (body frame, attitude, LCM bytes). */
@@ -330,6 +318,37 @@ static int send_all(world_t *w, int i, int64_t t_us, hs_result_t *res, char *err
             memcpy(box->slot[box->n].bytes, bytes, sizeof bytes);
             box->n++;
         }
+    }
+    return 0;
+}
+
+/*
+ * Every agent's step of tick k, in id order: here (in-process), in the agent
+ * processes (LCM), or from a recorded log (replay). out[i] and status[i] on
+ * return.
+ */
+static int step_agents(world_t *w, const hs_run_opts_t *opt, int64_t k, int64_t t_us, hs_result_t *res, char *err,
+                       size_t errlen)
+{
+    int i;
+    if (w->lcm != NULL) {
+        if (hs_lcm_world_tick(w->lcm, k, w->in, (const uint8_t(*)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE])w->rx, w->n_rx, w->out,
+                              w->rx_st, w->status, err, errlen) != 0)
+            return -1;
+        for (i = 0; i < w->n; ++i) add_rx_stats(res, &w->rx_st[i]);
+    } else if (opt->replay != NULL) {
+        if (hs_replay_tick(opt->replay, k, w->in, w->out, w->rx_st, w->status, err, errlen) != 0) return -1;
+        for (i = 0; i < w->n; ++i) add_rx_stats(res, &w->rx_st[i]);
+    } else {
+        for (i = 0; i < w->n; ++i) w->status[i] = adse_agent_step(&w->agent[i], &w->sc->params, &w->in[i], &w->out[i]);
+    }
+    for (i = 0; i < w->n; ++i) {
+        if (w->status[i] < 0) {
+            snprintf(err, errlen, "t = %.3f s: agent %d rejected its input: %s", (double)t_us * 1e-6, i,
+                     adse_status_str(w->status[i]));
+            return -1;
+        }
+        if (w->status[i] > 0) res->n_warn_ticks++;
     }
     return 0;
 }
@@ -463,7 +482,8 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     hs_fleet_t *fleet = NULL;
     double x0[ADSE_MAX_AGENTS * HS_QUAD_NX];
     const double duration_s = opt->duration_s > 0.0 ? opt->duration_s : sc->duration_s;
-    const int64_t n_ticks = (int64_t)llround(duration_s * 1e6 / (double)sc->tick_us);
+    const int64_t n_ticks = opt->replay != NULL ? hs_replay_n_ticks(opt->replay)
+                                                : (int64_t)llround(duration_s * 1e6 / (double)sc->tick_us);
     int64_t k;
     double t0, last_bad_s = 0.0, lam_sum = 0.0, lmin_sum = 0.0;
     bool ever_bad_at_end = false;
@@ -482,6 +502,12 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     if (w->rig_work == NULL) { snprintf(err, errlen, "out of memory"); goto done; }
     if (build_agents(w, err, errlen) != 0) goto done;
     w->rec_agent = -1;
+    if (opt->lcm != NULL) {
+        w->lcm = opt->lcm;
+        if (hs_lcm_world_start(w->lcm, w->n, w->digest, (double)sc->params.bearing_norm_tol, sc->tick_us, n_ticks, err,
+                               errlen) != 0)
+            goto done;
+    }
     if (opt->record_path != NULL) {
         if (adse_replay_writer_open(&writer, opt->record_path, &sc->params, &w->agent[opt->record_agent].cfg) != 0) {
             snprintf(err, errlen, "cannot write the replay recording %s", opt->record_path);
@@ -503,8 +529,10 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
         x[HS_QUAD_Q + 3] = sin(sc->agent[i].psi_rad / 2.0);
         for (r = 0; r < 4; ++r) x[HS_QUAD_ROTOR_W + r] = h;
     }
-    fleet = hs_fleet_create(w->n, &qp, &ap, x0, sc->rtol, sc->atol, err, errlen);
-    if (fleet == NULL) goto done;
+    if (opt->replay == NULL) { /* a replay takes the true states from its log */
+        fleet = hs_fleet_create(w->n, &qp, &ap, x0, sc->rtol, sc->atol, err, errlen);
+        if (fleet == NULL) goto done;
+    }
 
     res->n_recip = w->n_recip;
     for (i = 0; i < w->n_recip; ++i) snprintf(res->edge_name[i], sizeof res->edge_name[i], "%d-%d", w->recip[i].i, w->recip[i].j);
@@ -518,41 +546,47 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
         bool bad = false;
         int e;
 
-        read_truth(w, fleet);
+        if (fleet != NULL) read_truth(w, fleet);
         if (w->rec_agent >= 0) adse_replay_in_clear(&w->rec, t_us);
-        for (i = 0; i < w->n; ++i) {
+        for (i = 0; i < w->n && fleet != NULL; ++i) {
             adse_agent_input_t *in = &w->in[i];
             in->t_us = t_us;
             sense_motion(w, fleet, i, in);
             in->has_frame = false;
             in->n_bearings = 0;
             if (frame) sense_camera(w, i, t_us, in);
-            deliver(w, i, t_us, in, res);
+            if (deliver(w, i, t_us, in, res, err, errlen) != 0) goto done;
         }
         if (frame) res->n_frames++;
-        if (w->rec_agent >= 0) {
+        if (w->rec_agent >= 0 && fleet != NULL) {
             record_tick(w, fleet, t_us);
             if (adse_replay_writer_tick(&writer, &w->rec) != 0) {
                 snprintf(err, errlen, "writing the replay recording failed");
                 goto done;
             }
         }
-        for (i = 0; i < w->n; ++i) {
-            const adse_status_t st = adse_agent_step(&w->agent[i], &sc->params, &w->in[i], &w->out[i]);
-            if (st < 0) {
-                snprintf(err, errlen, "t = %.3f s: agent %d rejected its input: %s", (double)t_us * 1e-6, i,
-                         adse_status_str(st));
-                goto done;
-            }
-            if (st > 0) res->n_warn_ticks++;
+        if (step_agents(w, opt, k, t_us, res, err, errlen) != 0) goto done;
+        if (opt->replay != NULL) {
+            unsigned long long c[3];
+            if (hs_replay_state(opt->replay, k, w->p_w, w->v_w, w->R, w->psi, c, err, errlen) != 0) goto done;
+            res->n_msgs_sent = c[0];
+            res->n_msgs_lost = c[1];
+            res->n_msgs_duplicated = c[2];
         }
-        for (i = 0; i < w->n; ++i) {
+        for (i = 0; i < w->n && fleet != NULL; ++i) {
             double u[3];
             if (send_all(w, i, t_us, res, err, errlen) != 0) goto done;
             u[0] = (double)w->out[i].u_cmd_b.x;
             u[1] = (double)w->out[i].u_cmd_b.y;
             u[2] = (double)w->out[i].u_cmd_b.z;
             hs_fleet_set_setpoint(fleet, i, u, (double)w->out[i].w_cmd);
+        }
+        if (w->lcm != NULL &&
+            hs_lcm_world_state(w->lcm, k, t_us, w->n, (const double(*)[3])w->p_w, (const double(*)[3])w->v_w,
+                               (const double(*)[9])w->R, w->psi, res->n_msgs_sent, res->n_msgs_lost,
+                               res->n_msgs_duplicated) != 0) {
+            snprintf(err, errlen, "LCM publish of ADSE_WORLD failed");
+            goto done;
         }
 
         metrics_fast(w, &m);
@@ -567,7 +601,7 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
             if (opt->csv) csv_row(w, opt->csv, t_us, &m);
         }
         if (k == n_ticks) break;
-        if (hs_fleet_advance(fleet, t_us + sc->tick_us) != 0) {
+        if (fleet != NULL && hs_fleet_advance(fleet, t_us + sc->tick_us) != 0) {
             snprintf(err, errlen, "t = %.3f s: CVODE failed to integrate the fleet", (double)t_us * 1e-6);
             goto done;
         }

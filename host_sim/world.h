@@ -8,7 +8,9 @@
  *   2. camera frames due at t (every frame_us) -> bearings in the body frame,
  *      de-rotated to the yaw frame with the measured attitude;
  *   3. messages due at t are decoded, checked and handed to their receivers;
- *   4. agents step in id order;
+ *   4. agents step in id order (in-process, or in their own processes over
+ *      LCM: the same inputs and messages out, the whole output back; or
+ *      offline over a recorded LCM log, which also supplies steps 1-3);
  *   5. their messages are encoded (LCM bytes) and queued for t + latency;
  *   6. the velocity / yaw-rate commands go to the autopilots;
  *   7. metrics and the timeseries row for t;
@@ -21,6 +23,8 @@
 
 #include <stdio.h>
 #include "scenario.h"
+#include "replay.h"
+#include "transport.h"
 
 typedef struct {
     double t_conv_s;          /* < 0: never converged */
@@ -47,6 +51,8 @@ typedef struct {
     const char *record_path;  /* optional firmware replay recording of agent record_agent, NULL: none */
     int record_agent;
     double duration_s;        /* overrides the scenario's when > 0 */
+    hs_lcm_world_t *lcm;      /* step the agents in their own processes over LCM (transport.h), NULL: in-process */
+    hs_replay_t *replay;      /* no physics: true states and agent inputs from an LCM log (replay.h), NULL: live */
 } hs_run_opts_t;
 
 /* Run the scenario. 0 on success; -1 with a message in err on failure. */

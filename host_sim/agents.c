@@ -1,0 +1,49 @@
+/*
+ * agents.c - per-agent configuration of a scenario (see agents.h).
+ */
+#include "agents.h"
+
+#include <string.h>
+#include "rng.h"
+
+static adse_vec3_t to_v3(const double *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
+
+void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
+{
+    uint8_t flags[ADSE_MAX_AGENTS];
+    int e, j;
+    rng_t r;
+    memset(flags, 0, sizeof flags);
+    for (e = 0; e < sc->n_edges; ++e) {
+        if (sc->edge[e].i == i) flags[sc->edge[e].j] |= ADSE_NBR_SENSES;
+        if (sc->edge[e].j == i) flags[sc->edge[e].i] |= ADSE_NBR_SENSED;
+    }
+    memset(cfg, 0, sizeof *cfg);
+    cfg->id = (uint8_t)i;
+    for (j = 0; j < sc->n_agents; ++j) {
+        if (flags[j] == 0u || cfg->n_nbrs >= ADSE_MAX_NEIGHBORS) continue; /* too many: adse_agent_init says so */
+        cfg->nbr[cfg->n_nbrs].id = (uint8_t)j;
+        cfg->nbr[cfg->n_nbrs].flags = flags[j];
+        cfg->n_nbrs++;
+    }
+    cfg->pose0.p = to_v3(sc->agent[i].p_hat0);
+    cfg->pose0.psi = (adse_real_t)sc->agent[i].psi_hat0_rad;
+    r.s = sc->seed ^ ((uint64_t)0x5EED << 32) ^ (uint64_t)i;
+    cfg->seed = rng_u64(&r);
+}
+
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    size_t k;
+    for (k = 0; k < n; ++k) {
+        h ^= b[k];
+        h *= 0x100000001B3ull;
+    }
+    return h;
+}
+
+uint64_t hs_agent_digest(const adse_params_t *prm, const adse_agent_config_t *cfg)
+{
+    return fnv1a(fnv1a(0xCBF29CE484222325ull, prm, sizeof *prm), cfg, sizeof *cfg);
+}

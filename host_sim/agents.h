@@ -1,0 +1,22 @@
+/*
+ * agents.h - the configuration of agent i of a scenario, built the same way
+ * by the world (host_sim), by an agent process (adse_agent) and by the
+ * offline replay (adse_replay), and a digest to check that they agree.
+ */
+#ifndef HS_AGENTS_H
+#define HS_AGENTS_H
+
+#include <stdint.h>
+#include "scenario.h"
+
+/*
+ * Agent i's configuration (neighbours and their flags from the sensing edges,
+ * initial estimate, own random seed). Pure: same scenario and i, same bytes.
+ * Precondition: 0 <= i < sc->n_agents.
+ */
+void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg);
+
+/* FNV-1a 64 over the bytes of the parameters and of cfg (both zero-padded by construction). */
+uint64_t hs_agent_digest(const adse_params_t *prm, const adse_agent_config_t *cfg);
+
+#endif /* HS_AGENTS_H */

@@ -1,0 +1,108 @@
+/*
+ * node.c - one agent behind the LCM transport (see node.h).
+ */
+#include "node.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "agents.h"
+#include "lcm_conv.h"
+#include "rx.h"
+#include "adse_tick_input.h"
+
+const char *hs_reject_name(int reason)
+{
+    static const char *const names[HS_NODE_N_REJECT] = {
+        "size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field",
+        "rejected-input", "non-finite", "bad-msg", "bad-ctrl", "r11", "r12", "r13", "r14", "r15" };
+    return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
+}
+
+int hs_lcm_check(const void *data, size_t len, int64_t hash, int size)
+{
+    const uint8_t *b = data;
+    uint64_t h = 0;
+    int k;
+    if (data == NULL || len < 8) return HS_REJ_SIZE;
+    for (k = 0; k < 8; ++k) h = (h << 8) | b[k]; /* LCM: big-endian fingerprint first */
+    if ((int64_t)h != hash) return HS_REJ_FINGERPRINT;
+    if (size < 0 || len != (size_t)size) return HS_REJ_SIZE;
+    return 0;
+}
+
+int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, char *err, size_t errlen)
+{
+    adse_agent_config_t cfg;
+    adse_status_t st;
+    memset(n, 0, sizeof *n);
+    if (id < 0 || id >= sc->n_agents) {
+        snprintf(err, errlen, "agent id %d: scenario %s has agents 0 to %d", id, sc->name, sc->n_agents - 1);
+        return -1;
+    }
+    n->id = id;
+    n->n_agents = sc->n_agents;
+    n->prm = sc->params;
+    hs_agent_config(sc, id, &cfg);
+    n->digest = hs_agent_digest(&sc->params, &cfg);
+    st = adse_agent_init(&n->agent, &n->prm, &cfg);
+    if (st != ADSE_OK) {
+        snprintf(err, errlen, "scenario %s: agent %d: adse_agent_init: %s", sc->name, id, adse_status_str(st));
+        return -1;
+    }
+    n->run_id = run_id;
+    return 0;
+}
+
+hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply)
+{
+    adse_tick_input L;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    hs_rx_stats_t st;
+    const char *why = "";
+    adse_status_t s;
+    int r = hs_lcm_check(data, len, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input));
+    if (r == 0 && adse_tick_input_decode(data, 0, (int)len, &L) != (int)len) r = HS_REJ_SIZE;
+    if (r == 0 && L.run_id != n->run_id) r = HS_REJ_RUN;
+    if (r == 0 && L.agent_id != n->id) r = HS_REJ_ID;
+    if (r == 0 && L.tick == n->next_tick - 1 && n->have_reply) {
+        *reply = n->reply;
+        n->n_resent++;
+        return HS_NODE_RESENT;
+    }
+    if (r == 0 && L.tick < n->next_tick) r = HS_REJ_STALE;
+    if (r == 0 && L.tick > n->next_tick) r = HS_REJ_FUTURE;
+    in = n->in;
+    if (r == 0 && hs_input_from_lcm(&L, n->n_agents, &in, &why) != 0) r = HS_REJ_FIELD;
+    if (r != 0) {
+        n->rej[r]++;
+        return HS_NODE_IGNORED;
+    }
+    memset(&st, 0, sizeof st);
+    hs_rx_filter(&n->agent, &n->prm, in.t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])L.rx, L.n_rx, &in, &st);
+    out = n->out;
+    s = adse_agent_step(&n->agent, &n->prm, &in, &out);
+    memset(reply, 0, sizeof *reply);
+    reply->run_id = n->run_id;
+    reply->agent_id = (int8_t)n->id;
+    reply->tick = L.tick;
+    reply->t_us = L.t_us;
+    reply->status = (int16_t)s;
+    if (s < 0) {
+        /* the agent is unchanged (adse_agent_step's contract); the world learns why */
+        n->rej[HS_REJ_INPUT]++;
+        return HS_NODE_REFUSED;
+    }
+    n->in = in;
+    n->out = out;
+    n->next_tick++;
+    reply->rx_delivered = (int32_t)st.n_delivered;
+    reply->rx_rejected = (int32_t)st.n_rejected;
+    reply->rx_age_min_us = st.age_min_us;
+    reply->rx_age_max_us = st.age_max_us;
+    hs_output_to_lcm(reply, &n->out);
+    n->reply = *reply;
+    n->have_reply = true;
+    return HS_NODE_STEPPED;
+}

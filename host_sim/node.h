@@ -1,0 +1,73 @@
+/*
+ * node.h - one agent behind the LCM transport: what adse_agent runs for every
+ * packet on its input channel ADSE_IN_<id>, and what adse_replay runs over a
+ * recorded log. Decodes and judges the packet (size, fingerprint, run, id,
+ * tick sequence, counts), takes the delivered messages (hs_rx_filter, as the
+ * in-process bus does), steps the agent and builds its reply.
+ *
+ * Nothing a packet carries can crash it or change the agent except the
+ * genuine next tick: everything else is rejected and counted by reason.
+ */
+#ifndef HS_NODE_H
+#define HS_NODE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include "adse/agent.h"
+#include "scenario.h"
+#include "adse_tick_output.h"
+
+/* Reasons a packet is rejected (index into rej[]; also the agent_status.rejected[] layout). */
+enum {
+    HS_REJ_SIZE = 0,        /* truncated or over-long: not one whole packet of the type */
+    HS_REJ_FINGERPRINT = 1, /* another LCM type (fingerprint mismatch) */
+    HS_REJ_RUN = 2,         /* another run's run_id */
+    HS_REJ_ID = 3,          /* names another agent than the channel's (misrouted or impersonating) */
+    HS_REJ_STALE = 4,       /* a tick already stepped (replayed) */
+    HS_REJ_FUTURE = 5,      /* a tick beyond the next one (out of sequence) */
+    HS_REJ_FIELD = 6,       /* a count or id out of range */
+    HS_REJ_INPUT = 7,       /* adse_agent_step rejected the values (non-finite, non-unit, time); agent unchanged */
+    HS_REJ_NONFINITE = 8,   /* (world) a reply with a non-finite command or telemetry */
+    HS_REJ_MSG = 9,         /* (world) a reply whose message fails adse_msg_validate or is not the sender's */
+    HS_REJ_CTRL = 10,       /* a control packet that does not fit the run (STOP at the wrong tick, ...) */
+    HS_NODE_N_REJECT = 16
+};
+/* Short names of the reasons, for reports ("size", "fingerprint", ...). */
+const char *hs_reject_name(int reason);
+
+/* Encoded size of a fixed-size LCM type (the same for every value). */
+#define HS_LCM_SIZE(type) type##_encoded_size(&(const type){ 0 })
+
+/* Check an LCM packet of a fixed-size type: 0, HS_REJ_SIZE or HS_REJ_FINGERPRINT. */
+int hs_lcm_check(const void *data, size_t len, int64_t hash, int size);
+
+typedef struct {
+    int id, n_agents;
+    adse_params_t prm;
+    adse_agent_t agent;
+    uint64_t digest;            /* hs_agent_digest of its params and config */
+    adse_agent_input_t in;      /* persists between ticks, as the world's does */
+    adse_agent_output_t out;
+    int64_t run_id;
+    int64_t next_tick;          /* the tick it expects (0 first) */
+    bool have_reply;
+    adse_tick_output reply;     /* the last reply, for a world that asks again */
+    uint64_t rej[HS_NODE_N_REJECT];
+    uint64_t n_resent;          /* inputs of the last tick again: answered from the cached reply */
+} hs_node_t;
+
+/* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */
+int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, char *err, size_t errlen);
+
+typedef enum {
+    HS_NODE_IGNORED = 0,  /* rejected, counted; nothing to send */
+    HS_NODE_STEPPED = 1,  /* the next tick was stepped: *reply is new */
+    HS_NODE_RESENT = 2,   /* the last tick again: *reply is the cached one */
+    HS_NODE_REFUSED = 3   /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
+} hs_node_result_t;
+
+/* One packet received on ADSE_IN_<id>. */
+hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply);
+
+#endif /* HS_NODE_H */

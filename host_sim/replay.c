@@ -1,0 +1,180 @@
+/*
+ * replay.c - the agents offline over a recorded LCM log (see replay.h).
+ */
+#include "replay.h"
+
+#include <lcm/eventlog.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "agents.h"
+#include "node.h"
+#include "adse_sim_ctrl.h"
+#include "adse_world_state.h"
+
+struct hs_replay {
+    lcm_eventlog_t *log;
+    char path[512];
+    int n;
+    int64_t run_id, n_ticks;
+    hs_node_t node[ADSE_MAX_AGENTS];
+    adse_tick_output reply;
+    bool have_state;
+    adse_world_state state;
+    unsigned long long rej_world[HS_NODE_N_REJECT];
+    unsigned long long n_events;
+};
+
+/* "PREFIX<i>" -> i, -1 if not one of ours */
+static int chan_index(const char *ch, const char *prefix, int n)
+{
+    const size_t lp = strlen(prefix);
+    char *end;
+    long v;
+    if (strncmp(ch, prefix, lp) != 0 || ch[lp] < '0' || ch[lp] > '9') return -1;
+    v = strtol(ch + lp, &end, 10);
+    return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
+}
+
+hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen)
+{
+    hs_replay_t *r = calloc(1, sizeof *r);
+    lcm_eventlog_event_t *ev;
+    int i;
+    if (r == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
+    snprintf(r->path, sizeof r->path, "%s", path);
+    r->log = lcm_eventlog_create(path, "r");
+    if (r->log == NULL) { snprintf(err, errlen, "--log '%s': cannot read it as an LCM log", path); free(r); return NULL; }
+    while ((ev = lcm_eventlog_read_next_event(r->log)) != NULL) {
+        adse_sim_ctrl c;
+        const int ok = strcmp(ev->channel, "ADSE_CTRL") == 0 &&
+                       hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) == 0 &&
+                       adse_sim_ctrl_decode(ev->data, 0, ev->datalen, &c) == ev->datalen && c.cmd == ADSE_SIM_CTRL_HELLO;
+        r->n_events++;
+        lcm_eventlog_free_event(ev);
+        if (!ok) continue;
+        if (c.n_agents != sc->n_agents) {
+            snprintf(err, errlen, "--log '%s': the run had %d agents, scenario %s has %d", path, c.n_agents, sc->name,
+                     sc->n_agents);
+            goto fail;
+        }
+        if (c.tick_us != sc->tick_us || c.n_ticks < 0) {
+            snprintf(err, errlen, "--log '%s': the run had tick_us %lld, scenario %s has %lld", path, (long long)c.tick_us,
+                     sc->name, (long long)sc->tick_us);
+            goto fail;
+        }
+        r->n = c.n_agents;
+        r->run_id = c.run_id;
+        r->n_ticks = c.n_ticks;
+        for (i = 0; i < r->n; ++i) {
+            if (hs_node_init(&r->node[i], sc, i, r->run_id, err, errlen) != 0) goto fail;
+            if ((int64_t)r->node[i].digest != c.cfg_digest[i]) {
+                snprintf(err, errlen, "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
+                         "this scenario and seed give %016llx): give the run's --scenario and --seed", path, i,
+                         (unsigned long long)c.cfg_digest[i], (unsigned long long)r->node[i].digest);
+                goto fail;
+            }
+        }
+        return r;
+    }
+    snprintf(err, errlen, "--log '%s': no run in it (no HELLO on ADSE_CTRL): not a log of host_sim --transport lcm", path);
+fail:
+    lcm_eventlog_destroy(r->log);
+    free(r);
+    return NULL;
+}
+
+int64_t hs_replay_n_ticks(const hs_replay_t *r) { return r->n_ticks; }
+
+/* One event of the log. 0 ok, 1 end of the log. */
+static int next_event(hs_replay_t *r)
+{
+    lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(r->log);
+    int i;
+    if (ev == NULL) return 1;
+    r->n_events++;
+    if ((i = chan_index(ev->channel, "ADSE_IN_", r->n)) >= 0) {
+        (void)hs_node_input(&r->node[i], ev->data, (size_t)ev->datalen, &r->reply);
+    } else if (strcmp(ev->channel, "ADSE_WORLD") == 0) {
+        adse_world_state s;
+        int rej = hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state));
+        if (rej == 0 && adse_world_state_decode(ev->data, 0, ev->datalen, &s) != ev->datalen) rej = HS_REJ_SIZE;
+        if (rej == 0 && s.run_id != r->run_id) rej = HS_REJ_RUN;
+        if (rej == 0 && s.n_agents != r->n) rej = HS_REJ_FIELD;
+        if (rej == 0 && r->have_state && s.tick <= r->state.tick) rej = HS_REJ_STALE;
+        if (rej != 0) r->rej_world[rej]++;
+        else { r->state = s; r->have_state = true; }
+    }
+    lcm_eventlog_free_event(ev);
+    return 0;
+}
+
+int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent_output_t *out, hs_rx_stats_t *st,
+                   adse_status_t *status, char *err, size_t errlen)
+{
+    int i;
+    for (;;) {
+        bool all = true;
+        for (i = 0; i < r->n; ++i) all &= r->node[i].next_tick > k;
+        if (all) break;
+        if (next_event(r) != 0) {
+            for (i = 0; i < r->n && r->node[i].next_tick > k; ++i) {}
+            snprintf(err, errlen, "--log '%s' ends before agent %d's input of tick %lld (a run cut short?)", r->path, i,
+                     (long long)k);
+            return -1;
+        }
+    }
+    for (i = 0; i < r->n; ++i) {
+        const adse_tick_output *L = &r->node[i].reply;
+        in[i] = r->node[i].in;
+        out[i] = r->node[i].out;
+        st[i].n_delivered = (unsigned long long)L->rx_delivered;
+        st[i].n_rejected = (unsigned long long)L->rx_rejected;
+        st[i].age_min_us = L->rx_age_min_us;
+        st[i].age_max_us = L->rx_age_max_us;
+        status[i] = (adse_status_t)L->status;
+    }
+    return 0;
+}
+
+int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3], double (*R_w_b)[9], double *psi,
+                    unsigned long long counters[3], char *err, size_t errlen)
+{
+    while (!(r->have_state && r->state.tick >= k)) {
+        if (next_event(r) != 0) {
+            snprintf(err, errlen, "--log '%s' ends before the world state (ADSE_WORLD) of tick %lld", r->path, (long long)k);
+            return -1;
+        }
+    }
+    if (r->state.tick != k) {
+        snprintf(err, errlen, "--log '%s': no world state (ADSE_WORLD) for tick %lld", r->path, (long long)k);
+        return -1;
+    }
+    memcpy(p_w, r->state.p_w, sizeof(double) * 3 * (size_t)r->n);
+    memcpy(v_w, r->state.v_w, sizeof(double) * 3 * (size_t)r->n);
+    memcpy(R_w_b, r->state.R_w_b, sizeof(double) * 9 * (size_t)r->n);
+    memcpy(psi, r->state.psi, sizeof(double) * (size_t)r->n);
+    counters[0] = (unsigned long long)r->state.msgs_sent;
+    counters[1] = (unsigned long long)r->state.msgs_lost;
+    counters[2] = (unsigned long long)r->state.msgs_duplicated;
+    return 0;
+}
+
+void hs_replay_close(hs_replay_t *r, FILE *report)
+{
+    int i, k;
+    if (r == NULL) return;
+    if (report != NULL) {
+        fprintf(report, "replay: %llu events read from %s\n", r->n_events, r->path);
+        for (i = 0; i < r->n; ++i) {
+            unsigned long long tot = 0;
+            for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += r->node[i].rej[k];
+            fprintf(report, "replay: agent %d rejected %llu packet(s)", i, tot);
+            for (k = 0; k < HS_NODE_N_REJECT; ++k)
+                if (r->node[i].rej[k] != 0) fprintf(report, " %s=%llu", hs_reject_name(k), (unsigned long long)r->node[i].rej[k]);
+            fprintf(report, "\n");
+        }
+    }
+    lcm_eventlog_destroy(r->log);
+    free(r);
+}

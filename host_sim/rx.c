@@ -1,0 +1,47 @@
+/*
+ * rx.c - per-tick message intake of one agent (see rx.h).
+ */
+#include "rx.h"
+
+static void note_age(hs_rx_stats_t *st, long long age)
+{
+    if (st->n_delivered == 0 || age < st->age_min_us) st->age_min_us = age;
+    if (st->n_delivered == 0 || age > st->age_max_us) st->age_max_us = age;
+}
+
+void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t_us,
+                  const uint8_t (*bytes)[ADSE_MSG_WIRE_SIZE], int n, adse_agent_input_t *in, hs_rx_stats_t *st)
+{
+    int k;
+    in->n_msgs = 0;
+    for (k = 0; k < n; ++k) {
+        adse_msg_t msg;
+        int s, dup = -1;
+        if (adse_msg_decode(&msg, bytes[k], ADSE_MSG_WIRE_SIZE) != ADSE_WIRE_OK ||
+            adse_agent_check_msg(agent, prm, &msg, t_us) != ADSE_OK) {
+            st->n_rejected++;
+            continue;
+        }
+        for (s = 0; s < (int)in->n_msgs; ++s) if (in->msg[s].sender == msg.sender) dup = s;
+        if (dup >= 0) {
+            /* a duplicate or an older one in the same batch: keep the newest */
+            st->n_rejected++;
+            if (msg.t_us > in->msg[dup].t_us) in->msg[dup] = msg;
+            continue;
+        }
+        if (in->n_msgs >= ADSE_MAX_NEIGHBORS) { st->n_rejected++; continue; } /* unreachable: senders are neighbours */
+        in->msg[in->n_msgs++] = msg;
+        note_age(st, (long long)(t_us - msg.t_us));
+        st->n_delivered++;
+    }
+}
+
+void hs_rx_stats_add(hs_rx_stats_t *acc, const hs_rx_stats_t *st)
+{
+    if (st->n_delivered > 0) {
+        if (acc->n_delivered == 0 || st->age_min_us < acc->age_min_us) acc->age_min_us = st->age_min_us;
+        if (acc->n_delivered == 0 || st->age_max_us > acc->age_max_us) acc->age_max_us = st->age_max_us;
+    }
+    acc->n_delivered += st->n_delivered;
+    acc->n_rejected += st->n_rejected;
+}

@@ -1,0 +1,541 @@
+/*
+ * transport_lcm.c - the world's side of the LCM transport (see transport.h).
+ */
+#include "transport.h"
+
+#include <errno.h>
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <limits.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/time.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "lcm_conv.h"
+#include "node.h"
+#include "adse_agent_status.h"
+#include "adse_sim_ctrl.h"
+#include "adse_tick_input.h"
+#include "adse_tick_output.h"
+#include "adse_world_state.h"
+
+#define RESEND_MS 50            /* ask again for a reply missing after this long */
+#define HELLO_MS 100            /* HELLO / STOP repetition */
+#define CLOSE_S 5.0             /* how long STOP waits for the agents to report and exit */
+
+typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
+typedef char check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
+
+struct hs_lcm_world {
+    lcm_t *lcm;
+    lcm_eventlog_t *log;
+    char url[256];
+    char agent_bin[PATH_MAX];
+    const char *const *agent_args;
+    bool wait_agents;
+    double timeout_s;
+    int64_t run_id;
+    int n;
+    double norm_tol;
+    uint64_t digest[ADSE_MAX_AGENTS];
+    pid_t pid[ADSE_MAX_AGENTS];          /* children (0: none / reaped) */
+    int child_status[ADSE_MAX_AGENTS];
+    /* handshake / end */
+    bool ready[ADSE_MAX_AGENTS], done[ADSE_MAX_AGENTS], mismatch[ADSE_MAX_AGENTS];
+    uint64_t their_digest[ADSE_MAX_AGENTS];
+    int64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
+    /* the tick in flight */
+    int64_t tick, t_us;
+    bool have[ADSE_MAX_AGENTS];
+    adse_agent_output_t *out;
+    hs_rx_stats_t *st;
+    adse_status_t *status;
+    int refused[ADSE_MAX_AGENTS];        /* last negative status for this tick, 0: none */
+    /* counts */
+    unsigned long long rej[HS_NODE_N_REJECT];
+    unsigned long long n_dup_replies, n_resent, n_log_events;
+    bool log_failed;
+    int64_t last_tick;
+    int64_t tick_us, n_ticks;
+    /* packet scratch (too big for the stack of an LCM callback) */
+    adse_tick_input in_pkt;
+    adse_tick_output out_pkt;
+    adse_world_state state_pkt;
+    uint8_t buf[4096];
+};
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int64_t utime_now(void)
+{
+    struct timeval tv;
+    gettimeofday(&tv, NULL);
+    return (int64_t)tv.tv_sec * 1000000 + tv.tv_usec;
+}
+
+/* "PREFIX<i>" -> i, -1 if not one of ours */
+static int chan_index(const char *ch, const char *prefix, int n)
+{
+    const size_t lp = strlen(prefix);
+    char *end;
+    long v;
+    if (strncmp(ch, prefix, lp) != 0 || ch[lp] < '0' || ch[lp] > '9') return -1;
+    v = strtol(ch + lp, &end, 10);
+    return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
+}
+
+static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hs_lcm_world_t *t = user;
+    lcm_eventlog_event_t ev;
+    if (t->log == NULL || t->log_failed) return;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = rb->recv_utime;
+    ev.channellen = (int32_t)strlen(channel);
+    ev.channel = (char *)channel;
+    ev.datalen = (int32_t)rb->data_size;
+    ev.data = rb->data;
+    if (lcm_eventlog_write_event(t->log, &ev) != 0) t->log_failed = true;
+    t->n_log_events++;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hs_lcm_world_t *t = user;
+    adse_agent_status s;
+    const int i = chan_index(channel, "ADSE_STATUS_", t->n);
+    int r = hs_lcm_check(rb->data, rb->data_size, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
+    int k;
+    if (i < 0) return; /* not a channel of this run's size: not ours to judge */
+    if (r == 0 && adse_agent_status_decode(rb->data, 0, (int)rb->data_size, &s) != (int)rb->data_size) r = HS_REJ_SIZE;
+    if (r == 0 && s.run_id != t->run_id) r = HS_REJ_RUN;
+    if (r == 0 && s.agent_id != i) r = HS_REJ_ID;
+    if (r == 0 && s.state != ADSE_AGENT_STATUS_READY && s.state != ADSE_AGENT_STATUS_DONE &&
+        s.state != ADSE_AGENT_STATUS_MISMATCH) r = HS_REJ_FIELD;
+    if (r != 0) { t->rej[r]++; return; }
+    t->their_digest[i] = (uint64_t)s.cfg_digest;
+    if (s.state == ADSE_AGENT_STATUS_MISMATCH || (uint64_t)s.cfg_digest != t->digest[i]) {
+        t->mismatch[i] = true;
+        return;
+    }
+    if (s.state == ADSE_AGENT_STATUS_READY) t->ready[i] = true;
+    if (s.state == ADSE_AGENT_STATUS_DONE) {
+        t->done[i] = true;
+        for (k = 0; k < HS_NODE_N_REJECT; ++k) t->agent_rej[i][k] = s.rejected[k];
+    }
+}
+
+static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hs_lcm_world_t *t = user;
+    adse_tick_output *const Lp = &t->out_pkt;
+    adse_agent_output_t out;
+    const char *why = "";
+    const int i = chan_index(channel, "ADSE_OUT_", t->n);
+    int r = hs_lcm_check(rb->data, rb->data_size, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
+    if (i < 0) return;
+    if (r == 0 && adse_tick_output_decode(rb->data, 0, (int)rb->data_size, Lp) != (int)rb->data_size) r = HS_REJ_SIZE;
+    if (r == 0 && Lp->run_id != t->run_id) r = HS_REJ_RUN;
+    if (r == 0 && Lp->agent_id != i) r = HS_REJ_ID;
+    if (r == 0 && t->out == NULL) r = HS_REJ_FUTURE; /* no tick in flight */
+    if (r == 0 && Lp->tick < t->tick) r = HS_REJ_STALE;
+    if (r == 0 && Lp->tick > t->tick) r = HS_REJ_FUTURE;
+    if (r == 0 && Lp->t_us != t->t_us) r = HS_REJ_FIELD;
+    if (r == 0 && t->have[i]) { t->n_dup_replies++; return; } /* an answer to a repeated input */
+    if (r == 0 && Lp->status < 0) {
+        t->refused[i] = Lp->status; /* the agent rejected an input of this tick (ours, or a forged one) */
+        return;
+    }
+    if (r == 0 && (Lp->rx_delivered < 0 || Lp->rx_rejected < 0 || Lp->rx_delivered > HS_RX_MAX || Lp->rx_rejected > HS_RX_MAX))
+        r = HS_REJ_FIELD;
+    if (r == 0 && hs_output_from_lcm(Lp, t->n, &out, &why) != 0)
+        r = strstr(why, "finite") != NULL ? HS_REJ_NONFINITE : HS_REJ_FIELD;
+    if (r == 0 && (adse_msg_validate(&out.msg, t->n, (adse_real_t)t->norm_tol) != ADSE_OK || out.msg.sender != i ||
+                   out.msg.t_us != t->t_us))
+        r = HS_REJ_MSG;
+    if (r != 0) { t->rej[r]++; return; }
+    t->out[i] = out;
+    t->st[i].n_delivered = (unsigned long long)Lp->rx_delivered;
+    t->st[i].n_rejected = (unsigned long long)Lp->rx_rejected;
+    t->st[i].age_min_us = Lp->rx_age_min_us;
+    t->st[i].age_max_us = Lp->rx_age_max_us;
+    t->status[i] = (adse_status_t)Lp->status;
+    t->have[i] = true;
+}
+
+static int publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
+{
+    return len > 0 && lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
+}
+
+hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errlen)
+{
+    hs_lcm_world_t *t = calloc(1, sizeof *t);
+    uint64_t rid;
+    FILE *ur;
+    if (t == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
+    if (o->url != NULL) {
+        if (strlen(o->url) >= sizeof t->url) { snprintf(err, errlen, "--lcm-url: too long"); free(t); return NULL; }
+        strcpy(t->url, o->url);
+    } else {
+        /* a port of its own per run; ttl=0: multicast never leaves this host */
+        snprintf(t->url, sizeof t->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + (int)(getpid() % 40000));
+    }
+    if (o->agent_bin != NULL) {
+        snprintf(t->agent_bin, sizeof t->agent_bin, "%s", o->agent_bin);
+    } else {
+        char self[PATH_MAX - 16];
+        const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+        char *slash;
+        if (n <= 0) { snprintf(err, errlen, "cannot locate adse_agent (/proc/self/exe: %s)", strerror(errno)); free(t); return NULL; }
+        self[n] = '\0';
+        slash = strrchr(self, '/');
+        if (slash) *slash = '\0';
+        snprintf(t->agent_bin, sizeof t->agent_bin, "%s/adse_agent", self);
+    }
+    t->agent_args = o->agent_args;
+    t->wait_agents = o->wait_agents;
+    t->timeout_s = o->timeout_s > 0.0 ? o->timeout_s : 10.0;
+    t->last_tick = -1;
+    /* run id: distinguishes this run's packets from any other on the same group */
+    rid = ((uint64_t)getpid() << 32) ^ (uint64_t)utime_now();
+    ur = fopen("/dev/urandom", "rb");
+    if (ur != NULL) {
+        uint64_t x = 0;
+        if (fread(&x, sizeof x, 1, ur) == 1) rid ^= x;
+        fclose(ur);
+    }
+    t->run_id = (int64_t)(rid & 0x7FFFFFFFFFFFFFFFull);
+    t->lcm = lcm_create(t->url);
+    if (t->lcm == NULL) {
+        snprintf(err, errlen, "--lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0; "
+                 "a multicast route is needed)", t->url);
+        free(t);
+        return NULL;
+    }
+    if (o->log_path != NULL) {
+        t->log = lcm_eventlog_create(o->log_path, "w");
+        if (t->log == NULL) {
+            snprintf(err, errlen, "--lcm-log '%s': cannot write (%s)", o->log_path, strerror(errno));
+            lcm_destroy(t->lcm);
+            free(t);
+            return NULL;
+        }
+        lcm_subscribe(t->lcm, ".*", on_any, t);
+    }
+    lcm_subscribe(t->lcm, "ADSE_STATUS_[0-9]+", on_status, t);
+    lcm_subscribe(t->lcm, "ADSE_OUT_[0-9]+", on_output, t);
+    return t;
+}
+
+const char *hs_lcm_world_url(const hs_lcm_world_t *t) { return t->url; }
+
+/* Children that exited: reaped, and an error for the first one (running: 0). */
+static int check_children(hs_lcm_world_t *t, char *err, size_t errlen)
+{
+    int i;
+    for (i = 0; i < t->n; ++i) {
+        int stt;
+        if (t->pid[i] <= 0) continue;
+        if (waitpid(t->pid[i], &stt, WNOHANG) == t->pid[i]) {
+            const pid_t p = t->pid[i];
+            t->pid[i] = 0;
+            t->child_status[i] = stt;
+            if (WIFEXITED(stt))
+                snprintf(err, errlen, "agent %d (pid %d) exited with status %d (its messages are above)", i, (int)p,
+                         WEXITSTATUS(stt));
+            else
+                snprintf(err, errlen, "agent %d (pid %d) was killed by signal %d", i, (int)p,
+                         WIFSIGNALED(stt) ? WTERMSIG(stt) : 0);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int spawn(hs_lcm_world_t *t, int i, char *err, size_t errlen)
+{
+    char id[16], rid[32];
+    const char *argv[40];
+    int a = 0, k;
+    pid_t p;
+    snprintf(id, sizeof id, "%d", i);
+    snprintf(rid, sizeof rid, "%lld", (long long)t->run_id);
+    argv[a++] = t->agent_bin;
+    argv[a++] = "--id"; argv[a++] = id;
+    argv[a++] = "--lcm-url"; argv[a++] = t->url;
+    argv[a++] = "--run-id"; argv[a++] = rid;
+    argv[a++] = "--parent";
+    for (k = 0; t->agent_args && t->agent_args[k] && a < 38; ++k) argv[a++] = t->agent_args[k];
+    argv[a] = NULL;
+    if (access(t->agent_bin, X_OK) != 0) {
+        snprintf(err, errlen, "cannot run the agent program %s (%s); build it with make", t->agent_bin, strerror(errno));
+        return -1;
+    }
+    fflush(NULL);
+    p = fork();
+    if (p < 0) { snprintf(err, errlen, "fork: %s", strerror(errno)); return -1; }
+    if (p == 0) {
+        execv(t->agent_bin, (char *const *)argv);
+        fprintf(stderr, "host_sim: exec %s: %s\n", t->agent_bin, strerror(errno));
+        _exit(127);
+    }
+    t->pid[i] = p;
+    return 0;
+}
+
+static int publish_ctrl(hs_lcm_world_t *t, int8_t cmd)
+{
+    adse_sim_ctrl c;
+    uint8_t buf[256];
+    int i;
+    memset(&c, 0, sizeof c);
+    c.run_id = t->run_id;
+    c.cmd = cmd;
+    c.n_agents = (int8_t)t->n;
+    c.tick_us = t->tick_us;
+    c.n_ticks = t->n_ticks;
+    c.last_tick = t->last_tick;
+    for (i = 0; i < t->n; ++i) c.cfg_digest[i] = (int64_t)t->digest[i];
+    return publish(t, "ADSE_CTRL", buf, adse_sim_ctrl_encode(buf, 0, (int)sizeof buf, &c));
+}
+
+static void list_missing(const hs_lcm_world_t *t, const bool *have, char *s, size_t n)
+{
+    int i;
+    size_t len = 0;
+    s[0] = '\0';
+    for (i = 0; i < t->n; ++i) {
+        if (!have[i] && len + 8 < n) len += (size_t)snprintf(s + len, n - len, "%s%d", len ? ", " : "", i);
+    }
+}
+
+int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double bearing_norm_tol, int64_t tick_us,
+                       int64_t n_ticks, char *err, size_t errlen)
+{
+    double t0, next_hello = 0.0;
+    int i;
+    t->n = n;
+    t->norm_tol = bearing_norm_tol;
+    memcpy(t->digest, digest, sizeof(uint64_t) * (size_t)n);
+    t->tick_us = tick_us;
+    t->n_ticks = n_ticks;
+    if (!t->wait_agents) {
+        for (i = 0; i < n; ++i) if (spawn(t, i, err, errlen) != 0) return -1;
+    }
+    t0 = now_s();
+    for (;;) {
+        bool all = true;
+        const double now = now_s();
+        for (i = 0; i < n; ++i) {
+            if (t->mismatch[i]) {
+                snprintf(err, errlen, "agent %d runs another configuration (digest %016llx, this run's %016llx): "
+                         "start it with the same scenario and seed", i, (unsigned long long)t->their_digest[i],
+                         (unsigned long long)t->digest[i]);
+                return -1;
+            }
+            all &= t->ready[i];
+        }
+        if (all) break;
+        if (check_children(t, err, errlen) != 0) return -1;
+        if (now - t0 > t->timeout_s) {
+            char miss[64];
+            list_missing(t, t->ready, miss, sizeof miss);
+            snprintf(err, errlen, "no READY from agent(s) %s on %s within %.0f s%s", miss, t->url, t->timeout_s,
+                     t->wait_agents ? " (start them with: adse_agent --id I --lcm-url URL and this run's --scenario/--seed)" : "");
+            return -1;
+        }
+        if (now >= next_hello) {
+            if (publish_ctrl(t, ADSE_SIM_CTRL_HELLO) != 0) { snprintf(err, errlen, "LCM publish failed on %s", t->url); return -1; }
+            next_hello = now + HELLO_MS * 1e-3;
+        }
+        (void)lcm_handle_timeout(t->lcm, 20);
+    }
+    t->tick = -1;
+    return 0;
+}
+
+static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
+                         const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n_rx)
+{
+    char ch[32];
+    hs_input_to_lcm(&t->in_pkt, t->run_id, i, t->tick, in, rx, n_rx);
+    snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
+    return publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
+}
+
+int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t *in,
+                      const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, adse_agent_output_t *out,
+                      hs_rx_stats_t *st, adse_status_t *status, char *err, size_t errlen)
+{
+    double t0, last_send;
+    int i;
+    t->tick = tick;
+    t->t_us = in[0].t_us;
+    t->out = out;
+    t->st = st;
+    t->status = status;
+    memset(t->have, 0, sizeof t->have);
+    memset(t->refused, 0, sizeof t->refused);
+    for (i = 0; i < t->n; ++i) {
+        if (publish_input(t, i, &in[i], rx[i], n_rx[i]) != 0) {
+            snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
+            return -1;
+        }
+    }
+    t0 = last_send = now_s();
+    for (;;) {
+        bool all = true;
+        double now;
+        for (i = 0; i < t->n; ++i) all &= t->have[i];
+        if (all) break;
+        (void)lcm_handle_timeout(t->lcm, RESEND_MS);
+        for (i = 0, all = true; i < t->n; ++i) all &= t->have[i];
+        if (all) break;
+        now = now_s();
+        if (check_children(t, err, errlen) != 0) return -1;
+        if (now - t0 > t->timeout_s) {
+            char miss[64];
+            size_t len;
+            list_missing(t, t->have, miss, sizeof miss);
+            len = (size_t)snprintf(err, errlen, "t = %.3f s (tick %lld): no reply from agent(s) %s within %.1f s",
+                                   (double)t->t_us * 1e-6, (long long)tick, miss, t->timeout_s);
+            for (i = 0; i < t->n && len < errlen; ++i) {
+                if (!t->have[i] && t->refused[i] != 0)
+                    len += (size_t)snprintf(err + len, errlen - len, "; agent %d rejected its input: %s", i,
+                                            adse_status_str((adse_status_t)t->refused[i]));
+            }
+            return -1;
+        }
+        if (now - last_send >= RESEND_MS * 1e-3) {
+            /* a lost packet (or a reply lost): ask again; the agent answers from its cache */
+            for (i = 0; i < t->n; ++i) {
+                if (!t->have[i]) { (void)publish_input(t, i, &in[i], rx[i], n_rx[i]); t->n_resent++; }
+            }
+            last_send = now;
+        }
+    }
+    t->out = NULL;
+    t->last_tick = tick;
+    if (t->log_failed) { snprintf(err, errlen, "writing the LCM log failed"); return -1; }
+    return 0;
+}
+
+int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, const double (*p_w)[3],
+                       const double (*v_w)[3], const double (*R_w_b)[9], const double *psi, unsigned long long sent,
+                       unsigned long long lost, unsigned long long dup)
+{
+    adse_world_state *const sp = &t->state_pkt;
+    memset(sp, 0, sizeof *sp);
+    sp->run_id = t->run_id;
+    sp->tick = tick;
+    sp->t_us = t_us;
+    sp->n_agents = (int8_t)n;
+    memcpy(sp->p_w, p_w, sizeof(double) * 3 * (size_t)n);
+    memcpy(sp->v_w, v_w, sizeof(double) * 3 * (size_t)n);
+    memcpy(sp->R_w_b, R_w_b, sizeof(double) * 9 * (size_t)n);
+    memcpy(sp->psi, psi, sizeof(double) * (size_t)n);
+    sp->msgs_sent = (int64_t)sent;
+    sp->msgs_lost = (int64_t)lost;
+    sp->msgs_duplicated = (int64_t)dup;
+    return publish(t, "ADSE_WORLD", t->buf, adse_world_state_encode(t->buf, 0, (int)sizeof t->buf, sp));
+}
+
+static void kill_children(hs_lcm_world_t *t, double grace_s)
+{
+    int i, sig;
+    for (sig = 0; sig < 2; ++sig) {
+        const double t0 = now_s();
+        bool any = false;
+        for (i = 0; i < t->n; ++i) if (t->pid[i] > 0) { kill(t->pid[i], sig == 0 ? SIGTERM : SIGKILL); any = true; }
+        while (any && now_s() - t0 < grace_s) {
+            any = false;
+            for (i = 0; i < t->n; ++i) {
+                if (t->pid[i] > 0) {
+                    if (waitpid(t->pid[i], &t->child_status[i], WNOHANG) == t->pid[i]) t->pid[i] = 0;
+                    else any = true;
+                }
+            }
+            if (any) nanosleep(&(struct timespec){ 0, 10000000L }, NULL);
+        }
+    }
+    for (i = 0; i < t->n; ++i) if (t->pid[i] > 0) { (void)waitpid(t->pid[i], &t->child_status[i], 0); t->pid[i] = 0; }
+}
+
+static void print_counts(FILE *f, const char *who, const unsigned long long *c)
+{
+    int k;
+    unsigned long long tot = 0;
+    for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += c[k];
+    fprintf(f, "lcm: %s rejected %llu packet(s)", who, tot);
+    for (k = 0; k < HS_NODE_N_REJECT; ++k) if (c[k] != 0) fprintf(f, " %s=%llu", hs_reject_name(k), c[k]);
+    fprintf(f, "\n");
+}
+
+int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size_t errlen)
+{
+    int i, rc = 0;
+    if (t == NULL) return 0;
+    if (t->n > 0) {
+        if (!ok) t->last_tick = -1;
+        if (ok) {
+            const double t0 = now_s();
+            double next = 0.0;
+            for (;;) {
+                bool all = true, gone = true;
+                for (i = 0; i < t->n; ++i) { all &= t->done[i]; gone &= t->pid[i] == 0; }
+                if (all && (t->wait_agents || gone)) break;
+                if (now_s() - t0 > CLOSE_S) {
+                    char miss[64];
+                    list_missing(t, t->done, miss, sizeof miss);
+                    snprintf(err, errlen, "after STOP: no DONE from agent(s) %s within %.0f s", miss, CLOSE_S);
+                    rc = -1;
+                    break;
+                }
+                if (now_s() >= next) { (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP); next = now_s() + HELLO_MS * 1e-3; }
+                (void)lcm_handle_timeout(t->lcm, 10);
+                for (i = 0; i < t->n; ++i) {
+                    if (t->pid[i] > 0 && waitpid(t->pid[i], &t->child_status[i], WNOHANG) == t->pid[i]) {
+                        t->pid[i] = 0;
+                        if (!(WIFEXITED(t->child_status[i]) && WEXITSTATUS(t->child_status[i]) == 0) && rc == 0) {
+                            snprintf(err, errlen, "agent %d did not exit cleanly after STOP (status %d)", i,
+                                     t->child_status[i]);
+                            rc = -1;
+                        }
+                    }
+                }
+            }
+        } else {
+            (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP);
+        }
+        kill_children(t, ok ? 1.0 : 0.5);
+        if (report != NULL) {
+            unsigned long long c[HS_NODE_N_REJECT];
+            int k;
+            print_counts(report, "world", t->rej);
+            fprintf(report, "lcm: world: %llu duplicate replies, %llu inputs sent again, %llu events logged\n",
+                    t->n_dup_replies, t->n_resent, t->n_log_events);
+            for (i = 0; i < t->n && ok; ++i) {
+                char who[32];
+                for (k = 0; k < HS_NODE_N_REJECT; ++k) c[k] = (unsigned long long)t->agent_rej[i][k];
+                snprintf(who, sizeof who, "agent %d", i);
+                print_counts(report, who, c);
+            }
+        }
+    }
+    if (t->log != NULL) lcm_eventlog_destroy(t->log);
+    lcm_destroy(t->lcm);
+    free(t);
+    return rc;
+}
