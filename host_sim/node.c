@@ -14,8 +14,8 @@
 const char *hs_reject_name(int reason)
 {
     static const char *const names[HS_NODE_N_REJECT] = {
-        "size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field",
-        "rejected-input", "non-finite", "bad-msg", "bad-ctrl", "r11", "r12", "r13", "r14", "r15" };
+        "ok", "size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field",
+        "rejected-input", "non-finite", "bad-msg", "bad-ctrl", "r12", "r13", "r14", "r15" };
     return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
 }
 

@@ -18,19 +18,22 @@
 #include "scenario.h"
 #include "adse_tick_output.h"
 
-/* Reasons a packet is rejected (index into rej[]; also the agent_status.rejected[] layout). */
+/*
+ * Reasons a packet is rejected: index into rej[] (also the agent_status.rejected[]
+ * layout); 0 is "accepted", never counted.
+ */
 enum {
-    HS_REJ_SIZE = 0,        /* truncated or over-long: not one whole packet of the type */
-    HS_REJ_FINGERPRINT = 1, /* another LCM type (fingerprint mismatch) */
-    HS_REJ_RUN = 2,         /* another run's run_id */
-    HS_REJ_ID = 3,          /* names another agent than the channel's (misrouted or impersonating) */
-    HS_REJ_STALE = 4,       /* a tick already stepped (replayed) */
-    HS_REJ_FUTURE = 5,      /* a tick beyond the next one (out of sequence) */
-    HS_REJ_FIELD = 6,       /* a count or id out of range */
-    HS_REJ_INPUT = 7,       /* adse_agent_step rejected the values (non-finite, non-unit, time); agent unchanged */
-    HS_REJ_NONFINITE = 8,   /* (world) a reply with a non-finite command or telemetry */
-    HS_REJ_MSG = 9,         /* (world) a reply whose message fails adse_msg_validate or is not the sender's */
-    HS_REJ_CTRL = 10,       /* a control packet that does not fit the run (STOP at the wrong tick, ...) */
+    HS_REJ_SIZE = 1,        /* truncated or over-long: not one whole packet of the type */
+    HS_REJ_FINGERPRINT = 2, /* another LCM type (fingerprint mismatch) */
+    HS_REJ_RUN = 3,         /* another run's run_id */
+    HS_REJ_ID = 4,          /* names another agent than the channel's (misrouted or impersonating) */
+    HS_REJ_STALE = 5,       /* a tick already stepped (replayed) */
+    HS_REJ_FUTURE = 6,      /* a tick beyond the next one (out of sequence) */
+    HS_REJ_FIELD = 7,       /* a count or id out of range */
+    HS_REJ_INPUT = 8,       /* adse_agent_step rejected the values (non-finite, non-unit, time); agent unchanged */
+    HS_REJ_NONFINITE = 9,   /* (world) a reply with a non-finite command or telemetry */
+    HS_REJ_MSG = 10,        /* (world) a reply whose message fails adse_msg_validate or is not the sender's */
+    HS_REJ_CTRL = 11,       /* a control packet that does not fit the run (STOP at the wrong tick, ...) */
     HS_NODE_N_REJECT = 16
 };
 /* Short names of the reasons, for reports ("size", "fingerprint", ...). */

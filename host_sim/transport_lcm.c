@@ -28,6 +28,7 @@
 #define RESEND_MS 50            /* ask again for a reply missing after this long */
 #define HELLO_MS 100            /* HELLO / STOP repetition */
 #define CLOSE_S 5.0             /* how long STOP waits for the agents to report and exit */
+#define OWN_RING 64             /* fingerprints of its last publications (their loopback copies are not logged twice) */
 
 typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
 typedef char check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
@@ -61,6 +62,8 @@ struct hs_lcm_world {
     unsigned long long rej[HS_NODE_N_REJECT];
     unsigned long long n_dup_replies, n_resent, n_log_events;
     bool log_failed;
+    uint64_t own[OWN_RING];
+    unsigned n_own;
     int64_t last_tick;
     int64_t tick_us, n_ticks;
     /* packet scratch (too big for the stack of an LCM callback) */
@@ -95,19 +98,44 @@ static int chan_index(const char *ch, const char *prefix, int n)
     return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
 }
 
+static uint64_t fnv1a(const void *p, size_t n)
+{
+    const uint8_t *b = p;
+    uint64_t h = 0xCBF29CE484222325ull;
+    size_t k;
+    for (k = 0; k < n; ++k) { h ^= b[k]; h *= 0x100000001B3ull; }
+    return h;
+}
+
+static void log_event(hs_lcm_world_t *t, const char *channel, const void *data, uint32_t len, int64_t utime)
+{
+    lcm_eventlog_event_t ev;
+    memset(&ev, 0, sizeof ev);
+    ev.timestamp = utime;
+    ev.channellen = (int32_t)strlen(channel);
+    ev.channel = (char *)channel;
+    ev.datalen = (int32_t)len;
+    ev.data = (void *)data;
+    if (lcm_eventlog_write_event(t->log, &ev) != 0) t->log_failed = true;
+    t->n_log_events++;
+}
+
+/*
+ * The log: what the world publishes is written when it publishes it (so the
+ * log has it even if the loopback copy is dropped, in publication order);
+ * everything else that arrives is written when it arrives, hostile traffic
+ * included. The loopback copies of its own packets are recognised and skipped.
+ */
 static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hs_lcm_world_t *t = user;
-    lcm_eventlog_event_t ev;
+    const uint64_t f = fnv1a(rb->data, rb->data_size);
+    unsigned k;
     if (t->log == NULL || t->log_failed) return;
-    memset(&ev, 0, sizeof ev);
-    ev.timestamp = rb->recv_utime;
-    ev.channellen = (int32_t)strlen(channel);
-    ev.channel = (char *)channel;
-    ev.datalen = (int32_t)rb->data_size;
-    ev.data = rb->data;
-    if (lcm_eventlog_write_event(t->log, &ev) != 0) t->log_failed = true;
-    t->n_log_events++;
+    for (k = 0; k < OWN_RING; ++k) {
+        if (t->own[k] == f && f != 0) { t->own[k] = 0; return; }
+    }
+    log_event(t, channel, rb->data, rb->data_size, rb->recv_utime);
 }
 
 static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -152,9 +180,9 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == 0 && Lp->tick < t->tick) r = HS_REJ_STALE;
     if (r == 0 && Lp->tick > t->tick) r = HS_REJ_FUTURE;
     if (r == 0 && Lp->t_us != t->t_us) r = HS_REJ_FIELD;
-    if (r == 0 && t->have[i]) { t->n_dup_replies++; return; } /* an answer to a repeated input */
     if (r == 0 && Lp->status < 0) {
-        t->refused[i] = Lp->status; /* the agent rejected an input of this tick (ours, or a forged one) */
+        /* the agent rejected an input of this tick: ours (reported at the timeout), or a forged one */
+        if (!t->have[i]) t->refused[i] = Lp->status;
         return;
     }
     if (r == 0 && (Lp->rx_delivered < 0 || Lp->rx_rejected < 0 || Lp->rx_delivered > HS_RX_MAX || Lp->rx_rejected > HS_RX_MAX))
@@ -165,6 +193,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
                    out.msg.t_us != t->t_us))
         r = HS_REJ_MSG;
     if (r != 0) { t->rej[r]++; return; }
+    if (t->have[i]) { t->n_dup_replies++; return; } /* an answer to a repeated input */
     t->out[i] = out;
     t->st[i].n_delivered = (unsigned long long)Lp->rx_delivered;
     t->st[i].n_rejected = (unsigned long long)Lp->rx_rejected;
@@ -176,7 +205,12 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
 
 static int publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
 {
-    return len > 0 && lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
+    if (len <= 0) return -1;
+    if (t->log != NULL && !t->log_failed) {
+        t->own[t->n_own++ % OWN_RING] = fnv1a(buf, (size_t)len);
+        log_event(t, ch, buf, (uint32_t)len, utime_now());
+    }
+    return lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
 }
 
 hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errlen)

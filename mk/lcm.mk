@@ -54,3 +54,31 @@ LCM_BINS := $(B)/bin/adse_agent $(B)/bin/adse_replay $(B)/bin/adse_lcmlog2csv
 lcm: $(LCM_BINS)
 .PHONY: lcm
 ALL_EXTRA += $(LCM_BINS)
+
+# ---------------------------------------------------------------- sanitizer build of the LCM programs
+# host_sim and adse_agent with ASan+UBSan (lib, codecs and host_sim objects instrumented; the
+# physics library libhostdyn.a is linked as is) for the hostile-traffic test. (-O1 makes gcc see
+# truncation paths in main.c's bounded snprintf calls that -O2 does not: -Wno-format-truncation.)
+SAN_CFLAGS := $(HOST_CFLAGS) $(SAN) -O1
+$(eval $(call lib_rules,san,$(SAN_CFLAGS)))
+$(eval $(call msg_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR)))
+$(eval $(call tp_rules,san,$(SAN)))
+$(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
+$(B)/san/hs/hostile.o: tests/lcm/hostile.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
+SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_msg.a $(B)/san/libadse.a
+$(B)/san/bin/host_sim: $(patsubst host_sim/%.c,$(B)/san/hs/%.o,$(HS_SRC)) $(B)/host/libhostdyn.a \
+        $(B)/firmware/host/libadse_replay.a $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
+$(B)/san/bin/adse_agent: $(patsubst $(B)/host/hs/%,$(B)/san/hs/%,$(AGENT_OBJ)) $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+$(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(B)/san/hs/node.o $(B)/san/hs/agents.o $(B)/san/hs/rx.o \
+        $(B)/san/hs/lcm_conv.o $(B)/san/hs/scenario.o $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
