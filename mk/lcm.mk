@@ -82,3 +82,16 @@ $(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(B)/san/hs/node.o $(B)/san/hs/a
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
+
+# ---------------------------------------------------------------- tests and checks
+test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
+	@sh scripts/run-tests.sh cmd lcm -- sh tests/scenario/test_lcm.sh $(B)/bin $(B)/san/bin
+	@sh scripts/run-tests.sh cmd lcm-netns -- sh tests/scenario/test_netns.sh $(B)/bin
+.PHONY: test-lcm
+TEST_EXTRA += test-lcm
+
+check-lcm-types:
+	@sh scripts/check-lcm-types.sh --self-test
+	@sh scripts/check-lcm-types.sh $(LCM_TYPES) $(TP_TYPES)
+.PHONY: check-lcm-types
+CHECK_EXTRA += check-lcm-types

@@ -1,0 +1,205 @@
+#!/bin/sh
+# One process per agent over LCM (issue 6): byte-identical results against the
+# in-process bus, logs and offline replay, the link model, agents started
+# elsewhere, failures (agent dies, never comes, has another configuration),
+# usage errors, and hostile traffic under ASan+UBSan.
+# Usage: test_lcm.sh BIN_DIR SAN_BIN_DIR
+#   BIN_DIR: host_sim, adse_agent, adse_replay, adse_lcmlog2csv; SAN_BIN_DIR: the same
+#   host_sim/adse_agent built with -fsanitize=address,undefined, and lcm_hostile.
+# Every run uses its own udpm port with ttl=0 (multicast stays on this host).
+set -u
+B=${1:?usage: test_lcm.sh BIN_DIR SAN_BIN_DIR}
+S=${2:?usage: test_lcm.sh BIN_DIR SAN_BIN_DIR}
+HS=$B/host_sim; AG=$B/adse_agent; RP=$B/adse_replay; L2C=$B/adse_lcmlog2csv
+T=$(mktemp -d)
+BG=""   # pids of background processes this script started
+cleanup() {
+    for p in $BG; do kill "$p" 2>/dev/null; done
+    for p in $BG; do wait "$p" 2>/dev/null; done
+    rm -rf "$T"
+}
+trap cleanup EXIT
+pass=0; fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+ko() { fail=$((fail + 1)); echo "FAIL $*"; }
+# a URL of its own per run: port from this shell's pid and a counter
+n_url=0
+nu() { n_url=$((n_url + 1)); U="udpm://239.255.76.67:$((30000 + ($$ % 1000) * 30 + n_url))?ttl=0&recv_buf_size=4194304"; }
+same() { # same FILE_A FILE_B WHAT
+    if cmp -s "$1" "$2"; then ok "$3"; else ko "$3 ($(cmp "$1" "$2" 2>&1))"; fi
+}
+# summary.json equal except the wall clock
+same_summary() {
+    grep -vE '"(wall_s|rtf)"' "$1" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$2" > "$T/sb"
+    same "$T/sa" "$T/sb" "$3"
+}
+no_agents_left() { # no_agents_left URL WHAT
+    if pgrep -f -- "--lcm-url $1" > /dev/null; then ko "$2: processes left running: $(pgrep -af -- "--lcm-url $1")"; else ok "$2: no agent left running"; fi
+}
+# expect CODE 'substring of stderr' CMD ARGS...
+expect() {
+    code=$1; want=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"; got=$?
+    if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got: $*"
+    else ko "exit $got (want $code, stderr should contain '$want'): $*"; sed 's/^/     | /' "$T/err"; fi
+}
+
+# ---------------------------------------------------------------- byte-identical, 6 agent processes
+"$HS" run --scenario paper-1 --out "$T/ref" > /dev/null || ko "in-process paper-1"
+nu
+/usr/bin/time -f %e -o "$T/t_lcm" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --out "$T/lcm" > "$T/lcm.out" 2> "$T/lcm.err" \
+    || { ko "paper-1 --transport lcm"; cat "$T/lcm.err"; }
+same "$T/ref/timeseries.csv" "$T/lcm/timeseries.csv" "paper-1 (20 s): --transport lcm timeseries.csv byte-identical to in-process"
+same_summary "$T/ref/summary.json" "$T/lcm/summary.json" "paper-1: summary.json identical but for wall_s/rtf"
+echo "     (wall: $(cat "$T/t_lcm") s for 20 s simulated over LCM)"
+grep -q "^lcm: world rejected 0 packet" "$T/lcm.err" && ok "clean run: the world rejected nothing" || ko "clean run rejections: $(grep '^lcm:' "$T/lcm.err")"
+no_agents_left "$U" "paper-1 over LCM"
+
+# ---------------------------------------------------------------- log, replay, CSV, lcm-logplayer
+"$HS" run --scenario paper-1 --duration 2 --out "$T/ref2" > /dev/null
+nu
+"$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --lcm-log "$T/run.lcmlog" --out "$T/lcm2" > /dev/null 2>&1 \
+    || ko "--lcm-log run"
+same "$T/ref2/timeseries.csv" "$T/lcm2/timeseries.csv" "paper-1 2 s with --lcm-log: identical to in-process"
+[ -f "$T/run.lcmlog" ] && [ ! -f "$T/run.lcmlog.tmp" ] && ok "log written in place" || ko "log file missing or temporary left"
+"$RP" --log "$T/run.lcmlog" --scenario paper-1 --out "$T/rep" > /dev/null 2> "$T/rep.err" || { ko "adse_replay"; cat "$T/rep.err"; }
+same "$T/ref2/timeseries.csv" "$T/rep/timeseries.csv" "adse_replay on the recorded log: timeseries.csv byte-identical"
+same_summary "$T/lcm2/summary.json" "$T/rep/summary.json" "adse_replay: summary.json identical but for wall_s/rtf"
+"$RP" --log "$T/run.lcmlog" --scenario paper-1 --out "$T/rep2" > /dev/null 2>&1
+same "$T/rep/timeseries.csv" "$T/rep2/timeseries.csv" "adse_replay twice: same bytes"
+"$L2C" "$T/run.lcmlog" "$T/csv" || ko "adse_lcmlog2csv"
+n_out=$(($(wc -l < "$T/csv/outputs.csv") - 1)); n_in=$(($(wc -l < "$T/csv/inputs.csv") - 1)); n_w=$(($(wc -l < "$T/csv/world.csv") - 1))
+[ "$n_out" -eq 6006 ] && [ "$n_in" -eq 6006 ] && [ "$n_w" -eq 1001 ] && ok "lcmlog2csv: 6006 outputs, 6006 inputs, 1001 world states" \
+    || ko "lcmlog2csv rows: outputs $n_out inputs $n_in world $n_w (want 6006 6006 1001)"
+grep -q ',bad-' "$T/csv/events.csv" && ko "clean log has undecodable events" || ok "lcmlog2csv: every event of a clean log decodes"
+head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries the whole telemetry" || ko "outputs.csv header: $(head -c 300 "$T/csv/outputs.csv")"
+# lcm-logplayer publishes the log again; lcm-logger records it: the same events
+# (Debian 1.3.1 lcm-logger rejects the short -l its help lists: --lcm-url=)
+nu
+"$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
+nu
+lcm-logger -q -f --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
+sleep 0.5
+lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
+sleep 0.5; kill -INT "$LG"; wait "$LG" 2>/dev/null
+"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" "$T/relog.lcmlog" "$T/c2"
+cut -d, -f3- "$T/c1/events.csv" > "$T/e1"; cut -d, -f3- "$T/c2/events.csv" > "$T/e2"
+same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $(($(wc -l < "$T/e1") - 1)) events"
+
+# ---------------------------------------------------------------- link model: loss, latency, duplication
+"$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' \
+    -e 's/"duplicate": 0.0/"duplicate": 0.05/' > "$T/lossy.json"
+grep -q '"loss": 0.1' "$T/lossy.json" && grep -q '"latency_ticks": 2' "$T/lossy.json" && grep -q '"duplicate": 0.05' "$T/lossy.json" \
+    || ko "could not make the lossy scenario (format changed?)"
+"$HS" run --scenario-file "$T/lossy.json" --duration 4 --out "$T/lossy_ref" > /dev/null
+nu
+"$HS" run --scenario-file "$T/lossy.json" --duration 4 --transport lcm --lcm-url "$U" --out "$T/lossy_lcm" > /dev/null 2>&1 \
+    || ko "lossy run over LCM"
+same "$T/lossy_ref/timeseries.csv" "$T/lossy_lcm/timeseries.csv" "10% loss, 5% duplication, 2 ticks latency: LCM identical to in-process"
+same_summary "$T/lossy_ref/summary.json" "$T/lossy_lcm/summary.json" "lossy: same link counters (lost, duplicated, rejected, ages)"
+/usr/bin/python3 - "$T/lossy_lcm/summary.json" <<'PYEOF' && ok "lossy: messages lost, duplicated, 4 ms old" || ko "lossy link counters"
+import json, sys
+s = json.load(open(sys.argv[1]))
+print("     msgs_sent %d lost %d duplicated %d rejected %d age %d..%d us" % (s["msgs_sent"], s["msgs_lost"], s["msgs_duplicated"],
+      s["msgs_rejected"], s["msg_age_min_us"], s["msg_age_max_us"]))
+sys.exit(0 if s["msgs_lost"] > 0 and s["msgs_duplicated"] > 0 and s["msg_age_min_us"] == 4000 else 1)
+PYEOF
+
+# ---------------------------------------------------------------- agents started elsewhere
+nu
+AP=""
+for i in 0 1 2 3 4 5; do "$AG" --id $i --lcm-url "$U" --scenario paper-1 --seed 1 --wait 20 & AP="$AP $!"; done
+BG="$BG $AP"
+"$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --wait-agents --out "$T/wait" > /dev/null 2> "$T/wait.err" \
+    || { ko "--wait-agents run"; cat "$T/wait.err"; }
+same "$T/ref2/timeseries.csv" "$T/wait/timeseries.csv" "--wait-agents with 6 agents started by hand: identical"
+rcs=""; for p in $AP; do wait "$p"; rcs="$rcs$?"; done
+[ "$rcs" = "000000" ] && ok "the 6 agents exited 0 after STOP" || ko "agent exit codes: $rcs"
+no_agents_left "$U" "--wait-agents"
+# an agent with another seed is refused, clearly, and exits 2
+nu
+AP=""
+for i in 0 1 2 3 4; do "$AG" --id $i --lcm-url "$U" --scenario paper-1 --seed 1 --wait 20 2>/dev/null & AP="$AP $!"; done
+"$AG" --id 5 --lcm-url "$U" --scenario paper-1 --seed 7 --wait 20 2> "$T/a5.err" & A5=$!
+BG="$BG $AP $A5"
+expect 1 "agent 5 runs another configuration" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --wait-agents --out "$T/mm"
+wait "$A5"; a5=$?
+[ "$a5" -eq 2 ] && grep -q "another configuration" "$T/a5.err" && ok "mismatched agent: exit 2 with a message" || ko "mismatched agent: exit $a5: $(cat "$T/a5.err")"
+[ ! -e "$T/mm/timeseries.csv" ] && ok "refused run: nothing written" || ko "refused run left outputs"
+# nobody comes
+nu
+expect 1 "no READY from agent(s) 0, 1, 2, 3, 4, 5" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --wait-agents --agent-timeout 1 --lcm-log "$T/none.lcmlog" --out "$T/none"
+[ -z "$(ls -A "$T/none" 2>/dev/null)" ] && [ ! -e "$T/none.lcmlog" ] && [ ! -e "$T/none.lcmlog.tmp" ] && ok "timeout: no output, no log left" || ko "timeout left files: $(ls -A "$T/none" "$T"/none.lcmlog* 2>&1)"
+# let the hand-started agents of the refused run go
+for p in $AP; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
+
+# ---------------------------------------------------------------- an agent dies
+cat > "$T/dying_agent" <<AGENT_EOF
+#!/bin/sh
+# agent 3 is killed 0.3 s after it starts; the others are the real thing
+case " \$* " in *" --id 3 "*) (sleep 0.3; kill -9 \$\$) & ;; esac
+exec $AG "\$@"
+AGENT_EOF
+chmod +x "$T/dying_agent"
+nu
+expect 1 "agent 3 (pid" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/dying_agent" --lcm-log "$T/dead.lcmlog" --out "$T/dead"
+grep -q "killed by signal 9" "$T/err" && ok "the error says how it died" || ko "error: $(cat "$T/err")"
+[ -z "$(ls -A "$T/dead" 2>/dev/null)" ] && [ ! -e "$T/dead.lcmlog.tmp" ] && [ ! -e "$T/dead.lcmlog" ] && ok "dead agent: nothing half-written" || ko "dead agent left files"
+sleep 0.2; no_agents_left "$U" "dead agent"
+nu
+expect 1 "agent 0 (pid" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
+
+# ---------------------------------------------------------------- usage and input errors (exit 2)
+expect 2 "--transport 'tcp': expected inproc or lcm" "$HS" run --scenario paper-1 --transport tcp --out "$T/u"
+expect 2 "need --transport lcm" "$HS" run --scenario paper-1 --lcm-url "$U" --out "$T/u"
+expect 2 "at most one of --spawn-agents and --wait-agents" "$HS" run --scenario paper-1 --transport lcm --spawn-agents --wait-agents --out "$T/u"
+expect 2 "--lcm-url 'bogus://x': LCM could not open it" "$HS" run --scenario paper-1 --transport lcm --lcm-url bogus://x --out "$T/u"
+expect 2 "--agent-timeout '0'" "$HS" run --scenario paper-1 --transport lcm --agent-timeout 0 --out "$T/u"
+expect 2 "needs --id I, --lcm-url URL" "$AG" --lcm-url "$U"
+expect 2 "--id '9': expected an agent id in [0, 7]" "$AG" --id 9 --lcm-url "$U" --scenario paper-1
+expect 2 "agent id 6: scenario paper-1 has agents 0 to 5" "$AG" --id 6 --lcm-url "$U" --scenario paper-1
+expect 2 "unknown built-in scenario" "$AG" --id 1 --lcm-url "$U" --scenario paper-9
+nu
+expect 1 "no world said HELLO" "$AG" --id 1 --lcm-url "$U" --scenario paper-1 --wait 0.3
+expect 2 "needs --log FILE" "$RP" --scenario paper-1 --out "$T/u"
+expect 2 "--log '$T/missing.lcmlog': cannot read it" "$RP" --log "$T/missing.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "agent 0 of the logged run had another configuration" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --seed 3 --out "$T/u"
+expect 2 "no run in it" "$RP" --log /dev/null --scenario paper-1 --out "$T/u"
+head -c 3000000 "$T/run.lcmlog" > "$T/cut.lcmlog"
+expect 1 "ends before" "$RP" --log "$T/cut.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "not for a replay" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --transport lcm --out "$T/u"
+[ -z "$(ls -A "$T/u" 2>/dev/null)" ] && ok "usage errors: nothing written" || ko "usage errors left: $(ls -A "$T/u")"
+
+# ---------------------------------------------------------------- hostile traffic, ASan+UBSan
+nu
+"$S/lcm_hostile" --lcm-url "$U" --max 120 > "$T/hostile.out" 2>&1 & HP=$!; BG="$BG $HP"
+sleep 0.3
+"$S/host_sim" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --lcm-log "$T/hostile.lcmlog" --out "$T/hostile" \
+    > /dev/null 2> "$T/hostile.err"; hrc=$?
+wait "$HP"; hp=$?
+tail -1 "$T/hostile.out"; grep '^lcm:' "$T/hostile.err" | sed 's/^/     /'
+[ "$hrc" -eq 0 ] && ok "run under hostile traffic (ASan+UBSan world and agents) succeeds" || { ko "hostile run exit $hrc"; cat "$T/hostile.err"; }
+[ "$hp" -eq 0 ] && ok "the hostile sender ran to the run's end" || ko "hostile sender exit $hp"
+grep -qE 'ERROR: AddressSanitizer|runtime error' "$T/hostile.err" "$T/hostile.out" && ko "sanitizer report" || ok "no sanitizer report"
+same "$T/ref2/timeseries.csv" "$T/hostile/timeseries.csv" "hostile traffic does not change timeseries.csv"
+/usr/bin/python3 - "$T/hostile.err" <<'PYEOF' && ok "every kind of hostile packet rejected and counted" || ko "rejection counts"
+import re, sys
+w, a = {}, {}
+for line in open(sys.argv[1]):
+    m = re.match(r"lcm: (world|agent \d+) rejected (\d+) packet\(s\)(.*)", line)
+    if not m: continue
+    d = w if m.group(1) == "world" else a
+    for k, v in re.findall(r"([a-z-]+)=(\d+)", m.group(3)): d[k] = d.get(k, 0) + int(v)
+need_w = ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "non-finite", "bad-msg"]
+need_a = ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field", "rejected-input", "bad-ctrl"]
+print("     world:", w); print("     agents (sum):", a)
+miss = [("world", k) for k in need_w if w.get(k, 0) == 0] + [("agents", k) for k in need_a if a.get(k, 0) == 0]
+if miss: print("     never counted:", miss)
+sys.exit(1 if miss else 0)
+PYEOF
+"$RP" --log "$T/hostile.lcmlog" --scenario paper-1 --out "$T/hrep" > /dev/null 2> "$T/hrep.err" || { ko "replay of the hostile log"; cat "$T/hrep.err"; }
+same "$T/ref2/timeseries.csv" "$T/hrep/timeseries.csv" "adse_replay of the hostile log (hostile packets included): identical"
+no_agents_left "$U" "hostile run"
+
+echo "lcm: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
