@@ -95,3 +95,6 @@ check-lcm-types:
 	@sh scripts/check-lcm-types.sh $(LCM_TYPES) $(TP_TYPES)
 .PHONY: check-lcm-types
 CHECK_EXTRA += check-lcm-types
+
+# make bench prints the LCM run's real-time factor next to the in-process one
+bench: $(B)/bin/adse_agent
