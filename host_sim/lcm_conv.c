@@ -126,12 +126,31 @@ void hs_output_to_lcm(adse_tick_output *L, const adse_agent_output_t *out)
         (void)adse_agent_msg_decode(bytes, 0, ADSE_MSG_WIRE_SIZE, &L->msg);
 }
 
-/* double -> adse_real_t, finite in adse_real_t or flagged */
-static adse_real_t rd(double v, int *bad)
+/* double -> adse_real_t; the first value not finite (in double or in adse_real_t) names itself in *bad */
+static adse_real_t rd(double v, const char **bad, const char *what)
 {
     const adse_real_t r = (adse_real_t)v;
-    if (!isfinite(v) || !isfinite(r)) *bad = 1;
+    if ((!isfinite(v) || !isfinite(r)) && *bad == NULL) *bad = what;
     return r;
+}
+
+int hs_output_finite(const adse_agent_output_t *out, const char **why)
+{
+    const adse_agent_telemetry_t *t = &out->tel;
+    int k;
+    *why = NULL;
+#define FIN(name, c, l) if (*why == NULL && !isfinite(out->c)) *why = #name " is not finite";
+    OUT_REALS(FIN)
+#undef FIN
+#define FIN(name, c, l) if (*why == NULL && !isfinite(t->c)) *why = "tel." #name " is not finite";
+    TEL_REALS(FIN)
+#undef FIN
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
+#define FIN(name, c, l) if (*why == NULL && !isfinite(t->nbr[k].c)) *why = "tel.nbr[]." #name " is not finite";
+        NBR_REALS(FIN)
+#undef FIN
+    }
+    return *why == NULL ? 0 : -1;
 }
 
 int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_output_t *out, const char **why)
@@ -139,12 +158,13 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
     adse_agent_output_t r;
     adse_agent_telemetry_t *t = &r.tel;
     uint8_t bytes[ADSE_MSG_WIRE_SIZE];
-    int k, bad = 0;
+    const char *bad = NULL;
+    int k;
     memset(&r, 0, sizeof r);
-#define FROM(name, c, l) r.c = rd(L->l, &bad);
+#define FROM(name, c, l) r.c = rd(L->l, &bad, #name " is not finite");
     OUT_REALS(FROM)
 #undef FROM
-#define FROM(name, c, l) t->c = rd(L->tel.l, &bad);
+#define FROM(name, c, l) t->c = rd(L->tel.l, &bad, "tel." #name " is not finite");
     TEL_REALS(FROM)
 #undef FROM
     if (L->tel.n_nbrs < 0 || L->tel.n_nbrs > ADSE_MAX_NEIGHBORS) { *why = "tel.n_nbrs out of [0, 6]"; return -1; }
@@ -152,14 +172,14 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
         if (L->tel.nbr[k].id < 0 || L->tel.nbr[k].id >= n_agents) { *why = "tel.nbr[].id out of range"; return -1; }
         t->nbr[k].id = (uint8_t)L->tel.nbr[k].id;
-#define FROM(name, c, l) t->nbr[k].c = rd(L->tel.nbr[k].l, &bad);
+#define FROM(name, c, l) t->nbr[k].c = rd(L->tel.nbr[k].l, &bad, "tel.nbr[]." #name " is not finite");
         NBR_REALS(FROM)
 #undef FROM
 #define FROM(name, c, l) t->nbr[k].c = L->tel.nbr[k].l != 0;
         NBR_FLAGS(FROM)
 #undef FROM
     }
-    if (bad) { *why = "a command or telemetry value is not finite"; return -1; }
+    if (bad != NULL) { *why = bad; return -1; }
     if (adse_agent_msg_encode(bytes, 0, ADSE_MSG_WIRE_SIZE, &L->msg) != ADSE_MSG_WIRE_SIZE ||
         adse_msg_decode(&r.msg, bytes, sizeof bytes) != ADSE_WIRE_OK) {
         *why = "msg does not decode (negative id or count)";

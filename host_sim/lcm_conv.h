@@ -39,11 +39,19 @@ void hs_output_to_lcm(adse_tick_output *L, const adse_agent_output_t *out);
 
 /*
  * *L into *out. -1 with a reason in *why (nothing written) when a real is not
- * finite (or out of range of adse_real_t), a count or id is out of range or
+ * finite (or out of range of adse_real_t: "... is not finite", naming it), a
+ * count or id is out of range or
  * the message does not decode. Message field validation (adse_msg_validate)
  * is the caller's.
  */
 int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_output_t *out, const char **why);
+
+/*
+ * 0 when every real of *out is finite; else -1 and *why names the first one
+ * ("tel.p_dot_x is not finite"). The world checks every step's output with
+ * it, in either transport (adse_agent_step promises finite state).
+ */
+int hs_output_finite(const adse_agent_output_t *out, const char **why);
 
 /* CSV: the column names (",u_cmd_x,...", with nbr slots 0..ADSE_MAX_NEIGHBORS-1) and one row's values. */
 void hs_output_csv_header(FILE *f);

@@ -58,6 +58,7 @@ struct hs_lcm_world {
     hs_rx_stats_t *st;
     adse_status_t *status;
     int refused[ADSE_MAX_AGENTS];        /* last negative status for this tick, 0: none */
+    const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
     /* counts */
     unsigned long long rej[HS_NODE_N_REJECT];
     unsigned long long n_dup_replies, n_resent, n_log_events;
@@ -190,9 +191,16 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == 0 && hs_output_from_lcm(Lp, t->n, &out, &why) != 0)
         r = strstr(why, "finite") != NULL ? HS_REJ_NONFINITE : HS_REJ_FIELD;
     if (r == 0 && (adse_msg_validate(&out.msg, t->n, (adse_real_t)t->norm_tol) != ADSE_OK || out.msg.sender != i ||
-                   out.msg.t_us != t->t_us))
+                   out.msg.t_us != t->t_us)) {
         r = HS_REJ_MSG;
-    if (r != 0) { t->rej[r]++; return; }
+        why = "its message fails adse_msg_validate or is not its own";
+    }
+    if (r != 0) {
+        t->rej[r]++;
+        /* a reply of this tick from this channel that is wrong inside: maybe a forgery, maybe the agent's own */
+        if (r == HS_REJ_NONFINITE || r == HS_REJ_MSG || r == HS_REJ_FIELD) t->invalid[i] = why;
+        return;
+    }
     if (t->have[i]) { t->n_dup_replies++; return; } /* an answer to a repeated input */
     t->out[i] = out;
     t->st[i].n_delivered = (unsigned long long)Lp->rx_delivered;
@@ -422,6 +430,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     t->status = status;
     memset(t->have, 0, sizeof t->have);
     memset(t->refused, 0, sizeof t->refused);
+    memset(t->invalid, 0, sizeof t->invalid);
     for (i = 0; i < t->n; ++i) {
         if (publish_input(t, i, &in[i], rx[i], n_rx[i]) != 0) {
             snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
@@ -449,6 +458,8 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
                 if (!t->have[i] && t->refused[i] != 0)
                     len += (size_t)snprintf(err + len, errlen - len, "; agent %d rejected its input: %s", i,
                                             adse_status_str((adse_status_t)t->refused[i]));
+                if (!t->have[i] && t->invalid[i] != NULL && len < errlen)
+                    len += (size_t)snprintf(err + len, errlen - len, "; agent %d's reply was rejected: %s", i, t->invalid[i]);
             }
             return -1;
         }

@@ -14,6 +14,7 @@
 #include "agents.h"
 #include "autopilot.h"
 #include "fleet.h"
+#include "lcm_conv.h"
 #include "quad.h"
 #include "replay.h"
 #include "replay_write.h"
@@ -343,9 +344,16 @@ static int step_agents(world_t *w, const hs_run_opts_t *opt, int64_t k, int64_t 
         for (i = 0; i < w->n; ++i) w->status[i] = adse_agent_step(&w->agent[i], &w->sc->params, &w->in[i], &w->out[i]);
     }
     for (i = 0; i < w->n; ++i) {
+        const char *why = NULL;
         if (w->status[i] < 0) {
             snprintf(err, errlen, "t = %.3f s: agent %d rejected its input: %s", (double)t_us * 1e-6, i,
                      adse_status_str(w->status[i]));
+            return -1;
+        }
+        /* the same check as on an LCM reply: both transports stop at the same tick */
+        if (hs_output_finite(&w->out[i], &why) != 0) {
+            snprintf(err, errlen, "t = %.3f s: agent %d's output: %s (adse_agent_step promises finite state)",
+                     (double)t_us * 1e-6, i, why);
             return -1;
         }
         if (w->status[i] > 0) res->n_warn_ticks++;

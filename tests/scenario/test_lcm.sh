@@ -105,6 +105,19 @@ print("     msgs_sent %d lost %d duplicated %d rejected %d age %d..%d us" % (s["
 sys.exit(0 if s["msgs_lost"] > 0 and s["msgs_duplicated"] > 0 and s["msg_age_min_us"] == 4000 else 1)
 PYEOF
 
+# paper-1 with 10% loss and 2 ticks of latency (no duplication) converges over LCM (12 s: see
+# host_sim/README.md for what happens later in this run)
+"$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' > "$T/loss10.json"
+nu
+"$HS" run --scenario-file "$T/loss10.json" --duration 12 --transport lcm --lcm-url "$U" --out "$T/loss10" > /dev/null 2>&1 \
+    || ko "10% loss + 2 ticks latency run over LCM"
+/usr/bin/python3 - "$T/loss10/summary.json" "$T/lcm/summary.json" <<'PYEOF' && ok "10% loss + 2 ticks latency: converges (t_conv_s <= 4.162)" || ko "lossy convergence"
+import json, sys
+s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print("     t_conv_s: %s with 10%% loss + 2 ticks latency (12 s), %s loss-free (20 s)" % (s["t_conv_s"], c["t_conv_s"]))
+sys.exit(0 if s["t_conv_s"] is not None and s["t_conv_s"] <= 4.162 else 1)
+PYEOF
+
 # ---------------------------------------------------------------- agents started elsewhere
 nu
 AP=""
