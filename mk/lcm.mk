@@ -98,3 +98,16 @@ CHECK_EXTRA += check-lcm-types
 
 # make bench prints the LCM run's real-time factor next to the in-process one
 bench: $(B)/bin/adse_agent
+
+# component test of node.c / lcm_conv.c (cmocka), plain and ASan+UBSan
+NODE_TEST_OBJ = $(addprefix $(B)/$(1)/hs/,node.o agents.o rx.o lcm_conv.o scenario.o)
+$(B)/host/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -Itests/support $< $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+$(B)/san/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,san) $(SAN_LIBS) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Itests/support $< $(call NODE_TEST_OBJ,san) $(SAN_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+test-node: $(B)/host/tests-host/test_node $(B)/san/tests-host/test_node
+	@sh scripts/run-tests.sh host $^
+.PHONY: test-node
+TEST_EXTRA += test-node
