@@ -148,14 +148,15 @@ static void on_input(const lcm_recv_buf_t *rb, const char *channel, void *user)
 
 static void print_counts(const agent_t *a)
 {
-    unsigned long long tot = 0;
+    char who[32];
+    uint64_t tot = 0;
     int k;
     for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += a->node.rej[k];
     if (tot == 0 && a->node.n_resent == 0) return;
-    fprintf(stderr, "adse_agent %d: %lld ticks, rejected %llu packet(s)", a->node.id, (long long)a->node.next_tick, tot);
-    for (k = 0; k < HS_NODE_N_REJECT; ++k)
-        if (a->node.rej[k] != 0) fprintf(stderr, " %s=%llu", hs_reject_name(k), (unsigned long long)a->node.rej[k]);
-    fprintf(stderr, ", %llu repeated input(s) answered again\n", (unsigned long long)a->node.n_resent);
+    snprintf(who, sizeof who, "adse_agent %d:", a->node.id);
+    (void)hs_print_rejects(stderr, who, a->node.rej);
+    fprintf(stderr, " in %lld ticks, %llu repeated input(s) answered again\n", (long long)a->node.next_tick,
+            (unsigned long long)a->node.n_resent);
 }
 
 int main(int argc, char **argv)

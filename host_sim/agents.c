@@ -32,7 +32,7 @@ void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
     cfg->seed = rng_u64(&r);
 }
 
-static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+uint64_t hs_fnv1a(uint64_t h, const void *p, size_t n)
 {
     const unsigned char *b = p;
     size_t k;
@@ -45,5 +45,5 @@ static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
 
 uint64_t hs_agent_digest(const adse_params_t *prm, const adse_agent_config_t *cfg)
 {
-    return fnv1a(fnv1a(0xCBF29CE484222325ull, prm, sizeof *prm), cfg, sizeof *cfg);
+    return hs_fnv1a(hs_fnv1a(HS_FNV1A_START, prm, sizeof *prm), cfg, sizeof *cfg);
 }

@@ -6,6 +6,7 @@
 #ifndef HS_AGENTS_H
 #define HS_AGENTS_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "scenario.h"
 
@@ -15,6 +16,10 @@
  * Precondition: 0 <= i < sc->n_agents.
  */
 void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg);
+
+/* FNV-1a 64: h (0xCBF29CE484222325 to start) continued over n bytes at p. */
+uint64_t hs_fnv1a(uint64_t h, const void *p, size_t n);
+#define HS_FNV1A_START 0xCBF29CE484222325ull
 
 /* FNV-1a 64 over the bytes of the parameters and of cfg (both zero-padded by construction). */
 uint64_t hs_agent_digest(const adse_params_t *prm, const adse_agent_config_t *cfg);

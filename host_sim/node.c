@@ -4,6 +4,7 @@
 #include "node.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "agents.h"
@@ -17,6 +18,27 @@ const char *hs_reject_name(int reason)
         "ok", "size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field",
         "rejected-input", "non-finite", "bad-msg", "bad-ctrl", "r12", "r13", "r14", "r15" };
     return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
+}
+
+uint64_t hs_print_rejects(FILE *f, const char *who, const uint64_t *rej)
+{
+    uint64_t tot = 0;
+    int k;
+    for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += rej[k];
+    fprintf(f, "%s rejected %llu packet(s)", who, (unsigned long long)tot);
+    for (k = 0; k < HS_NODE_N_REJECT; ++k)
+        if (rej[k] != 0) fprintf(f, " %s=%llu", hs_reject_name(k), (unsigned long long)rej[k]);
+    return tot;
+}
+
+int hs_chan_index(const char *channel, const char *prefix, int n)
+{
+    const size_t lp = strlen(prefix);
+    char *end;
+    long v;
+    if (strncmp(channel, prefix, lp) != 0 || channel[lp] < '0' || channel[lp] > '9') return -1;
+    v = strtol(channel + lp, &end, 10);
+    return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
 }
 
 int hs_lcm_check(const void *data, size_t len, int64_t hash, int size)

@@ -12,6 +12,7 @@
 #define HS_NODE_H
 
 #include <stdbool.h>
+#include <stdio.h>
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
@@ -38,6 +39,11 @@ enum {
 };
 /* Short names of the reasons, for reports ("size", "fingerprint", ...). */
 const char *hs_reject_name(int reason);
+/* "WHO rejected N packet(s) size=.. fingerprint=.." (the reasons that occurred), no newline; returns N. */
+uint64_t hs_print_rejects(FILE *f, const char *who, const uint64_t *rej);
+
+/* "PREFIX<i>" (e.g. "ADSE_OUT_3") -> i in [0, n), -1 for any other channel name. */
+int hs_chan_index(const char *channel, const char *prefix, int n);
 
 /* Encoded size of a fixed-size LCM type (the same for every value). */
 #define HS_LCM_SIZE(type) type##_encoded_size(&(const type){ 0 })

@@ -21,20 +21,10 @@ struct hs_replay {
     adse_tick_output reply;
     bool have_state;
     adse_world_state state;
-    unsigned long long rej_world[HS_NODE_N_REJECT];
+    uint64_t rej_world[HS_NODE_N_REJECT];
     unsigned long long n_events;
 };
 
-/* "PREFIX<i>" -> i, -1 if not one of ours */
-static int chan_index(const char *ch, const char *prefix, int n)
-{
-    const size_t lp = strlen(prefix);
-    char *end;
-    long v;
-    if (strncmp(ch, prefix, lp) != 0 || ch[lp] < '0' || ch[lp] > '9') return -1;
-    v = strtol(ch + lp, &end, 10);
-    return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
-}
 
 hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen)
 {
@@ -93,7 +83,7 @@ static int next_event(hs_replay_t *r)
     int i;
     if (ev == NULL) return 1;
     r->n_events++;
-    if ((i = chan_index(ev->channel, "ADSE_IN_", r->n)) >= 0) {
+    if ((i = hs_chan_index(ev->channel, "ADSE_IN_", r->n)) >= 0) {
         (void)hs_node_input(&r->node[i], ev->data, (size_t)ev->datalen, &r->reply);
     } else if (strcmp(ev->channel, "ADSE_WORLD") == 0) {
         adse_world_state s;
@@ -162,16 +152,16 @@ int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3
 
 void hs_replay_close(hs_replay_t *r, FILE *report)
 {
-    int i, k;
+    int i;
     if (r == NULL) return;
     if (report != NULL) {
         fprintf(report, "replay: %llu events read from %s\n", r->n_events, r->path);
+        (void)hs_print_rejects(report, "replay: ADSE_WORLD:", r->rej_world);
+        fprintf(report, "\n");
         for (i = 0; i < r->n; ++i) {
-            unsigned long long tot = 0;
-            for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += r->node[i].rej[k];
-            fprintf(report, "replay: agent %d rejected %llu packet(s)", i, tot);
-            for (k = 0; k < HS_NODE_N_REJECT; ++k)
-                if (r->node[i].rej[k] != 0) fprintf(report, " %s=%llu", hs_reject_name(k), (unsigned long long)r->node[i].rej[k]);
+            char who[32];
+            snprintf(who, sizeof who, "replay: agent %d", i);
+            (void)hs_print_rejects(report, who, r->node[i].rej);
             fprintf(report, "\n");
         }
     }

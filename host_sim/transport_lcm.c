@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "agents.h"
 #include "lcm_conv.h"
 #include "node.h"
 #include "adse_agent_status.h"
@@ -50,7 +51,7 @@ struct hs_lcm_world {
     /* handshake / end */
     bool ready[ADSE_MAX_AGENTS], done[ADSE_MAX_AGENTS], mismatch[ADSE_MAX_AGENTS];
     uint64_t their_digest[ADSE_MAX_AGENTS];
-    int64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
+    uint64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
     /* the tick in flight */
     int64_t tick, t_us;
     bool have[ADSE_MAX_AGENTS];
@@ -60,7 +61,7 @@ struct hs_lcm_world {
     int refused[ADSE_MAX_AGENTS];        /* last negative status for this tick, 0: none */
     const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
     /* counts */
-    unsigned long long rej[HS_NODE_N_REJECT];
+    uint64_t rej[HS_NODE_N_REJECT];
     unsigned long long n_dup_replies, n_resent, n_log_events;
     bool log_failed;
     uint64_t own[OWN_RING];
@@ -88,25 +89,6 @@ static int64_t utime_now(void)
     return (int64_t)tv.tv_sec * 1000000 + tv.tv_usec;
 }
 
-/* "PREFIX<i>" -> i, -1 if not one of ours */
-static int chan_index(const char *ch, const char *prefix, int n)
-{
-    const size_t lp = strlen(prefix);
-    char *end;
-    long v;
-    if (strncmp(ch, prefix, lp) != 0 || ch[lp] < '0' || ch[lp] > '9') return -1;
-    v = strtol(ch + lp, &end, 10);
-    return (*end == '\0' && v >= 0 && v < n) ? (int)v : -1;
-}
-
-static uint64_t fnv1a(const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    uint64_t h = 0xCBF29CE484222325ull;
-    size_t k;
-    for (k = 0; k < n; ++k) { h ^= b[k]; h *= 0x100000001B3ull; }
-    return h;
-}
 
 static void log_event(hs_lcm_world_t *t, const char *channel, const void *data, uint32_t len, int64_t utime)
 {
@@ -130,7 +112,7 @@ static void log_event(hs_lcm_world_t *t, const char *channel, const void *data, 
 static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hs_lcm_world_t *t = user;
-    const uint64_t f = fnv1a(rb->data, rb->data_size);
+    const uint64_t f = hs_fnv1a(HS_FNV1A_START, rb->data, rb->data_size);
     unsigned k;
     if (t->log == NULL || t->log_failed) return;
     for (k = 0; k < OWN_RING; ++k) {
@@ -143,7 +125,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hs_lcm_world_t *t = user;
     adse_agent_status s;
-    const int i = chan_index(channel, "ADSE_STATUS_", t->n);
+    const int i = hs_chan_index(channel, "ADSE_STATUS_", t->n);
     int r = hs_lcm_check(rb->data, rb->data_size, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
     int k;
     if (i < 0) return; /* not a channel of this run's size: not ours to judge */
@@ -161,7 +143,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (s.state == ADSE_AGENT_STATUS_READY) t->ready[i] = true;
     if (s.state == ADSE_AGENT_STATUS_DONE) {
         t->done[i] = true;
-        for (k = 0; k < HS_NODE_N_REJECT; ++k) t->agent_rej[i][k] = s.rejected[k];
+        for (k = 0; k < HS_NODE_N_REJECT; ++k) t->agent_rej[i][k] = (uint64_t)s.rejected[k];
     }
 }
 
@@ -171,7 +153,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     adse_tick_output *const Lp = &t->out_pkt;
     adse_agent_output_t out;
     const char *why = "";
-    const int i = chan_index(channel, "ADSE_OUT_", t->n);
+    const int i = hs_chan_index(channel, "ADSE_OUT_", t->n);
     int r = hs_lcm_check(rb->data, rb->data_size, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
     if (i < 0) return;
     if (r == 0 && adse_tick_output_decode(rb->data, 0, (int)rb->data_size, Lp) != (int)rb->data_size) r = HS_REJ_SIZE;
@@ -215,7 +197,7 @@ static int publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
 {
     if (len <= 0) return -1;
     if (t->log != NULL && !t->log_failed) {
-        t->own[t->n_own++ % OWN_RING] = fnv1a(buf, (size_t)len);
+        t->own[t->n_own++ % OWN_RING] = hs_fnv1a(HS_FNV1A_START, buf, (size_t)len);
         log_event(t, ch, buf, (uint32_t)len, utime_now());
     }
     return lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
@@ -518,15 +500,6 @@ static void kill_children(hs_lcm_world_t *t, double grace_s)
     for (i = 0; i < t->n; ++i) if (t->pid[i] > 0) { (void)waitpid(t->pid[i], &t->child_status[i], 0); t->pid[i] = 0; }
 }
 
-static void print_counts(FILE *f, const char *who, const unsigned long long *c)
-{
-    int k;
-    unsigned long long tot = 0;
-    for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += c[k];
-    fprintf(f, "lcm: %s rejected %llu packet(s)", who, tot);
-    for (k = 0; k < HS_NODE_N_REJECT; ++k) if (c[k] != 0) fprintf(f, " %s=%llu", hs_reject_name(k), c[k]);
-    fprintf(f, "\n");
-}
 
 int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size_t errlen)
 {
@@ -566,16 +539,14 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
         }
         kill_children(t, ok ? 1.0 : 0.5);
         if (report != NULL) {
-            unsigned long long c[HS_NODE_N_REJECT];
-            int k;
-            print_counts(report, "world", t->rej);
-            fprintf(report, "lcm: world: %llu duplicate replies, %llu inputs sent again, %llu events logged\n",
+            (void)hs_print_rejects(report, "lcm: world", t->rej);
+            fprintf(report, "\nlcm: world: %llu duplicate replies, %llu inputs sent again, %llu events logged\n",
                     t->n_dup_replies, t->n_resent, t->n_log_events);
             for (i = 0; i < t->n && ok; ++i) {
                 char who[32];
-                for (k = 0; k < HS_NODE_N_REJECT; ++k) c[k] = (unsigned long long)t->agent_rej[i][k];
-                snprintf(who, sizeof who, "agent %d", i);
-                print_counts(report, who, c);
+                snprintf(who, sizeof who, "lcm: agent %d", i);
+                (void)hs_print_rejects(report, who, t->agent_rej[i]);
+                fprintf(report, "\n");
             }
         }
     }

@@ -25,6 +25,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "agents.h"
 #include "node.h"
 #include "adse_agent_status.h"
 #include "adse_sim_ctrl.h"
@@ -63,18 +64,9 @@ typedef struct {
     int n_mine;
 } hostile_t;
 
-static uint64_t fnv(const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    uint64_t h = 0xCBF29CE484222325ull;
-    size_t k;
-    for (k = 0; k < n; ++k) { h ^= b[k]; h *= 0x100000001B3ull; }
-    return h;
-}
-
 static bool is_mine(const hostile_t *h, const void *data, size_t n)
 {
-    const uint64_t f = fnv(data, n);
+    const uint64_t f = hs_fnv1a(HS_FNV1A_START, data, n);
     int k;
     for (k = 0; k < MINE; ++k) if (h->mine[k] == f) return true;
     return false;
@@ -83,7 +75,7 @@ static bool is_mine(const hostile_t *h, const void *data, size_t n)
 static void pub(hostile_t *h, const char *ch, const void *data, int len, int kind)
 {
     if (len <= 0) return;
-    h->mine[h->n_mine++ % MINE] = fnv(data, (size_t)len);
+    h->mine[h->n_mine++ % MINE] = hs_fnv1a(HS_FNV1A_START, data, (size_t)len);
     if (lcm_publish(h->lcm, ch, data, (unsigned)len) == 0) h->sent[kind]++;
 }
 

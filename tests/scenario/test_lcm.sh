@@ -33,8 +33,10 @@ same_summary() {
     grep -vE '"(wall_s|rtf)"' "$1" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$2" > "$T/sb"
     same "$T/sa" "$T/sb" "$3"
 }
-no_agents_left() { # no_agents_left URL WHAT
-    if pgrep -f -- "--lcm-url $1" > /dev/null; then ko "$2: processes left running: $(pgrep -af -- "--lcm-url $1")"; else ok "$2: no agent left running"; fi
+no_agents_left() { # no_agents_left URL WHAT: no process has URL among its arguments (read from /proc)
+    printf '%s\n' "$1" > "$T/pat"   # a pattern file: the grep below does not carry the URL itself
+    left=$(grep -alFf "$T/pat" /proc/[0-9]*/cmdline 2>/dev/null | sed 's|/proc/\([0-9]*\)/cmdline|\1|' | tr '\n' ' ')
+    if [ -n "$left" ]; then ko "$2: processes left running: $left"; else ok "$2: no agent left running"; fi
 }
 # expect CODE 'substring of stderr' CMD ARGS...
 expect() {
@@ -47,11 +49,11 @@ expect() {
 # ---------------------------------------------------------------- byte-identical, 6 agent processes
 "$HS" run --scenario paper-1 --out "$T/ref" > /dev/null || ko "in-process paper-1"
 nu
-/usr/bin/time -f %e -o "$T/t_lcm" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --out "$T/lcm" > "$T/lcm.out" 2> "$T/lcm.err" \
+"$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --out "$T/lcm" > "$T/lcm.out" 2> "$T/lcm.err" \
     || { ko "paper-1 --transport lcm"; cat "$T/lcm.err"; }
 same "$T/ref/timeseries.csv" "$T/lcm/timeseries.csv" "paper-1 (20 s): --transport lcm timeseries.csv byte-identical to in-process"
 same_summary "$T/ref/summary.json" "$T/lcm/summary.json" "paper-1: summary.json identical but for wall_s/rtf"
-echo "     (wall: $(cat "$T/t_lcm") s for 20 s simulated over LCM)"
+grep -h wall_s "$T/lcm/summary.json" | sed "s/^/     (over LCM) /"
 grep -q "^lcm: world rejected 0 packet" "$T/lcm.err" && ok "clean run: the world rejected nothing" || ko "clean run rejections: $(grep '^lcm:' "$T/lcm.err")"
 no_agents_left "$U" "paper-1 over LCM"
 
