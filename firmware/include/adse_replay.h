@@ -16,9 +16,9 @@
  * size differ from these (ADSE_REPLAY_E_FORMAT); a trailing partial record is
  * an error too. A new field = a new version.
  *
- * Input header (ADSE_REPLAY_IN_HDR_SIZE = 320 bytes):
- *   0   u32 magic 0x49524441 ("ADRI")        4  u16 version (1)
- *   6   u16 header size (320)                8  u32 record size
+ * Input header (ADSE_REPLAY_IN_HDR_SIZE = 400 bytes):
+ *   0   u32 magic 0x49524441 ("ADRI")        4  u16 version (2)
+ *   6   u16 header size (400)                8  u32 record size
  *   12  u32 LCM wire size (292)              16 u64 LCM fingerprint of adse.agent_msg
  *   24  params (adse_params_t, field by field, in declaration order):
  *       24 u8 n_agents, 25 u8 motion, 26 u8 predict_bearings, 27 u8 0,
@@ -28,12 +28,15 @@
  *       96 sfm.alpha, 100 sfm.h, 104 sfm.chi_min, 108 sfm.chi_max, 112 sfm.lambda_floor,
  *       116 active.k_nu, 120 active.nu_star, 124 active.k_lambda,
  *       128 cons.gamma, 132 cons.k_p, 136 cons.k_i, 140 random_turn,
- *       144 k_F, 148 k_w, 152 gamma, 156 k_lambda_w, 160 E_lo, 164 E_hi
+ *       144 k_F, 148 nullspace.k_w, 152 nullspace.gamma, 156 nullspace.k_lambda,
+ *       160 E_lo, 164 E_hi
  *   168 agent config (adse_agent_config_t):
  *       168 u8 id, 169 u8 n_nbrs, 170 u16 0, 172 u64 seed,
  *       180 f32 pose0 x y z psi, 196 f32 u0_b x y z,
  *       208 6 x { u8 id, u8 flags, u16 0, f32 beta_des x y z } (16 bytes each)
- *   304 16 bytes 0 (reserved)
+ *   304 f32 nullspace.w_max
+ *   308 6 x f32 beta_des_in x y z (12 bytes each, neighbour slot order)
+ *   380 20 bytes 0 (reserved)
  *
  * Input record (one per tick, ADSE_REPLAY_IN_REC_SIZE bytes):
  *   0   u32 sync 0x4B434954 ("TICK")         4  u32 tick index (0, 1, ...)
@@ -69,7 +72,7 @@
 #include "adse/agent.h"
 #include "adse_hal.h"
 
-#define ADSE_REPLAY_VERSION 1u
+#define ADSE_REPLAY_VERSION 2u
 #define ADSE_REPLAY_IN_MAGIC 0x49524441u  /* "ADRI" as a little-endian u32 */
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */
@@ -77,7 +80,7 @@
 #define ADSE_REPLAY_MAX_RX 8              /* received frames per tick that a record can hold */
 #define ADSE_REPLAY_RX_CAP 300            /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE) */
 
-#define ADSE_REPLAY_IN_HDR_SIZE 320
+#define ADSE_REPLAY_IN_HDR_SIZE 400
 #define ADSE_REPLAY_IN_REC_SIZE (176 + ADSE_REPLAY_MAX_RX * (4 + ADSE_REPLAY_RX_CAP))
 #define ADSE_REPLAY_OUT_HDR_SIZE 16
 #define ADSE_REPLAY_OUT_REC_SIZE 128

@@ -132,9 +132,9 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
     put_r(buf, 136, prm->cons.k_i);
     put_r(buf, 140, prm->random_turn);
     put_r(buf, 144, prm->k_F);
-    put_r(buf, 148, prm->k_w);
-    put_r(buf, 152, prm->gamma);
-    put_r(buf, 156, prm->k_lambda_w);
+    put_r(buf, 148, prm->nullspace.k_w);
+    put_r(buf, 152, prm->nullspace.gamma);
+    put_r(buf, 156, prm->nullspace.k_lambda);
     put_r(buf, 160, prm->E_lo);
     put_r(buf, 164, prm->E_hi);
     put_u8(buf, 168, cfg->id);
@@ -148,7 +148,9 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
         put_u8(buf, o, cfg->nbr[k].id);
         put_u8(buf, o + 1, cfg->nbr[k].flags);
         put_v3(buf, o + 4, cfg->nbr[k].beta_des);
+        put_v3(buf, 308u + 12u * (size_t)k, cfg->nbr[k].beta_des_in);
     }
+    put_r(buf, 304, prm->nullspace.w_max);
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
@@ -192,9 +194,9 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
     prm->cons.k_i = get_r(buf, 136);
     prm->random_turn = get_r(buf, 140);
     prm->k_F = get_r(buf, 144);
-    prm->k_w = get_r(buf, 148);
-    prm->gamma = get_r(buf, 152);
-    prm->k_lambda_w = get_r(buf, 156);
+    prm->nullspace.k_w = get_r(buf, 148);
+    prm->nullspace.gamma = get_r(buf, 152);
+    prm->nullspace.k_lambda = get_r(buf, 156);
     prm->E_lo = get_r(buf, 160);
     prm->E_hi = get_r(buf, 164);
     cfg->id = get_u8(buf, 168);
@@ -208,7 +210,9 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
         cfg->nbr[k].id = get_u8(buf, o);
         cfg->nbr[k].flags = get_u8(buf, o + 1);
         cfg->nbr[k].beta_des = get_v3(buf, o + 4);
+        cfg->nbr[k].beta_des_in = get_v3(buf, 308u + 12u * (size_t)k);
     }
+    prm->nullspace.w_max = get_r(buf, 304);
     return ADSE_REPLAY_OK;
 }
 

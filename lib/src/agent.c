@@ -20,6 +20,13 @@
 
 static bool t_ok(int64_t t_us) { return t_us >= 0 && t_us <= T_MAX_US; }
 
+static bool formation_mode(adse_motion_t m)
+{
+    return m == ADSE_MOTION_FORMATION || m == ADSE_MOTION_FORMATION_ACTIVE;
+}
+
+static adse_status_t check_bearing(adse_vec3_t b, const adse_params_t *prm);
+
 /* ------------------------------------------------------------------ params */
 
 void adse_params_default(adse_params_t *prm)
@@ -69,9 +76,12 @@ void adse_params_default(adse_params_t *prm)
     prm->random_turn = ADSE_R(1.0);
     /* (13)-(16) (Sect. V) */
     prm->k_F = ADSE_R(1.0);
-    prm->k_w = ADSE_R(1.0);
-    prm->gamma = ADSE_R(0.05);
-    prm->k_lambda_w = ADSE_R(2.0);
+    prm->nullspace.k_w = ADSE_R(1.0);
+    prm->nullspace.gamma = ADSE_R(0.05);
+    prm->nullspace.k_lambda = ADSE_R(2.0);
+    /* a yaw-rate bound well inside what the vehicles track (not in the paper;
+     * (15)'s damping keeps |w_lambda| far below it in the paper's runs) */
+    prm->nullspace.w_max = ADSE_R(2.0);
     prm->E_lo = ADSE_R(1e-4);
     prm->E_hi = ADSE_R(1e-3);
 }
@@ -82,8 +92,9 @@ adse_status_t adse_params_check(const adse_params_t *prm)
 {
     ADSE_ASSERT(prm != NULL);
     if (prm->n_agents < 2 || prm->n_agents > ADSE_MAX_AGENTS) return ADSE_E_PARAM;
-    if (prm->motion != ADSE_MOTION_HOLD && prm->motion != ADSE_MOTION_ACTIVE && prm->motion != ADSE_MOTION_RANDOM) {
-        return ADSE_E_PARAM; /* formation modes are not available in this build */
+    if (prm->motion != ADSE_MOTION_HOLD && prm->motion != ADSE_MOTION_ACTIVE && prm->motion != ADSE_MOTION_RANDOM &&
+        prm->motion != ADSE_MOTION_FORMATION && prm->motion != ADSE_MOTION_FORMATION_ACTIVE) {
+        return ADSE_E_PARAM;
     }
     if (prm->tick_us <= 0 || prm->max_dt_us < prm->tick_us || prm->max_msg_age_us <= 0) return ADSE_E_PARAM;
     if (!pos_finite(prm->bearing_norm_tol) || prm->bearing_norm_tol >= ADSE_R(0.5)) return ADSE_E_PARAM;
@@ -106,9 +117,9 @@ adse_status_t adse_params_check(const adse_params_t *prm)
         return ADSE_E_PARAM;
     }
     if (!isfinite(prm->random_turn) || prm->random_turn < ADSE_R(0.0)) return ADSE_E_PARAM;
-    if (!pos_finite(prm->k_F) || !pos_finite(prm->k_w) || !pos_finite(prm->gamma) || !pos_finite(prm->k_lambda_w)) {
-        return ADSE_E_PARAM;
-    }
+    if (!pos_finite(prm->k_F) || adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_E_PARAM;
+    /* explicit Euler of (15) at the longest accepted tick */
+    if (!(prm->nullspace.k_w * (adse_real_t)prm->max_dt_us * ADSE_R(1e-6) < ADSE_R(2.0))) return ADSE_E_PARAM;
     if (!isfinite(prm->E_lo) || prm->E_lo < ADSE_R(0.0) || !isfinite(prm->E_hi) || !(prm->E_hi > prm->E_lo)) {
         return ADSE_E_PARAM;
     }
@@ -181,7 +192,12 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
         const adse_nbr_config_t *n = &cfg->nbr[k];
         if (n->id >= prm->n_agents || n->id == cfg->id || (seen & (1u << n->id)) != 0u) return ADSE_E_PARAM;
         if ((n->flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == 0u || (n->flags & ~3u) != 0u) return ADSE_E_PARAM;
-        if (!adse_v3_isfinite(n->beta_des)) return ADSE_E_PARAM;
+        if (!adse_v3_isfinite(n->beta_des) || !adse_v3_isfinite(n->beta_des_in)) return ADSE_E_PARAM;
+        if (formation_mode(prm->motion)) {
+            /* the desired formation: a unit bearing for every edge we take part in */
+            if ((n->flags & ADSE_NBR_SENSES) != 0u && check_bearing(n->beta_des, prm) != ADSE_OK) return ADSE_E_PARAM;
+            if ((n->flags & ADSE_NBR_SENSED) != 0u && check_bearing(n->beta_des_in, prm) != ADSE_OK) return ADSE_E_PARAM;
+        }
         seen |= 1u << n->id;
     }
 
@@ -205,7 +221,8 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
         const adse_real_t speed = ADSE_SQRT(ADSE_R(2.0) * prm->active.nu_star);
         adse_vec3_t dir;
         if (!adse_v3_normalize(&dir, cfg->u0_b, ADSE_R(1e-6))) dir = rng_unit(&self->rng);
-        self->u_cmd_b = prm->motion == ADSE_MOTION_HOLD ? adse_v3_zero() : adse_v3_scale(dir, speed);
+        const bool moves = prm->motion == ADSE_MOTION_ACTIVE || prm->motion == ADSE_MOTION_RANDOM;
+        self->u_cmd_b = moves ? adse_v3_scale(dir, speed) : adse_v3_zero();
     }
     self->last_frame_t_us = INT64_MIN;
     self->magic = AGENT_MAGIC;
@@ -330,6 +347,20 @@ static adse_real_t chi_of(const adse_nbr_state_t *n, const nbr_view_t *v, adse_p
     return ADSE_R(1.0) / (d > prm->loc.d_min ? d : prm->loc.d_min);
 }
 
+/* One consensus channel: our input, the neighbours' fresh states. The first
+ * tick starts the estimate at our own input ([31] is robust to any start). */
+static void cons_channel_step(adse_agent_t *self, const adse_params_t *prm, int c, adse_real_t input, int64_t now_us,
+                              adse_consensus_t *cons_nbr, adse_real_t dt_s)
+{
+    int k, n_cons = 0;
+    if (!self->started) adse_consensus_init(&self->cons[c], input);
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
+        const adse_nbr_state_t *n = &self->nbr[k];
+        if (n->have_msg && now_us - n->msg.t_us <= prm->max_msg_age_us) cons_nbr[n_cons++] = n->msg.cons[c];
+    }
+    adse_consensus_step(&self->cons[c], &prm->cons, input, cons_nbr, n_cons, dt_s);
+}
+
 adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
                               adse_agent_output_t *out)
 {
@@ -338,7 +369,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_vec3_t u_i, grad = adse_v3_zero();
     adse_real_t w_i;
     int64_t dt_us;
-    int k, c, n_out = 0, n_in = 0, n_dist = 0, n_cons = 0;
+    int k, c, n_out = 0, n_in = 0, n_dist = 0;
     nbr_view_t v_buf;
     const nbr_view_t *v = &v_buf;
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
@@ -348,6 +379,9 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_real_t cons_in[ADSE_CONS_CHANNELS];
     adse_loc_rate_t loc_rate;
     adse_pose_t pose_now;
+    const bool formation = formation_mode(prm->motion);
+    adse_vec3_t u_F = adse_v3_zero(), r_i = adse_v3_zero();
+    adse_real_t w_F = ADSE_R(0.0);
 
     ADSE_ASSERT(self != NULL && prm != NULL && in != NULL && out != NULL);
     st = validate(self, prm, in);
@@ -449,8 +483,19 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
                                        adse_v3_scale(adse_v3_project(n->beta, u_ij[k]), chi));
         }
 
-        /* this neighbour's terms of (6) */
+        /* this neighbour's terms of (6) and of the formation law */
         if (!v->fresh) continue;
+        if (formation) {
+            /* distances from our own estimate (Sect. IV-B) */
+            const adse_real_t d_hat = adse_v3_norm(adse_v3_sub(v->pose.p, self->pose.p));
+            const adse_real_t chi_F = ADSE_R(1.0) / (d_hat > prm->loc.d_min ? d_hat : prm->loc.d_min);
+            if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
+                adse_formation_add_out(&u_F, &w_F, n->beta, n->cfg.beta_des, chi_F, prm->k_F);
+            }
+            if ((n->cfg.flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
+                adse_formation_add_in(&u_F, v->beta_back, n->cfg.beta_des_in, chi_F, psi_ij, prm->k_F);
+            }
+        }
         if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
             loc_out[n_out].nbr = v->pose;
             loc_out[n_out].beta_meas = n->beta;
@@ -468,23 +513,18 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         }
     }
 
-    /* ---- dynamic average consensus [31] on the global quantities ---- */
+    /* ---- dynamic average consensus [31] on the global quantities (Fig. 1) ----
+     * First the channels whose inputs are known now (lambda^p, barycenter, E);
+     * then, from their estimates, this agent's share of (14) and its channel. */
     cons_in[ADSE_CONS_LAMBDA_POW] = lambda_pow_sum;
     cons_in[ADSE_CONS_BARY_X] = self->pose.p.x;
     cons_in[ADSE_CONS_BARY_Y] = self->pose.p.y;
     cons_in[ADSE_CONS_BARY_Z] = self->pose.p.z;
     cons_in[ADSE_CONS_GRAD_W] = ADSE_R(0.0);
     cons_in[ADSE_CONS_ENERGY] = energy_sum;
-    if (!self->started) {
-        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) adse_consensus_init(&self->cons[c], cons_in[c]);
-    }
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
-        n_cons = 0;
-        for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-            const adse_nbr_state_t *n = &self->nbr[k];
-            if (n->have_msg && in->t_us - n->msg.t_us <= prm->max_msg_age_us) cons_nbr[n_cons++] = n->msg.cons[c];
-        }
-        adse_consensus_step(&self->cons[c], &prm->cons, cons_in[c], cons_nbr, n_cons, dt_s);
+        if (c == ADSE_CONS_GRAD_W) continue;
+        cons_channel_step(self, prm, c, cons_in[c], in->t_us, cons_nbr, dt_s);
     }
     /* N times the average of the owners' sums is sum_edges lambda^p. The average
      * is at least our own share, which keeps a transient undershoot of the
@@ -495,6 +535,26 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         if (!(avg > own)) avg = own;
         lambda_bar = adse_observ_lambda_bar(avg * (adse_real_t)prm->n_agents, prm->p);
     }
+    /* (d lambda-bar / d u_i)^T over all our reciprocal edges, our frame: for (12), (14) */
+    if (prm->motion == ADSE_MOTION_ACTIVE || prm->motion == ADSE_MOTION_FORMATION_ACTIVE) {
+        for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
+            const adse_nbr_state_t *n = &self->nbr[k];
+            bool capped = false;
+            if (!n->reciprocal || !n->psi_valid) continue;
+            grad = adse_v3_add(grad, adse_observ_grad_edge(n->beta, u_ij[k], lambda_bar, prm->p, prm->lambda_floor,
+                                                           &capped));
+            if (capped) self->counters.n_grad_capped++;
+        }
+    }
+    if (prm->motion == ADSE_MOTION_FORMATION_ACTIVE) {
+        /* (13)-(14): our share of d lambda-bar / d w_lambda along the rotation
+         * about the estimated barycenter (all in the shared estimate frame) */
+        const adse_vec3_t p_bar = adse_v3(self->cons[ADSE_CONS_BARY_X].x, self->cons[ADSE_CONS_BARY_Y].x,
+                                          self->cons[ADSE_CONS_BARY_Z].x);
+        r_i = adse_nullspace_dir(self->pose.psi, self->pose.p, p_bar);
+        cons_in[ADSE_CONS_GRAD_W] = adse_v3_dot(grad, r_i);
+    }
+    cons_channel_step(self, prm, ADSE_CONS_GRAD_W, cons_in[ADSE_CONS_GRAD_W], in->t_us, cons_nbr, dt_s);
 
     /* ---- localization filter (6) ---- */
     /* The pose published for this tick is the estimate at in->t_us, with the rate
@@ -511,17 +571,9 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     }
 
     /* ---- motion ---- */
+    self->w_cmd = ADSE_R(0.0);
     switch (prm->motion) {
     case ADSE_MOTION_ACTIVE:
-        /* (12): gradient of lambda-bar over all our reciprocal edges, our frame */
-        for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-            const adse_nbr_state_t *n = &self->nbr[k];
-            bool capped = false;
-            if (!n->reciprocal || !n->psi_valid) continue;
-            grad = adse_v3_add(grad, adse_observ_grad_edge(n->beta, u_ij[k], lambda_bar, prm->p, prm->lambda_floor,
-                                                           &capped));
-            if (capped) self->counters.n_grad_capped++;
-        }
         st = adse_active_step(&self->u_cmd_b, self->u_cmd_b, grad, &prm->active, dt_s);
         if (st != ADSE_OK) { self->counters.n_speed_degenerate++; result = st; }
         break;
@@ -533,14 +585,30 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         if (adse_v3_normalize(&d, d, ADSE_R(1e-6))) self->u_cmd_b = adse_v3_scale(d, speed);
         break;
     }
-    case ADSE_MOTION_HOLD:
+    case ADSE_MOTION_FORMATION_ACTIVE: {
+        /* (16) on the estimated E (a sum of non-negative shares: at least ours),
+         * (15) on the estimated sum (14), then (13) */
+        const adse_real_t n_ag = (adse_real_t)prm->n_agents;
+        adse_real_t e_avg = self->cons[ADSE_CONS_ENERGY].x;
+        bool clamped = false;
+        if (!(e_avg > energy_sum / n_ag)) e_avg = energy_sum / n_ag;
+        self->k_E = adse_k_E(e_avg * n_ag, prm->E_lo, prm->E_hi);
+        self->w_lambda = adse_wlambda_step(self->w_lambda, self->cons[ADSE_CONS_GRAD_W].x * n_ag, lambda_bar,
+                                           self->k_E, &prm->nullspace, dt_s, &clamped);
+        if (clamped) { self->counters.n_wlambda_clamped++; result = ADSE_W_CLAMPED; }
+        self->u_cmd_b = adse_v3_axpy(u_F, self->w_lambda, r_i);
+        self->w_cmd = w_F + self->w_lambda;
+        break;
+    }
     case ADSE_MOTION_FORMATION:
-    case ADSE_MOTION_FORMATION_ACTIVE:
+        self->u_cmd_b = u_F;
+        self->w_cmd = w_F;
+        break;
+    case ADSE_MOTION_HOLD:
     default:
         self->u_cmd_b = adse_v3_zero();
         break;
     }
-    self->w_cmd = ADSE_R(0.0);
 
     /* ---- bookkeeping, outgoing message, telemetry ---- */
     self->t_prev_us = in->t_us;
@@ -583,7 +651,10 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
             m->cons[c] = self->cons[c];
             t->cons[c] = self->cons[c].x;
+            t->cons_in[c] = cons_in[c];
         }
+        t->u_F_b = u_F;
+        t->w_F = w_F;
         t->n_nbrs = self->cfg.n_nbrs;
         t->pose = pose_now;
         t->p_dot = self->p_dot;

@@ -33,14 +33,15 @@
 #include "adse/observ.h"
 #include "adse/consensus.h"
 #include "adse/msg.h"
+#include "adse/formation.h"
 
 /* What the agent does with its velocity. */
 typedef enum {
     ADSE_MOTION_HOLD = 0,        /* command zero velocity (localize only) */
     ADSE_MOTION_ACTIVE = 1,      /* unconstrained active law (12), paper case 1 */
     ADSE_MOTION_RANDOM = 2,      /* random direction at constant |u| = sqrt(2 nu*), paper case 2 */
-    ADSE_MOTION_FORMATION = 3,   /* bearing formation control (not yet available: ADSE_E_PARAM) */
-    ADSE_MOTION_FORMATION_ACTIVE = 4 /* formation + null-space active law (not yet available: ADSE_E_PARAM) */
+    ADSE_MOTION_FORMATION = 3,   /* bearing formation control (u^F, w^F), paper case 3 */
+    ADSE_MOTION_FORMATION_ACTIVE = 4 /* formation + null-space active law (13)-(16), paper case 4 */
 } adse_motion_t;
 
 /* Consensus channels (indices into the message's cons[]). */
@@ -49,7 +50,7 @@ enum {
     ADSE_CONS_BARY_X = 1,        /* barycenter of the estimates (formation) */
     ADSE_CONS_BARY_Y = 2,
     ADSE_CONS_BARY_Z = 3,
-    ADSE_CONS_GRAD_W = 4,        /* average of (delta lambda-bar)_i of (14) */
+    ADSE_CONS_GRAD_W = 4,        /* average of (delta lambda-bar)_i of (14) (0 unless FORMATION_ACTIVE) */
     ADSE_CONS_ENERGY = 5         /* average of sum_{owned edges} E_ij */
 };
 
@@ -73,10 +74,8 @@ typedef struct {
     adse_consensus_params_t cons;     /* [31] */
     adse_real_t random_turn;          /* direction diffusion of the random motion [rad/sqrt(s)] */
     /* bearing-constrained active perception (13)-(16) (formation modes) */
-    adse_real_t k_F;                  /* formation gain */
-    adse_real_t k_w;                  /* damping of (15) (paper: 1) [1/s] */
-    adse_real_t gamma;                /* (15) (paper: 0.05) */
-    adse_real_t k_lambda_w;           /* k'_lambda of (15) (paper: 2) */
+    adse_real_t k_F;                  /* gain of the formation gradient law [m/s] (not in the paper) */
+    adse_nullspace_params_t nullspace;/* (15): k_w = 1, gamma = 0.05, k'_lambda = 2 (Sect. V), w_max */
     adse_real_t E_lo, E_hi;           /* thresholds of k_E (16) (paper: 1e-4, 1e-3) */
 } adse_params_t;
 
@@ -92,7 +91,8 @@ adse_status_t adse_params_check(const adse_params_t *prm);
 typedef struct {
     uint8_t id;
     uint8_t flags;                    /* ADSE_NBR_* (at least one) */
-    adse_vec3_t beta_des;             /* desired bearing (formation modes, SENSES edges) */
+    adse_vec3_t beta_des;             /* desired beta^d_ij, own yaw frame (formation modes, SENSES edges) */
+    adse_vec3_t beta_des_in;          /* desired beta^d_ji, the neighbour's frame (formation modes, SENSED edges) */
 } adse_nbr_config_t;
 
 /* One agent's configuration. */
@@ -146,6 +146,7 @@ typedef struct {
     uint64_t n_loc_substep_limited;
     uint64_t n_loc_degenerate;
     uint64_t n_speed_degenerate;
+    uint64_t n_wlambda_clamped;
 } adse_agent_counters_t;
 
 typedef struct {
@@ -155,8 +156,11 @@ typedef struct {
     adse_real_t lambda_bar;           /* consensus estimate of lambda-bar */
     adse_real_t energy;               /* consensus estimate of E (sum over edges) */
     adse_real_t cons[ADSE_CONS_CHANNELS]; /* consensus estimates (network averages) */
-    adse_real_t k_E;
-    adse_real_t w_lambda;
+    adse_real_t cons_in[ADSE_CONS_CHANNELS]; /* this agent's inputs to them (their mean is the true value) */
+    adse_vec3_t u_F_b;                /* formation term u^F (formation modes) */
+    adse_real_t w_F;                  /* formation term w^F */
+    adse_real_t k_E;                  /* (16) (FORMATION_ACTIVE) */
+    adse_real_t w_lambda;             /* this agent's copy of (15) */
     uint8_t n_nbrs;
     adse_nbr_telemetry_t nbr[ADSE_MAX_NEIGHBORS];
 } adse_agent_telemetry_t;
