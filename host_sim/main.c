@@ -106,7 +106,17 @@ static int write_summary(const char *path, const hs_scenario_t *sc, uint64_t see
     json_object_set_new(o, "lambda_bar_mean", num_or_null(r->lambda_bar_mean));
     json_object_set_new(o, "lambda_min_mean", num_or_null(r->lambda_min_mean));
     json_object_set_new(o, "e_L_final", num_or_null(r->e_L_final));
-    json_object_set_new(o, "e_F_final", json_null());
+    json_object_set_new(o, "e_F_final", num_or_null(r->e_F_final));
+    json_object_set_new(o, "k_E_final_max", json_real(r->k_E_final_max));
+    json_object_set_new(o, "w_lambda_final_max", json_real(r->w_lambda_final_max));
+    {
+        json_t *ce = json_object();
+        json_object_set_new(ce, "lambda_bar", num_or_null(r->cons_err_lambda_bar));
+        json_object_set_new(ce, "E", num_or_null(r->cons_err_E));
+        json_object_set_new(ce, "barycenter", num_or_null(r->cons_err_barycenter));
+        json_object_set_new(ce, "grad_w", num_or_null(r->cons_err_grad_w));
+        json_object_set_new(o, "consensus_err_final", ce);
+    }
     json_object_set_new(o, "lambda6B_min", num_or_null(r->lambda6B_min));
     json_object_set_new(o, "scale_err_final", num_or_null(r->scale_err_final));
     json_object_set_new(o, "wall_s", json_real(r->wall_s));

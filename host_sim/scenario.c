@@ -42,20 +42,48 @@ static const char BASE_JSON[] =
     "\"integrator\": {\"rtol\": 1e-6, \"atol\": 1e-8}"
     "}";
 
+/*
+ * The paper's Fig. 2b (desired bearing formation of Sect. V-B) is not given
+ * numerically either. Ours, for the same 16 edges: the initial shape with
+ * four agents moved by 0.3-0.42 m (0: +x +z, 1: +y -z, 3: +x, 4: -z, 5: +x +y;
+ * 2 stays), yaws as at the start; bearing rigid (lambda_6^B = 0.031, checked
+ * at load), e_F(0) = 0.70. A gentle primary task, as in the paper's case 3:
+ * the formation motion alone does not excite the SfM observers enough.
+ */
+static const char FORMATION_JSON[] =
+    "["
+    " {\"p\": [0.3, 0.0, 1.3],   \"psi_deg\": 0},"
+    " {\"p\": [2.0, 0.7, 1.0],   \"psi_deg\": 35},"
+    " {\"p\": [1.4, 2.2, 0.7],   \"psi_deg\": -60},"
+    " {\"p\": [-0.6, 1.8, 1.6],  \"psi_deg\": 100},"
+    " {\"p\": [-1.6, -0.6, 0.6], \"psi_deg\": 170},"
+    " {\"p\": [0.9, -1.7, 1.5],  \"psi_deg\": -130}"
+    "]";
+
 typedef struct {
     const char *name;
     const char *motion;
     const char *description;
+    double duration_s;          /* 0: the base's */
+    const char *params_json;    /* NULL: paper defaults */
 } builtin_t;
 
+/*
+ * paper-4 starts (15) at w_lambda(t0) = w_max = 0.6 rad/s (see adse/formation.h
+ * on why w_lambda = 0 is a poor start). The formation runs last 30 s: the
+ * gradient law's final approach has rate ~ k_F lambda_6^B = 0.12 1/s.
+ */
 static const builtin_t BUILTINS[] = {
-    { "paper-1", "active", "Sect. V-A case 1: unconstrained active scale estimation, law (12)" },
-    { "paper-2", "random", "Sect. V-A case 2: random motion at the same constant speed norm" },
-    { "hold", "hold", "static team: localization from the initial estimate, no motion (no scale)" },
+    { "paper-1", "active", "Sect. V-A case 1: unconstrained active scale estimation, law (12)", 0.0, NULL },
+    { "paper-2", "random", "Sect. V-A case 2: random motion at the same constant speed norm", 0.0, NULL },
+    { "paper-3", "formation", "Sect. V-B case 3: bearing formation control only", 30.0, NULL },
+    { "paper-4", "formation-active", "Sect. V-B case 4: formation control + null-space active perception (13)-(16)",
+      30.0, "{\"w_lambda0\": 0.6}" },
+    { "hold", "hold", "static team: localization from the initial estimate, no motion (no scale)", 0.0, NULL },
 };
 #define N_BUILTINS (sizeof BUILTINS / sizeof BUILTINS[0])
 
-static const char *const BUILTIN_NAMES[] = { "paper-1", "paper-2", "hold", NULL };
+static const char *const BUILTIN_NAMES[] = { "paper-1", "paper-2", "paper-3", "paper-4", "hold", NULL };
 
 const char *const *hs_scenario_builtin_names(void) { return BUILTIN_NAMES; }
 
@@ -280,7 +308,8 @@ static int parse_params(ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
     static const char *const keys[] = { "k_L", "k_d", "alpha", "h", "p", "k_nu", "nu_star", "k_lambda",
                                         "consensus_gamma", "consensus_k_p", "consensus_k_i", "predict_bearings",
-                                        "random_turn", "lambda_floor", "chi_min", "chi_max", NULL };
+                                        "random_turn", "lambda_floor", "chi_min", "chi_max", "k_F", "u_F_max", "k_w", "gamma",
+                                        "k_lambda_w", "w_lambda_max", "w_lambda0", "E_lo", "E_hi", NULL };
     json_t *o = json_object_get(root, "params");
     adse_params_t *p = &sc->params;
     double d;
@@ -304,16 +333,92 @@ static int parse_params(ctx_t *c, hs_scenario_t *sc, json_t *root)
     NUM("lambda_floor", 1e-12, 1.0, p->lambda_floor);
     NUM("chi_min", 1e-6, 100.0, p->sfm.chi_min);
     NUM("chi_max", 1e-6, 1e3, p->sfm.chi_max);
+    NUM("k_F", 1e-6, 1e3, p->k_F);
+    NUM("u_F_max", 1e-3, 100.0, p->u_F_max);
+    NUM("k_w", 1e-6, 1e3, p->nullspace.k_w);
+    NUM("gamma", 1e-9, 1e3, p->nullspace.gamma);
+    NUM("k_lambda_w", 1e-9, 1e3, p->nullspace.k_lambda);
+    NUM("w_lambda_max", 1e-6, 100.0, p->nullspace.w_max);
+    NUM("w_lambda0", -100.0, 100.0, p->nullspace.w0);
+    NUM("E_lo", 0.0, 1e3, p->E_lo);
+    NUM("E_hi", 1e-12, 1e3, p->E_hi);
 #undef NUM
+    if (!(p->E_hi > p->E_lo)) {
+        return fail(c, "params.E_hi", "value %g is not above E_lo = %g (k_E of (16) maps [E_lo, E_hi] to [0, 1])",
+                    (double)p->E_hi, (double)p->E_lo);
+    }
     if (get_bool(c, o, "predict_bearings", "params.predict_bearings", &p->predict_bearings)) return -1;
+    return 0;
+}
+
+/* The desired formation: one {"p": [x, y, z], "psi_deg": a} per agent. */
+static int parse_formation(ctx_t *c, hs_scenario_t *sc, json_t *root)
+{
+    static const char *const keys[] = { "p", "psi_deg", NULL };
+    json_t *arr = json_object_get(root, "formation");
+    const bool needed = sc->params.motion == ADSE_MOTION_FORMATION || sc->params.motion == ADSE_MOTION_FORMATION_ACTIVE;
+    size_t k;
+    if (arr == NULL) {
+        if (needed) return fail(c, "formation", "missing: motion \"formation\" and \"formation-active\" need the "
+                                "desired formation, an array of %d {\"p\", \"psi_deg\"} objects", sc->n_agents);
+        return 0;
+    }
+    if (!needed) {
+        return fail(c, "formation", "is given but unused: only motion \"formation\" and \"formation-active\" "
+                    "use a desired formation");
+    }
+    if (!json_is_array(arr) || json_array_size(arr) != (size_t)sc->n_agents) {
+        return fail(c, "formation", "is %s%s, expected an array of %d {\"p\", \"psi_deg\"} objects (one per agent)",
+                    type_name(arr), json_is_array(arr) ? " of the wrong length" : "", sc->n_agents);
+    }
+    for (k = 0; k < json_array_size(arr); ++k) {
+        json_t *a = json_array_get(arr, k);
+        hs_agent_init_t *ai = &sc->agent[k];
+        char f[64];
+        double d = 0.0;
+        snprintf(f, sizeof f, "formation[%zu]", k);
+        if (!json_is_object(a)) return fail(c, f, "is %s, expected an object", type_name(a));
+        if (check_keys(c, a, f, keys)) return -1;
+        snprintf(f, sizeof f, "formation[%zu].p", k);
+        if (get_vec3(c, a, "p", f, ai->p_des)) return -1;
+        snprintf(f, sizeof f, "formation[%zu].psi_deg", k);
+        if (get_num(c, a, "psi_deg", f, -360.0, 360.0, &d, true)) return -1;
+        ai->psi_des_rad = d * DEG;
+    }
+    sc->has_formation = true;
+    return 0;
+}
+
+/* Infinitesimal bearing rigidity of the scenario's graph at the initial or desired poses. */
+static int check_ibr(ctx_t *c, const hs_scenario_t *sc, bool desired, const char *field, const char *what)
+{
+    adse_vec3_t p[ADSE_MAX_AGENTS];
+    adse_real_t psi[ADSE_MAX_AGENTS];
+    const size_t work_len = ADSE_RIGIDITY_WORK_LEN(ADSE_MAX_AGENTS, HS_MAX_EDGES);
+    adse_real_t *work = malloc(work_len * sizeof *work);
+    adse_rigidity_info_t info;
+    adse_status_t st;
+    int k;
+    if (work == NULL) return fail(c, field, "out of memory for the rigidity check");
+    for (k = 0; k < sc->n_agents; ++k) {
+        const double *x = desired ? sc->agent[k].p_des : sc->agent[k].p_w;
+        p[k] = adse_v3((adse_real_t)x[0], (adse_real_t)x[1], (adse_real_t)x[2]);
+        psi[k] = (adse_real_t)(desired ? sc->agent[k].psi_des_rad : sc->agent[k].psi_rad);
+    }
+    st = adse_rigidity_analyze(&info, p, psi, sc->n_agents, sc->edge, sc->n_edges, ADSE_R(1e-5), work, work_len);
+    free(work);
+    if (st < 0 || !info.ibr) {
+        return fail(c, field, "%s is not infinitesimally bearing rigid with these edges (rank %d, expected %d)", what,
+                    info.rank, 4 * sc->n_agents - 5);
+    }
     return 0;
 }
 
 static int parse_root(ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
     static const char *const keys[] = { "name", "description", "motion", "duration_s", "seed", "tick_us", "frame_us",
-                                        "log_every", "agents", "edges", "sensors", "link", "integrator", "params",
-                                        NULL };
+                                        "log_every", "agents", "edges", "formation", "sensors", "link", "integrator",
+                                        "params", NULL };
     static const char *const sensor_keys[] = { "bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", NULL };
     static const char *const link_keys[] = { "latency_ticks", "loss", "duplicate", NULL };
     static const char *const integ_keys[] = { "rtol", "atol", NULL };
@@ -337,12 +442,15 @@ static int parse_root(ctx_t *c, hs_scenario_t *sc, json_t *root)
         snprintf(sc->description, sizeof sc->description, "%s", json_string_value(v));
     }
     v = json_object_get(root, "motion");
-    if (v == NULL || !json_is_string(v)) return fail(c, "motion", "expected one of \"active\", \"random\", \"hold\"");
+#define MOTIONS "\"active\", \"random\", \"formation\", \"formation-active\", \"hold\""
+    if (v == NULL || !json_is_string(v)) return fail(c, "motion", "expected one of " MOTIONS);
     if (strcmp(json_string_value(v), "active") == 0) sc->params.motion = ADSE_MOTION_ACTIVE;
     else if (strcmp(json_string_value(v), "random") == 0) sc->params.motion = ADSE_MOTION_RANDOM;
+    else if (strcmp(json_string_value(v), "formation") == 0) sc->params.motion = ADSE_MOTION_FORMATION;
+    else if (strcmp(json_string_value(v), "formation-active") == 0) sc->params.motion = ADSE_MOTION_FORMATION_ACTIVE;
     else if (strcmp(json_string_value(v), "hold") == 0) sc->params.motion = ADSE_MOTION_HOLD;
-    else return fail(c, "motion", "value \"%s\" is unknown, expected one of \"active\", \"random\", \"hold\"",
-                     json_string_value(v));
+    else return fail(c, "motion", "value \"%s\" is unknown, expected one of " MOTIONS, json_string_value(v));
+#undef MOTIONS
 
     sc->duration_s = 20.0;
     if (get_num(c, root, "duration_s", "duration_s", 0.002, 3600.0, &sc->duration_s, false)) return -1;
@@ -362,7 +470,7 @@ static int parse_root(ctx_t *c, hs_scenario_t *sc, json_t *root)
     ll = 5;
     if (get_int(c, root, "log_every", "log_every", 1, 100000, &ll, false)) return -1;
     sc->log_every = (int)ll;
-    if (parse_agents(c, sc, root) || parse_edges(c, sc, root)) return -1;
+    if (parse_agents(c, sc, root) || parse_edges(c, sc, root) || parse_formation(c, sc, root)) return -1;
 
     v = json_object_get(root, "sensors");
     if (v != NULL) {
@@ -405,28 +513,10 @@ static int parse_root(ctx_t *c, hs_scenario_t *sc, json_t *root)
         return fail(c, "params", "the combination is rejected by adse_params_check (e.g. consensus gains unstable "
                     "for tick_us = %lld, or chi_min >= chi_max)", (long long)sc->tick_us);
     }
-    /* A team that cannot be localized is a scenario error, not a result. */
-    {
-        adse_vec3_t p[ADSE_MAX_AGENTS];
-        adse_real_t psi[ADSE_MAX_AGENTS];
-        const size_t work_len = ADSE_RIGIDITY_WORK_LEN(ADSE_MAX_AGENTS, HS_MAX_EDGES);
-        adse_real_t *work = malloc(work_len * sizeof *work);
-        adse_rigidity_info_t info;
-        adse_status_t st;
-        int k;
-        if (work == NULL) return fail(c, "edges", "out of memory for the rigidity check");
-        for (k = 0; k < sc->n_agents; ++k) {
-            p[k] = adse_v3((adse_real_t)sc->agent[k].p_w[0], (adse_real_t)sc->agent[k].p_w[1],
-                           (adse_real_t)sc->agent[k].p_w[2]);
-            psi[k] = (adse_real_t)sc->agent[k].psi_rad;
-        }
-        st = adse_rigidity_analyze(&info, p, psi, sc->n_agents, sc->edge, sc->n_edges, ADSE_R(1e-5), work, work_len);
-        free(work);
-        if (st < 0 || !info.ibr) {
-            return fail(c, "edges", "the initial framework is not infinitesimally bearing rigid (rank %d, expected %d)",
-                        info.rank, 4 * sc->n_agents - 5);
-        }
-    }
+    /* A team that cannot be localized is a scenario error, not a result; so is
+     * a desired formation that does not define a shape. */
+    if (check_ibr(c, sc, false, "edges", "the initial framework")) return -1;
+    if (sc->has_formation && check_ibr(c, sc, true, "formation", "the desired formation")) return -1;
     return 0;
 }
 
@@ -471,6 +561,17 @@ static json_t *builtin_doc(const builtin_t *b)
     json_object_set_new(root, "name", json_string(b->name));
     json_object_set_new(root, "description", json_string(b->description));
     json_object_set_new(root, "motion", json_string(b->motion));
+    if (b->duration_s > 0.0) json_object_set_new(root, "duration_s", json_real(b->duration_s));
+    if (strncmp(b->motion, "formation", 9) == 0) {
+        json_t *f = json_loads(FORMATION_JSON, 0, &je);
+        if (f == NULL) { json_decref(root); return NULL; }
+        json_object_set_new(root, "formation", f);
+    }
+    if (b->params_json != NULL) {
+        json_t *f = json_loads(b->params_json, 0, &je);
+        if (f == NULL) { json_decref(root); return NULL; }
+        json_object_set_new(root, "params", f);
+    }
     return root;
 }
 
@@ -479,7 +580,7 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
     const builtin_t *b = find_builtin(name);
     json_error_t je;
     if (b == NULL) {
-        snprintf(err, errlen, "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, hold; "
+        snprintf(err, errlen, "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, paper-3, paper-4, hold; "
                  "see 'host_sim list', or pass a JSON file with --scenario-file)", name);
         return -1;
     }

@@ -22,6 +22,8 @@ typedef struct {
     double psi_rad;         /* true initial yaw */
     double p_hat0[3];       /* initial estimate, shared estimation frame */
     double psi_hat0_rad;
+    double p_des[3];        /* desired formation (formation motions): position [m] */
+    double psi_des_rad;     /* ... and yaw; only the bearings they define matter */
 } hs_agent_init_t;
 
 typedef struct {
@@ -37,6 +39,7 @@ typedef struct {
     hs_agent_init_t agent[ADSE_MAX_AGENTS];
     int n_edges;
     adse_edge_t edge[HS_MAX_EDGES];     /* directed sensing edges (i measures j) */
+    bool has_formation;                 /* agent[].p_des / psi_des_rad are set */
     double duration_s;
     uint64_t seed;
     int64_t tick_us;                    /* control/communication tick (2000) */

@@ -121,6 +121,7 @@ typedef struct {
     int n_recip;
     adse_edge_t recip[HS_MAX_EDGES];     /* i < j */
     int owner_slot[HS_MAX_EDGES];        /* slot of j in agent i's telemetry */
+    double beta_des[HS_MAX_EDGES][3];    /* desired bearing of each sensing edge, i's yaw frame */
     /* truth at the current tick */
     double p_w[ADSE_MAX_AGENTS][3], v_w[ADSE_MAX_AGENTS][3], R[ADSE_MAX_AGENTS][9], psi[ADSE_MAX_AGENTS];
     adse_real_t *rig_work;
@@ -139,6 +140,15 @@ static int build_agents(world_t *w, char *err, size_t errlen)
         flags[sc->edge[e].i][sc->edge[e].j] |= ADSE_NBR_SENSES;
         flags[sc->edge[e].j][sc->edge[e].i] |= ADSE_NBR_SENSED;
     }
+    for (e = 0; e < sc->n_edges && sc->has_formation; ++e) {
+        /* beta^d_ij = Rz(psi^d_i)^T (p^d_j - p^d_i) / |p^d_j - p^d_i| */
+        double d[3], n;
+        int k;
+        v3_sub(sc->agent[sc->edge[e].j].p_des, sc->agent[sc->edge[e].i].p_des, d);
+        rotz_t(sc->agent[sc->edge[e].i].psi_des_rad, d, w->beta_des[e]);
+        n = v3_norm(w->beta_des[e]);
+        for (k = 0; k < 3; ++k) w->beta_des[e][k] /= n;
+    }
     w->n_recip = 0;
     for (i = 0; i < w->n; ++i) {
         adse_agent_config_t cfg;
@@ -150,6 +160,10 @@ static int build_agents(world_t *w, char *err, size_t errlen)
             if (flags[i][j] == 0u) continue;
             cfg.nbr[cfg.n_nbrs].id = (uint8_t)j;
             cfg.nbr[cfg.n_nbrs].flags = flags[i][j];
+            for (e = 0; e < sc->n_edges && sc->has_formation; ++e) {
+                if (sc->edge[e].i == i && sc->edge[e].j == j) cfg.nbr[cfg.n_nbrs].beta_des = to_v3(w->beta_des[e]);
+                if (sc->edge[e].i == j && sc->edge[e].j == i) cfg.nbr[cfg.n_nbrs].beta_des_in = to_v3(w->beta_des[e]);
+            }
             cfg.n_nbrs++;
             w->comm[i] |= 1u << j;
             if (i < j && flags[i][j] == (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) {
@@ -339,7 +353,7 @@ static int send_all(world_t *w, int i, int64_t t_us, hs_result_t *res, char *err
 typedef struct {
     double chi[HS_MAX_EDGES], chi_hat[HS_MAX_EDGES], lambda[HS_MAX_EDGES];
     double lambda_bar, lambda_1;
-    double e_L, lambda6B, scale_err;
+    double e_L, lambda6B, scale_err, e_F;
 } metrics_t;
 
 static void metrics_fast(world_t *w, metrics_t *m)
@@ -374,7 +388,7 @@ static void metrics_fast(world_t *w, metrics_t *m)
 static void metrics_slow(world_t *w, metrics_t *m)
 {
     const hs_scenario_t *sc = w->sc;
-    double e2 = 0.0, serr = 0.0;
+    double e2 = 0.0, f2 = 0.0, serr = 0.0;
     int e, i, j, k;
     adse_vec3_t pv[ADSE_MAX_AGENTS];
     adse_real_t psv[ADSE_MAX_AGENTS];
@@ -394,9 +408,14 @@ static void metrics_slow(world_t *w, metrics_t *m)
         for (k = 0; k < 3; ++k) {
             const double x = bh[k] / nh - bt[k] / nt;
             e2 += x * x;
+            if (sc->has_formation) {
+                const double f = bt[k] / nt - w->beta_des[e][k];
+                f2 += f * f;
+            }
         }
     }
     m->e_L = sqrt(e2);
+    m->e_F = sc->has_formation ? sqrt(f2) : (double)NAN;
     for (i = 0; i < w->n; ++i) {
         for (j = i + 1; j < w->n; ++j) {
             const adse_pose_t *pa = &w->out[i].tel.pose, *pb = &w->out[j].tel.pose;
@@ -422,6 +441,44 @@ static void metrics_slow(world_t *w, metrics_t *m)
     }
 }
 
+/* True network values of the consensus channels: what every estimate tracks. */
+typedef struct {
+    double lambda_bar;        /* (sum of the agents' lambda^p shares)^(1/p) */
+    double E;                 /* sum of the E shares */
+    double bary[3];           /* mean of the estimated positions */
+    double grad_w;            /* the sum (14) */
+} cons_truth_t;
+
+static void cons_truth(const world_t *w, cons_truth_t *t)
+{
+    double s[ADSE_CONS_CHANNELS];
+    int i, c;
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s[c] = 0.0;
+    for (i = 0; i < w->n; ++i) {
+        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s[c] += (double)w->out[i].tel.cons_in[c];
+    }
+    t->lambda_bar = s[ADSE_CONS_LAMBDA_POW] > 0.0 ? pow(s[ADSE_CONS_LAMBDA_POW], 1.0 / (double)w->sc->params.p) : 0.0;
+    t->E = s[ADSE_CONS_ENERGY];
+    t->bary[0] = s[ADSE_CONS_BARY_X] / w->n;
+    t->bary[1] = s[ADSE_CONS_BARY_Y] / w->n;
+    t->bary[2] = s[ADSE_CONS_BARY_Z] / w->n;
+    t->grad_w = s[ADSE_CONS_GRAD_W];
+}
+
+/* Agent i's estimates in the units of cons_truth_t. */
+static void cons_est(const world_t *w, int i, cons_truth_t *t)
+{
+    const adse_agent_telemetry_t *tl = &w->out[i].tel;
+    t->lambda_bar = (double)tl->lambda_bar;
+    t->E = (double)tl->energy;
+    t->bary[0] = (double)tl->cons[ADSE_CONS_BARY_X];
+    t->bary[1] = (double)tl->cons[ADSE_CONS_BARY_Y];
+    t->bary[2] = (double)tl->cons[ADSE_CONS_BARY_Z];
+    t->grad_w = (double)tl->cons[ADSE_CONS_GRAD_W] * w->n;
+}
+
+static double rel_err(double est, double truth) { return fabs(est - truth) / fabs(truth); }
+
 static void csv_header(world_t *w, FILE *f)
 {
     int e, i;
@@ -430,22 +487,55 @@ static void csv_header(world_t *w, FILE *f)
         const int a = w->recip[e].i, b = w->recip[e].j;
         fprintf(f, ",chi_%d_%d,chihat_%d_%d,chitilde_%d_%d,lambda_%d_%d", a, b, a, b, a, b, a, b);
     }
-    fprintf(f, ",lambda_bar,lambda_1,lambda_bar_est_0,E_est_0,e_L,lambda6B,scale_err");
+    fprintf(f, ",lambda_bar,lambda_1,e_L,lambda6B,scale_err,e_F");
+    fprintf(f, ",lambda_bar_agents,E,bary_x,bary_y,bary_z,grad_w");
+    for (i = 0; i < w->n; ++i) {
+        fprintf(f, ",lambda_bar_est_%d,E_est_%d,bary_x_est_%d,bary_y_est_%d,bary_z_est_%d,grad_w_est_%d,k_E_%d,"
+                "w_lambda_%d", i, i, i, i, i, i, i, i);
+    }
     for (i = 0; i < w->n; ++i) fprintf(f, ",speed_%d", i);
     fprintf(f, "\n");
 }
 
 static void csv_row(world_t *w, FILE *f, int64_t t_us, const metrics_t *m)
 {
+    cons_truth_t tr, es;
     int e, i;
+    cons_truth(w, &tr);
     fprintf(f, "%.3f", (double)t_us * 1e-6);
     for (e = 0; e < w->n_recip; ++e) {
         fprintf(f, ",%.9g,%.9g,%.9g,%.9g", m->chi[e], m->chi_hat[e], m->chi_hat[e] - m->chi[e], m->lambda[e]);
     }
-    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", m->lambda_bar, m->lambda_1, (double)w->out[0].tel.lambda_bar,
-            (double)w->out[0].tel.energy, m->e_L, m->lambda6B, m->scale_err);
+    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", m->lambda_bar, m->lambda_1, m->e_L, m->lambda6B, m->scale_err, m->e_F);
+    fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", tr.lambda_bar, tr.E, tr.bary[0], tr.bary[1], tr.bary[2], tr.grad_w);
+    for (i = 0; i < w->n; ++i) {
+        cons_est(w, i, &es);
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", es.lambda_bar, es.E, es.bary[0], es.bary[1], es.bary[2],
+                es.grad_w, (double)w->out[i].tel.k_E, (double)w->out[i].tel.w_lambda);
+    }
     for (i = 0; i < w->n; ++i) fprintf(f, ",%.9g", (double)adse_v3_norm(w->in[i].u_b));
     fprintf(f, "\n");
+}
+
+/* End-of-run agreement of the agents (design.md sect. 6, issue: within 1%). */
+static void cons_agreement(const world_t *w, hs_result_t *res)
+{
+    cons_truth_t tr, es;
+    int i;
+    cons_truth(w, &tr);
+    res->cons_err_lambda_bar = res->cons_err_E = res->cons_err_barycenter = res->cons_err_grad_w = 0.0;
+    res->k_E_final_max = res->w_lambda_final_max = 0.0;
+    for (i = 0; i < w->n; ++i) {
+        double d[3];
+        cons_est(w, i, &es);
+        v3_sub(es.bary, tr.bary, d);
+        res->cons_err_lambda_bar = fmax(res->cons_err_lambda_bar, rel_err(es.lambda_bar, tr.lambda_bar));
+        res->cons_err_E = fmax(res->cons_err_E, rel_err(es.E, tr.E));
+        res->cons_err_barycenter = fmax(res->cons_err_barycenter, v3_norm(d) / v3_norm(tr.bary));
+        res->cons_err_grad_w = fmax(res->cons_err_grad_w, rel_err(es.grad_w, tr.grad_w));
+        res->k_E_final_max = fmax(res->k_E_final_max, (double)w->out[i].tel.k_E);
+        res->w_lambda_final_max = fmax(res->w_lambda_final_max, fabs((double)w->out[i].tel.w_lambda));
+    }
 }
 
 static double wall_now(void)
@@ -579,6 +669,8 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     res->lambda_bar_mean = lam_sum / (double)(n_ticks + 1);
     res->lambda_min_mean = lmin_sum / (double)(n_ticks + 1);
     res->e_L_final = m.e_L;
+    res->e_F_final = m.e_F;
+    cons_agreement(w, res);
     res->scale_err_final = m.scale_err;
     for (i = 0; i < w->n_recip; ++i) res->chi_tilde_final[i] = m.chi_hat[i] - m.chi[i];
     res->rhs_evals = 0;

@@ -27,6 +27,12 @@ typedef struct {
     double lambda_bar_mean;
     double lambda_min_mean;
     double e_L_final;
+    double e_F_final;         /* NaN without a desired formation */
+    double k_E_final_max;     /* largest k_E over agents at the end */
+    double w_lambda_final_max;/* largest |w_lambda| over agents at the end [rad/s] */
+    /* at the end, the largest relative error over agents of each consensus
+     * estimate against its true network value (design.md sect. 6) */
+    double cons_err_lambda_bar, cons_err_E, cons_err_barycenter, cons_err_grad_w;
     double lambda6B_min;
     double scale_err_final;
     double sim_s;

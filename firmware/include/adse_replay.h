@@ -36,7 +36,9 @@
  *       208 6 x { u8 id, u8 flags, u16 0, f32 beta_des x y z } (16 bytes each)
  *   304 f32 nullspace.w_max
  *   308 6 x f32 beta_des_in x y z (12 bytes each, neighbour slot order)
- *   380 20 bytes 0 (reserved)
+ *   380 f32 nullspace.w0
+ *   384 f32 u_F_max
+ *   388 12 bytes 0 (reserved)
  *
  * Input record (one per tick, ADSE_REPLAY_IN_REC_SIZE bytes):
  *   0   u32 sync 0x4B434954 ("TICK")         4  u32 tick index (0, 1, ...)

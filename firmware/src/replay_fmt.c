@@ -151,6 +151,8 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
         put_v3(buf, 308u + 12u * (size_t)k, cfg->nbr[k].beta_des_in);
     }
     put_r(buf, 304, prm->nullspace.w_max);
+    put_r(buf, 380, prm->nullspace.w0);
+    put_r(buf, 384, prm->u_F_max);
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
@@ -213,6 +215,8 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
         cfg->nbr[k].beta_des_in = get_v3(buf, 308u + 12u * (size_t)k);
     }
     prm->nullspace.w_max = get_r(buf, 304);
+    prm->nullspace.w0 = get_r(buf, 380);
+    prm->u_F_max = get_r(buf, 384);
     return ADSE_REPLAY_OK;
 }
 

@@ -68,20 +68,24 @@ void adse_params_default(adse_params_t *prm)
     prm->active.k_lambda = ADSE_R(15.0);
     /* [31]: fast enough to track lambda-bar over a few ticks of latency, inside
      * the Euler bounds of adse_consensus_params_check at 2 ms for degree <= 6. */
-    prm->cons.gamma = ADSE_R(20.0);
+    prm->cons.gamma = ADSE_R(100.0);
     prm->cons.k_p = ADSE_R(10.0);
     prm->cons.k_i = ADSE_R(10.0);
     /* case 2: the direction decorrelates in ~1 s, slow enough that the
      * vehicles keep the commanded speed (measured mean 0.69 of 0.707 m/s) */
     prm->random_turn = ADSE_R(1.0);
     /* (13)-(16) (Sect. V) */
-    prm->k_F = ADSE_R(1.0);
+    prm->k_F = ADSE_R(4.0);
+    prm->u_F_max = ADSE_R(2.0);
     prm->nullspace.k_w = ADSE_R(1.0);
     prm->nullspace.gamma = ADSE_R(0.05);
     prm->nullspace.k_lambda = ADSE_R(2.0);
-    /* a yaw-rate bound well inside what the vehicles track (not in the paper;
-     * (15)'s damping keeps |w_lambda| far below it in the paper's runs) */
-    prm->nullspace.w_max = ADSE_R(2.0);
+    /* Not in the paper: the formation's rotation rate bound. Measured on the
+     * 6-DOF vehicles (host_sim paper-4): with the bound at 1 rad/s (15) drives
+     * w_lambda to it and the velocity loops' lag turns the rotation into a
+     * bearing error (e_F up by 0.7, against 0.15 at 0.6 rad/s). */
+    prm->nullspace.w_max = ADSE_R(0.6);
+    prm->nullspace.w0 = ADSE_R(0.0);
     prm->E_lo = ADSE_R(1e-4);
     prm->E_hi = ADSE_R(1e-3);
 }
@@ -117,7 +121,7 @@ adse_status_t adse_params_check(const adse_params_t *prm)
         return ADSE_E_PARAM;
     }
     if (!isfinite(prm->random_turn) || prm->random_turn < ADSE_R(0.0)) return ADSE_E_PARAM;
-    if (!pos_finite(prm->k_F) || adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_E_PARAM;
+    if (!pos_finite(prm->k_F) || !pos_finite(prm->u_F_max) || adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_E_PARAM;
     /* explicit Euler of (15) at the longest accepted tick */
     if (!(prm->nullspace.k_w * (adse_real_t)prm->max_dt_us * ADSE_R(1e-6) < ADSE_R(2.0))) return ADSE_E_PARAM;
     if (!isfinite(prm->E_lo) || prm->E_lo < ADSE_R(0.0) || !isfinite(prm->E_hi) || !(prm->E_hi > prm->E_lo)) {
@@ -224,6 +228,7 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
         const bool moves = prm->motion == ADSE_MOTION_ACTIVE || prm->motion == ADSE_MOTION_RANDOM;
         self->u_cmd_b = moves ? adse_v3_scale(dir, speed) : adse_v3_zero();
     }
+    self->w_lambda = prm->motion == ADSE_MOTION_FORMATION_ACTIVE ? prm->nullspace.w0 : ADSE_R(0.0);
     self->last_frame_t_us = INT64_MIN;
     self->magic = AGENT_MAGIC;
     return ADSE_OK;
@@ -572,6 +577,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
 
     /* ---- motion ---- */
     self->w_cmd = ADSE_R(0.0);
+    if (formation && adse_formation_saturate(&u_F, &w_F, prm->u_F_max)) self->counters.n_formation_saturated++;
     switch (prm->motion) {
     case ADSE_MOTION_ACTIVE:
         st = adse_active_step(&self->u_cmd_b, self->u_cmd_b, grad, &prm->active, dt_s);

@@ -20,6 +20,18 @@ void adse_formation_add_in(adse_vec3_t *u_F, adse_vec3_t beta_ji, adse_vec3_t be
     *u_F = adse_v3_axpy(*u_F, k_F * chi_ji, adse_v3_rotz(psi_ij, adse_v3_project(beta_ji, beta_des_ji)));
 }
 
+bool adse_formation_saturate(adse_vec3_t *u_F, adse_real_t *w_F, adse_real_t u_max)
+{
+    const adse_real_t n2 = adse_v3_norm2(*u_F);
+    adse_real_t s;
+    ADSE_ASSERT(u_F != NULL && w_F != NULL && u_max > ADSE_R(0.0));
+    if (!(n2 > u_max * u_max)) return false;
+    s = u_max / ADSE_SQRT(n2);
+    *u_F = adse_v3_scale(*u_F, s);
+    *w_F *= s;
+    return true;
+}
+
 adse_vec3_t adse_nullspace_dir(adse_real_t psi_i, adse_vec3_t p_i, adse_vec3_t p_bar)
 {
     return adse_v3_rotz(-psi_i, adse_v3_skew_e3(adse_v3_sub(p_i, p_bar)));
@@ -46,6 +58,7 @@ adse_status_t adse_nullspace_params_check(const adse_nullspace_params_t *prm)
     if (!(isfinite(prm->gamma) && prm->gamma > ADSE_R(0.0))) return ADSE_E_PARAM;
     if (!(isfinite(prm->k_lambda) && prm->k_lambda > ADSE_R(0.0))) return ADSE_E_PARAM;
     if (!(isfinite(prm->w_max) && prm->w_max > ADSE_R(0.0))) return ADSE_E_PARAM;
+    if (!(isfinite(prm->w0) && ADSE_FABS(prm->w0) <= prm->w_max)) return ADSE_E_PARAM;
     return ADSE_OK;
 }
 

@@ -75,6 +75,7 @@ typedef struct {
     adse_real_t random_turn;          /* direction diffusion of the random motion [rad/sqrt(s)] */
     /* bearing-constrained active perception (13)-(16) (formation modes) */
     adse_real_t k_F;                  /* gain of the formation gradient law [m/s] (not in the paper) */
+    adse_real_t u_F_max;              /* speed bound of the formation input [m/s] (not in the paper) */
     adse_nullspace_params_t nullspace;/* (15): k_w = 1, gamma = 0.05, k'_lambda = 2 (Sect. V), w_max */
     adse_real_t E_lo, E_hi;           /* thresholds of k_E (16) (paper: 1e-4, 1e-3) */
 } adse_params_t;
@@ -147,6 +148,7 @@ typedef struct {
     uint64_t n_loc_degenerate;
     uint64_t n_speed_degenerate;
     uint64_t n_wlambda_clamped;
+    uint64_t n_formation_saturated;
 } adse_agent_counters_t;
 
 typedef struct {

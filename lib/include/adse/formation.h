@@ -35,6 +35,18 @@
  * Every agent integrates its own copy of w_lambda from consensus estimates
  * of lambda-bar, E and the sum (14), so the copies agree to the consensus
  * error (Fig. 1). Pure functions; no state; reentrant.
+ *
+ * Starting (15): w_lambda = 0 is an equilibrium. Near it, with the formation
+ * motion u^F still large, d lambda-bar / d w_lambda is dominated by the cross
+ * term between u^F and the rotation, whose sign wanders, and the factor
+ * gamma/(gamma + lambda-bar) is small: w_lambda grows at ~1/s at best. Once
+ * u^F has died out the growth rate is -k_w + 4 c k'_lambda (c = lambda-bar /
+ * w_lambda^2 of the pure rotation, a few m^2), but by then E, which only
+ * measures chi-tilde while the motion excites (Prop. 1), has closed the gate
+ * (16). So, like u_i(t0) of (12) (Sect. IV-A), w_lambda(t0) = w0 is a
+ * parameter; (15) then settles on its own equilibrium
+ *   w*^2 = gamma (2 k'_lambda / k_w - 1/c)    (k_E = 1)
+ * and decays with k_w once k_E drops.
  */
 #ifndef ADSE_FORMATION_H
 #define ADSE_FORMATION_H
@@ -58,6 +70,16 @@ void adse_formation_add_out(adse_vec3_t *u_F, adse_real_t *w_F, adse_vec3_t beta
 void adse_formation_add_in(adse_vec3_t *u_F, adse_vec3_t beta_ji, adse_vec3_t beta_des_ji, adse_real_t chi_ji,
                            adse_real_t psi_ij, adse_real_t k_F);
 
+/*
+ * Bound the formation input to a speed: when |u^F| > u_max, (u^F, w^F) are
+ * scaled by the same factor u_max/|u^F| (true when that happened). Scaling an
+ * agent's share of the gradient by a positive factor keeps J' <= 0, so the
+ * law still descends; it lets k_F be high enough for a fast final approach
+ * (near q_d the flow's rate is ~ k_F chi^2 times the weakest mode of the
+ * bearing Laplacian) without commanding large speeds far from it.
+ */
+bool adse_formation_saturate(adse_vec3_t *u_F, adse_real_t *w_F, adse_real_t u_max);
+
 /* r_i of (13): Rz(psi_i)^T S (p_i - p_bar), in i's yaw frame [m]. */
 adse_vec3_t adse_nullspace_dir(adse_real_t psi_i, adse_vec3_t p_i, adse_vec3_t p_bar);
 
@@ -73,9 +95,10 @@ typedef struct {
     adse_real_t gamma;      /* (15) (paper: 0.05) [m^2/s^2] */
     adse_real_t k_lambda;   /* k'_lambda of (15) (paper: 2) */
     adse_real_t w_max;      /* |w_lambda| bound (a vehicle's yaw-rate limit) [rad/s] */
+    adse_real_t w0;         /* w_lambda(t0), the same in every agent, |w0| <= w_max [rad/s] */
 } adse_nullspace_params_t;
 
-/* ADSE_E_PARAM unless every field is finite and > 0. */
+/* ADSE_E_PARAM unless k_w, gamma, k_lambda, w_max are finite and > 0 and |w0| <= w_max. */
 adse_status_t adse_nullspace_params_check(const adse_nullspace_params_t *prm);
 
 /*
