@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Self-test of the adse tools (compare.py, check_metrics.py, plot_fig3.py).
+"""Self-test of the adse tools (compare.py, check_metrics.py, plot_fig3.py, plot_fig4.py).
 
 Builds tiny synthetic run folders in a temporary directory and runs each tool
 as a subprocess. Usage: /usr/bin/python3 tools/test_tools.py [-v]
@@ -8,6 +8,7 @@ Exit code non-zero if any test fails.
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -18,6 +19,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 COMPARE = os.path.join(HERE, "compare.py")
 CHECK = os.path.join(HERE, "check_metrics.py")
 PLOT = os.path.join(HERE, "plot_fig3.py")
+PLOT4 = os.path.join(HERE, "plot_fig4.py")
 
 
 def summary(**kw):
@@ -56,6 +58,36 @@ def timeseries(n=50, drop=(), scale=1.0):
     out = [",".join(keep)]
     for row in lines:
         out.append(",".join("%.9g" % row[c] for c in keep))
+    return "\n".join(out) + "\n"
+
+
+def timeseries4(n=40, dt=0.05, drop=(), k_e=None, lambda_bar=None, agents=3):
+    """A formation run (case 3/4 layout): per-agent k_E_i / w_lambda_i, e_F, E; row k at t = k*dt.
+
+    k_e(k) and lambda_bar(k) give agent 0's k_E and the true lambda_bar of row k.
+    """
+    k_e = k_e or (lambda k: 0.0)
+    lambda_bar = lambda_bar or (lambda k: 0.01 * (k + 1))
+    edges = ["%d_%d" % (i, i + 1) for i in range(agents - 1)]
+    cols = ["t_s"]
+    for e in edges:
+        cols += ["chi_" + e, "chihat_" + e, "chitilde_" + e, "lambda_" + e]
+    cols += ["lambda_bar", "lambda_1", "e_L", "lambda6B", "scale_err", "e_F", "E"]
+    for i in range(agents):
+        cols += ["lambda_bar_est_%d" % i, "E_est_%d" % i, "k_E_%d" % i, "w_lambda_%d" % i]
+    out = [",".join(c for c in cols if c not in drop)]
+    for k in range(n):
+        t = dt * k
+        row = {"t_s": t, "lambda_bar": lambda_bar(k), "lambda_1": 1.1 * lambda_bar(k), "e_L": 0.5 * 0.3 ** t,
+               "lambda6B": 0.03 + 0.001 * t, "scale_err": 0.1, "e_F": 0.7 * 0.5 ** t, "E": 1e-3 * 0.5 ** t}
+        for m, e in enumerate(edges):
+            chi = 0.5 - 0.05 * m
+            err = -chi * (0.1 ** t)
+            row.update({"chi_" + e: chi, "chihat_" + e: chi + err, "chitilde_" + e: err, "lambda_" + e: 0.1})
+        for i in range(agents):
+            row.update({"lambda_bar_est_%d" % i: lambda_bar(k), "E_est_%d" % i: row["E"],
+                        "k_E_%d" % i: k_e(k) * (1.0 - 0.05 * i), "w_lambda_%d" % i: 0.6 * k_e(k) * (1.0 + 0.1 * i)})
+        out.append(",".join("%.12g" % row[c] for c in cols if c not in drop))
     return "\n".join(out) + "\n"
 
 
@@ -286,6 +318,120 @@ class PlotTest(ToolTest):
         rc, _, err = run(PLOT, "--case1", a, "--case2", d, "--out", png)
         self.assertEqual(rc, 2)
         self.assertIn("line 3 has 1 fields, expected 2", err)
+        self.assertFalse(os.path.exists(png))
+
+
+RATIO_RE = re.compile(r"^lambda_bar mean while k_E > 0\.5 \(case 4, t in \[(\S+), (\S+)\] s\): "
+                      r"case 4 (\S+), case 3 (\S+), ratio (\S+)$", re.M)
+
+
+class PlotFig4Test(ToolTest):
+    # case 4: k_E_0 > 0.5 on rows 3..7 (row 2 is exactly 0.5: not active), t = 0.15 .. 0.35 s
+    ACTIVE = staticmethod(lambda k: {2: 0.5, 3: 0.9, 4: 1.0, 5: 0.8, 6: 0.7, 7: 0.51, 8: 0.5}.get(k, 0.1))
+
+    def pair(self, csv3=None, csv4=None, summ3=None, summ4=None):
+        c3 = self.make_run("c3", summ3 or summary(scenario="paper-3", t_conv_s=None),
+                           csv3 if csv3 is not None else timeseries4(lambda_bar=lambda k: 0.25 + 0.01 * k))
+        c4 = self.make_run("c4", summ4 or summary(scenario="paper-4", t_conv_s=1.5),
+                           csv4 if csv4 is not None else timeseries4(k_e=self.ACTIVE,
+                                                                     lambda_bar=lambda k: 2.0 + k))
+        return c3, c4
+
+    def ratio(self, out):
+        m = RATIO_RE.search(out)
+        self.assertIsNotNone(m, out)
+        return [float(x) for x in m.groups()]
+
+    def test_png_and_ratio(self):
+        c3, c4 = self.pair()
+        png = os.path.join(self.tmp, "f.png")
+        rc, out, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png, "--label4", "active")
+        self.assertEqual(rc, 0, err)
+        self.assertEqual(err, "")
+        a, b, m4, m3, ratio = self.ratio(out)
+        self.assertAlmostEqual(a, 0.15, delta=1e-12)
+        self.assertAlmostEqual(b, 0.35, delta=1e-12)
+        self.assertAlmostEqual(m4, 7.0, delta=1e-9)    # mean of 2 + k over k = 3..7
+        self.assertAlmostEqual(m3, 0.30, delta=1e-9)   # mean of 0.25 + 0.01 k over k = 3..7
+        self.assertAlmostEqual(ratio, 7.0 / 0.3, delta=1e-9)
+        self.assertEqual(len(out.splitlines()), 2, out)
+        self.assertIn("wrote %s" % png, out)
+        with open(png, "rb") as f:
+            data = f.read()
+        self.assertEqual(data[:8], b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(len(data), 10000)
+        self.assertEqual([x for x in os.listdir(self.tmp) if x.startswith(".")], [])  # no temp file left
+
+    def test_interval_spans_first_to_last_active_row(self):
+        # k_E_0 dips to 0.2 at row 5: the interval is still rows 3..7 (with a warning)
+        c3, c4 = self.pair(csv4=timeseries4(k_e=lambda k: 0.2 if k == 5 else self.ACTIVE(k),
+                                            lambda_bar=lambda k: 2.0 + k))
+        png = os.path.join(self.tmp, "f.png")
+        rc, out, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("1 of the 5 rows", err)
+        a, b, m4, m3, ratio = self.ratio(out)
+        self.assertEqual((a, b), (0.15, 0.35))
+        self.assertAlmostEqual(ratio, 7.0 / 0.3, delta=1e-9)
+
+    def test_never_active_and_case3_without_agent_columns(self):
+        agent_cols = tuple("%s_%d" % (n, i) for n in ("k_E", "w_lambda") for i in range(3))
+        c3, c4 = self.pair(csv3=timeseries4(drop=agent_cols + ("e_F",)), csv4=timeseries4(drop=("e_F",)))
+        png = os.path.join(self.tmp, "f.png")
+        rc, out, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png)
+        self.assertEqual(rc, 0, err)
+        self.assertIn("lambda_bar mean while k_E > 0.5 (case 4): n/a (case 4's k_E_0 never exceeds 0.5)", out)
+        self.assertIn("k_E_0 never exceeds 0.5", err)
+        self.assertIn("panel skipped: no column e_F in either run", err)
+        self.assertTrue(os.path.isfile(png))
+
+    def test_deterministic(self):
+        c3, c4 = self.pair()
+        pngs = [os.path.join(self.tmp, "f%d.png" % k) for k in (1, 2)]
+        for png in pngs:
+            rc, _, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png)
+            self.assertEqual(rc, 0, err)
+        with open(pngs[0], "rb") as f1, open(pngs[1], "rb") as f2:
+            self.assertEqual(f1.read(), f2.read(), "same inputs must give the same PNG bytes")
+
+    def test_bad_inputs_exit2(self):
+        png = os.path.join(self.tmp, "f.png")
+        good3 = timeseries4(lambda_bar=lambda k: 0.25 + 0.01 * k)
+        good4 = timeseries4(k_e=self.ACTIVE, lambda_bar=lambda k: 2.0 + k)
+        for name, csv3, csv4, where, what in [
+            ("no_k_E_0", good3, timeseries4(k_e=self.ACTIVE, drop=("k_E_0",)), "c4", "column 'k_E_0' not found"),
+            ("no_lambda_bar3", timeseries4(drop=("lambda_bar",)), good4, "c3", "column 'lambda_bar' not found"),
+            ("no_lambda_bar4", good3, timeseries4(k_e=self.ACTIVE, drop=("lambda_bar",)), "c4",
+             "column 'lambda_bar' not found"),
+            ("no_t_s", timeseries4(drop=("t_s",)), good4, "c3", "column 't_s' not found"),
+            ("rows", timeseries4(n=39), good4, "c3", "column 't_s' differs: 39 vs 40 rows"),
+            ("step", timeseries4(dt=0.04), good4, "c3", "column 't_s' differs at line 3: 0.04 vs 0.05"),
+            ("ragged", "t_s,lambda_bar\n0,1\n0.1\n", good4, "c3", "line 3 has 1 fields, expected 2"),
+        ]:
+            d = os.path.join(self.tmp, name)
+            os.makedirs(d)
+            self.tmp, saved = d, self.tmp
+            try:
+                c3, c4 = self.pair(csv3=csv3, csv4=csv4)
+            finally:
+                self.tmp = saved
+            rc, out, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png)
+            self.assertEqual(rc, 2, name)
+            self.assertIn(os.path.join(d, where, "timeseries.csv"), err, name)
+            self.assertIn(what, err, name)
+            self.assertEqual(out, "", name)
+            self.assertFalse(os.path.exists(png), name)
+        c3, c4 = self.pair()
+        rc, out, err = run(PLOT4, "--case3", c3, "--case4", os.path.join(self.tmp, "nope"), "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn(os.path.join(self.tmp, "nope") + ": run folder not found", err)
+        os.unlink(os.path.join(c3, "summary.json"))
+        rc, _, err = run(PLOT4, "--case3", c3, "--case4", c4, "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn(os.path.join(c3, "summary.json") + ": file not found", err)
+        rc, _, err = run(PLOT4, "--case3", c4, "--out", png)
+        self.assertEqual(rc, 2)
+        self.assertIn("--case4", err)
         self.assertFalse(os.path.exists(png))
 
 
