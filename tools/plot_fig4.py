@@ -145,8 +145,7 @@ def empty_panel(ax, title, names):
     ax.set_title(title)
     ax.text(0.5, 0.5, "no column %s in either run" % " / ".join(names), ha="center", va="center",
             transform=ax.transAxes, fontsize=9, color="0.4")
-    ax.set_xticks([])
-    ax.set_yticks([])
+    ax.tick_params(bottom=False, left=False, labelbottom=False, labelleft=False)
     warn("panel skipped: no column %s in either run" % " / ".join(names))
     return False
 
@@ -257,7 +256,7 @@ def build_figure(c3, c4, interval):
     gs_c = gs[0, 2].subgridspec(2, 1, hspace=0.06)
     ax_a, ax_b = fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])
     ax_ck = fig.add_subplot(gs_c[0])
-    ax_cw = fig.add_subplot(gs_c[1], sharex=ax_ck)
+    ax_cw = fig.add_subplot(gs_c[1])  # same x limits as ax_ck (set below), not shared: empty panels clear ticks
     ax_d, ax_e, ax_f = (fig.add_subplot(gs[1, k]) for k in range(3))
     drawn = [
         (ax_a, panel_lambda(ax_a, cases, c4, interval)),

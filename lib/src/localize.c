@@ -8,7 +8,7 @@
 static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho, const adse_loc_params_t *prm,
                      adse_pose_t self, adse_vec3_t u_i, adse_real_t w_i,
                      const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in,
-                     const adse_vec3_t *in_m_w, int n_in, const adse_loc_dist_t *dist, int n_dist)
+                     const adse_vec3_t *in_m_w, int n_in, const adse_loc_dist_t *dist, int n_dist, adse_real_t tick_s)
 {
     const adse_real_t c = ADSE_COS(self.psi), s = ADSE_SIN(self.psi);
     const adse_real_t k_L = prm->k_L, k_d = prm->k_d;
@@ -52,8 +52,14 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
         const adse_vec3_t r = adse_v3_sub(dist[e].p_nbr, self.p);
         const adse_real_t n2 = adse_v3_norm2(r), d2 = dist[e].d * dist[e].d;
         const adse_real_t h = ADSE_R(3.0) * n2 - d2;
-        pd = adse_v3_axpy(pd, k_d * (n2 - d2), r);
-        if (h > ADSE_R(0.0)) stiff += k_d * h;
+        adse_real_t k_e = k_d;
+        /* both ends of the edge apply this term once per tick (see the header):
+         * keep tick k_e h <= ADSE_LOC_EXCHANGE_C */
+        if (tick_s > ADSE_R(0.0) && h > ADSE_R(0.0) && tick_s * k_d * h > ADSE_LOC_EXCHANGE_C) {
+            k_e = ADSE_LOC_EXCHANGE_C / (tick_s * h);
+        }
+        pd = adse_v3_axpy(pd, k_e * (n2 - d2), r);
+        if (h > ADSE_R(0.0)) stiff += k_e * h;
     }
     /* (6), feed-forward diag(Rz(psi_hat_i)) u: the estimate moves as model (1)
      * would move the true agent, so a bearing-congruent estimate stays one. */
@@ -103,7 +109,8 @@ void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_para
     check_counts(prm, out, n_out, in, n_in, dist, n_dist);
     if (n_in > ADSE_MAX_NEIGHBORS) n_in = ADSE_MAX_NEIGHBORS; /* only when assertions are off */
     in_world(in_m_w, in, n_in);
-    (void)rate_core(p_dot, psi_dot, &rho, prm, self, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist);
+    (void)rate_core(p_dot, psi_dot, &rho, prm, self, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist,
+                    ADSE_R(0.0));
 }
 
 adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm,
@@ -126,7 +133,7 @@ adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse
 
     in_world(in_m_w, in, n_in);
     q = *self;
-    skipped = rate_core(&p_dot, &psi_dot, &rho, prm, q, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist);
+    skipped = rate_core(&p_dot, &psi_dot, &rho, prm, q, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist, dt_s);
     if (rate != NULL) {
         rate->p_dot = p_dot;
         rate->psi_dot = psi_dot;
@@ -151,7 +158,7 @@ adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse
     for (k = 0; k < n; ++k) {
         if (k > 0)
             skipped += rate_core(&p_dot, &psi_dot, &rho, prm, q, u_i, w_i, out, n_out, in, in_m_w, n_in, dist,
-                                 n_dist);
+                                 n_dist, dt_s);
         q.p = adse_v3_axpy(q.p, h, p_dot);
         q.psi = adse_wrap_pi(q.psi + h * psi_dot);
     }

@@ -587,6 +587,50 @@ static void test_hostile_inputs(void **state)
     assert_int_equal(rate.substeps, 81); /* dt * 100 * (400 + 1) = 80.2 */
 }
 
+/*
+ * Two agents on a reciprocal edge 20 m long, both integrating their row once
+ * per tick from the other's last pose (what the team does). Along the edge the
+ * relative error is multiplied per tick by about 1 - 2 dt k_d 2 d^2 = -2.2 with
+ * the paper's k_d: the exchange diverges whatever the sub-steps. With the
+ * per-tick bound of adse_loc_step it must converge to the virtual distance.
+ */
+static void test_long_edge_exchange_stable(void **state)
+{
+    const adse_loc_params_t prm = paper_params();
+    const adse_real_t dt = ADSE_R(0.002), d = ADSE_R(20.0);
+    adse_pose_t q[2];
+    int k, i;
+    double err0, err = 0.0;
+    (void)state;
+    q[0].p = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
+    q[0].psi = ADSE_R(0.0);
+    q[1].p = adse_v3(ADSE_R(20.6), ADSE_R(0.0), ADSE_R(1.0));
+    q[1].psi = ADSE_R(0.0);
+    err0 = fabs((double)adse_v3_norm(adse_v3_sub(q[1].p, q[0].p)) - (double)d);
+    for (k = 0; k < 2000; ++k) {
+        adse_pose_t prev[2];
+        prev[0] = q[0];
+        prev[1] = q[1];
+        for (i = 0; i < 2; ++i) {
+            adse_loc_bearing_t out, in;
+            adse_loc_dist_t dist;
+            const adse_real_t sgn = i == 0 ? ADSE_R(1.0) : ADSE_R(-1.0);
+            out.nbr = prev[1 - i];
+            out.beta_meas = adse_v3(sgn, ADSE_R(0.0), ADSE_R(0.0)); /* the true bearing: along x */
+            in.nbr = prev[1 - i];
+            in.beta_meas = adse_v3(-sgn, ADSE_R(0.0), ADSE_R(0.0));
+            dist.p_nbr = prev[1 - i].p;
+            dist.d = d;
+            assert_true(adse_loc_step(&q[i], NULL, &prm, adse_v3_zero(), ADSE_R(0.0), &out, 1, &in, 1, &dist, 1, dt) >=
+                        0);
+        }
+        err = fabs((double)adse_v3_norm(adse_v3_sub(q[1].p, q[0].p)) - (double)d);
+        assert_true(err <= err0 + 1e-3); /* never grows: no period-2 oscillation */
+    }
+    print_message("20 m edge, 2000 ticks of exchange: |d_hat - d| %.3g -> %.3g m\n", err0, err);
+    assert_true(err < ADSE_TEST_TOL(1e-3, 1e-6));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -596,6 +640,7 @@ int main(void)
         cmocka_unit_test(test_short_distances_need_substeps),
         cmocka_unit_test(test_moving_team_converges),
         cmocka_unit_test(test_hostile_inputs),
+        cmocka_unit_test(test_long_edge_exchange_stable),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,8 +26,18 @@
  * = 0.45 m; on the 6-agent test team at 0.2 - 0.6 m, plain Euler stalls at
  * e_L ~ 0.5 while the sub-stepped filter (<= 8 sub-steps) converges as at
  * nominal size (tests). With neighbours held, each agent's linearised update
- * contracts for any stiffness; the team's synchronous update behaves like a
- * damped block-Jacobi iteration.
+ * contracts for any stiffness.
+ *
+ * The team's update is a block-Jacobi iteration with one exchange per tick,
+ * and sub-steps cannot stabilise that: both ends of a reciprocal edge apply
+ * the distance term in the same tick, so along p_ij the relative error is
+ * multiplied by about 1 - 2 dt k_d h per tick (h = 3|p|^2 - d^2 = 2 d^2 at the
+ * solution), which leaves the unit circle once dt k_d 2 d^2 > 1: at k_d = 1,
+ * dt = 2 ms, for d > 15.8 m (host_sim paper-2, where random motion spreads the
+ * team to 16 m, diverged exactly there). adse_loc_step therefore uses, per
+ * edge, the gain min(k_d, ADSE_LOC_EXCHANGE_C / (dt h)): the paper's k_d up to
+ * d = 11.2 m, a per-tick contraction of at most 1/2 beyond (the bearing terms,
+ * which scale with 1/d^2, are far from their bound there).
  *
  * Estimated distances are floored at d_min in 1/d (and in rho); an edge whose
  * two estimates are closer than ADSE_LOC_COINCIDENT_M has no bearing and is
@@ -45,6 +55,8 @@
 
 /* Sub-step safety constant c (< 2): each sub-step has h rho <= c. */
 #define ADSE_LOC_SUBSTEP_C ADSE_R(1.0)
+/* Per-tick bound of the distance term, dt k_d h <= C (header comment). */
+#define ADSE_LOC_EXCHANGE_C ADSE_R(0.5)
 /* Estimates closer than this have no defined bearing [m]. */
 #define ADSE_LOC_COINCIDENT_M ADSE_R(1e-6)
 
