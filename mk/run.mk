@@ -2,14 +2,17 @@
 OUT ?= out
 HOST_SIM := $(B)/bin/host_sim
 
-# make run: paper-1 and paper-2 with their plots and a comparison table in out/.
+# make run: paper-1..4 (the paper's Sect. V-A and V-B) with their plots and a comparison table in out/.
 run: $(DEPS_STAMP) $(HOST_SIM)
 	@mkdir -p $(OUT)
 	$(HOST_SIM) run --scenario paper-1 --out $(OUT)/paper-1
 	$(HOST_SIM) run --scenario paper-2 --out $(OUT)/paper-2
+	$(HOST_SIM) run --scenario paper-3 --out $(OUT)/paper-3
+	$(HOST_SIM) run --scenario paper-4 --out $(OUT)/paper-4
 	$(PYTHON) tools/plot_fig3.py --case1 $(OUT)/paper-1 --case2 $(OUT)/paper-2 --out $(OUT)/fig3.png
-	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 --markdown $(OUT)/comparison.md
-	@echo "results: $(OUT)/paper-1 $(OUT)/paper-2, plot: $(OUT)/fig3.png, table: $(OUT)/comparison.md"
+	$(PYTHON) tools/plot_fig4.py --case3 $(OUT)/paper-3 --case4 $(OUT)/paper-4 --out $(OUT)/fig4.png
+	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 $(OUT)/paper-3 $(OUT)/paper-4 --markdown $(OUT)/comparison.md
+	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, plots: $(OUT)/fig3.png $(OUT)/fig4.png, table: $(OUT)/comparison.md"
 .PHONY: run
 
 # Scenario tests: the CLI contract, then the paper-level outcomes.

@@ -50,6 +50,14 @@ class Run(object):
         for key, v in s.items():
             if key in SKIP:
                 continue
+            if isinstance(v, dict):
+                # a group of metrics (e.g. consensus_err_final): one row per member, 'key.member'
+                for sub, x in v.items():
+                    if x is not None and not runio.is_number(x):
+                        raise RunError("%s: field '%s.%s' is %s %r, expected a number or null"
+                                       % (self.path, key, sub, type(x).__name__, x))
+                    self.values[key + "." + sub] = runio.metric(s, key + "." + sub, self.path)
+                continue
             if v is not None and not runio.is_number(v):
                 raise RunError("%s: field '%s' is %s %r, expected a number or null"
                                % (self.path, key, type(v).__name__, v))
