@@ -336,9 +336,10 @@ static void test_params_default_paper(void **state)
     ADSE_ASSERT_NEAR(p.active.k_nu, ADSE_R(10.0), 0.0);    /* (12) */
     ADSE_ASSERT_NEAR(p.active.nu_star, ADSE_R(0.25), 0.0);
     ADSE_ASSERT_NEAR(p.active.k_lambda, ADSE_R(15.0), 0.0);
-    ADSE_ASSERT_NEAR(p.k_w, ADSE_R(1.0), 0.0);             /* (15) */
-    ADSE_ASSERT_NEAR(p.gamma, ADSE_R(0.05), 0.0);
-    ADSE_ASSERT_NEAR(p.k_lambda_w, ADSE_R(2.0), 0.0);
+    ADSE_ASSERT_NEAR(p.nullspace.k_w, ADSE_R(1.0), 0.0);   /* (15) */
+    ADSE_ASSERT_NEAR(p.nullspace.gamma, ADSE_R(0.05), 0.0);
+    ADSE_ASSERT_NEAR(p.nullspace.k_lambda, ADSE_R(2.0), 0.0);
+    ADSE_ASSERT_NEAR(p.nullspace.w0, ADSE_R(0.0), 0.0);    /* w_lambda(t0): the paper's law as printed */
     assert_int_equal(p.energy_window_us, 1000000);          /* T = 1 s, (10) */
     ADSE_ASSERT_NEAR(p.E_lo, ADSE_R(1e-4), 0.0);           /* (16) */
     ADSE_ASSERT_NEAR(p.E_hi, ADSE_R(1e-3), 0.0);
@@ -351,7 +352,7 @@ typedef struct {
 
 static void pm_n1(adse_params_t *p) { p->n_agents = 1u; }
 static void pm_nmax(adse_params_t *p) { p->n_agents = (uint8_t)(ADSE_MAX_AGENTS + 1); }
-static void pm_formation(adse_params_t *p) { p->motion = ADSE_MOTION_FORMATION; }
+static void pm_wmax(adse_params_t *p) { p->nullspace.w_max = ADSE_R(0.0); }
 static void pm_motion_bad(adse_params_t *p) { p->motion = (adse_motion_t)99; }
 static void pm_tick0(adse_params_t *p) { p->tick_us = 0; }
 static void pm_maxdt(adse_params_t *p) { p->max_dt_us = p->tick_us - 1; }
@@ -369,13 +370,13 @@ static void pm_chi(adse_params_t *p) { p->sfm.chi_max = p->sfm.chi_min; }
 static void pm_nu(adse_params_t *p) { p->active.nu_star = ADSE_R(0.0); }
 static void pm_cons(adse_params_t *p) { p->cons.k_i = ADSE_R(1000.0); }
 static void pm_turn(adse_params_t *p) { p->random_turn = ADSE_R(-1.0); }
-static void pm_gamma(adse_params_t *p) { p->gamma = (adse_real_t)INFINITY; }
+static void pm_gamma(adse_params_t *p) { p->nullspace.gamma = (adse_real_t)INFINITY; }
 static void pm_E(adse_params_t *p) { p->E_hi = p->E_lo; }
 
 static void test_params_check_rejects(void **state)
 {
     static const param_case_t cases[] = {
-        { "n_agents 1", pm_n1 }, { "n_agents > max", pm_nmax }, { "formation motion", pm_formation },
+        { "n_agents 1", pm_n1 }, { "n_agents > max", pm_nmax }, { "w_lambda bound 0", pm_wmax },
         { "unknown motion", pm_motion_bad }, { "tick_us 0", pm_tick0 }, { "max_dt < tick", pm_maxdt },
         { "max_msg_age 0", pm_age0 }, { "bearing_norm_tol 0", pm_normtol }, { "bearing_zero NaN", pm_zero_nan },
         { "p 0", pm_p0 }, { "p > 0", pm_ppos }, { "floor^p overflows", pm_floor_overflow },
