@@ -105,7 +105,7 @@ void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index)
         o->n_nbrs = a->cfg.n_nbrs > ADSE_MAX_NEIGHBORS ? (uint8_t)ADSE_MAX_NEIGHBORS : a->cfg.n_nbrs;
         for (k = 0; k < o->n_nbrs; ++k) {
             const adse_nbr_state_t *n = &a->nbr[k];
-            o->nbr_id[k] = n->cfg.id;
+            o->nbr_id[k] = a->cfg.nbr[k].id;
             if (n->owner) o->owned_mask = (uint8_t)(o->owned_mask | (1u << k));
             if (n->sfm_active) o->sfm_mask = (uint8_t)(o->sfm_mask | (1u << k));
             o->chi_hat[k] = (n->owner && n->sfm_active) ? (float)n->sfm.chi_hat : 0.0f;

@@ -212,10 +212,9 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
     self->rng = cfg->seed ^ (0xA5E0000000000000ull | (uint64_t)cfg->id);
     for (k = 0; k < (int)cfg->n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
-        n->cfg = cfg->nbr[k];
-        n->reciprocal = (n->cfg.flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == (ADSE_NBR_SENSES | ADSE_NBR_SENSED);
+        n->reciprocal = (cfg->nbr[k].flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == (ADSE_NBR_SENSES | ADSE_NBR_SENSED);
         /* footnote 2: the lower id runs the observer of a reciprocal edge */
-        n->owner = n->reciprocal && cfg->id < n->cfg.id;
+        n->owner = n->reciprocal && cfg->id < cfg->nbr[k].id;
         (void)adse_energy_init(&n->energy, prm->energy_window_us);
     }
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) adse_consensus_init(&self->cons[c], ADSE_R(0.0));
@@ -284,7 +283,7 @@ static adse_status_t validate(const adse_agent_t *self, const adse_params_t *prm
             const adse_bearing_meas_t *b = &in->bearing[k];
             const int s = slot_of(self, b->id);
             adse_status_t st;
-            if (s < 0 || (self->nbr[s].cfg.flags & ADSE_NBR_SENSES) == 0u) return ADSE_E_UNKNOWN_ID;
+            if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) return ADSE_E_UNKNOWN_ID;
             if ((seen & (1u << b->id)) != 0u) return ADSE_E_DUPLICATE;
             seen |= 1u << b->id;
             st = check_bearing(b->beta, prm);
@@ -423,7 +422,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         bool in_frame = false;
         int b;
         if (!n->have_bearing || !prm->predict_bearings) continue;
-        for (b = 0; in->has_frame && b < (int)in->n_bearings; ++b) in_frame |= in->bearing[b].id == n->cfg.id;
+        for (b = 0; in->has_frame && b < (int)in->n_bearings; ++b) in_frame |= in->bearing[b].id == self->cfg.nbr[k].id;
         if (!in_frame) {
             adse_vec3_t p = adse_v3_axpy(n->beta, dt_s, n->beta_rate);
             (void)adse_v3_normalize(&n->beta, p, ADSE_R(0.5));
@@ -438,6 +437,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         adse_nbr_state_t *n = &self->nbr[k];
         adse_real_t psi_ij, chi;
         bool metric;
+        const adse_nbr_config_t *nc = &self->cfg.nbr[k];
         view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
         if (n->have_msg && !v->fresh) self->counters.n_msgs_ignored++;
         psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
@@ -494,19 +494,19 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
             /* distances from our own estimate (Sect. IV-B) */
             const adse_real_t d_hat = adse_v3_norm(adse_v3_sub(v->pose.p, self->pose.p));
             const adse_real_t chi_F = ADSE_R(1.0) / (d_hat > prm->loc.d_min ? d_hat : prm->loc.d_min);
-            if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
-                adse_formation_add_out(&u_F, &w_F, n->beta, n->cfg.beta_des, chi_F, prm->k_F);
+            if ((nc->flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
+                adse_formation_add_out(&u_F, &w_F, n->beta, nc->beta_des, chi_F, prm->k_F);
             }
-            if ((n->cfg.flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
-                adse_formation_add_in(&u_F, v->beta_back, n->cfg.beta_des_in, chi_F, psi_ij, prm->k_F);
+            if ((nc->flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
+                adse_formation_add_in(&u_F, v->beta_back, nc->beta_des_in, chi_F, psi_ij, prm->k_F);
             }
         }
-        if ((n->cfg.flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
+        if ((nc->flags & ADSE_NBR_SENSES) != 0u && n->have_bearing) {
             loc_out[n_out].nbr = v->pose;
             loc_out[n_out].beta_meas = n->beta;
             n_out++;
         }
-        if ((n->cfg.flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
+        if ((nc->flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back) {
             loc_in[n_in].nbr = v->pose;
             loc_in[n_in].beta_meas = v->beta_back;
             n_in++;
@@ -641,12 +641,12 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
             adse_nbr_telemetry_t *nt = &t->nbr[k];
             if (n->have_bearing) {
                 const int b = (int)m->n_bearings++;
-                m->bearing_id[b] = n->cfg.id;
+                m->bearing_id[b] = self->cfg.nbr[k].id;
                 m->bearing[b] = n->beta;
                 m->bearing_rate[b] = n->beta_rate;
                 m->chi_hat[b] = n->sfm_active ? n->sfm.chi_hat : ADSE_R(0.0);
             }
-            nt->id = n->cfg.id;
+            nt->id = self->cfg.nbr[k].id;
             nt->owned = n->owner;
             nt->sfm_active = n->sfm_active;
             nt->chi_hat = n->sfm_active ? n->sfm.chi_hat : ADSE_R(0.0);

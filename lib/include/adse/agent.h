@@ -174,9 +174,9 @@ typedef struct {
     adse_agent_telemetry_t tel;
 } adse_agent_output_t;
 
-/* Per-neighbour state (internal; documented for size and debugging). */
+/* Per-neighbour state (internal; documented for size and debugging). Slot k
+ * is the neighbour cfg.nbr[k] of the agent's configuration. */
 typedef struct {
-    adse_nbr_config_t cfg;
     bool reciprocal, owner;
     bool have_msg;
     adse_msg_t msg;                   /* latest accepted message */
