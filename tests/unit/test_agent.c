@@ -284,7 +284,7 @@ static double chi_err_max(const fleet_t *f, int *n_active)
             if (!n->owner) continue;
             if (!n->sfm_active) return INFINITY;
             (*n_active)++;
-            e = fmax(e, fabs((double)n->sfm.chi_hat - 1.0 / dist3(f->p[i], f->p[n->cfg.id])));
+            e = fmax(e, fabs((double)n->sfm.chi_hat - 1.0 / dist3(f->p[i], f->p[f->ag[i].cfg.nbr[k].id])));
         }
     }
     return e;
