@@ -115,10 +115,10 @@ def panel_lambda(ax, cases):
     return drawn, ("lambda_bar", "lambda_1")
 
 
-def panel_chi(ax, cases):
+def panel_chi(ax, cases, colors=COLORS):
     drawn = False
     amax = 0.0
-    for c, color in zip(cases, COLORS):
+    for c, color in zip(cases, colors):
         fam = c.family("chitilde")
         for n, (edge, y) in enumerate(fam):
             ax.plot(c.t, y, color=color, lw=0.9, alpha=0.85,
@@ -131,7 +131,7 @@ def panel_chi(ax, cases):
         return False, ("chitilde_*",)
     ax.axhline(CHI_THRESHOLD, color="0.3", lw=0.8, ls=":")
     ax.axhline(-CHI_THRESHOLD, color="0.3", lw=0.8, ls=":", label=r"$\pm$%g 1/m" % CHI_THRESHOLD)
-    for c, color in zip(cases, COLORS):
+    for c, color in zip(cases, colors):
         if c.t_conv is None:
             continue
         if math.isinf(c.t_conv):

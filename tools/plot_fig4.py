@@ -49,34 +49,18 @@ def warn(msg):
     sys.stderr.write("%s: warning: %s\n" % (PROG, msg))
 
 
-class Case(object):
+class Case(fig3.Case):
+    """A run folder, as for Fig. 3, plus the per-agent columns of the formation runs."""
+
     def __init__(self, run_dir, label, n):
-        self.dir = run_dir
+        fig3.Case.__init__(self, run_dir, label, n)
         self.csv = runio.timeseries_path(run_dir)
-        self.summary = runio.load_summary(run_dir)
-        self.cols, self.data = runio.load_timeseries(run_dir)
-        self.index = {c: k for k, c in enumerate(self.cols)}
-        self.require("t_s", "the time column")
-        self.t = self.col("t_s")
-        sc = self.summary.get("scenario")
-        self.label = label if label else "case %d: %s" % (n, sc if isinstance(sc, str) else os.path.basename(
-            os.path.normpath(run_dir)))
-        if "t_conv_s" in self.summary:
-            self.t_conv = runio.metric(self.summary, "t_conv_s", runio.summary_path(run_dir))
-        else:
-            self.t_conv = None
-            warn("%s: field 't_conv_s' not found; no convergence line for %s"
-                 % (runio.summary_path(run_dir), self.label))
 
     def require(self, name, what):
         if name not in self.index:
             raise RunError("%s: column '%s' not found (expected %s; header has: %s)"
                            % (self.csv, name, what, ", ".join(self.cols[:8]) +
                               (", ..." if len(self.cols) > 8 else "")))
-
-    def col(self, name):
-        k = self.index.get(name)
-        return None if k is None else self.data[:, k]
 
     def edges(self):
         """chitilde_I_J columns as [(edge, values)], in header order."""
@@ -174,35 +158,9 @@ def panel_lambda(ax, cases, c4, interval):
 
 
 def panel_chi(ax, cases):
-    title = r"(b) SfM estimation error $\tilde\chi = \hat\chi - \chi$"
-    if not any(c.edges() for c in cases):
-        return empty_panel(ax, title, ("chitilde_*",))
-    amax = 0.0
-    for c, color in zip(cases, COLORS):
-        fam = c.edges()
-        for n, (_, y) in enumerate(fam):
-            ax.plot(c.t, y, color=color, lw=0.9, alpha=0.85,
-                    label=(r"%s: $\tilde\chi_{ij}$ (%d edges)" % (c.label, len(fam))) if n == 0 else None)
-            fin = y[np.isfinite(y)]
-            if fin.size:
-                amax = max(amax, float(np.abs(fin).max()))
-    thr = fig3.CHI_THRESHOLD
-    ax.axhline(thr, color="0.3", lw=0.8, ls=":")
-    ax.axhline(-thr, color="0.3", lw=0.8, ls=":", label=r"$\pm$%g 1/m" % thr)
-    for c, color in zip(cases, COLORS):
-        if c.t_conv is None:
-            continue
-        if math.isinf(c.t_conv):
-            ax.plot([], [], color=color, ls="--", lw=1.2, label="%s: never below threshold" % c.label)
-        else:
-            ax.axvline(c.t_conv, color=color, ls="--", lw=1.2,
-                       label=r"%s: $t_{conv}$ = %.3f s" % (c.label, c.t_conv))
-    ax.set_yscale("symlog", linthresh=1e-3, linscale=0.5)  # as in Fig. 3b
-    if amax > 0:
-        top = 10.0 ** math.ceil(math.log10(max(amax, 2 * thr)) + 1e-9)
-        ax.set_ylim(-top, top)
-    ax.set_title(title)
-    ax.set_ylabel(r"$\tilde\chi_{ij}$  [1/m]  (symlog)")
+    drawn, names = fig3.panel_chi(ax, cases, COLORS)
+    if not drawn:
+        return empty_panel(ax, r"(b) SfM estimation error $\tilde\chi = \hat\chi - \chi$", names)
     return True
 
 
