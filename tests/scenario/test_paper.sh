@@ -25,6 +25,10 @@ checks = [
     ("paper-1 lambda6B_min > 0", p1["lambda6B_min"] > 0, p1["lambda6B_min"]),
     ("paper-2 t_conv_s null or >= 1.5x paper-1's", p2["t_conv_s"] is None or p2["t_conv_s"] >= 1.5 * p1["t_conv_s"],
      p2["t_conv_s"]),
+    # random motion spreads the team to 16 m; before the per-tick bound of the
+    # distance term (adse/localize.h) the filter diverged there (e_L 2.48 at the
+    # end). Measured with the bound: 0.011.
+    ("paper-2 stays localized: e_L_final <= 0.05", p2["e_L_final"] <= 0.05, p2["e_L_final"]),
     ("lambda_bar_mean ratio >= 8", p1["lambda_bar_mean"] >= 8 * p2["lambda_bar_mean"], p1["lambda_bar_mean"] / p2["lambda_bar_mean"]),
     ("frames: 50 per simulated second", p1["frames"] == 50 * round(p1["duration_s"]) + 1, p1["frames"]),
     ("message latency exactly one tick", p1["msg_age_min_us"] == 2000 and p1["msg_age_max_us"] == 2000,
@@ -40,7 +44,7 @@ PYEOF
 
 # Case 2 converges later than case 1 on the default seed (above) and on
 # average: per seed the ratio varies with the random motion (measured, seeds
-# 1-8: 1.0x to 4.2x), so over 8 seeds the mean must keep the 1.5x (measured 1.95x).
+# 1-8: 1.1x to 5.3x), so over 8 seeds the mean must keep the 1.5x (measured 2.41x).
 for s in 1 2 3 4 5 6 7 8; do
     "$HS" run --scenario paper-1 --seed $s --out "$T/s1_$s" > /dev/null || ko "paper-1 seed $s"
     "$HS" run --scenario paper-2 --seed $s --out "$T/s2_$s" > /dev/null || ko "paper-2 seed $s"
