@@ -60,13 +60,19 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
     return s;
 }
 
-/* Decode, screen and de-duplicate every frame waiting in the radio. */
+/*
+ * Decode, screen and de-duplicate every frame waiting in the radio. A frame is
+ * decoded straight into the next free slot of the step's input (no copy of the
+ * ~300 B message per frame); only when every slot is taken (then the frame can
+ * only supersede one, see below) does it go to the scratch L.rx_msg.
+ */
 static void receive(int64_t now_us)
 {
     int k;
     L.in.n_msgs = 0;
     for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
         int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
+        adse_msg_t *m = L.in.n_msgs < ADSE_MAX_NEIGHBORS ? &L.in.msg[L.in.n_msgs] : &L.rx_msg;
         uint8_t j;
         if (n == 0) break;
         L.cnt.n_rx++;
@@ -74,23 +80,23 @@ static void receive(int64_t now_us)
             L.cnt.n_rx_size++;
             continue;
         }
-        if (adse_msg_decode(&L.rx_msg, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
+        if (adse_msg_decode(m, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
             L.cnt.n_rx_decode++;
             continue;
         }
-        if (adse_agent_check_msg(&L.agent, &L.prm, &L.rx_msg, now_us) != ADSE_OK) {
+        if (adse_agent_check_msg(&L.agent, &L.prm, m, now_us) != ADSE_OK) {
             L.cnt.n_rx_invalid++;
             continue;
         }
         /* The step refuses two messages of one sender in a batch: keep the newest. */
         for (j = 0; j < L.in.n_msgs; ++j) {
-            if (L.in.msg[j].sender == L.rx_msg.sender) break;
+            if (L.in.msg[j].sender == m->sender) break;
         }
         if (j < L.in.n_msgs) {
             L.cnt.n_rx_superseded++;
-            if (L.rx_msg.t_us > L.in.msg[j].t_us) L.in.msg[j] = L.rx_msg;
-        } else if (L.in.n_msgs < ADSE_MAX_NEIGHBORS) {
-            L.in.msg[L.in.n_msgs++] = L.rx_msg;
+            if (m->t_us > L.in.msg[j].t_us) L.in.msg[j] = *m;
+        } else if (m != &L.rx_msg) {
+            L.in.n_msgs++; /* already in place */
         } else {
             L.cnt.n_rx_invalid++; /* unreachable: check_msg admits neighbours only */
         }

@@ -3,7 +3,6 @@
  */
 #include "adse_msg_lcm.h"
 
-#include <string.h>
 #include "adse_agent_msg.h"
 
 /* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
@@ -13,7 +12,7 @@ typedef char check_cons_size[(sizeof(((adse_agent_msg *)0)->cons_x) / sizeof(flo
 static void to_wire(adse_agent_msg *w, const adse_msg_t *m)
 {
     int k, c;
-    memset(w, 0, sizeof *w);
+    /* Every field is assigned below (the encoder reads fields, never padding): no memset. */
     w->sender = (int8_t)m->sender;
     w->seq = (int32_t)m->seq;
     w->t_us = m->t_us;
@@ -51,36 +50,45 @@ int adse_msg_encode(uint8_t *buf, size_t cap, const adse_msg_t *m)
 
 uint64_t adse_msg_fingerprint(void) { return (uint64_t)__adse_agent_msg_get_hash(); }
 
+/*
+ * Cost: the wire struct w lives on the stack (about 290 B) and the generated decoder
+ * fills it element by element; everything after that is one pass straight
+ * into *m (no intermediate adse_msg_t, no memset, no struct copy: at 500 Hz
+ * with several neighbours those copies cost as much as the checks). All
+ * field checks run before the first write, so *m is untouched on failure.
+ * The fingerprint is decoded and compared here (to tell a foreign type from
+ * a truncated packet); the generated __adse_agent_msg_decode_array then
+ * decodes the body, which is what adse_agent_msg_decode does after the same
+ * comparison.
+ */
 adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len)
 {
     adse_agent_msg w;
-    adse_msg_t r;
-    int k, c;
+    int k, c, neg;
     int64_t hash = 0;
     if (buf == NULL || m == NULL || len != (size_t)ADSE_MSG_WIRE_SIZE) return ADSE_WIRE_E_SIZE;
     if (__int64_t_decode_array(buf, 0, 8, &hash, 1) != 8) return ADSE_WIRE_E_SIZE;
     if ((uint64_t)hash != adse_msg_fingerprint()) return ADSE_WIRE_E_FINGERPRINT;
-    if (adse_agent_msg_decode(buf, 0, (int)len, &w) != ADSE_MSG_WIRE_SIZE) return ADSE_WIRE_E_SIZE;
-    if (w.sender < 0 || w.n_bearings < 0 || w.seq < 0) return ADSE_WIRE_E_FIELD;
-    memset(&r, 0, sizeof r);
-    r.sender = (uint8_t)w.sender;
-    r.seq = (uint32_t)w.seq;
-    r.t_us = w.t_us;
-    r.pose.p = v3f(w.pose); r.pose.psi = (adse_real_t)w.pose[3];
-    r.p_dot = v3f(w.pose_rate); r.psi_dot = (adse_real_t)w.pose_rate[3];
-    r.u_b = v3f(w.vel); r.w = (adse_real_t)w.vel[3];
-    r.n_bearings = (uint8_t)w.n_bearings;
+    if (__adse_agent_msg_decode_array(buf, 8, (int)len - 8, &w, 1) != ADSE_MSG_WIRE_SIZE - 8) return ADSE_WIRE_E_SIZE;
+    neg = (w.sender < 0) | (w.n_bearings < 0) | (w.seq < 0);
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) neg |= w.bearing_id[k] < 0;
+    if (neg) return ADSE_WIRE_E_FIELD;
+    m->sender = (uint8_t)w.sender;
+    m->seq = (uint32_t)w.seq;
+    m->t_us = w.t_us;
+    m->pose.p = v3f(w.pose); m->pose.psi = (adse_real_t)w.pose[3];
+    m->p_dot = v3f(w.pose_rate); m->psi_dot = (adse_real_t)w.pose_rate[3];
+    m->u_b = v3f(w.vel); m->w = (adse_real_t)w.vel[3];
+    m->n_bearings = (uint8_t)w.n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        if (w.bearing_id[k] < 0) return ADSE_WIRE_E_FIELD;
-        r.bearing_id[k] = (uint8_t)w.bearing_id[k];
-        r.bearing[k] = v3f(w.bearing[k]);
-        r.bearing_rate[k] = v3f(w.bearing_rate[k]);
-        r.chi_hat[k] = (adse_real_t)w.chi_hat[k];
+        m->bearing_id[k] = (uint8_t)w.bearing_id[k];
+        m->bearing[k] = v3f(w.bearing[k]);
+        m->bearing_rate[k] = v3f(w.bearing_rate[k]);
+        m->chi_hat[k] = (adse_real_t)w.chi_hat[k];
     }
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
-        r.cons[c].x = (adse_real_t)w.cons_x[c];
-        r.cons[c].z = (adse_real_t)w.cons_z[c];
+        m->cons[c].x = (adse_real_t)w.cons_x[c];
+        m->cons[c].z = (adse_real_t)w.cons_z[c];
     }
-    *m = r;
     return ADSE_WIRE_OK;
 }
