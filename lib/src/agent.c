@@ -214,13 +214,15 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
 
 /* ------------------------------------------------------------------ validation */
 
+/* Squared norms (no square root): | |b| - 1 | > tol  <=>  |b|^2 outside [(1 - tol)^2, (1 + tol)^2]. */
 static adse_status_t check_bearing(adse_vec3_t b, const adse_params_t *prm)
 {
-    adse_real_t n;
+    const adse_real_t lo = ADSE_R(1.0) - prm->bearing_norm_tol, hi = ADSE_R(1.0) + prm->bearing_norm_tol;
+    adse_real_t n2;
     if (!adse_v3_isfinite(b)) return ADSE_E_BEARING_NONFINITE;
-    n = adse_v3_norm(b);
-    if (n <= prm->bearing_zero) return ADSE_E_BEARING_ZERO;
-    if (ADSE_FABS(n - ADSE_R(1.0)) > prm->bearing_norm_tol) return ADSE_E_BEARING_NORM;
+    n2 = adse_v3_norm2(b);
+    if (n2 <= prm->bearing_zero * prm->bearing_zero) return ADSE_E_BEARING_ZERO;
+    if (!(n2 >= lo * lo && n2 <= hi * hi)) return ADSE_E_BEARING_NORM;
     return ADSE_OK;
 }
 

@@ -40,8 +40,14 @@ typedef struct {
  * Self-contained validation of a decoded message (no agent state needed):
  * ADSE_E_MSG_FIELD (sender >= n_agents, n_bearings > max, bearing id out of
  * range, equal to sender, or repeated), ADSE_E_MSG_NONFINITE, ADSE_E_MSG_BEARING
- * (|bearing| off 1 by more than norm_tol), ADSE_E_MSG_FIELD for a negative
- * chi_hat. ADSE_OK otherwise.
+ * (|bearing| off 1 by more than norm_tol, 0 < norm_tol < 1; compared as
+ * (1 - tol)^2 <= |b|^2 <= (1 + tol)^2, i.e. without a square root, so a norm
+ * within an ulp or so of 1 +- tol may be classified either way),
+ * ADSE_E_MSG_FIELD for a negative chi_hat. ADSE_OK otherwise. Only the first
+ * n_bearings bearing slots are read. A message with several defects gets one
+ * status: sender/count first, then any non-finite value, then the bearings in
+ * order (id, norm, chi_hat).
+ * Cost: about 100 + 40 n_bearings instructions on a Cortex-M4F.
  */
 adse_status_t adse_msg_validate(const adse_msg_t *m, int n_agents, adse_real_t norm_tol);
 
