@@ -33,7 +33,11 @@ WARN := -std=c99 -pedantic -Wall -Wextra -Werror -Wdouble-promotion -Wconversion
 OPT  ?= -O2
 HOST_CFLAGS := $(WARN) $(OPT) -g -fno-fast-math -Ilib/include -I$(B)/gen
 CROSS_ARCH := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
-CROSS_CFLAGS := $(WARN) -Os -g -ffunction-sections -fdata-sections -fstack-usage $(CROSS_ARCH) -Ilib/include
+# -fno-math-errno: sqrtf becomes the M4F's vsqrt.f32 instead of a call to newlib's wrapper
+# (which only adds an errno store for negative arguments; adse never reads errno). It changes
+# no result: vsqrt is IEEE correctly rounded, as is the libm sqrtf it replaces.
+CROSS_CFLAGS := $(WARN) -Os -g -ffunction-sections -fdata-sections -fstack-usage -fno-math-errno $(CROSS_ARCH) \
+                -Ilib/include
 
 DEPS_STAMP := $(B)/.deps-ok
 
