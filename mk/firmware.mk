@@ -133,12 +133,10 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	@$(PYTHON) firmware/tools/size_report.py $(FW_OUT)/stm32f405/adse-stm32f405.map \
 	    $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
 	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --json $(FW_OUT)/report/stack.json
-	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --exclude __kernel_rem_pio2f \
-	    --json $(FW_OUT)/report/stack-alt.json > /dev/null
 	@echo "== instructions per tick (QEMU mps2-an386, -icount shift=0; firmware/README.md)"
 	@grep -E 'ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/qemu.txt | sed 's/^adse-fw: /  /'
 	@$(PYTHON) firmware/tools/size_report.py --summary $(FW_OUT)/stm32f405/adse-stm32f405.map \
-	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json --stack-alt $(FW_OUT)/report/stack-alt.json
+	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
     --su-dir $(B)/m4f/msg --root adse_loop_tick

@@ -31,14 +31,30 @@ typedef struct {
 
 static loop_t L;
 
+/* cos/sin of roll and pitch, computed once per attitude (adse_sincosf: linalg.h). */
+typedef struct { float cr, sr, cp, sp; } att_cs_t;
+
+static att_cs_t att_cs(float roll_rad, float pitch_rad)
+{
+    att_cs_t a;
+    adse_sincosf(roll_rad, &a.sr, &a.cr);
+    adse_sincosf(pitch_rad, &a.sp, &a.cp);
+    return a;
+}
+
+static adse_vec3_t derotate_cs(const float v_b[3], const att_cs_t *a)
+{
+    /* Rx(roll) v_b, then Ry(pitch) of that. */
+    const float y1 = a->cr * v_b[1] - a->sr * v_b[2];
+    const float z1 = a->sr * v_b[1] + a->cr * v_b[2];
+    return adse_v3((adse_real_t)(a->cp * v_b[0] + a->sp * z1), (adse_real_t)y1,
+                   (adse_real_t)(-a->sp * v_b[0] + a->cp * z1));
+}
+
 adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad)
 {
-    const float cr = cosf(roll_rad), sr = sinf(roll_rad);
-    const float cp = cosf(pitch_rad), sp = sinf(pitch_rad);
-    /* Rx(roll) v_b, then Ry(pitch) of that. */
-    const float y1 = cr * v_b[1] - sr * v_b[2];
-    const float z1 = sr * v_b[1] + cr * v_b[2];
-    return adse_v3((adse_real_t)(cp * v_b[0] + sp * z1), (adse_real_t)y1, (adse_real_t)(-sp * v_b[0] + cp * z1));
+    const att_cs_t a = att_cs(roll_rad, pitch_rad);
+    return derotate_cs(v_b, &a);
 }
 
 static bool attitude_ok(float roll_rad, float pitch_rad)
@@ -106,6 +122,7 @@ static void receive(int64_t now_us)
 static void camera(void)
 {
     uint8_t k;
+    att_cs_t a;
     L.in.has_frame = false;
     L.in.n_bearings = 0;
     if (!adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) return;
@@ -117,9 +134,10 @@ static void camera(void)
     L.in.has_frame = true;
     L.in.frame_t_us = L.frame.t_us;
     L.in.n_bearings = L.frame.n;
+    a = att_cs(L.frame.roll_rad, L.frame.pitch_rad);
     for (k = 0; k < L.frame.n; ++k) {
         L.in.bearing[k].id = L.frame.b[k].id;
-        L.in.bearing[k].beta = adse_loop_derotate(L.frame.b[k].beta_b, L.frame.roll_rad, L.frame.pitch_rad);
+        L.in.bearing[k].beta = derotate_cs(L.frame.b[k].beta_b, &a);
     }
 }
 
@@ -137,6 +155,7 @@ adse_status_t adse_loop_tick(void)
     static const float hover[3] = {0.0f, 0.0f, 0.0f};
     const int64_t now_us = adse_hal_time_us();
     adse_status_t s;
+    att_cs_t a;
     float u[3];
 
     L.cnt.n_ticks++;
@@ -155,10 +174,10 @@ adse_status_t adse_loop_tick(void)
         return ADSE_E_STATE;
     }
     L.in.t_us = now_us;
-    L.in.u_b = adse_loop_derotate(L.st.v_b, L.st.roll_rad, L.st.pitch_rad);
+    a = att_cs(L.st.roll_rad, L.st.pitch_rad);
+    L.in.u_b = derotate_cs(L.st.v_b, &a);
     /* Euler-angle kinematics: yaw rate = (q sin(roll) + r cos(roll)) / cos(pitch). */
-    L.in.w = (adse_real_t)((L.st.rate_b[1] * sinf(L.st.roll_rad) + L.st.rate_b[2] * cosf(L.st.roll_rad)) /
-                           cosf(L.st.pitch_rad));
+    L.in.w = (adse_real_t)((L.st.rate_b[1] * a.sr + L.st.rate_b[2] * a.cr) / a.cp);
 
     s = adse_agent_step(&L.agent, &L.prm, &L.in, &L.out);
     L.rep.status = s;

@@ -1,5 +1,66 @@
-/* linalg.c - symmetric eigenvalues by cyclic Jacobi rotations. */
+/* linalg.c - float sin/cos for bounded angles; symmetric eigenvalues by cyclic Jacobi rotations. */
 #include "adse/linalg.h"
+
+/*
+ * pi/2 = PIO2_1 + PIO2_2 + PIO2_3 to 5.7e-18: PIO2_1 and PIO2_2 carry 12
+ * significant bits, so k PIO2_1 and k PIO2_2 are exact for |k| < 2^12
+ * (|x| <= ADSE_TRIG_ACCURATE_RAD gives |k| <= 2608), and x - k PIO2_1 is
+ * exact as well (Sterbenz: both within a factor 2 for k != 0).
+ */
+#define PIO2_1 1.57080078125f
+#define PIO2_2 (-4.453584551811218e-06f)
+#define PIO2_3 (-8.705515752716053e-10f)
+#define TWO_OVER_PI 0.636619772367581343f
+/* Adding and subtracting 1.5 * 2^23 rounds a float of magnitude < 2^22 to the
+ * nearest integer (ties to even) in the current (default) rounding mode;
+ * without contraction or excess precision (-std=c99 on both targets) this
+ * is exact and identical on host and target. */
+#define ROUND_MAGIC 12582912.0f
+/* Below 2^-12, x^2/6 and x^2/2 are under half an ulp: sin x rounds to x, cos x to 1. */
+#define TINY_F 2.44140625e-4f
+/* The float nearest pi/4 (above it): no reduction up to there. */
+#define PI_4_F 0.785398185f
+/* The float nearest 2 pi (above it by 1.7e-7). */
+#define TWO_PI_F 6.28318548f
+
+void adse_sincosf(float x_rad, float *sin_out, float *cos_out)
+{
+    float x = x_rad, k, r, z, sn, cs;
+    uint32_t q;
+    ADSE_ASSERT(sin_out != NULL && cos_out != NULL);
+    if (!(fabsf(x) <= ADSE_TRIG_ACCURATE_RAD)) {
+        if (!isfinite(x)) {
+            *sin_out = *cos_out = x - x; /* NaN */
+            return;
+        }
+        x = fmodf(x, TWO_PI_F); /* exact; |x| < 2 pi now */
+    }
+    if (fabsf(x) < TINY_F) {
+        /* sin x = x and cos x = 1 once rounded; keeps sin(-0) = -0, which
+         * the polynomial (-0 + +0) would not */
+        *sin_out = x;
+        *cos_out = 1.0f;
+        return;
+    }
+    if (fabsf(x) <= PI_4_F) {
+        r = x;
+        q = 0u;
+    } else {
+        k = (x * TWO_OVER_PI + ROUND_MAGIC) - ROUND_MAGIC;
+        r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+        q = (uint32_t)(int32_t)k & 3u; /* modulo 2^32: k = -1 is quadrant 3 */
+    }
+    z = r * r;
+    /* Cephes sinf.c / cosf.c minimax polynomials on [-pi/4, pi/4] (S. L. Moshier) */
+    sn = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
+    cs = ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z - 0.5f * z + 1.0f;
+    switch (q) {
+    case 0: *sin_out = sn; *cos_out = cs; break;
+    case 1: *sin_out = cs; *cos_out = -sn; break;
+    case 2: *sin_out = -sn; *cos_out = -cs; break;
+    default: *sin_out = -cs; *cos_out = sn; break;
+    }
+}
 
 /*
  * Cyclic Jacobi: it needs no workspace beyond the matrix itself, is backward

@@ -10,6 +10,122 @@
 
 static adse_real_t rnd(adse_test_rng_t *r, double lo, double hi) { return (adse_real_t)adse_test_rng_range(r, lo, hi); }
 
+/* ------------------------------------------------------------ adse_sincosf */
+
+/*
+ * Error of a float result y in ulp of the correctly rounded value, the
+ * reference being libm's double sin/cos (accurate to < 1 double ulp, i.e.
+ * 2^-29 float ulp: its own error does not show at this resolution).
+ */
+static double ulp_err(float y, double ref)
+{
+    const float rf = (float)ref;
+    int e;
+    if (rf == 0.0f) return y == 0.0f ? 0.0 : 1e30;
+    (void)frexpf(rf, &e); /* |rf| = m 2^e, m in [0.5, 1): one ulp is 2^(e-24) */
+    return fabs((double)y - ref) / ldexp(1.0, e - 24);
+}
+
+/* Largest sin and cos error over every stride-th float from lo up to hi (both > 0). */
+static void sincos_max_ulp(float lo, float hi, uint32_t stride, double *ms, double *mc)
+{
+    uint32_t b, b_hi;
+    memcpy(&b, &lo, sizeof b);
+    memcpy(&b_hi, &hi, sizeof b_hi);
+    *ms = *mc = 0.0;
+    for (; b <= b_hi; b += stride) {
+        float x, s, c, s_neg, c_neg;
+        double es, ec;
+        memcpy(&x, &b, sizeof x);
+        adse_sincosf(x, &s, &c);
+        es = ulp_err(s, sin((double)x));
+        ec = ulp_err(c, cos((double)x));
+        if (es > *ms) *ms = es;
+        if (ec > *mc) *mc = ec;
+        adse_sincosf(-x, &s_neg, &c_neg); /* odd / even, bit for bit */
+        if (s_neg != -s || c_neg != c) fail_msg("sincos(-%.9g) is not (-sin, cos) of %.9g", (double)x, (double)x);
+    }
+}
+
+/*
+ * The bounds documented in linalg.h. Over every float (ADSE_TEST_EXHAUSTIVE=1,
+ * about a minute) the maxima were 0.81 ulp (sin) / 0.99 ulp (cos) on
+ * [0, pi/4], 1.52 / 1.66 on [pi/4, 2 pi], 2.47 / 2.39 on [2 pi, 4096]. By
+ * default a dense stride keeps the test fast; the asserted bounds are the
+ * documented ones either way.
+ */
+static void sincosf_ulp_bounds(void **state)
+{
+    const int all = getenv("ADSE_TEST_EXHAUSTIVE") != NULL;
+    double ms, mc;
+    (void)state;
+    sincos_max_ulp(1e-30f, 6.28318548f, all ? 1u : 613u, &ms, &mc); /* ~1.8 M arguments in (0, 2 pi] */
+    print_message("adse_sincosf on (0, 2 pi]%s: max %.3f ulp (sin), %.3f ulp (cos)\n", all ? ", every float" : "", ms,
+                  mc);
+    ADSE_ASSERT_NEAR(ms, 0.0, 1.7);
+    ADSE_ASSERT_NEAR(mc, 0.0, 1.7);
+    sincos_max_ulp(6.28318548f, ADSE_TRIG_ACCURATE_RAD, all ? 1u : 61u, &ms, &mc); /* ~1.3 M in [2 pi, 4096] */
+    print_message("adse_sincosf on [2 pi, %g]%s: max %.3f ulp (sin), %.3f ulp (cos)\n",
+                  (double)ADSE_TRIG_ACCURATE_RAD, all ? ", every float" : "", ms, mc);
+    ADSE_ASSERT_NEAR(ms, 0.0, 2.5);
+    ADSE_ASSERT_NEAR(mc, 0.0, 2.5);
+}
+
+static void sincosf_special_arguments(void **state)
+{
+    static const float big[] = { 4096.5f, -1e5f, 3e7f, -1.5e19f, 3.4028235e38f };
+    float s, c;
+    size_t k;
+    int q;
+    (void)state;
+    adse_sincosf(0.0f, &s, &c);
+    ADSE_ASSERT_NEAR(s, 0.0, 0.0);
+    ADSE_ASSERT_NEAR(c, 1.0, 0.0);
+    assert_false(signbit(s));
+    adse_sincosf(-0.0f, &s, &c);
+    assert_true(signbit(s)); /* sin(-0) = -0 */
+    adse_sincosf(1e-30f, &s, &c);
+    ADSE_ASSERT_NEAR(s, 1e-30f, 0.0);
+    ADSE_ASSERT_NEAR(c, 1.0, 0.0);
+    /* quadrant boundaries: both sides of every multiple of pi/4 up to 8 pi */
+    for (q = 1; q <= 32; ++q) {
+        const float x = (float)(q * 0.78539816339744831);
+        float xs[3];
+        int i;
+        xs[0] = nextafterf(x, 0.0f);
+        xs[1] = x;
+        xs[2] = nextafterf(x, 100.0f);
+        for (i = 0; i < 3; ++i) {
+            adse_sincosf(xs[i], &s, &c);
+            assert_true(ulp_err(s, sin((double)xs[i])) <= 1.7);
+            assert_true(ulp_err(c, cos((double)xs[i])) <= 1.7);
+        }
+    }
+    /* NaN and +-Inf: NaN */
+    adse_sincosf((float)NAN, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    adse_sincosf((float)INFINITY, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    adse_sincosf(-(float)INFINITY, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    /* beyond the accurate range: finite, on the unit circle, and sin(x) with x
+     * reduced modulo the float 2 pi (the documented behaviour) */
+    for (k = 0; k < sizeof big / sizeof big[0]; ++k) {
+        const float r = fmodf(big[k], 6.28318548f);
+        float sr, cr;
+        adse_sincosf(big[k], &s, &c);
+        adse_sincosf(r, &sr, &cr);
+        assert_true(isfinite(s) && isfinite(c));
+        ADSE_ASSERT_NEAR((double)s * (double)s + (double)c * (double)c, 1.0, 4.0 * 1.1920929e-07);
+        ADSE_ASSERT_NEAR(s, sr, 0.0);
+        ADSE_ASSERT_NEAR(c, cr, 0.0);
+    }
+    /* the inline wrappers and the adse_real_t form agree with it */
+    adse_sincosf(2.0f, &s, &c);
+    ADSE_ASSERT_NEAR(adse_sinf(2.0f), s, 0.0);
+    ADSE_ASSERT_NEAR(adse_cosf(2.0f), c, 0.0);
+}
+
 /* ------------------------------------------------------------ 3x3 helpers */
 
 static void rotz_orthonormal(void **state)
@@ -234,6 +350,8 @@ static void eig_not_converged(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(sincosf_ulp_bounds),
+        cmocka_unit_test(sincosf_special_arguments),
         cmocka_unit_test(rotz_orthonormal),
         cmocka_unit_test(projector_idempotent_symmetric),
         cmocka_unit_test(wrap_pi_range_and_offset),

@@ -41,8 +41,9 @@ typedef float adse_real_t;
 #define ADSE_R(x) (x##f)
 #define ADSE_SQRT sqrtf
 #define ADSE_FABS fabsf
-#define ADSE_SIN sinf
-#define ADSE_COS cosf
+/* adse's own float sin/cos (adse/linalg.h: accuracy, range, why not libm's) */
+#define ADSE_SIN adse_sinf
+#define ADSE_COS adse_cosf
 #define ADSE_ATAN2 atan2f
 #define ADSE_POW powf
 #define ADSE_EXP expf

@@ -56,10 +56,49 @@ static inline adse_vec3_t adse_v3_skew_e3(adse_vec3_t a) { return adse_v3(-a.y, 
 static inline adse_vec3_t adse_v3_project(adse_vec3_t b, adse_vec3_t a)
 { return adse_v3_axpy(a, -adse_v3_dot(b, a), b); }
 
+/*
+ * sin and cos in binary32, for the angles adse works with (wrapped yaw, roll,
+ * pitch, yaw differences). The float build's ADSE_SIN / ADSE_COS (config.h)
+ * are these, so the firmware never links libm's sinf/cosf and their
+ * Payne-Hanek reduction for huge arguments (a 400 B stack frame that no
+ * bounded angle reaches), and host and target compute the same bits.
+ *
+ * Method: x = k pi/2 + r with k the nearest integer and pi/2 in three float
+ * parts (Cody-Waite; the first two have 12 significant bits, so k times
+ * them is exact for |k| < 2^12), then Cephes' minimax polynomials for sin
+ * and cos on |r| <= pi/4 and the quadrant of k.
+ * Accuracy against the correctly rounded result, every float measured
+ * (tests/unit/test_linalg.c, ADSE_TEST_EXHAUSTIVE=1): at most 1.7 ulp for
+ * |x| <= 2 pi (1.0 ulp for |x| <= pi/4), at most 2.5 ulp for
+ * |x| <= ADSE_TRIG_ACCURATE_RAD; libm's sinf/cosf are within 1 ulp. Odd/even
+ * symmetry is exact, sin(-0) = -0. Beyond ADSE_TRIG_ACCURATE_RAD the argument is first reduced exactly
+ * modulo the float nearest 2 pi (fmodf): the result is finite, in [-1, 1]
+ * and deterministic, but its phase is off by about |x| 2.8e-8 rad (there a
+ * float angle has no meaningful phase anyway). NaN or +-Inf gives NaN.
+ * Cost: about 40 instructions on a Cortex-M4F (both values), no division,
+ * 0 B of stack beyond the call. Reentrant; no state.
+ */
+#define ADSE_TRIG_ACCURATE_RAD 4096.0f
+void adse_sincosf(float x_rad, float *sin_out, float *cos_out);
+static inline float adse_sinf(float x_rad) { float s, c; adse_sincosf(x_rad, &s, &c); return s; }
+static inline float adse_cosf(float x_rad) { float s, c; adse_sincosf(x_rad, &s, &c); return c; }
+
+/* Both sin and cos of x in adse_real_t (one argument reduction in the float build). */
+static inline void adse_sincos(adse_real_t x_rad, adse_real_t *s, adse_real_t *c)
+{
+#if ADSE_REAL_DOUBLE
+    *s = sin(x_rad);
+    *c = cos(x_rad);
+#else
+    adse_sincosf(x_rad, s, c);
+#endif
+}
+
 /* Rz(psi) a (rotation of a about z by psi). */
 static inline adse_vec3_t adse_v3_rotz(adse_real_t psi_rad, adse_vec3_t a)
 {
-    const adse_real_t c = ADSE_COS(psi_rad), s = ADSE_SIN(psi_rad);
+    adse_real_t c, s;
+    adse_sincos(psi_rad, &s, &c);
     return adse_v3(c * a.x - s * a.y, s * a.x + c * a.y, a.z);
 }
 /* Rz(psi) a with precomputed cos/sin. */
@@ -73,7 +112,8 @@ static inline adse_mat3_t adse_m3_identity(void)
 static inline adse_mat3_t adse_m3_rotz(adse_real_t psi_rad)
 {
     adse_mat3_t r = adse_m3_identity();
-    const adse_real_t c = ADSE_COS(psi_rad), s = ADSE_SIN(psi_rad);
+    adse_real_t c, s;
+    adse_sincos(psi_rad, &s, &c);
     r.m[0][0] = c; r.m[0][1] = -s; r.m[1][0] = s; r.m[1][1] = c;
     return r;
 }
