@@ -26,7 +26,12 @@ endef
 $(eval $(call msg_rules,host,$(CC),$(HOST_CFLAGS),,$(AR)))
 $(eval $(call msg_rules,test-float,$(CC),$(HOST_CFLAGS) $(TEST_DEFS),,$(AR)))
 $(eval $(call msg_rules,test-asan,$(CC),$(HOST_CFLAGS) $(TEST_DEFS) $(SAN) -O1,$(SAN),$(AR)))
-$(eval $(call msg_rules,m4f,$(CROSS_CC),$(CROSS_CFLAGS),$(CROSS_ARCH) -ffunction-sections -fdata-sections,$(CROSS_AR)))
+# Cortex-M4F: the generated codec at -O3. It (de)serialises field by field through
+# lcm_coretypes.h's per-element byte loops, the largest single cost of the 500 Hz tick
+# (one decode per received frame); -O3 unrolls those loops: measured on the paper-1
+# agent-0 stream, -1000 instructions per tick for +1.1 KiB flash (-Os: +1500 insn/tick;
+# -O2 -funroll-loops: -120 more than -O3 for +450 B; lib or the wrapper at -O2 did not pay).
+$(eval $(call msg_rules,m4f,$(CROSS_CC),$(CROSS_CFLAGS),$(CROSS_ARCH) -ffunction-sections -fdata-sections -O3,$(CROSS_AR)))
 
 msg: $(B)/host/libadse_msg.a
 .PHONY: msg
