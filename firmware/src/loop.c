@@ -85,6 +85,7 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
 static void receive(int64_t now_us)
 {
     int k;
+    uint32_t senders = 0u; /* bit s set: L.in.msg holds a message of sender s (s < n_agents <= 32) */
     L.in.n_msgs = 0;
     for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
         int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
@@ -105,13 +106,13 @@ static void receive(int64_t now_us)
             continue;
         }
         /* The step refuses two messages of one sender in a batch: keep the newest. */
-        for (j = 0; j < L.in.n_msgs; ++j) {
-            if (L.in.msg[j].sender == m->sender) break;
-        }
-        if (j < L.in.n_msgs) {
+        if ((senders & (1u << m->sender)) != 0u) {
+            j = 0;
+            while (j < L.in.n_msgs && L.in.msg[j].sender != m->sender) ++j;
             L.cnt.n_rx_superseded++;
-            if (m->t_us > L.in.msg[j].t_us) L.in.msg[j] = *m;
+            if (j < L.in.n_msgs && m->t_us > L.in.msg[j].t_us) L.in.msg[j] = *m;
         } else if (m != &L.rx_msg) {
+            senders |= 1u << m->sender;
             L.in.n_msgs++; /* already in place */
         } else {
             L.cnt.n_rx_invalid++; /* unreachable: check_msg admits neighbours only */
