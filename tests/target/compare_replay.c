@@ -10,8 +10,8 @@
  * Why that tolerance: both sides run the same C code in IEEE binary32 with no
  * contraction (-std=c99 implies -ffp-contract=off; x86-64 SSE has no excess
  * precision; the M4F's FPSCR keeps denormals and default rounding), so only
- * the libm results differ: newlib's sinf/cosf/atan2f/powf/expf vs glibc's,
- * each within 1-2 ulp. The estimators are contracting, so those per-tick ulp
+ * the libm results differ: newlib's atan2f/powf/expf/logf vs glibc's, each
+ * within 1-2 ulp (sin/cos are adse_sincosf on both sides, bit-identical). The estimators are contracting, so those per-tick ulp
  * differences stay bounded instead of accumulating; over the 3000-tick
  * synthetic stream the largest difference measured was 1.0e-6 (about 16 ulp
  * at the outputs' magnitude ~0.5), so ATOL leaves a 10x margin; RTOL covers

@@ -213,6 +213,80 @@ static void test_nonunit_bearing_rejected(void **state)
     }
 }
 
+/* The norm test is |b|^2 against (1 -+ tol)^2 (no sqrt): the boundary is still 1 +- tol. */
+static void test_bearing_norm_boundary(void **state)
+{
+    const adse_real_t in[4] = { ADSE_R(1.0) + ADSE_R(0.98) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.98) * NORM_TOL,
+                                ADSE_R(1.0) + ADSE_R(0.9) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.9) * NORM_TOL };
+    const adse_real_t out[2] = { ADSE_R(1.0) + ADSE_R(1.02) * NORM_TOL, ADSE_R(1.0) - ADSE_R(1.02) * NORM_TOL };
+    adse_msg_t m;
+    int s;
+    (void)state;
+    for (s = 0; s < 4; ++s) {
+        m = valid_msg();
+        m.bearing[1] = adse_v3_scale(m.bearing[1], in[s]);
+        assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_OK);
+    }
+    for (s = 0; s < 2; ++s) {
+        m = valid_msg();
+        m.bearing[1] = adse_v3_scale(m.bearing[1], out[s]);
+        assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_E_MSG_BEARING);
+    }
+    /* finite but so large that |b|^2 overflows: a norm error, not a non-finite one */
+    m = valid_msg();
+    m.bearing[0] = adse_v3(ADSE_R(1e30), ADSE_R(0.0), ADSE_R(0.0));
+#if ADSE_REAL_DOUBLE
+    m.bearing[0].x = 1e200;
+#endif
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_E_MSG_BEARING);
+}
+
+/*
+ * The one-pass finiteness test (sum of x * 0) must not mistake large finite
+ * values for non-finite ones: every checked float at the largest finite value.
+ * And a message with several defects gets the documented first status.
+ */
+static void test_large_finite_and_defect_order(void **state)
+{
+#if ADSE_REAL_DOUBLE
+    const adse_real_t big = 1.7976931348623157e308;
+#else
+    const adse_real_t big = 3.40282347e38f;
+#endif
+    adse_real_t *ptr[64];
+    const char *name[64];
+    adse_msg_t m = valid_msg();
+    int n, f;
+    (void)state;
+    n = float_fields(&m, ptr, name, 64);
+    for (f = 0; f < n; ++f) {
+        /* bearings must stay unit; chi_hat must stay >= 0 */
+        if (name[f][0] == 'b' && name[f][7] == '[') continue;
+        *ptr[f] = name[f][0] == 'c' && name[f][1] == 'h' ? big : (f % 2 ? big : -big);
+    }
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_OK);
+
+    /* sender/count before finiteness; finiteness before bearing ids and norms */
+    m = valid_msg();
+    m.sender = (uint8_t)N_AGENTS;
+    m.pose.p.x = (adse_real_t)NAN;
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_E_MSG_FIELD);
+    m = valid_msg();
+    m.bearing_id[0] = m.sender;
+    m.bearing_rate[2].y = (adse_real_t)INFINITY;
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_E_MSG_NONFINITE);
+    m = valid_msg();
+    m.bearing[0] = adse_v3_scale(m.bearing[0], ADSE_R(2.0));
+    m.chi_hat[2] = (adse_real_t)NAN;
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_E_MSG_NONFINITE);
+    /* unused bearing slots are not read */
+    m = valid_msg();
+    m.bearing[5].x = (adse_real_t)NAN;
+    m.chi_hat[4] = ADSE_R(-1.0);
+    m.bearing_id[3] = 255u;
+    assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -220,6 +294,8 @@ int main(void)
         cmocka_unit_test(test_field_rejected),
         cmocka_unit_test(test_nonfinite_rejected),
         cmocka_unit_test(test_nonunit_bearing_rejected),
+        cmocka_unit_test(test_bearing_norm_boundary),
+        cmocka_unit_test(test_large_finite_and_defect_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
