@@ -71,12 +71,14 @@ static inline adse_vec3_t adse_v3_project(adse_vec3_t b, adse_vec3_t a)
  * (tests/unit/test_linalg.c, ADSE_TEST_EXHAUSTIVE=1): at most 1.7 ulp for
  * |x| <= 2 pi (1.0 ulp for |x| <= pi/4), at most 2.5 ulp for
  * |x| <= ADSE_TRIG_ACCURATE_RAD; libm's sinf/cosf are within 1 ulp. Odd/even
- * symmetry is exact, sin(-0) = -0. Beyond ADSE_TRIG_ACCURATE_RAD the argument is first reduced exactly
- * modulo the float nearest 2 pi (fmodf): the result is finite, in [-1, 1]
- * and deterministic, but its phase is off by about |x| 2.8e-8 rad (there a
- * float angle has no meaningful phase anyway). NaN or +-Inf gives NaN.
- * Cost: about 40 instructions on a Cortex-M4F (both values), no division,
- * 0 B of stack beyond the call. Reentrant; no state.
+ * symmetry is exact, sin(-0) = -0. Beyond ADSE_TRIG_ACCURATE_RAD the
+ * argument is first reduced exactly modulo the float nearest 2 pi (fmodf):
+ * the result is finite, in [-1, 1] and deterministic, but its phase is off
+ * by about |x| 2.8e-8 rad (there a float angle has no meaningful phase
+ * anyway). NaN or +-Inf gives NaN.
+ * Cost: about 50 instructions on a Cortex-M4F for both values (measured
+ * mean over the firmware tick), no division; 16 B of stack (40 B more on
+ * the fmodf path). Reentrant; no state.
  */
 #define ADSE_TRIG_ACCURATE_RAD 4096.0f
 void adse_sincosf(float x_rad, float *sin_out, float *cos_out);

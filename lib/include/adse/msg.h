@@ -47,7 +47,7 @@ typedef struct {
  * n_bearings bearing slots are read. A message with several defects gets one
  * status: sender/count first, then any non-finite value, then the bearings in
  * order (id, norm, chi_hat).
- * Cost: about 100 + 40 n_bearings instructions on a Cortex-M4F.
+ * Cost: about 110 + 40 n_bearings instructions on a Cortex-M4F (-Os).
  */
 adse_status_t adse_msg_validate(const adse_msg_t *m, int n_agents, adse_real_t norm_tol);
 
