@@ -16,6 +16,9 @@
  * without contraction or excess precision (-std=c99 on both targets) this
  * is exact and identical on host and target. */
 #define ROUND_MAGIC 12582912.0f
+#if defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ > 0
+#error "adse_sincosf needs float expressions evaluated in float (e.g. x87 excess precision breaks ROUND_MAGIC)"
+#endif
 /* Below 2^-12, x^2/6 and x^2/2 are under half an ulp: sin x rounds to x, cos x to 1. */
 #define TINY_F 2.44140625e-4f
 /* The float nearest pi/4 (above it): no reduction up to there. */
