@@ -3,10 +3,25 @@
  */
 #include "agents.h"
 
+#include <math.h>
 #include <string.h>
 #include "rng.h"
 
 static adse_vec3_t to_v3(const double *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
+
+void hs_beta_des(const hs_scenario_t *sc, int e, double beta[3])
+{
+    const double *pi = sc->agent[sc->edge[e].i].p_des, *pj = sc->agent[sc->edge[e].j].p_des;
+    const double psi = sc->agent[sc->edge[e].i].psi_des_rad, c = cos(psi), s = sin(psi);
+    const double d[3] = { pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2] };
+    double n;
+    int k;
+    beta[0] = c * d[0] + s * d[1];
+    beta[1] = -s * d[0] + c * d[1];
+    beta[2] = d[2];
+    n = sqrt(beta[0] * beta[0] + beta[1] * beta[1] + beta[2] * beta[2]);
+    for (k = 0; k < 3; ++k) beta[k] /= n;
+}
 
 void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
 {
@@ -24,6 +39,13 @@ void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
         if (flags[j] == 0u || cfg->n_nbrs >= ADSE_MAX_NEIGHBORS) continue; /* too many: adse_agent_init says so */
         cfg->nbr[cfg->n_nbrs].id = (uint8_t)j;
         cfg->nbr[cfg->n_nbrs].flags = flags[j];
+        for (e = 0; e < sc->n_edges && sc->has_formation; ++e) {
+            double b[3];
+            if (!((sc->edge[e].i == i && sc->edge[e].j == j) || (sc->edge[e].i == j && sc->edge[e].j == i))) continue;
+            hs_beta_des(sc, e, b);
+            if (sc->edge[e].i == i) cfg->nbr[cfg->n_nbrs].beta_des = to_v3(b);
+            else cfg->nbr[cfg->n_nbrs].beta_des_in = to_v3(b);
+        }
         cfg->n_nbrs++;
     }
     cfg->pose0.p = to_v3(sc->agent[i].p_hat0);

@@ -17,6 +17,12 @@
  */
 void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg);
 
+/*
+ * Desired bearing of sensing edge e (i measures j) of a formation scenario:
+ * beta^d_ij = Rz(psi^d_i)^T (p^d_j - p^d_i) / |p^d_j - p^d_i|, in i's yaw frame.
+ */
+void hs_beta_des(const hs_scenario_t *sc, int e, double beta[3]);
+
 /* FNV-1a 64: h (0xCBF29CE484222325 to start) continued over n bytes at p. */
 uint64_t hs_fnv1a(uint64_t h, const void *p, size_t n);
 #define HS_FNV1A_START 0xCBF29CE484222325ull

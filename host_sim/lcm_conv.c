@@ -24,6 +24,11 @@
     X(psi_dot, psi_dot, psi_dot) X(lambda_bar, lambda_bar, lambda_bar) X(energy, energy, energy)  \
     X(cons_0, cons[0], cons[0]) X(cons_1, cons[1], cons[1]) X(cons_2, cons[2], cons[2])             \
     X(cons_3, cons[3], cons[3]) X(cons_4, cons[4], cons[4]) X(cons_5, cons[5], cons[5])             \
+    X(cons_in_0, cons_in[0], cons_in[0]) X(cons_in_1, cons_in[1], cons_in[1])                       \
+    X(cons_in_2, cons_in[2], cons_in[2]) X(cons_in_3, cons_in[3], cons_in[3])                       \
+    X(cons_in_4, cons_in[4], cons_in[4]) X(cons_in_5, cons_in[5], cons_in[5])                       \
+    X(u_F_x, u_F_b.x, u_F_b[0]) X(u_F_y, u_F_b.y, u_F_b[1]) X(u_F_z, u_F_b.z, u_F_b[2])             \
+    X(w_F, w_F, w_F)                                                                              \
     X(k_E, k_E, k_E) X(w_lambda, w_lambda, w_lambda)
 
 /* per neighbour slot (adse_nbr_telemetry_t <-> adse.nbr_telemetry) */

@@ -31,14 +31,30 @@ typedef struct {
 
 static loop_t L;
 
+/* cos/sin of roll and pitch, computed once per attitude (adse_sincosf: linalg.h). */
+typedef struct { float cr, sr, cp, sp; } att_cs_t;
+
+static att_cs_t att_cs(float roll_rad, float pitch_rad)
+{
+    att_cs_t a;
+    adse_sincosf(roll_rad, &a.sr, &a.cr);
+    adse_sincosf(pitch_rad, &a.sp, &a.cp);
+    return a;
+}
+
+static adse_vec3_t derotate_cs(const float v_b[3], const att_cs_t *a)
+{
+    /* Rx(roll) v_b, then Ry(pitch) of that. */
+    const float y1 = a->cr * v_b[1] - a->sr * v_b[2];
+    const float z1 = a->sr * v_b[1] + a->cr * v_b[2];
+    return adse_v3((adse_real_t)(a->cp * v_b[0] + a->sp * z1), (adse_real_t)y1,
+                   (adse_real_t)(-a->sp * v_b[0] + a->cp * z1));
+}
+
 adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad)
 {
-    const float cr = cosf(roll_rad), sr = sinf(roll_rad);
-    const float cp = cosf(pitch_rad), sp = sinf(pitch_rad);
-    /* Rx(roll) v_b, then Ry(pitch) of that. */
-    const float y1 = cr * v_b[1] - sr * v_b[2];
-    const float z1 = sr * v_b[1] + cr * v_b[2];
-    return adse_v3((adse_real_t)(cp * v_b[0] + sp * z1), (adse_real_t)y1, (adse_real_t)(-sp * v_b[0] + cp * z1));
+    const att_cs_t a = att_cs(roll_rad, pitch_rad);
+    return derotate_cs(v_b, &a);
 }
 
 static bool attitude_ok(float roll_rad, float pitch_rad)
@@ -60,13 +76,20 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
     return s;
 }
 
-/* Decode, screen and de-duplicate every frame waiting in the radio. */
+/*
+ * Decode, screen and de-duplicate every frame waiting in the radio. A frame is
+ * decoded straight into the next free slot of the step's input (no copy of the
+ * ~300 B message per frame); only when every slot is taken (then the frame can
+ * only supersede one, see below) does it go to the scratch L.rx_msg.
+ */
 static void receive(int64_t now_us)
 {
     int k;
+    uint32_t senders = 0u; /* bit s set: L.in.msg holds a message of sender s (s < n_agents <= 32) */
     L.in.n_msgs = 0;
     for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
         int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
+        adse_msg_t *m = L.in.n_msgs < ADSE_MAX_NEIGHBORS ? &L.in.msg[L.in.n_msgs] : &L.rx_msg;
         uint8_t j;
         if (n == 0) break;
         L.cnt.n_rx++;
@@ -74,23 +97,23 @@ static void receive(int64_t now_us)
             L.cnt.n_rx_size++;
             continue;
         }
-        if (adse_msg_decode(&L.rx_msg, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
+        if (adse_msg_decode(m, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
             L.cnt.n_rx_decode++;
             continue;
         }
-        if (adse_agent_check_msg(&L.agent, &L.prm, &L.rx_msg, now_us) != ADSE_OK) {
+        if (adse_agent_check_msg(&L.agent, &L.prm, m, now_us) != ADSE_OK) {
             L.cnt.n_rx_invalid++;
             continue;
         }
         /* The step refuses two messages of one sender in a batch: keep the newest. */
-        for (j = 0; j < L.in.n_msgs; ++j) {
-            if (L.in.msg[j].sender == L.rx_msg.sender) break;
-        }
-        if (j < L.in.n_msgs) {
+        if ((senders & (1u << m->sender)) != 0u) {
+            j = 0;
+            while (j < L.in.n_msgs && L.in.msg[j].sender != m->sender) ++j;
             L.cnt.n_rx_superseded++;
-            if (L.rx_msg.t_us > L.in.msg[j].t_us) L.in.msg[j] = L.rx_msg;
-        } else if (L.in.n_msgs < ADSE_MAX_NEIGHBORS) {
-            L.in.msg[L.in.n_msgs++] = L.rx_msg;
+            if (j < L.in.n_msgs && m->t_us > L.in.msg[j].t_us) L.in.msg[j] = *m;
+        } else if (m != &L.rx_msg) {
+            senders |= 1u << m->sender;
+            L.in.n_msgs++; /* already in place */
         } else {
             L.cnt.n_rx_invalid++; /* unreachable: check_msg admits neighbours only */
         }
@@ -100,6 +123,7 @@ static void receive(int64_t now_us)
 static void camera(void)
 {
     uint8_t k;
+    att_cs_t a;
     L.in.has_frame = false;
     L.in.n_bearings = 0;
     if (!adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) return;
@@ -111,9 +135,10 @@ static void camera(void)
     L.in.has_frame = true;
     L.in.frame_t_us = L.frame.t_us;
     L.in.n_bearings = L.frame.n;
+    a = att_cs(L.frame.roll_rad, L.frame.pitch_rad);
     for (k = 0; k < L.frame.n; ++k) {
         L.in.bearing[k].id = L.frame.b[k].id;
-        L.in.bearing[k].beta = adse_loop_derotate(L.frame.b[k].beta_b, L.frame.roll_rad, L.frame.pitch_rad);
+        L.in.bearing[k].beta = derotate_cs(L.frame.b[k].beta_b, &a);
     }
 }
 
@@ -131,6 +156,7 @@ adse_status_t adse_loop_tick(void)
     static const float hover[3] = {0.0f, 0.0f, 0.0f};
     const int64_t now_us = adse_hal_time_us();
     adse_status_t s;
+    att_cs_t a;
     float u[3];
 
     L.cnt.n_ticks++;
@@ -149,10 +175,10 @@ adse_status_t adse_loop_tick(void)
         return ADSE_E_STATE;
     }
     L.in.t_us = now_us;
-    L.in.u_b = adse_loop_derotate(L.st.v_b, L.st.roll_rad, L.st.pitch_rad);
+    a = att_cs(L.st.roll_rad, L.st.pitch_rad);
+    L.in.u_b = derotate_cs(L.st.v_b, &a);
     /* Euler-angle kinematics: yaw rate = (q sin(roll) + r cos(roll)) / cos(pitch). */
-    L.in.w = (adse_real_t)((L.st.rate_b[1] * sinf(L.st.roll_rad) + L.st.rate_b[2] * cosf(L.st.roll_rad)) /
-                           cosf(L.st.pitch_rad));
+    L.in.w = (adse_real_t)((L.st.rate_b[1] * a.sr + L.st.rate_b[2] * a.cr) / a.cp);
 
     s = adse_agent_step(&L.agent, &L.prm, &L.in, &L.out);
     L.rep.status = s;
