@@ -107,16 +107,16 @@ print("     msgs_sent %d lost %d duplicated %d rejected %d age %d..%d us" % (s["
 sys.exit(0 if s["msgs_lost"] > 0 and s["msgs_duplicated"] > 0 and s["msg_age_min_us"] == 4000 else 1)
 PYEOF
 
-# paper-1 with 10% loss and 2 ticks of latency (no duplication) converges over LCM (12 s: see
-# host_sim/README.md for what happens later in this run)
+# paper-1 with 10% loss and 2 ticks of latency (no duplication): chi-tilde converges over LCM
+# (the localization does not hold: host_sim/README.md)
 "$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' > "$T/loss10.json"
 nu
-"$HS" run --scenario-file "$T/loss10.json" --duration 12 --transport lcm --lcm-url "$U" --out "$T/loss10" > /dev/null 2>&1 \
+"$HS" run --scenario-file "$T/loss10.json" --transport lcm --lcm-url "$U" --out "$T/loss10" > /dev/null 2>&1 \
     || ko "10% loss + 2 ticks latency run over LCM"
 /usr/bin/python3 - "$T/loss10/summary.json" "$T/lcm/summary.json" <<'PYEOF' && ok "10% loss + 2 ticks latency: converges (t_conv_s <= 4.162)" || ko "lossy convergence"
 import json, sys
 s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
-print("     t_conv_s: %s with 10%% loss + 2 ticks latency (12 s), %s loss-free (20 s)" % (s["t_conv_s"], c["t_conv_s"]))
+print("     t_conv_s: %s with 10%% loss + 2 ticks latency, %s loss-free (20 s; e_L_final %.3g vs %.3g)" % (s["t_conv_s"], c["t_conv_s"], s["e_L_final"], c["e_L_final"]))
 sys.exit(0 if s["t_conv_s"] is not None and s["t_conv_s"] <= 4.162 else 1)
 PYEOF
 
@@ -163,6 +163,17 @@ grep -q "killed by signal 9" "$T/err" && ok "the error says how it died" || ko "
 sleep 0.2; no_agents_left "$U" "dead agent"
 nu
 expect 1 "agent 0 (pid" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
+
+# an agent hangs (stopped): the tick times out, the children are killed and reaped
+cat > "$T/hanging_agent" <<AGENT_EOF
+#!/bin/sh
+case " \$* " in *" --id 2 "*) (sleep 0.3; kill -STOP \$\$) & ;; esac
+exec $AG "\$@"
+AGENT_EOF
+chmod +x "$T/hanging_agent"
+nu
+expect 1 "no reply from agent(s) 2 within 1.0 s" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/hanging_agent" --agent-timeout 1 --out "$T/hang"
+sleep 0.2; no_agents_left "$U" "hung agent"
 
 # ---------------------------------------------------------------- usage and input errors (exit 2)
 expect 2 "--transport 'tcp': expected inproc or lcm" "$HS" run --scenario paper-1 --transport tcp --out "$T/u"
