@@ -53,7 +53,7 @@ typedef struct {
     int n;
     bool bound, stopped;
     int64_t n_ticks;
-    int next_kind;
+    int next_kind[ADSE_MAX_AGENTS]; /* per agent: every agent gets every kind in turn */
     unsigned long long sent[K_N];
     adse_tick_input in_hist[ADSE_MAX_AGENTS][HIST];   /* captured inputs by tick % HIST */
     bool have_in[ADSE_MAX_AGENTS][HIST];
@@ -112,8 +112,8 @@ static void attack(hostile_t *h, const adse_tick_input *G)
     adse_tick_input L = *G;
     adse_tick_output O;
     char ch[32], och[32];
-    int len, kind = h->next_kind;
-    h->next_kind = (h->next_kind + 1) % K_N;
+    int len, kind = h->next_kind[i];
+    h->next_kind[i] = (h->next_kind[i] + 1) % K_N;
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
     snprintf(och, sizeof och, "ADSE_OUT_%d", i);
     switch (kind) {

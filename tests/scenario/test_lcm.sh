@@ -208,18 +208,22 @@ tail -1 "$T/hostile.out"; grep '^lcm:' "$T/hostile.err" | sed 's/^/     /'
 [ "$hp" -eq 0 ] && ok "the hostile sender ran to the run's end" || ko "hostile sender exit $hp"
 grep -qE 'ERROR: AddressSanitizer|runtime error' "$T/hostile.err" "$T/hostile.out" && ko "sanitizer report" || ok "no sanitizer report"
 same "$T/ref2/timeseries.csv" "$T/hostile/timeseries.csv" "hostile traffic does not change timeseries.csv"
-/usr/bin/python3 - "$T/hostile.err" <<'PYEOF' && ok "every kind of hostile packet rejected and counted" || ko "rejection counts"
+/usr/bin/python3 - "$T/hostile.err" <<'PYEOF' && ok "every kind of hostile packet rejected and counted, by the world and by every agent" || ko "rejection counts"
 import re, sys
-w, a = {}, {}
+w, agents = {}, {}
 for line in open(sys.argv[1]):
     m = re.match(r"lcm: (world|agent \d+) rejected (\d+) packet\(s\)(.*)", line)
     if not m: continue
-    d = w if m.group(1) == "world" else a
+    d = w if m.group(1) == "world" else agents.setdefault(m.group(1), {})
     for k, v in re.findall(r"([a-z-]+)=(\d+)", m.group(3)): d[k] = d.get(k, 0) + int(v)
 need_w = ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "non-finite", "bad-msg"]
 need_a = ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field", "rejected-input", "bad-ctrl"]
-print("     world:", w); print("     agents (sum):", a)
-miss = [("world", k) for k in need_w if w.get(k, 0) == 0] + [("agents", k) for k in need_a if a.get(k, 0) == 0]
+print("     world:", w)
+miss = [("world", k) for k in need_w if w.get(k, 0) == 0]
+if len(agents) != 6: miss.append(("agents reporting", len(agents)))
+for name, d in sorted(agents.items()):
+    print("     %s:" % name, d)
+    miss += [(name, k) for k in need_a if d.get(k, 0) == 0]
 if miss: print("     never counted:", miss)
 sys.exit(1 if miss else 0)
 PYEOF
