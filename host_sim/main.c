@@ -63,6 +63,7 @@ static void usage(FILE *f)
             "  --agent-bin PATH      the agent program to spawn (default: adse_agent next to host_sim)\n"
             "  --lcm-log FILE        LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\n"
             "                        adse_replay)\n"
+            "  --replay-log FILE     no simulation: the agents offline over FILE's inputs (what adse_replay runs)\n"
             "\n"
             "outputs in DIR: timeseries.csv (columns: host_sim/README.md), summary.json (metrics).\n"
             "exit codes: 0 ok, 1 run failed, 2 bad usage or input.\n");
