@@ -1,0 +1,113 @@
+# LCM transport: one process per agent (host_sim/README.md, "LCM channels").
+#   host_sim/lcm/*.lcm      transport types, lcm-gen'd at build time (like lib/msg, --c-no-pubsub)
+#   build/bin/adse_agent    one agent as its own process
+#   build/bin/adse_replay   the agents offline over a recorded LCM log
+#   build/bin/adse_lcmlog2csv  an LCM log as CSV files
+#   make test-lcm           byte-identical LCM / replay runs, hostile traffic (ASan+UBSan), netns
+#   make check-lcm-types    (part of make check) no strings, no variable-length arrays in any .lcm
+TP_TYPES := $(wildcard host_sim/lcm/*.lcm)
+TP_STAMP := $(GEN_DIR)/.stamp-transport
+TP_GEN_C := $(addprefix $(GEN_DIR)/,adse_sim_ctrl.c adse_agent_status.c adse_tick_input.c adse_nbr_telemetry.c \
+              adse_agent_telemetry.c adse_tick_output.c adse_world_state.c)
+
+$(TP_STAMP): $(TP_TYPES) $(GEN_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(GEN_DIR)
+	lcm-gen -c --c-no-pubsub --c-cpath $(GEN_DIR) --c-hpath $(GEN_DIR) $(TP_TYPES)
+	@for f in $(TP_GEN_C); do [ -f $$f ] || { echo "lcm.mk: lcm-gen did not write $$f (TP_GEN_C out of date?)" >&2; exit 1; }; done
+	@touch $@
+
+# $(call tp_rules,variant,extra cflags)
+define tp_rules
+$(B)/$(1)/tp/%.o: $(GEN_DIR)/%.c $(TP_STAMP)
+	@mkdir -p $$(@D)
+	$(CC) $(GEN_CFLAGS) $(2) -c $$< -o $$@
+$(B)/$(1)/libadse_tp.a: $(patsubst $(GEN_DIR)/%.c,$(B)/$(1)/tp/%.o,$(TP_GEN_C))
+	@rm -f $$@
+	$(AR) rcs $$@ $$^
+endef
+$(eval $(call tp_rules,host,))
+$(eval $(call tp_rules,test-asan,$(SAN)))
+
+# host_sim's objects include the generated headers
+$(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(HS_SRC)) $(B)/host/hs/agent_main.o $(B)/host/hs/replay_main.o \
+    $(B)/host/hs/lcmlog2csv.o $(B)/host/hs/main_nomain.o: $(TP_STAMP)
+
+AGENT_OBJ := $(addprefix $(B)/host/hs/,agent_main.o agents.o rx.o lcm_conv.o node.o scenario.o)
+AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
+$(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+
+$(B)/host/hs/main_nomain.o: host_sim/main.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -DHS_CLI_NO_MAIN -c $< -o $@
+$(B)/bin/adse_replay: $(B)/host/hs/replay_main.o $(B)/host/hs/main_nomain.o \
+        $(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(filter-out host_sim/main.c,$(HS_SRC))) $(HS_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
+
+$(B)/bin/adse_lcmlog2csv: $(addprefix $(B)/host/hs/,lcmlog2csv.o lcm_conv.o rx.o node.o agents.o scenario.o) $(AGENT_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+
+LCM_BINS := $(B)/bin/adse_agent $(B)/bin/adse_replay $(B)/bin/adse_lcmlog2csv
+lcm: $(LCM_BINS)
+.PHONY: lcm
+ALL_EXTRA += $(LCM_BINS)
+
+# ---------------------------------------------------------------- sanitizer build of the LCM programs
+# host_sim and adse_agent with ASan+UBSan (lib, codecs and host_sim objects instrumented; the
+# physics library libhostdyn.a is linked as is) for the hostile-traffic test. (-O1 makes gcc see
+# truncation paths in main.c's bounded snprintf calls that -O2 does not: -Wno-format-truncation.)
+SAN_CFLAGS := $(HOST_CFLAGS) $(SAN) -O1
+$(eval $(call lib_rules,san,$(SAN_CFLAGS)))
+$(eval $(call msg_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR)))
+$(eval $(call tp_rules,san,$(SAN)))
+$(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
+$(B)/san/hs/hostile.o: tests/lcm/hostile.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
+SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_msg.a $(B)/san/libadse.a
+$(B)/san/bin/host_sim: $(patsubst host_sim/%.c,$(B)/san/hs/%.o,$(HS_SRC)) $(B)/host/libhostdyn.a \
+        $(B)/firmware/host/libadse_replay.a $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
+$(B)/san/bin/adse_agent: $(patsubst $(B)/host/hs/%,$(B)/san/hs/%,$(AGENT_OBJ)) $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+$(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(B)/san/hs/node.o $(B)/san/hs/agents.o $(B)/san/hs/rx.o \
+        $(B)/san/hs/lcm_conv.o $(B)/san/hs/scenario.o $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
+
+# ---------------------------------------------------------------- tests and checks
+test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
+	@sh scripts/run-tests.sh cmd lcm -- sh tests/scenario/test_lcm.sh $(B)/bin $(B)/san/bin
+	@sh scripts/run-tests.sh cmd lcm-netns -- sh tests/scenario/test_netns.sh $(B)/bin
+.PHONY: test-lcm
+TEST_EXTRA += test-lcm
+
+check-lcm-types:
+	@sh scripts/check-lcm-types.sh --self-test
+	@sh scripts/check-lcm-types.sh $(LCM_TYPES) $(TP_TYPES)
+.PHONY: check-lcm-types
+CHECK_EXTRA += check-lcm-types
+
+# make bench prints the LCM run's real-time factor next to the in-process one
+bench: $(B)/bin/adse_agent
+
+# component test of node.c / lcm_conv.c (cmocka), plain and ASan+UBSan
+NODE_TEST_OBJ = $(addprefix $(B)/$(1)/hs/,node.o agents.o rx.o lcm_conv.o scenario.o)
+$(B)/host/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -Itests/support $< $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+$(B)/san/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,san) $(SAN_LIBS) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Itests/support $< $(call NODE_TEST_OBJ,san) $(SAN_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+test-node: $(B)/host/tests-host/test_node $(B)/san/tests-host/test_node
+	@sh scripts/run-tests.sh host $^
+.PHONY: test-node
+TEST_EXTRA += test-node
