@@ -309,6 +309,7 @@ static adse_status_t validate(const adse_agent_t *self, const adse_params_t *prm
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
     bool fresh;                 /* a message not older than max_msg_age_us */
+    adse_real_t age_s;          /* its age [s] */
     adse_pose_t pose;
     adse_vec3_t u_b;
     adse_real_t w;
@@ -327,6 +328,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, uint8_t my_id, int
     v->fresh = true;
     /* Latency compensation: every quantity travels with its rate. */
     age_s = (adse_real_t)(now_us - n->msg.t_us) * ADSE_R(1e-6);
+    v->age_s = age_s;
     v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
     v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
     v->u_b = n->msg.u_b;
@@ -516,6 +518,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         if (n->reciprocal && metric) {
             loc_dist[n_dist].p_nbr = v->pose.p;
             loc_dist[n_dist].d = ADSE_R(1.0) / chi;
+            loc_dist[n_dist].age_s = v->age_s;
             n_dist++;
         }
     }

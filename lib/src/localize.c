@@ -52,11 +52,12 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
         const adse_vec3_t r = adse_v3_sub(dist[e].p_nbr, self.p);
         const adse_real_t n2 = adse_v3_norm2(r), d2 = dist[e].d * dist[e].d;
         const adse_real_t h = ADSE_R(3.0) * n2 - d2;
+        const adse_real_t tau = tick_s + dist[e].age_s;
         adse_real_t k_e = k_d;
-        /* both ends of the edge apply this term once per tick (see the header):
-         * keep tick k_e h <= ADSE_LOC_EXCHANGE_C */
-        if (tick_s > ADSE_R(0.0) && h > ADSE_R(0.0) && tick_s * k_d * h > ADSE_LOC_EXCHANGE_C) {
-            k_e = ADSE_LOC_EXCHANGE_C / (tick_s * h);
+        /* both ends of the edge apply this term, through a loop delayed by
+         * tau (see the header): keep tau k_e h <= ADSE_LOC_EXCHANGE_C */
+        if (tick_s > ADSE_R(0.0) && h > ADSE_R(0.0) && tau * k_d * h > ADSE_LOC_EXCHANGE_C) {
+            k_e = ADSE_LOC_EXCHANGE_C / (tau * h);
         }
         pd = adse_v3_axpy(pd, k_e * (n2 - d2), r);
         if (h > ADSE_R(0.0)) stiff += k_e * h;

@@ -107,17 +107,19 @@ print("     msgs_sent %d lost %d duplicated %d rejected %d age %d..%d us" % (s["
 sys.exit(0 if s["msgs_lost"] > 0 and s["msgs_duplicated"] > 0 and s["msg_age_min_us"] == 4000 else 1)
 PYEOF
 
-# paper-1 with 10% loss and 2 ticks of latency (no duplication): chi-tilde converges over LCM
-# (the localization does not hold: host_sim/README.md)
+# paper-1 with 10% loss and 2 ticks of latency (no duplication): chi-tilde converges over LCM,
+# and the team stays localized (measured e_L_final 0.0056, scale_err_final 0.0065; 2.4 and 2.8
+# before the distance term was bounded by the data's age, adse/localize.h)
 "$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' > "$T/loss10.json"
 nu
 "$HS" run --scenario-file "$T/loss10.json" --transport lcm --lcm-url "$U" --out "$T/loss10" > /dev/null 2>&1 \
     || ko "10% loss + 2 ticks latency run over LCM"
-/usr/bin/python3 - "$T/loss10/summary.json" "$T/lcm/summary.json" <<'PYEOF' && ok "10% loss + 2 ticks latency: converges (t_conv_s <= 4.162)" || ko "lossy convergence"
+/usr/bin/python3 - "$T/loss10/summary.json" "$T/lcm/summary.json" <<'PYEOF' && ok "10% loss + 2 ticks latency: converges (t_conv_s <= 4.162, e_L and scale_err <= 0.05)" || ko "lossy convergence"
 import json, sys
 s, c = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
 print("     t_conv_s: %s with 10%% loss + 2 ticks latency, %s loss-free (20 s; e_L_final %.3g vs %.3g)" % (s["t_conv_s"], c["t_conv_s"], s["e_L_final"], c["e_L_final"]))
-sys.exit(0 if s["t_conv_s"] is not None and s["t_conv_s"] <= 4.162 else 1)
+sys.exit(0 if s["t_conv_s"] is not None and s["t_conv_s"] <= 4.162 and s["e_L_final"] <= 0.05
+         and s["scale_err_final"] <= 0.05 else 1)
 PYEOF
 
 # ---------------------------------------------------------------- agents started elsewhere

@@ -25,9 +25,9 @@ checks = [
     ("paper-1 lambda6B_min > 0", p1["lambda6B_min"] > 0, p1["lambda6B_min"]),
     ("paper-2 t_conv_s null or >= 1.5x paper-1's", p2["t_conv_s"] is None or p2["t_conv_s"] >= 1.5 * p1["t_conv_s"],
      p2["t_conv_s"]),
-    # random motion spreads the team to 16 m; before the per-tick bound of the
-    # distance term (adse/localize.h) the filter diverged there (e_L 2.48 at the
-    # end). Measured with the bound: 0.011.
+    # random motion spreads the team to 16 m; before the bound of the distance
+    # term (adse/localize.h) the filter diverged there (e_L 2.48 at the end).
+    # Measured with the bound: 0.0068.
     ("paper-2 stays localized: e_L_final <= 0.05", p2["e_L_final"] <= 0.05, p2["e_L_final"]),
     ("lambda_bar_mean ratio >= 8", p1["lambda_bar_mean"] >= 8 * p2["lambda_bar_mean"], p1["lambda_bar_mean"] / p2["lambda_bar_mean"]),
     ("frames: 50 per simulated second", p1["frames"] == 50 * round(p1["duration_s"]) + 1, p1["frames"]),

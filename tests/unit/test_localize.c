@@ -147,6 +147,7 @@ static int team_step(adse_pose_t *q, const truth_t *t, const adse_vec3_t *u, con
                 if (has_edge(b, a)) {
                     dist[n_dist].p_nbr = old[b].p;
                     dist[n_dist].d = (adse_real_t)true_dist(t, a, b);
+                    dist[n_dist].age_s = ADSE_R(0.0);
                     ++n_dist;
                 }
             }
@@ -304,6 +305,7 @@ static void test_distance_term_descends(void **state)
             dist[e].p_nbr = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.0), adse_test_rng_unit(&rng));
             /* virtual distances both shorter and longer than the estimate */
             dist[e].d = (adse_real_t)adse_test_rng_range(&rng, 0.3, 2.5);
+            dist[e].age_s = ADSE_R(0.0);
         }
         adse_loc_rate(&p_dot, &psi_dot, &prm, self, adse_v3_zero(), ADSE_R(0.0), NULL, 0, NULL, 0, dist, 3);
         x[0] = (double)self.p.x; x[1] = (double)self.p.y; x[2] = (double)self.p.z;
@@ -516,6 +518,7 @@ static void test_hostile_inputs(void **state)
     out[0].beta_meas = adse_v3(ADSE_R(0.0), ADSE_R(1.0), ADSE_R(0.0));
     dist[0].p_nbr = out[0].nbr.p;
     dist[0].d = ADSE_R(1.0);
+    dist[0].age_s = ADSE_R(0.0);
 
     assert_int_equal(adse_loc_params_check(&prm), ADSE_OK);
     bad = prm; bad.k_L = ADSE_R(-1.0);
@@ -621,6 +624,7 @@ static void test_long_edge_exchange_stable(void **state)
             in.beta_meas = adse_v3(-sgn, ADSE_R(0.0), ADSE_R(0.0));
             dist.p_nbr = prev[1 - i].p;
             dist.d = d;
+            dist.age_s = dt; /* the neighbour's pose of the previous tick */
             assert_true(adse_loc_step(&q[i], NULL, &prm, adse_v3_zero(), ADSE_R(0.0), &out, 1, &in, 1, &dist, 1, dt) >=
                         0);
         }

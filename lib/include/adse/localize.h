@@ -34,10 +34,14 @@
  * multiplied by about 1 - 2 dt k_d h per tick (h = 3|p|^2 - d^2 = 2 d^2 at the
  * solution), which leaves the unit circle once dt k_d 2 d^2 > 1: at k_d = 1,
  * dt = 2 ms, for d > 15.8 m (host_sim paper-2, where random motion spreads the
- * team to 16 m, diverged exactly there). adse_loc_step therefore uses, per
- * edge, the gain min(k_d, ADSE_LOC_EXCHANGE_C / (dt h)): the paper's k_d up to
- * d = 11.2 m, a per-tick contraction of at most 1/2 beyond (the bearing terms,
- * which scale with 1/d^2, are far from their bound there).
+ * team to 16 m, diverged exactly there). The neighbour's position is also
+ * old: it left the neighbour age_s ago (one tick at least) and our update
+ * shows in its next one, a loop delay of tau = dt + age_s; with 2 ticks of
+ * latency and 10% loss the team diverged at d ~ 10 m. adse_loc_step therefore
+ * uses, per edge, the gain min(k_d, ADSE_LOC_EXCHANGE_C / (tau h)): with one
+ * tick of latency the paper's k_d up to d = 11.2 m and a per-tick contraction
+ * of at most 1/2 beyond; proportionally less for older data (the bearing
+ * terms, which scale with 1/d^2, are far from their bound there).
  *
  * Estimated distances are floored at d_min in 1/d (and in rho); an edge whose
  * two estimates are closer than ADSE_LOC_COINCIDENT_M has no bearing and is
@@ -55,7 +59,7 @@
 
 /* Sub-step safety constant c (< 2): each sub-step has h rho <= c. */
 #define ADSE_LOC_SUBSTEP_C ADSE_R(1.0)
-/* Per-tick bound of the distance term, dt k_d h <= C (header comment). */
+/* Bound of the distance term over the exchange loop, tau k_d h <= C (header comment). */
 #define ADSE_LOC_EXCHANGE_C ADSE_R(0.5)
 /* Estimates closer than this have no defined bearing [m]. */
 #define ADSE_LOC_COINCIDENT_M ADSE_R(1e-6)
@@ -75,6 +79,7 @@ typedef struct {
 typedef struct {
     adse_vec3_t p_nbr;        /* neighbour's estimated position */
     adse_real_t d;            /* virtual distance 1/chi_hat [m], > 0 */
+    adse_real_t age_s;        /* age of the neighbour's data (message latency) [s], >= 0 */
 } adse_loc_dist_t;
 
 typedef struct {
