@@ -318,10 +318,8 @@ typedef struct {
     adse_real_t chi_back;       /* chi_hat the neighbour estimates of our edge, 0 if none */
 } nbr_view_t;
 
-static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, uint8_t my_id, int64_t now_us,
-                    const adse_params_t *prm)
+static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, const adse_params_t *prm)
 {
-    int k;
     adse_real_t age_s;
     memset(v, 0, sizeof *v);
     if (!n->have_msg || now_us - n->msg.t_us > prm->max_msg_age_us) return;
@@ -333,14 +331,37 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, uint8_t my_id, int
     v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
     v->u_b = n->msg.u_b;
     v->w = n->msg.w;
-    for (k = 0; k < (int)n->msg.n_bearings; ++k) {
-        if (n->msg.bearing_id[k] == my_id) {
-            adse_vec3_t b = adse_v3_axpy(n->msg.bearing[k], age_s, n->msg.bearing_rate[k]);
-            v->has_beta_back = adse_v3_normalize(&v->beta_back, b, ADSE_R(0.5));
-            v->chi_back = n->msg.chi_hat[k];
+    if (n->msg.has_back) {
+        const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, age_s, n->msg.beta_back_rate);
+        v->has_beta_back = adse_v3_normalize(&v->beta_back, b, ADSE_R(0.5));
+        v->chi_back = n->msg.chi_back;
+    }
+}
+
+/* Keep what the step reads of an accepted message m (from the neighbour, to us). */
+static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id)
+{
+    int k, c;
+    s->t_us = m->t_us;
+    s->pose = m->pose;
+    s->p_dot = m->p_dot;
+    s->psi_dot = m->psi_dot;
+    s->u_b = m->u_b;
+    s->w = m->w;
+    s->has_back = false;
+    s->beta_back = adse_v3_zero();
+    s->beta_back_rate = adse_v3_zero();
+    s->chi_back = ADSE_R(0.0);
+    for (k = 0; k < (int)m->n_bearings; ++k) {
+        if (m->bearing_id[k] == my_id) {
+            s->has_back = true;
+            s->beta_back = m->bearing[k];
+            s->beta_back_rate = m->bearing_rate[k];
+            s->chi_back = m->chi_hat[k];
             break;
         }
     }
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
 }
 
 /* Inverse distance to a neighbour: our observer, its observer, else the estimate. */
@@ -403,7 +424,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
 
     for (k = 0; k < (int)in->n_msgs; ++k) {
         adse_nbr_state_t *n = &self->nbr[slot_of(self, in->msg[k].sender)];
-        n->msg = in->msg[k];
+        keep_msg(&n->msg, &in->msg[k], self->cfg.id);
         n->have_msg = true;
         self->counters.n_msgs++;
     }
@@ -442,7 +463,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         adse_real_t psi_ij, chi;
         bool metric;
         const adse_nbr_config_t *nc = &self->cfg.nbr[k];
-        view_of(&v_buf, n, self->cfg.id, in->t_us, prm);
+        view_of(&v_buf, n, in->t_us, prm);
         if (n->have_msg && !v->fresh) self->counters.n_msgs_ignored++;
         psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
 

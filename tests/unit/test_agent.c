@@ -705,8 +705,10 @@ static void mm_t_last(adse_agent_input_t *in, const adse_agent_t *a, double v)
 }
 static void mm_replay(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
+    /* a replay: the sender's message stamped as the one already accepted (the
+     * agent keeps only what it reads of a message, the stamp included) */
     (void)v;
-    LASTM(in) = a->nbr[slot(a, LASTM(in).sender)].msg;
+    LASTM(in).t_us = a->nbr[slot(a, LASTM(in).sender)].msg.t_us;
 }
 static void mm_t_now(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {

@@ -174,12 +174,28 @@ typedef struct {
     adse_agent_telemetry_t tel;
 } adse_agent_output_t;
 
+/* What the step keeps of a neighbour's latest accepted message: the fields it
+ * reads (136 of the message's 288 bytes). */
+typedef struct {
+    int64_t t_us;
+    adse_pose_t pose;
+    adse_vec3_t p_dot;
+    adse_real_t psi_dot;
+    adse_vec3_t u_b;
+    adse_real_t w;
+    bool has_back;                    /* it carries a bearing of us */
+    adse_vec3_t beta_back;            /* that bearing beta_ji, its yaw frame */
+    adse_vec3_t beta_back_rate;       /* and its rate by (7) */
+    adse_real_t chi_back;             /* its chi_hat of our edge, 0 if none */
+    adse_consensus_t cons[ADSE_CONS_CHANNELS];
+} adse_nbr_msg_t;
+
 /* Per-neighbour state (internal; documented for size and debugging). Slot k
  * is the neighbour cfg.nbr[k] of the agent's configuration. */
 typedef struct {
     bool reciprocal, owner;
     bool have_msg;
-    adse_msg_t msg;                   /* latest accepted message */
+    adse_nbr_msg_t msg;               /* latest accepted message */
     bool have_bearing;
     adse_vec3_t beta;                 /* held/predicted bearing of this neighbour */
     adse_vec3_t beta_rate;            /* its rate by (7) */
