@@ -16,6 +16,9 @@ $(TP_STAMP): $(TP_TYPES) $(GEN_STAMP) | $(DEPS_STAMP)
 	@for f in $(TP_GEN_C); do [ -f $$f ] || { echo "lcm.mk: lcm-gen did not write $$f (TP_GEN_C out of date?)" >&2; exit 1; }; done
 	@touch $@
 
+# The generated sources come with the stamp (without this a clean tree has no rule for them).
+$(TP_GEN_C): $(TP_STAMP) ;
+
 # $(call tp_rules,variant,extra cflags)
 define tp_rules
 $(B)/$(1)/tp/%.o: $(GEN_DIR)/%.c $(TP_STAMP)
