@@ -8,9 +8,11 @@
  * store received messages; take the camera frame if one arrived, else
  * propagate the held bearings with (7); relative yaw on reciprocal edges;
  * SfM observer (8) and innovation energy (10) on the edges this agent owns
- * (reciprocal, lower id); observability (11); dynamic average consensus;
- * localization filter (6); the motion law of the chosen mode ((12), random,
- * ...); the outgoing message and telemetry.
+ * (reciprocal, lower id); observability (11); the formation law's terms
+ * (formation modes); dynamic average consensus of lambda^p, the barycenter
+ * and E, then of this agent's share of (14) (Fig. 1); localization filter
+ * (6); the motion law of the chosen mode ((12), random, formation, formation
+ * + (13)-(16)); the outgoing message and telemetry.
  *
  * State: all in the caller-owned adse_agent_t (fixed size, no pointers into
  * anything else). No malloc, no globals, no static scratch; reentrant;
