@@ -307,7 +307,8 @@ static int parse_edges(ctx_t *c, hs_scenario_t *sc, json_t *root)
 static int parse_params(ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
     static const char *const keys[] = { "k_L", "k_d", "alpha", "h", "p", "k_nu", "nu_star", "k_lambda",
-                                        "consensus_gamma", "consensus_k_p", "consensus_k_i", "predict_bearings",
+                                        "consensus_gamma", "consensus_gamma_outer", "consensus_k_p", "consensus_k_i",
+                                        "predict_bearings",
                                         "random_turn", "lambda_floor", "chi_min", "chi_max", "k_F", "u_F_max", "k_w", "gamma",
                                         "k_lambda_w", "w_lambda_max", "w_lambda0", "E_lo", "E_hi", NULL };
     json_t *o = json_object_get(root, "params");
@@ -327,6 +328,7 @@ static int parse_params(ctx_t *c, hs_scenario_t *sc, json_t *root)
     NUM("nu_star", 1e-4, 100.0, p->active.nu_star);
     NUM("k_lambda", 0.0, 1e3, p->active.k_lambda);
     NUM("consensus_gamma", 1e-3, 1e3, p->cons.gamma);
+    NUM("consensus_gamma_outer", 1e-3, 1e3, p->cons_gamma_outer);
     NUM("consensus_k_p", 0.0, 1e3, p->cons.k_p);
     NUM("consensus_k_i", 0.0, 1e3, p->cons.k_i);
     NUM("random_turn", 0.0, 100.0, p->random_turn);

@@ -153,6 +153,7 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
     put_r(buf, 304, prm->nullspace.w_max);
     put_r(buf, 380, prm->nullspace.w0);
     put_r(buf, 384, prm->u_F_max);
+    put_r(buf, 388, prm->cons_gamma_outer);
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
@@ -217,6 +218,7 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
     prm->nullspace.w_max = get_r(buf, 304);
     prm->nullspace.w0 = get_r(buf, 380);
     prm->u_F_max = get_r(buf, 384);
+    prm->cons_gamma_outer = get_r(buf, 388);
     return ADSE_REPLAY_OK;
 }
 

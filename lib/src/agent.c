@@ -71,6 +71,11 @@ void adse_params_default(adse_params_t *prm)
     prm->cons.gamma = ADSE_R(100.0);
     prm->cons.k_p = ADSE_R(10.0);
     prm->cons.k_i = ADSE_R(10.0);
+    /* E and the sum (14) feed only the gate (16) and (15), whose time constant
+     * is 1/k_w = 1 s: they need no fast start-up, and the estimates' disagreement
+     * grows with gamma (consensus.h). Measured at the end of paper-4, where the
+     * sum (14) nearly cancels: 1.8% at gamma 100, 0.7% at 20 (E: 2.3%, 0.4%). */
+    prm->cons_gamma_outer = ADSE_R(20.0);
     /* case 2: the direction decorrelates in ~1 s, slow enough that the
      * vehicles keep the commanded speed (measured mean 0.69 of 0.707 m/s) */
     prm->random_turn = ADSE_R(1.0);
@@ -119,6 +124,14 @@ adse_status_t adse_params_check(const adse_params_t *prm)
     if (adse_consensus_params_check(&prm->cons, (adse_real_t)prm->tick_us * ADSE_R(1e-6), ADSE_MAX_NEIGHBORS) !=
         ADSE_OK) {
         return ADSE_E_PARAM;
+    }
+    {
+        adse_consensus_params_t outer = prm->cons;
+        outer.gamma = prm->cons_gamma_outer;
+        if (adse_consensus_params_check(&outer, (adse_real_t)prm->tick_us * ADSE_R(1e-6), ADSE_MAX_NEIGHBORS) !=
+            ADSE_OK) {
+            return ADSE_E_PARAM;
+        }
     }
     if (!isfinite(prm->random_turn) || prm->random_turn < ADSE_R(0.0)) return ADSE_E_PARAM;
     if (!pos_finite(prm->k_F) || !pos_finite(prm->u_F_max) || adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_E_PARAM;
@@ -387,7 +400,13 @@ static void cons_channel_step(adse_agent_t *self, const adse_params_t *prm, int 
         const adse_nbr_state_t *n = &self->nbr[k];
         if (n->have_msg && now_us - n->msg.t_us <= prm->max_msg_age_us) cons_nbr[n_cons++] = n->msg.cons[c];
     }
-    adse_consensus_step(&self->cons[c], &prm->cons, input, cons_nbr, n_cons, dt_s);
+    if (c == ADSE_CONS_ENERGY || c == ADSE_CONS_GRAD_W) {
+        adse_consensus_params_t outer = prm->cons;
+        outer.gamma = prm->cons_gamma_outer;
+        adse_consensus_step(&self->cons[c], &outer, input, cons_nbr, n_cons, dt_s);
+    } else {
+        adse_consensus_step(&self->cons[c], &prm->cons, input, cons_nbr, n_cons, dt_s);
+    }
 }
 
 adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,

@@ -45,11 +45,12 @@ err = {
     "E": max(rel(f(last, "E_est_" + i), f(last, "E")) for i in agents),
     "grad_w": max(rel(f(last, "grad_w_est_" + i), f(last, "grad_w")) for i in agents),
 }
-# E and the sum (14) end at the float noise floor (E ~ 5e-12, 1e-8 of E_lo) and
-# decaying to zero with k_E = 0 (grad_w ~ 1e-4): their relative error there is
-# the float consensus's resolution (~2%). Asserted: within 1% of the value, or
-# of the scale at which the quantity acts (E_lo for E; the largest |sum (14)|
-# while k_E > 0.5 for grad_w).
+# Also reported: the errors against the scale at which E and the sum (14) act
+# (E_lo; the largest |sum (14)| while k_E > 0.5). The relative errors are the
+# claim; E ends at its float noise floor (~7e-12, 1e-7 of E_lo) and the sum (14)
+# nearly cancels (-8e-5), so their relative errors are the consensus's
+# disagreement: measured at the end 0.41% and 0.70% (over 30-40 s: E 0.2-1.0%,
+# sum (14) 0.7-0.9%; with gamma 100 on these channels 2.3% and 1.8%).
 E_lo = 1e-4
 gw_scale = max(abs(f(r4[k], "grad_w")) for k in on) if on else 1.0
 err_scaled = {
@@ -71,9 +72,9 @@ checks = [
     ("paper-4 scale_err_final <= 0.01", s4["scale_err_final"] <= 0.01, s4["scale_err_final"]),
     ("agents agree on lambda-bar within 1%", err["lambda_bar"] <= 0.01, err["lambda_bar"]),
     ("agents agree on the barycenter within 1%", err["barycenter"] <= 0.01, err["barycenter"]),
-    ("agents agree on E within 1% (of max(E, E_lo))", err_scaled["E"] <= 0.01, (err_scaled["E"], err["E"])),
-    ("agents agree on sum (14) within 1% (of max(|v|, its scale))", err_scaled["grad_w"] <= 0.01,
-     (err_scaled["grad_w"], err["grad_w"])),
+    ("agents agree on E within 1%", err["E"] <= 0.01, (err["E"], "of its scale:", err_scaled["E"])),
+    ("agents agree on the sum (14) within 1%", err["grad_w"] <= 0.01,
+     (err["grad_w"], "of its scale:", err_scaled["grad_w"])),
     ("summary.json agrees with the CSV", abs(s4["consensus_err_final"]["lambda_bar"] - err["lambda_bar"]) <= 1e-6,
      s4["consensus_err_final"]),
 ]
