@@ -328,9 +328,12 @@ static int parse_params(ctx_t *c, hs_scenario_t *sc, json_t *root)
     NUM("nu_star", 1e-4, 100.0, p->active.nu_star);
     NUM("k_lambda", 0.0, 1e3, p->active.k_lambda);
     NUM("consensus_gamma", 1e-3, 1e3, p->cons.gamma);
-    NUM("consensus_gamma_outer", 1e-3, 1e3, p->cons_gamma_outer);
+    NUM("consensus_gamma_outer", 1e-3, 1e3, p->cons_outer.gamma);
     NUM("consensus_k_p", 0.0, 1e3, p->cons.k_p);
     NUM("consensus_k_i", 0.0, 1e3, p->cons.k_i);
+    /* k_p and k_i are shared by both consensus gain sets */
+    p->cons_outer.k_p = p->cons.k_p;
+    p->cons_outer.k_i = p->cons.k_i;
     NUM("random_turn", 0.0, 100.0, p->random_turn);
     NUM("lambda_floor", 1e-12, 1.0, p->lambda_floor);
     NUM("chi_min", 1e-6, 100.0, p->sfm.chi_min);

@@ -38,8 +38,7 @@
  *   308 6 x f32 beta_des_in x y z (12 bytes each, neighbour slot order)
  *   380 f32 nullspace.w0
  *   384 f32 u_F_max
- *   388 f32 cons_gamma_outer
- *   392 8 bytes 0 (reserved)
+ *   388 f32 cons_outer.gamma, 392 cons_outer.k_p, 396 cons_outer.k_i
  *
  * Input record (one per tick, ADSE_REPLAY_IN_REC_SIZE bytes):
  *   0   u32 sync 0x4B434954 ("TICK")         4  u32 tick index (0, 1, ...)

@@ -153,7 +153,9 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
     put_r(buf, 304, prm->nullspace.w_max);
     put_r(buf, 380, prm->nullspace.w0);
     put_r(buf, 384, prm->u_F_max);
-    put_r(buf, 388, prm->cons_gamma_outer);
+    put_r(buf, 388, prm->cons_outer.gamma);
+    put_r(buf, 392, prm->cons_outer.k_p);
+    put_r(buf, 396, prm->cons_outer.k_i);
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
@@ -218,7 +220,9 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
     prm->nullspace.w_max = get_r(buf, 304);
     prm->nullspace.w0 = get_r(buf, 380);
     prm->u_F_max = get_r(buf, 384);
-    prm->cons_gamma_outer = get_r(buf, 388);
+    prm->cons_outer.gamma = get_r(buf, 388);
+    prm->cons_outer.k_p = get_r(buf, 392);
+    prm->cons_outer.k_i = get_r(buf, 396);
     return ADSE_REPLAY_OK;
 }
 

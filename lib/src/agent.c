@@ -75,7 +75,8 @@ void adse_params_default(adse_params_t *prm)
      * is 1/k_w = 1 s: they need no fast start-up, and the estimates' disagreement
      * grows with gamma (consensus.h). Measured at the end of paper-4, where the
      * sum (14) nearly cancels: 1.8% at gamma 100, 0.7% at 20 (E: 2.3%, 0.4%). */
-    prm->cons_gamma_outer = ADSE_R(20.0);
+    prm->cons_outer = prm->cons;
+    prm->cons_outer.gamma = ADSE_R(20.0);
     /* case 2: the direction decorrelates in ~1 s, slow enough that the
      * vehicles keep the commanded speed (measured mean 0.69 of 0.707 m/s) */
     prm->random_turn = ADSE_R(1.0);
@@ -125,13 +126,9 @@ adse_status_t adse_params_check(const adse_params_t *prm)
         ADSE_OK) {
         return ADSE_E_PARAM;
     }
-    {
-        adse_consensus_params_t outer = prm->cons;
-        outer.gamma = prm->cons_gamma_outer;
-        if (adse_consensus_params_check(&outer, (adse_real_t)prm->tick_us * ADSE_R(1e-6), ADSE_MAX_NEIGHBORS) !=
-            ADSE_OK) {
-            return ADSE_E_PARAM;
-        }
+    if (adse_consensus_params_check(&prm->cons_outer, (adse_real_t)prm->tick_us * ADSE_R(1e-6),
+                                    ADSE_MAX_NEIGHBORS) != ADSE_OK) {
+        return ADSE_E_PARAM;
     }
     if (!isfinite(prm->random_turn) || prm->random_turn < ADSE_R(0.0)) return ADSE_E_PARAM;
     if (!pos_finite(prm->k_F) || !pos_finite(prm->u_F_max) || adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_E_PARAM;
@@ -389,24 +386,18 @@ static adse_real_t chi_of(const adse_nbr_state_t *n, const nbr_view_t *v, adse_p
     return ADSE_R(1.0) / (d > prm->loc.d_min ? d : prm->loc.d_min);
 }
 
-/* One consensus channel: our input, the neighbours' fresh states. The first
- * tick starts the estimate at our own input ([31] is robust to any start). */
-static void cons_channel_step(adse_agent_t *self, const adse_params_t *prm, int c, adse_real_t input, int64_t now_us,
-                              adse_consensus_t *cons_nbr, adse_real_t dt_s)
+/* One consensus channel: our input, the states of the neighbours in fresh
+ * (bit k: slot k's message is fresh, from the tick's pass). The first tick
+ * starts the estimate at our own input ([31] is robust to any start). */
+static void cons_channel_step(adse_agent_t *self, const adse_consensus_params_t *cp, int c, adse_real_t input,
+                              uint32_t fresh, adse_consensus_t *cons_nbr, adse_real_t dt_s)
 {
     int k, n_cons = 0;
     if (!self->started) adse_consensus_init(&self->cons[c], input);
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        const adse_nbr_state_t *n = &self->nbr[k];
-        if (n->have_msg && now_us - n->msg.t_us <= prm->max_msg_age_us) cons_nbr[n_cons++] = n->msg.cons[c];
+        if ((fresh & (1u << k)) != 0u) cons_nbr[n_cons++] = self->nbr[k].msg.cons[c];
     }
-    if (c == ADSE_CONS_ENERGY || c == ADSE_CONS_GRAD_W) {
-        adse_consensus_params_t outer = prm->cons;
-        outer.gamma = prm->cons_gamma_outer;
-        adse_consensus_step(&self->cons[c], &outer, input, cons_nbr, n_cons, dt_s);
-    } else {
-        adse_consensus_step(&self->cons[c], &prm->cons, input, cons_nbr, n_cons, dt_s);
-    }
+    adse_consensus_step(&self->cons[c], cp, input, cons_nbr, n_cons, dt_s);
 }
 
 adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
@@ -418,6 +409,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_real_t w_i;
     int64_t dt_us;
     int k, c, n_out = 0, n_in = 0, n_dist = 0;
+    uint32_t fresh = 0u;                 /* bit k: neighbour slot k's message is fresh */
     nbr_view_t v_buf;
     const nbr_view_t *v = &v_buf;
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
@@ -484,6 +476,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         const adse_nbr_config_t *nc = &self->cfg.nbr[k];
         view_of(&v_buf, n, in->t_us, prm);
         if (n->have_msg && !v->fresh) self->counters.n_msgs_ignored++;
+        if (v->fresh) fresh |= 1u << k;
         psi_ij = v->pose.psi - self->pose.psi; /* estimate-based fallback */
 
         if (n->reciprocal && n->have_bearing && v->fresh && v->has_beta_back) {
@@ -574,7 +567,8 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     cons_in[ADSE_CONS_ENERGY] = energy_sum;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
         if (c == ADSE_CONS_GRAD_W) continue;
-        cons_channel_step(self, prm, c, cons_in[c], in->t_us, cons_nbr, dt_s);
+        cons_channel_step(self, c == ADSE_CONS_ENERGY ? &prm->cons_outer : &prm->cons, c, cons_in[c], fresh, cons_nbr,
+                          dt_s);
     }
     /* N times the average of the owners' sums is sum_edges lambda^p. The average
      * is at least our own share, which keeps a transient undershoot of the
@@ -604,7 +598,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         r_i = adse_nullspace_dir(self->pose.psi, self->pose.p, p_bar);
         cons_in[ADSE_CONS_GRAD_W] = adse_v3_dot(grad, r_i);
     }
-    cons_channel_step(self, prm, ADSE_CONS_GRAD_W, cons_in[ADSE_CONS_GRAD_W], in->t_us, cons_nbr, dt_s);
+    cons_channel_step(self, &prm->cons_outer, ADSE_CONS_GRAD_W, cons_in[ADSE_CONS_GRAD_W], fresh, cons_nbr, dt_s);
 
     /* ---- localization filter (6) ---- */
     /* The pose published for this tick is the estimate at in->t_us, with the rate

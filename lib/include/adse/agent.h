@@ -74,7 +74,7 @@ typedef struct {
     adse_sfm_params_t sfm;            /* (8) */
     adse_active_params_t active;      /* (12) */
     adse_consensus_params_t cons;     /* [31] */
-    adse_real_t cons_gamma_outer;     /* [31]'s gamma for E and the sum (14), which feed only (15)-(16) [1/s] */
+    adse_consensus_params_t cons_outer; /* [31] for E and the sum (14), which feed only (15)-(16) */
     adse_real_t random_turn;          /* direction diffusion of the random motion [rad/sqrt(s)] */
     /* bearing-constrained active perception (13)-(16) (formation modes) */
     adse_real_t k_F;                  /* gain of the formation gradient law [m/s] (not in the paper) */
