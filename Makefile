@@ -53,10 +53,12 @@ deps: $(DEPS_STAMP)
 # ---------------------------------------------------------------- lib
 LIB_SRC := $(sort $(wildcard lib/src/*.c))
 LIB_HDR := $(sort $(wildcard lib/include/adse/*.h))
+# lib/src/*.h are internal to lib (phases of the step, the random stream)
+LIB_INT_HDR := $(sort $(wildcard lib/src/*.h))
 
 # $(call lib_rules,variant,cflags)
 define lib_rules
-$(B)/$(1)/lib/%.o: lib/src/%.c $(LIB_HDR) | $(DEPS_STAMP)
+$(B)/$(1)/lib/%.o: lib/src/%.c $(LIB_HDR) $(LIB_INT_HDR) | $(DEPS_STAMP)
 	@mkdir -p $$(@D)
 	$$(CC) $(2) -c $$< -o $$@
 $(B)/$(1)/libadse.a: $(patsubst lib/src/%.c,$(B)/$(1)/lib/%.o,$(LIB_SRC))
@@ -72,7 +74,7 @@ $(eval $(call lib_rules,test-double,$(HOST_CFLAGS) $(TEST_DEFS) -DADSE_REAL_DOUB
 $(eval $(call lib_rules,test-asan,$(HOST_CFLAGS) $(TEST_DEFS) $(SAN) -O1))
 
 # Cortex-M4F cross build of lib into its own archive.
-$(B)/m4f/lib/%.o: lib/src/%.c $(LIB_HDR)
+$(B)/m4f/lib/%.o: lib/src/%.c $(LIB_HDR) $(LIB_INT_HDR)
 	@mkdir -p $(@D)
 	$(CROSS_CC) $(CROSS_CFLAGS) -c $< -o $@
 $(B)/m4f/libadse.a: $(patsubst lib/src/%.c,$(B)/m4f/lib/%.o,$(LIB_SRC))

@@ -22,11 +22,12 @@
     X(pose_psi, pose.psi, pose[3])                                                                \
     X(p_dot_x, p_dot.x, p_dot[0]) X(p_dot_y, p_dot.y, p_dot[1]) X(p_dot_z, p_dot.z, p_dot[2])       \
     X(psi_dot, psi_dot, psi_dot) X(lambda_bar, lambda_bar, lambda_bar) X(energy, energy, energy)  \
-    X(cons_0, cons[0], cons[0]) X(cons_1, cons[1], cons[1]) X(cons_2, cons[2], cons[2])             \
-    X(cons_3, cons[3], cons[3]) X(cons_4, cons[4], cons[4]) X(cons_5, cons[5], cons[5])             \
-    X(cons_in_0, cons_in[0], cons_in[0]) X(cons_in_1, cons_in[1], cons_in[1])                       \
-    X(cons_in_2, cons_in[2], cons_in[2]) X(cons_in_3, cons_in[3], cons_in[3])                       \
-    X(cons_in_4, cons_in[4], cons_in[4]) X(cons_in_5, cons_in[5], cons_in[5])                       \
+    X(est_lambda_pow, est.lambda_pow, est_lambda_pow) X(est_bary_x, est.bary.x, est_bary[0])          \
+    X(est_bary_y, est.bary.y, est_bary[1]) X(est_bary_z, est.bary.z, est_bary[2])                   \
+    X(est_grad_w, est.grad_w, est_grad_w) X(est_energy, est.energy, est_energy)                     \
+    X(share_lambda_pow, share.lambda_pow, share_lambda_pow) X(share_bary_x, share.bary.x, share_bary[0]) \
+    X(share_bary_y, share.bary.y, share_bary[1]) X(share_bary_z, share.bary.z, share_bary[2])       \
+    X(share_grad_w, share.grad_w, share_grad_w) X(share_energy, share.energy, share_energy)         \
     X(u_F_x, u_F_b.x, u_F_b[0]) X(u_F_y, u_F_b.y, u_F_b[1]) X(u_F_z, u_F_b.z, u_F_b[2])             \
     X(w_F, w_F, w_F)                                                                              \
     X(k_E, k_E, k_E) X(w_lambda, w_lambda, w_lambda)
@@ -50,7 +51,6 @@ typedef char check_out_fields[(offsetof(adse_agent_output_t, msg) == (0 OUT_REAL
                                                               sizeof(adse_agent_telemetry_t)) < 8) ? 1 : -1];
 /* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
 typedef char check_lcm_nbr[(sizeof(((adse_agent_telemetry *)0)->nbr) / sizeof(adse_nbr_telemetry) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
-typedef char check_lcm_cons[(sizeof(((adse_agent_telemetry *)0)->cons) / sizeof(double) == ADSE_CONS_CHANNELS) ? 1 : -1];
 typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_lcm_rx[(sizeof(((adse_tick_input *)0)->rx) == (size_t)HS_RX_MAX * ADSE_MSG_WIRE_SIZE) ? 1 : -1];
 

@@ -15,23 +15,16 @@ void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t
     int k;
     in->n_msgs = 0;
     for (k = 0; k < n; ++k) {
-        adse_msg_t msg;
-        int s, dup = -1;
-        if (adse_msg_decode(&msg, bytes[k], ADSE_MSG_WIRE_SIZE) != ADSE_WIRE_OK ||
-            adse_agent_check_msg(agent, prm, &msg, t_us) != ADSE_OK) {
+        /* decoded in place into the next free slot: adse_agent_offer_msg keeps
+         * it there, or the newest per sender, or nothing */
+        adse_msg_t spare;
+        adse_msg_t *m = in->n_msgs < ADSE_MAX_NEIGHBORS ? &in->msg[in->n_msgs] : &spare;
+        if (adse_msg_decode(m, bytes[k], ADSE_MSG_WIRE_SIZE) != ADSE_WIRE_OK ||
+            adse_agent_offer_msg(agent, prm, in, m, t_us) != ADSE_OK) {
             st->n_rejected++;
             continue;
         }
-        for (s = 0; s < (int)in->n_msgs; ++s) if (in->msg[s].sender == msg.sender) dup = s;
-        if (dup >= 0) {
-            /* a duplicate or an older one in the same batch: keep the newest */
-            st->n_rejected++;
-            if (msg.t_us > in->msg[dup].t_us) in->msg[dup] = msg;
-            continue;
-        }
-        if (in->n_msgs >= ADSE_MAX_NEIGHBORS) { st->n_rejected++; continue; } /* unreachable: senders are neighbours */
-        in->msg[in->n_msgs++] = msg;
-        note_age(st, (long long)(t_us - msg.t_us));
+        note_age(st, (long long)(t_us - m->t_us));
         st->n_delivered++;
     }
 }

@@ -467,18 +467,23 @@ typedef struct {
 
 static void cons_truth(const world_t *w, cons_truth_t *t)
 {
-    double s[ADSE_CONS_CHANNELS];
-    int i, c;
-    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s[c] = 0.0;
+    double lp = 0.0, e = 0.0, b[3] = { 0.0, 0.0, 0.0 }, g = 0.0;
+    int i;
     for (i = 0; i < w->n; ++i) {
-        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s[c] += (double)w->out[i].tel.cons_in[c];
+        const adse_agent_globals_t *sh = &w->out[i].tel.share;
+        lp += (double)sh->lambda_pow;
+        b[0] += (double)sh->bary.x;
+        b[1] += (double)sh->bary.y;
+        b[2] += (double)sh->bary.z;
+        g += (double)sh->grad_w;
+        e += (double)sh->energy;
     }
-    t->lambda_bar = s[ADSE_CONS_LAMBDA_POW] > 0.0 ? pow(s[ADSE_CONS_LAMBDA_POW], 1.0 / (double)w->sc->params.p) : 0.0;
-    t->E = s[ADSE_CONS_ENERGY];
-    t->bary[0] = s[ADSE_CONS_BARY_X] / w->n;
-    t->bary[1] = s[ADSE_CONS_BARY_Y] / w->n;
-    t->bary[2] = s[ADSE_CONS_BARY_Z] / w->n;
-    t->grad_w = s[ADSE_CONS_GRAD_W];
+    t->lambda_bar = lp > 0.0 ? pow(lp, 1.0 / (double)w->sc->params.p) : 0.0;
+    t->E = e;
+    t->bary[0] = b[0] / w->n;
+    t->bary[1] = b[1] / w->n;
+    t->bary[2] = b[2] / w->n;
+    t->grad_w = g;
 }
 
 /* Agent i's estimates in the units of cons_truth_t. */
@@ -487,10 +492,10 @@ static void cons_est(const world_t *w, int i, cons_truth_t *t)
     const adse_agent_telemetry_t *tl = &w->out[i].tel;
     t->lambda_bar = (double)tl->lambda_bar;
     t->E = (double)tl->energy;
-    t->bary[0] = (double)tl->cons[ADSE_CONS_BARY_X];
-    t->bary[1] = (double)tl->cons[ADSE_CONS_BARY_Y];
-    t->bary[2] = (double)tl->cons[ADSE_CONS_BARY_Z];
-    t->grad_w = (double)tl->cons[ADSE_CONS_GRAD_W] * w->n;
+    t->bary[0] = (double)tl->est.bary.x;
+    t->bary[1] = (double)tl->est.bary.y;
+    t->bary[2] = (double)tl->est.bary.z;
+    t->grad_w = (double)tl->est.grad_w * w->n;
 }
 
 static double rel_err(double est, double truth) { return fabs(est - truth) / fabs(truth); }

@@ -80,17 +80,16 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
  * Decode, screen and de-duplicate every frame waiting in the radio. A frame is
  * decoded straight into the next free slot of the step's input (no copy of the
  * ~300 B message per frame); only when every slot is taken (then the frame can
- * only supersede one, see below) does it go to the scratch L.rx_msg.
+ * only supersede one: adse_agent_offer_msg) does it go to the scratch L.rx_msg.
  */
 static void receive(int64_t now_us)
 {
     int k;
-    uint32_t senders = 0u; /* bit s set: L.in.msg holds a message of sender s (s < n_agents <= 32) */
     L.in.n_msgs = 0;
     for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
         int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
         adse_msg_t *m = L.in.n_msgs < ADSE_MAX_NEIGHBORS ? &L.in.msg[L.in.n_msgs] : &L.rx_msg;
-        uint8_t j;
+        adse_status_t st;
         if (n == 0) break;
         L.cnt.n_rx++;
         if (n != ADSE_MSG_WIRE_SIZE) {
@@ -101,22 +100,10 @@ static void receive(int64_t now_us)
             L.cnt.n_rx_decode++;
             continue;
         }
-        if (adse_agent_check_msg(&L.agent, &L.prm, m, now_us) != ADSE_OK) {
-            L.cnt.n_rx_invalid++;
-            continue;
-        }
-        /* The step refuses two messages of one sender in a batch: keep the newest. */
-        if ((senders & (1u << m->sender)) != 0u) {
-            j = 0;
-            while (j < L.in.n_msgs && L.in.msg[j].sender != m->sender) ++j;
-            L.cnt.n_rx_superseded++;
-            if (j < L.in.n_msgs && m->t_us > L.in.msg[j].t_us) L.in.msg[j] = *m;
-        } else if (m != &L.rx_msg) {
-            senders |= 1u << m->sender;
-            L.in.n_msgs++; /* already in place */
-        } else {
-            L.cnt.n_rx_invalid++; /* unreachable: check_msg admits neighbours only */
-        }
+        /* lib's intake rule: one message per sender, the newest */
+        st = adse_agent_offer_msg(&L.agent, &L.prm, &L.in, m, now_us);
+        if (st == ADSE_E_DUPLICATE) L.cnt.n_rx_superseded++;
+        else if (st != ADSE_OK) L.cnt.n_rx_invalid++;
     }
 }
 

@@ -144,9 +144,9 @@ static void fleet_setup(fleet_t *f, const adse_params_t *prm, int n, const doubl
         assert_int_equal(adse_agent_init(&f->ag[i], &f->prm, &cfg), ADSE_OK);
         memcpy(f->p[i], &p[3 * i], sizeof f->p[i]);
         f->psi[i] = psi[i];
-        f->u[i][0] = (double)f->ag[i].u_cmd_b.x;
-        f->u[i][1] = (double)f->ag[i].u_cmd_b.y;
-        f->u[i][2] = (double)f->ag[i].u_cmd_b.z;
+        f->u[i][0] = (double)f->ag[i].motion.u_cmd_b.x;
+        f->u[i][1] = (double)f->ag[i].motion.u_cmd_b.y;
+        f->u[i][2] = (double)f->ag[i].motion.u_cmd_b.z;
         f->w[i] = 0.0;
     }
     f->t_us = T0_US;

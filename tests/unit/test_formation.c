@@ -465,8 +465,8 @@ static void test_agent_formation_config(void **state)
     assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_E_PARAM);
     cfg.nbr[1].beta_des_in = adse_v3(ADSE_R(0.0), ADSE_R(0.6), ADSE_R(0.8));
     assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_OK);
-    assert_true(a->w_lambda == prm.nullspace.w0);
-    assert_true(adse_v3_norm(a->u_cmd_b) == ADSE_R(0.0));
+    assert_true(a->motion.w_lambda == prm.nullspace.w0);
+    assert_true(adse_v3_norm(a->motion.u_cmd_b) == ADSE_R(0.0));
     /* (15)'s explicit Euler must be stable at the longest tick */
     prm.nullspace.k_w = ADSE_R(25.0);
     assert_int_equal(adse_params_check(&prm), ADSE_E_PARAM);

@@ -2,21 +2,36 @@
  * adse/agent.h - one agent's whole control tick: the seam that firmware/ and
  * host_sim/ wrap (design.md sect. 2).
  *
- *   adse_agent_step(self, params, in, out)  every tick (500 Hz nominal)
+ *   adse_agent_init(self, params, cfg)               once
+ *   adse_agent_offer_msg(self, params, in, msg, now)  per received message, before the tick
+ *   adse_agent_step(self, params, in, out)           every tick (500 Hz nominal)
  *
- * Per tick, in this order: validate everything (reject => nothing changed);
- * store received messages; take the camera frame if one arrived, else
- * propagate the held bearings with (7); relative yaw on reciprocal edges;
- * SfM observer (8) and innovation energy (10) on the edges this agent owns
- * (reciprocal, lower id); observability (11); the formation law's terms
- * (formation modes); dynamic average consensus of lambda^p, the barycenter
- * and E, then of this agent's share of (14) (Fig. 1); localization filter
- * (6); the motion law of the chosen mode ((12), random, formation, formation
- * + (13)-(16)); the outgoing message and telemetry.
+ * The tick, phase by phase (agent.c; lib/src/agent_tick.h names the files):
+ *   1. validate the whole input (reject => nothing changed)
+ *   2. intake: store the received messages (one per sender, the newest)
+ *   3. bearings: take the camera frame if one arrived, else propagate the
+ *      held bearings with (7)
+ *   4. one pass over the neighbours: relative yaw on reciprocal edges; SfM
+ *      observer (8) and innovation energy (10) on the edges this agent owns
+ *      (reciprocal, lower id); observability (11); the rate (7) of the held
+ *      bearing; the neighbour's terms of (6) and of the formation law
+ *   5. dynamic average consensus [31] of lambda^p, the barycenter and E; from
+ *      their estimates lambda-bar, the gradient of (12) and this agent's
+ *      share of (14), then its consensus (Fig. 1)
+ *   6. localization filter (6)
+ *   7. the motion mode (adse/motion.h): (12), random, formation, (13)-(16)
+ *   8. the outgoing message and telemetry
  *
  * State: all in the caller-owned adse_agent_t (fixed size, no pointers into
  * anything else). No malloc, no globals, no static scratch; reentrant;
- * deterministic (same inputs, same bits). Stack use is bounded and small.
+ * deterministic (same inputs, same bits).
+ *
+ * Cost on the Cortex-M4F (arm-none-eabi-gcc -Os, `make firmware-report`, the
+ * recorded paper-1 stream of agent 0, 4 neighbours): about 15.5k instructions
+ * per tick with message decode (the step itself about 11k), worst-case stack of
+ * the tick about 1.3 KiB, of which adse_agent_step's own frame is about 0.7 KiB
+ * (the scratch adse_tick_t of lib/src/agent_tick.h); both scale with
+ * ADSE_MAX_NEIGHBORS. firmware/README.md keeps the measured table.
  *
  * Errors: a negative status means the input was rejected and *self is
  * byte-for-byte unchanged (its counters too: the caller counts rejections by
@@ -36,57 +51,8 @@
 #include "adse/consensus.h"
 #include "adse/msg.h"
 #include "adse/formation.h"
-
-/* What the agent does with its velocity. */
-typedef enum {
-    ADSE_MOTION_HOLD = 0,        /* command zero velocity (localize only) */
-    ADSE_MOTION_ACTIVE = 1,      /* unconstrained active law (12), paper case 1 */
-    ADSE_MOTION_RANDOM = 2,      /* random direction at constant |u| = sqrt(2 nu*), paper case 2 */
-    ADSE_MOTION_FORMATION = 3,   /* bearing formation control (u^F, w^F), paper case 3 */
-    ADSE_MOTION_FORMATION_ACTIVE = 4 /* formation + null-space active law (13)-(16), paper case 4 */
-} adse_motion_t;
-
-/* Consensus channels (indices into the message's cons[]). */
-enum {
-    ADSE_CONS_LAMBDA_POW = 0,    /* average over agents of sum_{owned edges} lambda^p */
-    ADSE_CONS_BARY_X = 1,        /* barycenter of the estimates (formation) */
-    ADSE_CONS_BARY_Y = 2,
-    ADSE_CONS_BARY_Z = 3,
-    ADSE_CONS_GRAD_W = 4,        /* average of (delta lambda-bar)_i of (14) (0 unless FORMATION_ACTIVE) */
-    ADSE_CONS_ENERGY = 5         /* average of sum_{owned edges} E_ij */
-};
-
-/* Team-wide parameters (the same for every agent). Units in the comments. */
-typedef struct {
-    uint8_t n_agents;                 /* team size N (2 .. ADSE_MAX_AGENTS) */
-    adse_motion_t motion;
-    int64_t tick_us;                  /* nominal tick (2000 us); dt of the first tick */
-    int64_t max_dt_us;                /* a tick later than this after the previous one is rejected */
-    int64_t max_msg_age_us;           /* messages older than this are ignored (not rejected) */
-    adse_real_t bearing_norm_tol;     /* | |beta| - 1 | allowed on input bearings */
-    adse_real_t bearing_zero;         /* |beta| below this is a zero bearing */
-    adse_real_t relyaw_min_xy;        /* min horizontal norm for relative yaw */
-    bool predict_bearings;            /* propagate held bearings with (7) between frames (else hold) */
-    adse_real_t p;                    /* exponent of (11), < 0 (paper: -5) */
-    adse_real_t lambda_floor;         /* floor of lambda before the negative power [m^2/s^2] */
-    int64_t energy_window_us;         /* T of (10) (paper: 1 s) */
-    adse_loc_params_t loc;            /* (6) */
-    adse_sfm_params_t sfm;            /* (8) */
-    adse_active_params_t active;      /* (12) */
-    adse_consensus_params_t cons;     /* [31] */
-    adse_consensus_params_t cons_outer; /* [31] for E and the sum (14), which feed only (15)-(16) */
-    adse_real_t random_turn;          /* direction diffusion of the random motion [rad/sqrt(s)] */
-    /* bearing-constrained active perception (13)-(16) (formation modes) */
-    adse_real_t k_F;                  /* gain of the formation gradient law [m/s] (not in the paper) */
-    adse_real_t u_F_max;              /* speed bound of the formation input [m/s] (not in the paper) */
-    adse_nullspace_params_t nullspace;/* (15): k_w = 1, gamma = 0.05, k'_lambda = 2 (Sect. V), w_max */
-    adse_real_t E_lo, E_hi;           /* thresholds of k_E (16) (paper: 1e-4, 1e-3) */
-} adse_params_t;
-
-/* The paper's parameter set (Sect. V), dt = 2 ms, paper-1 motion. */
-void adse_params_default(adse_params_t *prm);
-/* ADSE_E_PARAM when any field is out of its documented range. */
-adse_status_t adse_params_check(const adse_params_t *prm);
+#include "adse/params.h"
+#include "adse/motion.h"
 
 /* Neighbour relation flags. */
 #define ADSE_NBR_SENSES 1u   /* this agent measures the neighbour's bearing */
@@ -149,10 +115,16 @@ typedef struct {
     uint64_t n_grad_capped;
     uint64_t n_loc_substep_limited;
     uint64_t n_loc_degenerate;
-    uint64_t n_speed_degenerate;
-    uint64_t n_wlambda_clamped;
-    uint64_t n_formation_saturated;
+    adse_motion_counters_t motion;    /* the motion mode's fallbacks */
 } adse_agent_counters_t;
+
+/* The global quantities the team estimates by consensus (Fig. 1). */
+typedef struct {
+    adse_real_t lambda_pow;           /* sum over owned edges of lambda_ij^p (11) */
+    adse_vec3_t bary;                 /* position estimate (its average is the barycenter, (13)) [m] */
+    adse_real_t grad_w;               /* (delta lambda-bar)_i of (14) (FORMATION_ACTIVE, else 0) */
+    adse_real_t energy;               /* sum over owned edges of E_ij (10) */
+} adse_agent_globals_t;
 
 typedef struct {
     adse_pose_t pose;                 /* q_hat_i */
@@ -160,8 +132,8 @@ typedef struct {
     adse_real_t psi_dot;
     adse_real_t lambda_bar;           /* consensus estimate of lambda-bar */
     adse_real_t energy;               /* consensus estimate of E (sum over edges) */
-    adse_real_t cons[ADSE_CONS_CHANNELS]; /* consensus estimates (network averages) */
-    adse_real_t cons_in[ADSE_CONS_CHANNELS]; /* this agent's inputs to them (their mean is the true value) */
+    adse_agent_globals_t est;         /* consensus estimates of the network averages of `share` */
+    adse_agent_globals_t share;       /* this agent's inputs (their mean over agents is the true average) */
     adse_vec3_t u_F_b;                /* formation term u^F (formation modes) */
     adse_real_t w_F;                  /* formation term w^F */
     adse_real_t k_E;                  /* (16) (FORMATION_ACTIVE) */
@@ -220,13 +192,9 @@ typedef struct {
     adse_pose_t pose;
     adse_vec3_t p_dot;
     adse_real_t psi_dot;
-    adse_vec3_t u_cmd_b;
-    adse_real_t w_cmd;
-    adse_real_t w_lambda;
-    adse_real_t k_E;
+    adse_motion_state_t motion;       /* the motion mode's state (adse/motion.h) */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
     adse_nbr_state_t nbr[ADSE_MAX_NEIGHBORS];
-    uint64_t rng;
     int64_t last_frame_t_us;
     adse_agent_counters_t counters;
 } adse_agent_t;
@@ -242,11 +210,25 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
                               adse_agent_output_t *out);
 
 /*
- * Would this message be accepted by adse_agent_step? (adse_msg_validate plus
- * sender is a neighbour, not older than the last accepted one.) Adapters use
- * it to drop and count hostile traffic before the tick.
+ * Would this message be accepted by adse_agent_step at now_us? (adse_msg_validate
+ * plus: the sender is a neighbour, the message is not from the future and newer
+ * than the last one accepted from that sender.)
  */
 adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t *prm, const adse_msg_t *m,
                                    int64_t now_us);
+
+/*
+ * Offer a received message m for the tick at now_us (the in->t_us the caller
+ * will step with): the one intake rule of every adapter. in->msg[0..n_msgs)
+ * keeps at most one message per sender, the newest. Returns
+ *   ADSE_OK           m was taken (a sender new to this batch);
+ *   ADSE_E_DUPLICATE  the batch already held a message from that sender: the
+ *                     newer of the two is kept (count m as not delivered);
+ *   what adse_agent_check_msg says otherwise (m not taken, in unchanged).
+ * m may point at in->msg[in->n_msgs] (decode in place): nothing is copied then.
+ * Start a batch with in->n_msgs = 0. Cost: check_msg + O(n_msgs).
+ */
+adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t *prm, adse_agent_input_t *in,
+                                   const adse_msg_t *m, int64_t now_us);
 
 #endif /* ADSE_AGENT_H */

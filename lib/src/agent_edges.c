@@ -1,0 +1,212 @@
+/*
+ * agent_edges.c - phases 3 and 4 of the tick (agent_tick.h): the bearings,
+ * then the single pass over the neighbours that computes every per-edge term.
+ */
+#include "agent_tick.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "adse/relyaw.h"
+
+/* ------------------------------------------------------------------ bearings */
+
+/* The frame's bearings: a late frame (exposure before this tick) is advanced
+ * by its lateness with the held bearing's rate (7). */
+static void take_frame(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in)
+{
+    const adse_real_t late_s = (adse_real_t)(in->t_us - in->frame_t_us) * ADSE_R(1e-6);
+    int k;
+    for (k = 0; k < (int)in->n_bearings; ++k) {
+        adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->bearing[k].id)];
+        adse_vec3_t b = in->bearing[k].beta;
+        if (prm->predict_bearings && n->have_bearing) b = adse_v3_axpy(b, late_s, n->beta_rate);
+        if (!adse_v3_normalize(&n->beta, b, ADSE_R(0.5))) n->beta = in->bearing[k].beta;
+        n->have_bearing = true;
+        n->frame_t_us = in->frame_t_us;
+    }
+    self->last_frame_t_us = in->frame_t_us;
+    self->counters.n_frames++;
+}
+
+static bool in_frame(const adse_agent_input_t *in, uint8_t id)
+{
+    bool seen = false;
+    int b;
+    for (b = 0; in->has_frame && b < (int)in->n_bearings; ++b) seen |= in->bearing[b].id == id;
+    return seen;
+}
+
+void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
+                              const adse_tick_t *t)
+{
+    int k;
+    if (in->has_frame) take_frame(self, prm, in);
+    /* between frames: the held bearing propagated with (7) */
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
+        adse_nbr_state_t *n = &self->nbr[k];
+        if (!n->have_bearing || !prm->predict_bearings) continue;
+        if (!in_frame(in, self->cfg.nbr[k].id)) {
+            const adse_vec3_t p = adse_v3_axpy(n->beta, t->dt_s, n->beta_rate);
+            (void)adse_v3_normalize(&n->beta, p, ADSE_R(0.5));
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ the pass */
+
+/* Everything a neighbour's last message says, extrapolated to now. */
+typedef struct {
+    bool fresh;                 /* a message not older than max_msg_age_us */
+    adse_real_t age_s;          /* its age [s] */
+    adse_pose_t pose;
+    adse_vec3_t u_b;
+    adse_real_t w;
+    bool has_beta_back;         /* the neighbour measures us */
+    adse_vec3_t beta_back;      /* beta_ji, its yaw frame */
+    adse_real_t chi_back;       /* chi_hat the neighbour estimates of our edge, 0 if none */
+} nbr_view_t;
+
+static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, const adse_params_t *prm)
+{
+    adse_real_t age_s;
+    memset(v, 0, sizeof *v);
+    if (!n->have_msg || now_us - n->msg.t_us > prm->max_msg_age_us) return;
+    v->fresh = true;
+    /* Latency compensation: every quantity travels with its rate. */
+    age_s = (adse_real_t)(now_us - n->msg.t_us) * ADSE_R(1e-6);
+    v->age_s = age_s;
+    v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
+    v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
+    v->u_b = n->msg.u_b;
+    v->w = n->msg.w;
+    if (n->msg.has_back) {
+        const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, age_s, n->msg.beta_back_rate);
+        v->has_beta_back = adse_v3_normalize(&v->beta_back, b, ADSE_R(0.5));
+        v->chi_back = n->msg.chi_back;
+    }
+}
+
+/* 1 / max(|p_hat_j - p_hat_i|, d_min): the inverse distance of our estimate. */
+static adse_real_t chi_estimate(const nbr_view_t *v, adse_pose_t self, const adse_params_t *prm)
+{
+    const adse_real_t d = adse_v3_norm(adse_v3_sub(v->pose.p, self.p));
+    return ADSE_R(1.0) / (d > prm->loc.d_min ? d : prm->loc.d_min);
+}
+
+/* Inverse distance to a neighbour: our observer, its observer, else the estimate. */
+static adse_real_t chi_of(const adse_nbr_state_t *n, const nbr_view_t *v, adse_pose_t self, const adse_params_t *prm,
+                          bool *metric)
+{
+    *metric = true;
+    if (n->sfm_active) return n->sfm.chi_hat;
+    if (v->chi_back > ADSE_R(0.0)) return v->chi_back;
+    *metric = false;
+    return chi_estimate(v, self, prm);
+}
+
+/* Relative yaw psi_ij on a reciprocal edge from (beta_ij, beta_ji) (Sect. III-C). */
+static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, const nbr_view_t *v,
+                         adse_tick_t *t)
+{
+    if (!(n->reciprocal && n->have_bearing && v->fresh && v->has_beta_back)) {
+        n->psi_valid = false;
+        return;
+    }
+    if (adse_relyaw(&n->psi_ij, n->beta, v->beta_back, prm->relyaw_min_xy) == ADSE_OK) {
+        n->psi_valid = true;
+        return;
+    }
+    /* Undefined with a bearing along +-z. Not guessed: the last measured value
+     * is propagated with the measured yaw rates, psi_ij' = w_j - w_i, until the
+     * geometry allows again. */
+    if (n->psi_valid) n->psi_ij = adse_wrap_pi(n->psi_ij + t->dt_s * (v->w - t->w_i));
+    self->counters.n_relyaw_degenerate++;
+    t->result = ADSE_W_DEGENERATE;
+}
+
+/* SfM observer (8) and innovation energy (10) on an owned edge. */
+static void observe_edge(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, const nbr_view_t *v,
+                         adse_vec3_t u_ij, adse_tick_t *t)
+{
+    adse_status_t st;
+    if (!n->sfm_active) {
+        /* Sect. V: chi_hat(t0) comes from q_hat(t0) */
+        adse_sfm_init(&n->sfm, &prm->sfm, n->beta, chi_estimate(v, self->pose, prm));
+        n->sfm_active = true;
+    }
+    st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->dt_s);
+    if (st == ADSE_W_DEGENERATE) { self->counters.n_sfm_degenerate++; t->result = st; }
+    if (st == ADSE_W_CLAMPED) { self->counters.n_chi_clamped++; t->result = st; }
+    adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
+    t->energy_sum += adse_energy_value(&n->energy);
+}
+
+/* This neighbour's terms of (6) and of the formation law (fresh data only). */
+static void add_terms(const adse_agent_t *self, const adse_params_t *prm, int k, const nbr_view_t *v,
+                      adse_real_t psi_ij, adse_real_t chi, bool metric, adse_tick_t *t)
+{
+    const adse_nbr_state_t *n = &self->nbr[k];
+    const adse_nbr_config_t *nc = &self->cfg.nbr[k];
+    const bool senses = (nc->flags & ADSE_NBR_SENSES) != 0u && n->have_bearing;
+    const bool sensed = (nc->flags & ADSE_NBR_SENSED) != 0u && v->has_beta_back;
+    if ((t->uses & ADSE_MOTION_USES_FORMATION) != 0u) {
+        /* distances from our own estimate (Sect. IV-B) */
+        const adse_real_t chi_F = chi_estimate(v, self->pose, prm);
+        if (senses) adse_formation_add_out(&t->u_F, &t->w_F, n->beta, nc->beta_des, chi_F, prm->k_F);
+        if (sensed) adse_formation_add_in(&t->u_F, v->beta_back, nc->beta_des_in, chi_F, psi_ij, prm->k_F);
+    }
+    if (senses) {
+        t->loc_out[t->n_out].nbr = v->pose;
+        t->loc_out[t->n_out].beta_meas = n->beta;
+        t->n_out++;
+    }
+    if (sensed) {
+        t->loc_in[t->n_in].nbr = v->pose;
+        t->loc_in[t->n_in].beta_meas = v->beta_back;
+        t->n_in++;
+    }
+    if (n->reciprocal && metric) {
+        t->loc_dist[t->n_dist].p_nbr = v->pose.p;
+        t->loc_dist[t->n_dist].d = ADSE_R(1.0) / chi;
+        t->loc_dist[t->n_dist].age_s = v->age_s;
+        t->n_dist++;
+    }
+}
+
+/* One neighbour: relative yaw, u_ij, SfM (8) + energy (10), lambda (11), the
+ * held bearing's rate (7), its terms of (6) and of the formation law. */
+static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t now_us, adse_tick_t *t)
+{
+    adse_nbr_state_t *n = &self->nbr[k];
+    nbr_view_t v;
+    adse_real_t psi_ij, chi;
+    bool metric;
+    view_of(&v, n, now_us, prm);
+    if (n->have_msg && !v.fresh) self->counters.n_msgs_ignored++;
+    if (v.fresh) t->fresh |= 1u << k;
+    relative_yaw(self, prm, n, &v, t);
+    psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
+    t->u_ij[k] = adse_v3_sub(adse_v3_rotz(psi_ij, v.u_b), t->u_i);
+
+    if (n->owner && n->psi_valid) observe_edge(self, prm, n, &v, t->u_ij[k], t);
+    if (n->reciprocal && n->psi_valid) {
+        n->lambda = adse_observ_lambda(n->beta, t->u_ij[k]);
+        if (n->owner) t->lambda_pow_sum += adse_observ_pow(n->lambda, prm->p, prm->lambda_floor, NULL);
+    }
+    /* rate of the held bearing for the next ticks, (7) */
+    chi = chi_of(n, &v, self->pose, prm, &metric);
+    if (n->have_bearing) {
+        n->beta_rate = adse_v3_add(adse_v3_neg(adse_v3_scale(adse_v3_skew_e3(n->beta), t->w_i)),
+                                   adse_v3_scale(adse_v3_project(n->beta, t->u_ij[k]), chi));
+    }
+    if (v.fresh) add_terms(self, prm, k, &v, psi_ij, chi, metric, t);
+}
+
+/* One view (message extrapolated to now) at a time: holding the views of all
+ * neighbours would not fit the tick's stack budget. */
+void adse_agent_edges(adse_agent_t *self, const adse_params_t *prm, int64_t now_us, adse_tick_t *t)
+{
+    int k;
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) edge(self, prm, k, now_us, t);
+}

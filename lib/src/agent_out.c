@@ -1,0 +1,76 @@
+/*
+ * agent_out.c - phase 8 of the tick (agent_tick.h): the message this agent
+ * broadcasts and its telemetry.
+ */
+#include "agent_tick.h"
+
+#include <string.h>
+
+/* The global quantities of channel order c (internal) as named fields. */
+static void globals_of(adse_agent_globals_t *g, const adse_real_t v[ADSE_CONS_CHANNELS])
+{
+    g->lambda_pow = v[CH_LAMBDA_POW];
+    g->bary = adse_v3(v[CH_BARY_X], v[CH_BARY_Y], v[CH_BARY_Z]);
+    g->grad_w = v[CH_GRAD_W];
+    g->energy = v[CH_ENERGY];
+}
+
+static void emit_nbr(const adse_agent_t *self, int k, adse_msg_t *m, adse_nbr_telemetry_t *nt)
+{
+    const adse_nbr_state_t *n = &self->nbr[k];
+    if (n->have_bearing) {
+        const int b = (int)m->n_bearings++;
+        m->bearing_id[b] = self->cfg.nbr[k].id;
+        m->bearing[b] = n->beta;
+        m->bearing_rate[b] = n->beta_rate;
+        m->chi_hat[b] = n->sfm_active ? n->sfm.chi_hat : ADSE_R(0.0);
+    }
+    nt->id = self->cfg.nbr[k].id;
+    nt->owned = n->owner;
+    nt->sfm_active = n->sfm_active;
+    nt->chi_hat = n->sfm_active ? n->sfm.chi_hat : ADSE_R(0.0);
+    nt->lambda = n->lambda;
+    nt->energy = n->owner ? adse_energy_value(&n->energy) : ADSE_R(0.0);
+    nt->psi_ij = n->psi_ij;
+}
+
+static void emit_telemetry(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t,
+                           adse_agent_telemetry_t *tel)
+{
+    adse_real_t est[ADSE_CONS_CHANNELS];
+    int c;
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) est[c] = self->cons[c].x;
+    globals_of(&tel->est, est);
+    globals_of(&tel->share, t->cons_in);
+    tel->u_F_b = self->motion.u_F_b;
+    tel->w_F = self->motion.w_F;
+    tel->n_nbrs = self->cfg.n_nbrs;
+    tel->pose = t->pose_now;
+    tel->p_dot = self->p_dot;
+    tel->psi_dot = self->psi_dot;
+    tel->lambda_bar = t->lambda_bar;
+    tel->energy = self->cons[CH_ENERGY].x * (adse_real_t)prm->n_agents;
+    tel->k_E = self->motion.k_E;
+    tel->w_lambda = self->motion.w_lambda;
+}
+
+void adse_agent_emit(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t, int64_t t_us,
+                     adse_agent_output_t *out)
+{
+    adse_msg_t *m = &out->msg;
+    int k, c;
+    memset(out, 0, sizeof *out);
+    out->u_cmd_b = self->motion.u_cmd_b;
+    out->w_cmd = self->motion.w_cmd;
+    m->sender = self->cfg.id;
+    m->seq = self->seq;
+    m->t_us = t_us;
+    m->pose = t->pose_now;
+    m->p_dot = self->p_dot;
+    m->psi_dot = self->psi_dot;
+    m->u_b = t->u_i;
+    m->w = t->w_i;
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) emit_nbr(self, k, m, &out->tel.nbr[k]);
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) m->cons[c] = self->cons[c];
+    emit_telemetry(self, prm, t, &out->tel);
+}

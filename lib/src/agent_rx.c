@@ -1,0 +1,159 @@
+/*
+ * agent_rx.c - phase 1 and 2 of the tick (agent_tick.h): validation of the
+ * whole input before anything is written, and the intake of the received
+ * messages; adse_agent_offer_msg, the intake rule every adapter calls.
+ */
+#include "agent_tick.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Time stamps are accepted in [0, 2^62] us (146,000 years): differences of two
+ * accepted stamps can then never overflow int64_t, whatever arrives on the wire. */
+#define T_MAX_US ((int64_t)1 << 62)
+
+static bool t_ok(int64_t t_us) { return t_us >= 0 && t_us <= T_MAX_US; }
+
+int adse_agent_slot(const adse_agent_t *self, uint8_t id)
+{
+    int k;
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
+        if (self->cfg.nbr[k].id == id) return k;
+    }
+    return -1;
+}
+
+/* Squared norms (no square root): | |b| - 1 | > tol  <=>  |b|^2 outside [(1 - tol)^2, (1 + tol)^2]. */
+adse_status_t adse_agent_check_bearing(adse_vec3_t b, const adse_params_t *prm)
+{
+    const adse_real_t lo = ADSE_R(1.0) - prm->bearing_norm_tol, hi = ADSE_R(1.0) + prm->bearing_norm_tol;
+    adse_real_t n2;
+    if (!adse_v3_isfinite(b)) return ADSE_E_BEARING_NONFINITE;
+    n2 = adse_v3_norm2(b);
+    if (n2 <= prm->bearing_zero * prm->bearing_zero) return ADSE_E_BEARING_ZERO;
+    if (!(n2 >= lo * lo && n2 <= hi * hi)) return ADSE_E_BEARING_NORM;
+    return ADSE_OK;
+}
+
+adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t *prm, const adse_msg_t *m,
+                                   int64_t now_us)
+{
+    adse_status_t st;
+    int k;
+    ADSE_ASSERT(self != NULL && prm != NULL && m != NULL);
+    if (self->magic != AGENT_MAGIC) return ADSE_E_STATE;
+    st = adse_msg_validate(m, (int)prm->n_agents, prm->bearing_norm_tol);
+    if (st != ADSE_OK) return st;
+    k = adse_agent_slot(self, m->sender);
+    if (k < 0) return ADSE_E_UNKNOWN_ID;
+    if (!t_ok(m->t_us) || m->t_us > now_us) return ADSE_E_MSG_STALE;
+    if (self->nbr[k].have_msg && m->t_us <= self->nbr[k].msg.t_us) return ADSE_E_MSG_STALE;
+    return ADSE_OK;
+}
+
+adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t *prm, adse_agent_input_t *in,
+                                   const adse_msg_t *m, int64_t now_us)
+{
+    int j;
+    const adse_status_t st = adse_agent_check_msg(self, prm, m, now_us);
+    ADSE_ASSERT(in != NULL && in->n_msgs <= ADSE_MAX_NEIGHBORS);
+    if (st != ADSE_OK) return st;
+    for (j = 0; j < (int)in->n_msgs; ++j) {
+        if (in->msg[j].sender == m->sender) {
+            /* a duplicate or an older one in the same batch: keep the newest */
+            if (m->t_us > in->msg[j].t_us) in->msg[j] = *m;
+            return ADSE_E_DUPLICATE;
+        }
+    }
+    if (in->n_msgs >= ADSE_MAX_NEIGHBORS) return ADSE_E_COUNT; /* unreachable: senders are distinct neighbours */
+    if (m != &in->msg[in->n_msgs]) in->msg[in->n_msgs] = *m;
+    in->n_msgs++;
+    return ADSE_OK;
+}
+
+static adse_status_t validate_frame(const adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in)
+{
+    uint32_t seen = 0u;
+    int k;
+    if (in->n_bearings > ADSE_MAX_NEIGHBORS) return ADSE_E_COUNT;
+    if (!t_ok(in->frame_t_us) || in->frame_t_us > in->t_us || in->frame_t_us <= self->last_frame_t_us ||
+        in->t_us - in->frame_t_us > prm->max_dt_us) {
+        return ADSE_E_FRAME_TIME;
+    }
+    for (k = 0; k < (int)in->n_bearings; ++k) {
+        const adse_bearing_meas_t *b = &in->bearing[k];
+        const int s = adse_agent_slot(self, b->id);
+        adse_status_t st;
+        if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) return ADSE_E_UNKNOWN_ID;
+        if ((seen & (1u << b->id)) != 0u) return ADSE_E_DUPLICATE;
+        seen |= 1u << b->id;
+        st = adse_agent_check_bearing(b->beta, prm);
+        if (st != ADSE_OK) return st;
+    }
+    return ADSE_OK;
+}
+
+adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_params_t *prm,
+                                        const adse_agent_input_t *in)
+{
+    int k;
+    uint32_t seen = 0u;
+
+    if (self->magic != AGENT_MAGIC) return ADSE_E_STATE;
+    if (!t_ok(in->t_us)) return ADSE_E_DT;
+    if (self->started) {
+        const int64_t dt_us = in->t_us - self->t_prev_us;
+        if (dt_us <= 0 || dt_us > prm->max_dt_us) return ADSE_E_DT;
+    }
+    if (!adse_v3_isfinite(in->u_b) || !isfinite(in->w)) return ADSE_E_VEL_NONFINITE;
+    if (in->has_frame) {
+        const adse_status_t st = validate_frame(self, prm, in);
+        if (st != ADSE_OK) return st;
+    }
+    if (in->n_msgs > ADSE_MAX_NEIGHBORS) return ADSE_E_COUNT;
+    for (k = 0; k < (int)in->n_msgs; ++k) {
+        const adse_msg_t *m = &in->msg[k];
+        const adse_status_t st = adse_agent_check_msg(self, prm, m, in->t_us);
+        if (st != ADSE_OK) return st;
+        if ((seen & (1u << m->sender)) != 0u) return ADSE_E_DUPLICATE;
+        seen |= 1u << m->sender;
+    }
+    return ADSE_OK;
+}
+
+/* Keep what the step reads of an accepted message m (from the neighbour, to us). */
+static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id)
+{
+    int k, c;
+    s->t_us = m->t_us;
+    s->pose = m->pose;
+    s->p_dot = m->p_dot;
+    s->psi_dot = m->psi_dot;
+    s->u_b = m->u_b;
+    s->w = m->w;
+    s->has_back = false;
+    s->beta_back = adse_v3_zero();
+    s->beta_back_rate = adse_v3_zero();
+    s->chi_back = ADSE_R(0.0);
+    for (k = 0; k < (int)m->n_bearings; ++k) {
+        if (m->bearing_id[k] == my_id) {
+            s->has_back = true;
+            s->beta_back = m->bearing[k];
+            s->beta_back_rate = m->bearing_rate[k];
+            s->chi_back = m->chi_hat[k];
+            break;
+        }
+    }
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
+}
+
+void adse_agent_intake(adse_agent_t *self, const adse_agent_input_t *in)
+{
+    int k;
+    for (k = 0; k < (int)in->n_msgs; ++k) {
+        adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->msg[k].sender)];
+        keep_msg(&n->msg, &in->msg[k], self->cfg.id);
+        n->have_msg = true;
+        self->counters.n_msgs++;
+    }
+}

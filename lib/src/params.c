@@ -1,0 +1,127 @@
+/*
+ * params.c - defaults and checks of adse_params_t, generated from the one
+ * table ADSE_PARAMS_TABLE (adse/params.h).
+ */
+#include "adse/params.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "adse/energy.h"
+
+/* Defaults: REAL rows go through ADSE_R so the float build gets the float literal
+ * itself (decimal -> float directly, not decimal -> double -> float). */
+#define DEFAULT_U8(d) ((uint8_t)(d))
+#define DEFAULT_BOOL(d) ((d) != 0)
+#define DEFAULT_MOTION(d) ((adse_motion_t)(d))
+#define DEFAULT_INT(d) ((int)(d))
+#define DEFAULT_I64(d) ((int64_t)(d))
+#define DEFAULT_REAL(d) ADSE_R(d)
+#define SET_DEFAULT(g, t, n, k, d, lo, hi, u, doc) prm->ADSE_PARAM_PATH(g, n) = DEFAULT_##t(d);
+
+void adse_params_default(adse_params_t *prm)
+{
+    ADSE_ASSERT(prm != NULL);
+    memset(prm, 0, sizeof *prm);
+    ADSE_PARAMS_TABLE(SET_DEFAULT)
+}
+
+/* ------------------------------------------------------------------ rows */
+
+#define PT_U8 ADSE_PT_U8
+#define PT_BOOL ADSE_PT_BOOL
+#define PT_MOTION ADSE_PT_MOTION
+#define PT_INT ADSE_PT_INT
+#define PT_I64 ADSE_PT_I64
+#define PT_REAL ADSE_PT_REAL
+#define INFO_ROW(g, t, n, k, d, lo, hi, u, doc) \
+    { (uint16_t)offsetof(adse_params_t, ADSE_PARAM_PATH(g, n)), (uint8_t)PT_##t, (adse_real_t)(lo), (adse_real_t)(hi) },
+static const adse_param_info_t INFO[ADSE_PARAM_COUNT] = { ADSE_PARAMS_TABLE(INFO_ROW) };
+
+const adse_param_info_t *adse_param_info(adse_param_id_t id)
+{
+    ADSE_ASSERT((int)id >= 0 && id < ADSE_PARAM_COUNT);
+    return &INFO[id];
+}
+
+/* A row's value in adse_real_t (exact for every accepted value of the integer rows:
+ * their ranges stay below 2^24). */
+static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *r)
+{
+    const unsigned char *at = (const unsigned char *)prm + r->offset;
+    uint8_t u8;
+    bool b;
+    adse_motion_t m;
+    int i;
+    int64_t i64;
+    adse_real_t x;
+    switch ((adse_param_type_t)r->type) {
+    case ADSE_PT_U8: memcpy(&u8, at, sizeof u8); return (adse_real_t)u8;
+    case ADSE_PT_BOOL: memcpy(&b, at, sizeof b); return b ? ADSE_R(1.0) : ADSE_R(0.0);
+    case ADSE_PT_MOTION: memcpy(&m, at, sizeof m); return (adse_real_t)(int)m;
+    case ADSE_PT_INT: memcpy(&i, at, sizeof i); return (adse_real_t)i;
+    case ADSE_PT_I64: memcpy(&i64, at, sizeof i64); return (adse_real_t)i64;
+    case ADSE_PT_REAL:
+    default: memcpy(&x, at, sizeof x); return x;
+    }
+}
+
+/* ------------------------------------------------------------------ checks */
+
+static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm)
+{
+    return adse_consensus_params_check(cp, (adse_real_t)prm->tick_us * ADSE_R(1e-6), ADSE_MAX_NEIGHBORS) == ADSE_OK;
+}
+
+/* The conditions between fields; the row to blame, or ADSE_PARAM_COUNT. */
+static adse_param_id_t cross_check(const adse_params_t *prm)
+{
+    const adse_real_t max_dt_s = (adse_real_t)prm->max_dt_us * ADSE_R(1e-6);
+    if (prm->max_dt_us < prm->tick_us) return ADSE_PARAM_top_max_dt_us;
+    /* the largest possible sum of floored powers must stay finite */
+    if (!isfinite(ADSE_POW(prm->lambda_floor, prm->p) * (adse_real_t)(ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS))) {
+        return ADSE_PARAM_top_lambda_floor;
+    }
+    if (prm->energy_window_us % ADSE_ENERGY_BLOCKS != 0) return ADSE_PARAM_top_energy_window_us;
+    if (!(prm->E_hi > prm->E_lo)) return ADSE_PARAM_top_E_hi;
+    if (adse_loc_params_check(&prm->loc) != ADSE_OK) return ADSE_PARAM_loc_k_L;
+    if (adse_sfm_params_check(&prm->sfm) != ADSE_OK) return ADSE_PARAM_sfm_chi_max;
+    if (adse_active_params_check(&prm->active) != ADSE_OK) return ADSE_PARAM_active_k_nu;
+    if (!euler_ok(&prm->cons, prm)) return ADSE_PARAM_cons_k_i;
+    if (!euler_ok(&prm->cons_outer, prm)) return ADSE_PARAM_cons_outer_k_i;
+    if (adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_PARAM_nullspace_w0;
+    /* explicit Euler of (15) at the longest accepted tick */
+    if (!(prm->nullspace.k_w * max_dt_s < ADSE_R(2.0))) return ADSE_PARAM_nullspace_k_w;
+    return ADSE_PARAM_COUNT;
+}
+
+adse_status_t adse_params_check_field(const adse_params_t *prm, adse_param_id_t *bad_id)
+{
+    adse_param_id_t id;
+    ADSE_ASSERT(prm != NULL);
+    for (id = (adse_param_id_t)0; id < ADSE_PARAM_COUNT; id = (adse_param_id_t)(id + 1)) {
+        const adse_real_t v = row_value(prm, &INFO[id]);
+        if (!(v >= INFO[id].min && v <= INFO[id].max)) break; /* NaN fails too */
+    }
+    if (id == ADSE_PARAM_COUNT) id = cross_check(prm);
+    if (bad_id != NULL) *bad_id = id;
+    return id == ADSE_PARAM_COUNT ? ADSE_OK : ADSE_E_PARAM;
+}
+
+adse_status_t adse_params_check(const adse_params_t *prm) { return adse_params_check_field(prm, NULL); }
+
+/* ------------------------------------------------------------------ leaf defaults */
+
+#define PAPER(T, fn, member)        \
+    T fn(void)                      \
+    {                               \
+        adse_params_t prm;          \
+        adse_params_default(&prm);  \
+        return prm.member;          \
+    }
+PAPER(adse_loc_params_t, adse_loc_params_paper, loc)
+PAPER(adse_sfm_params_t, adse_sfm_params_paper, sfm)
+PAPER(adse_active_params_t, adse_active_params_paper, active)
+PAPER(adse_consensus_params_t, adse_consensus_params_paper, cons)
+PAPER(adse_consensus_params_t, adse_consensus_outer_params_paper, cons_outer)
+PAPER(adse_nullspace_params_t, adse_nullspace_params_paper, nullspace)

@@ -1,0 +1,61 @@
+/*
+ * params_desc.c - the strings of the parameter table and value access by row
+ * (adse/params.h). A translation unit of its own so that firmware, which only
+ * checks parameters, links none of the strings.
+ */
+#include "adse/params.h"
+
+#include <string.h>
+
+#define STR_(x) #x
+#define STR(x) STR_(x)
+#define DESC_ROW(g, t, n, k, d, lo, hi, u, doc) { k, STR(ADSE_PARAM_PATH(g, n)), u, doc },
+static const adse_param_desc_t DESC[ADSE_PARAM_COUNT] = { ADSE_PARAMS_TABLE(DESC_ROW) };
+
+const adse_param_desc_t *adse_param_desc(adse_param_id_t id)
+{
+    ADSE_ASSERT((int)id >= 0 && id < ADSE_PARAM_COUNT);
+    return &DESC[id];
+}
+
+adse_param_id_t adse_param_find(const char *key)
+{
+    adse_param_id_t id;
+    ADSE_ASSERT(key != NULL);
+    for (id = (adse_param_id_t)0; id < ADSE_PARAM_COUNT; id = (adse_param_id_t)(id + 1)) {
+        if (strcmp(DESC[id].key, key) == 0) break;
+    }
+    return id;
+}
+
+double adse_param_get(const adse_params_t *prm, adse_param_id_t id)
+{
+    const adse_param_info_t *r = adse_param_info(id);
+    const unsigned char *at = (const unsigned char *)prm + r->offset;
+    ADSE_ASSERT(prm != NULL);
+    switch ((adse_param_type_t)r->type) {
+    case ADSE_PT_U8: return (double)*(const uint8_t *)(const void *)at;
+    case ADSE_PT_BOOL: return *(const bool *)(const void *)at ? 1.0 : 0.0;
+    case ADSE_PT_MOTION: return (double)(int)*(const adse_motion_t *)(const void *)at;
+    case ADSE_PT_INT: return (double)*(const int *)(const void *)at;
+    case ADSE_PT_I64: return (double)*(const int64_t *)(const void *)at;
+    case ADSE_PT_REAL:
+    default: return (double)*(const adse_real_t *)(const void *)at;
+    }
+}
+
+void adse_param_set(adse_params_t *prm, adse_param_id_t id, double v)
+{
+    const adse_param_info_t *r = adse_param_info(id);
+    unsigned char *at = (unsigned char *)prm + r->offset;
+    ADSE_ASSERT(prm != NULL);
+    switch ((adse_param_type_t)r->type) {
+    case ADSE_PT_U8: *(uint8_t *)(void *)at = (uint8_t)v; break;
+    case ADSE_PT_BOOL: *(bool *)(void *)at = v != 0.0; break;
+    case ADSE_PT_MOTION: *(adse_motion_t *)(void *)at = (adse_motion_t)(int)v; break;
+    case ADSE_PT_INT: *(int *)(void *)at = (int)v; break;
+    case ADSE_PT_I64: *(int64_t *)(void *)at = (int64_t)v; break;
+    case ADSE_PT_REAL:
+    default: *(adse_real_t *)(void *)at = (adse_real_t)v; break;
+    }
+}
