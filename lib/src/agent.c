@@ -18,7 +18,7 @@
 static adse_status_t check_nbr(const adse_params_t *prm, const adse_agent_config_t *cfg, const adse_nbr_config_t *n,
                                uint32_t seen)
 {
-    const bool formation = (adse_motion_mode(prm->motion)->uses & ADSE_MOTION_USES_FORMATION) != 0u;
+    const bool formation = (adse_motion_uses(prm->motion) & ADSE_MOTION_USES_FORMATION) != 0u;
     if (n->id >= prm->n_agents || n->id == cfg->id || (seen & (1u << n->id)) != 0u) return ADSE_E_PARAM;
     if ((n->flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == 0u || (n->flags & ~3u) != 0u) return ADSE_E_PARAM;
     if (!adse_v3_isfinite(n->beta_des) || !adse_v3_isfinite(n->beta_des_in)) return ADSE_E_PARAM;
@@ -72,7 +72,7 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
     /* the initial direction: given, else drawn from the agent's stream (always
      * drawn when not given, whatever the mode, so the stream does not depend on it) */
     if (!adse_v3_normalize(&dir, cfg->u0_b, ADSE_R(1e-6))) dir = adse_rng_unit(&self->motion.rng);
-    adse_motion_mode(prm->motion)->start(&self->motion, prm, dir);
+    adse_motion_start(prm->motion, &self->motion, prm, dir);
     self->last_frame_t_us = INT64_MIN;
     self->magic = AGENT_MAGIC;
     return ADSE_OK;
@@ -90,7 +90,7 @@ static void localize(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *
     adse_status_t st;
     t->pose_now = self->pose;
     st = adse_loc_step(&self->pose, &rate, &prm->loc, t->u_i, t->w_i, t->loc_out, t->n_out, t->loc_in, t->n_in,
-                       t->loc_dist, t->n_dist, t->dt_s);
+                       t->loc_dist, t->n_dist, t->mv.dt_s);
     if (st == ADSE_W_CLAMPED) { self->counters.n_loc_substep_limited++; t->result = st; }
     if (st == ADSE_W_DEGENERATE) { self->counters.n_loc_degenerate++; t->result = st; }
     if (st >= 0) {
@@ -100,19 +100,15 @@ static void localize(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *
 }
 
 /* Phase 7: the motion mode. */
-static void move(adse_agent_t *self, const adse_params_t *prm, const adse_motion_mode_t *mode, adse_tick_t *t)
+static void move(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
 {
-    adse_motion_in_t mi;
-    adse_status_t st;
-    adse_agent_motion_in(self, prm, t, &mi);
-    st = mode->step(&self->motion, prm, &mi, &self->counters.motion);
+    const adse_status_t st = adse_motion_step(prm->motion, &self->motion, prm, &t->mv, &self->counters.motion);
     if (st != ADSE_OK) t->result = st;
 }
 
 adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
                               adse_agent_output_t *out)
 {
-    const adse_motion_mode_t *mode;
     adse_tick_t t;
     adse_status_t st;
 
@@ -120,12 +116,17 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     st = adse_agent_validate_input(self, prm, in);                 /* 1. reject => nothing changed */
     if (st != ADSE_OK) return st;
 
-    mode = adse_motion_mode(prm->motion);
-    memset(&t, 0, sizeof t);
-    t.uses = mode->uses;
+    /* the scratch's sums and counts start at zero; its arrays are written before they are read */
+    t.uses = adse_motion_uses(prm->motion);
+    t.fresh = 0u;
     t.result = ADSE_OK;
+    t.lambda_pow_sum = ADSE_R(0.0);
+    t.energy_sum = ADSE_R(0.0);
+    t.n_out = t.n_in = t.n_dist = 0;
     t.dt_us = self->started ? in->t_us - self->t_prev_us : prm->tick_us;
-    t.dt_s = (adse_real_t)t.dt_us * ADSE_R(1e-6);
+    t.mv.dt_s = (adse_real_t)t.dt_us * ADSE_R(1e-6);
+    t.mv.u_F = adse_v3_zero();
+    t.mv.w_F = ADSE_R(0.0);
     t.u_i = in->u_b;
     t.w_i = in->w;
 
@@ -134,7 +135,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_agent_edges(self, prm, in->t_us, &t);                     /* 4. per neighbour: (7)-(11), terms of (6) */
     adse_agent_global(self, prm, &t);                              /* 5. consensus [31], lambda-bar, (14) */
     localize(self, prm, &t);                                       /* 6. (6) */
-    move(self, prm, mode, &t);                                     /* 7. (12) / random / formation / (13)-(16) */
+    move(self, prm, &t);                                           /* 7. (12) / random / formation / (13)-(16) */
 
     self->t_prev_us = in->t_us;
     self->started = true;

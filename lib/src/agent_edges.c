@@ -47,7 +47,7 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
         adse_nbr_state_t *n = &self->nbr[k];
         if (!n->have_bearing || !prm->predict_bearings) continue;
         if (!in_frame(in, self->cfg.nbr[k].id)) {
-            const adse_vec3_t p = adse_v3_axpy(n->beta, t->dt_s, n->beta_rate);
+            const adse_vec3_t p = adse_v3_axpy(n->beta, t->mv.dt_s, n->beta_rate);
             (void)adse_v3_normalize(&n->beta, p, ADSE_R(0.5));
         }
     }
@@ -70,9 +70,18 @@ typedef struct {
 static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, const adse_params_t *prm)
 {
     adse_real_t age_s;
-    memset(v, 0, sizeof *v);
-    if (!n->have_msg || now_us - n->msg.t_us > prm->max_msg_age_us) return;
-    v->fresh = true;
+    v->has_beta_back = false;
+    v->beta_back = adse_v3_zero();
+    v->chi_back = ADSE_R(0.0);
+    v->fresh = n->have_msg && now_us - n->msg.t_us <= prm->max_msg_age_us;
+    if (!v->fresh) {
+        v->age_s = ADSE_R(0.0);
+        v->pose.p = adse_v3_zero();
+        v->pose.psi = ADSE_R(0.0);
+        v->u_b = adse_v3_zero();
+        v->w = ADSE_R(0.0);
+        return;
+    }
     /* Latency compensation: every quantity travels with its rate. */
     age_s = (adse_real_t)(now_us - n->msg.t_us) * ADSE_R(1e-6);
     v->age_s = age_s;
@@ -120,7 +129,7 @@ static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
     /* Undefined with a bearing along +-z. Not guessed: the last measured value
      * is propagated with the measured yaw rates, psi_ij' = w_j - w_i, until the
      * geometry allows again. */
-    if (n->psi_valid) n->psi_ij = adse_wrap_pi(n->psi_ij + t->dt_s * (v->w - t->w_i));
+    if (n->psi_valid) n->psi_ij = adse_wrap_pi(n->psi_ij + t->mv.dt_s * (v->w - t->w_i));
     self->counters.n_relyaw_degenerate++;
     t->result = ADSE_W_DEGENERATE;
 }
@@ -135,7 +144,7 @@ static void observe_edge(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
         adse_sfm_init(&n->sfm, &prm->sfm, n->beta, chi_estimate(v, self->pose, prm));
         n->sfm_active = true;
     }
-    st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->dt_s);
+    st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
     if (st == ADSE_W_DEGENERATE) { self->counters.n_sfm_degenerate++; t->result = st; }
     if (st == ADSE_W_CLAMPED) { self->counters.n_chi_clamped++; t->result = st; }
     adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
@@ -153,8 +162,8 @@ static void add_terms(const adse_agent_t *self, const adse_params_t *prm, int k,
     if ((t->uses & ADSE_MOTION_USES_FORMATION) != 0u) {
         /* distances from our own estimate (Sect. IV-B) */
         const adse_real_t chi_F = chi_estimate(v, self->pose, prm);
-        if (senses) adse_formation_add_out(&t->u_F, &t->w_F, n->beta, nc->beta_des, chi_F, prm->k_F);
-        if (sensed) adse_formation_add_in(&t->u_F, v->beta_back, nc->beta_des_in, chi_F, psi_ij, prm->k_F);
+        if (senses) adse_formation_add_out(&t->mv.u_F, &t->mv.w_F, n->beta, nc->beta_des, chi_F, prm->k_F);
+        if (sensed) adse_formation_add_in(&t->mv.u_F, v->beta_back, nc->beta_des_in, chi_F, psi_ij, prm->k_F);
     }
     if (senses) {
         t->loc_out[t->n_out].nbr = v->pose;

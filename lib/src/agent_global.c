@@ -18,7 +18,7 @@ static void channel_step(adse_agent_t *self, const adse_consensus_params_t *cp, 
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         if ((t->fresh & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
     }
-    adse_consensus_step(&self->cons[c], cp, t->cons_in[c], nbr, n, t->dt_s);
+    adse_consensus_step(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s);
 }
 
 /* N times the average of the owners' sums is sum_edges lambda^p. The average
@@ -41,11 +41,22 @@ static adse_vec3_t gradient(adse_agent_t *self, const adse_params_t *prm, const 
         const adse_nbr_state_t *n = &self->nbr[k];
         bool capped = false;
         if (!n->reciprocal || !n->psi_valid) continue;
-        grad = adse_v3_add(grad, adse_observ_grad_edge(n->beta, t->u_ij[k], t->lambda_bar, prm->p, prm->lambda_floor,
+        grad = adse_v3_add(grad, adse_observ_grad_edge(n->beta, t->u_ij[k], t->mv.lambda_bar, prm->p, prm->lambda_floor,
                                                        &capped));
         if (capped) self->counters.n_grad_capped++;
     }
     return grad;
+}
+
+/* The network sums the motion mode reads: the estimates of E (a sum of
+ * non-negative shares: at least ours) and of the sum (14). */
+static void network_sums(const adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
+{
+    const adse_real_t n_ag = (adse_real_t)prm->n_agents;
+    adse_real_t e_avg = self->cons[CH_ENERGY].x;
+    if (!(e_avg > t->energy_sum / n_ag)) e_avg = t->energy_sum / n_ag;
+    t->mv.grad_w_sum = self->cons[CH_GRAD_W].x * n_ag;
+    t->mv.energy_sum = e_avg * n_ag;
 }
 
 void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
@@ -60,34 +71,17 @@ void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
         if (c != CH_GRAD_W) channel_step(self, c == CH_ENERGY ? &prm->cons_outer : &prm->cons, c, t);
     }
-    t->lambda_bar = lambda_bar_of(self, prm, t);
-    t->grad = adse_v3_zero();
-    if ((t->uses & ADSE_MOTION_USES_GRAD) != 0u) t->grad = gradient(self, prm, t);
-    t->r_i = adse_v3_zero();
+    t->mv.lambda_bar = lambda_bar_of(self, prm, t);
+    t->mv.grad = adse_v3_zero();
+    if ((t->uses & ADSE_MOTION_USES_GRAD) != 0u) t->mv.grad = gradient(self, prm, t);
+    t->mv.r_i = adse_v3_zero();
     if ((t->uses & ADSE_MOTION_USES_NULLSPACE) != 0u) {
         /* (13)-(14): our share of d lambda-bar / d w_lambda along the rotation
          * about the estimated barycenter (all in the shared estimate frame) */
         const adse_vec3_t p_bar = adse_v3(self->cons[CH_BARY_X].x, self->cons[CH_BARY_Y].x, self->cons[CH_BARY_Z].x);
-        t->r_i = adse_nullspace_dir(self->pose.psi, self->pose.p, p_bar);
-        t->cons_in[CH_GRAD_W] = adse_v3_dot(t->grad, t->r_i);
+        t->mv.r_i = adse_nullspace_dir(self->pose.psi, self->pose.p, p_bar);
+        t->cons_in[CH_GRAD_W] = adse_v3_dot(t->mv.grad, t->mv.r_i);
     }
     channel_step(self, &prm->cons_outer, CH_GRAD_W, t);
-}
-
-/* The network sums the motion mode reads: the estimates of E (a sum of
- * non-negative shares: at least ours) and of the sum (14). */
-void adse_agent_motion_in(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t,
-                          adse_motion_in_t *mi)
-{
-    const adse_real_t n_ag = (adse_real_t)prm->n_agents;
-    adse_real_t e_avg = self->cons[CH_ENERGY].x;
-    if (!(e_avg > t->energy_sum / n_ag)) e_avg = t->energy_sum / n_ag;
-    mi->dt_s = t->dt_s;
-    mi->lambda_bar = t->lambda_bar;
-    mi->grad = t->grad;
-    mi->u_F = t->u_F;
-    mi->w_F = t->w_F;
-    mi->r_i = t->r_i;
-    mi->grad_w_sum = self->cons[CH_GRAD_W].x * n_ag;
-    mi->energy_sum = e_avg * n_ag;
+    network_sums(self, prm, t);
 }

@@ -42,13 +42,13 @@ static void emit_telemetry(const adse_agent_t *self, const adse_params_t *prm, c
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) est[c] = self->cons[c].x;
     globals_of(&tel->est, est);
     globals_of(&tel->share, t->cons_in);
-    tel->u_F_b = self->motion.u_F_b;
-    tel->w_F = self->motion.w_F;
+    tel->u_F_b = t->mv.u_F;
+    tel->w_F = t->mv.w_F;
     tel->n_nbrs = self->cfg.n_nbrs;
     tel->pose = t->pose_now;
     tel->p_dot = self->p_dot;
     tel->psi_dot = self->psi_dot;
-    tel->lambda_bar = t->lambda_bar;
+    tel->lambda_bar = t->mv.lambda_bar;
     tel->energy = self->cons[CH_ENERGY].x * (adse_real_t)prm->n_agents;
     tel->k_E = self->motion.k_E;
     tel->w_lambda = self->motion.w_lambda;

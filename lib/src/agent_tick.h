@@ -36,7 +36,6 @@ enum {
 typedef struct {
     unsigned uses;                      /* the motion mode's ADSE_MOTION_USES_* */
     int64_t dt_us;
-    adse_real_t dt_s;
     adse_vec3_t u_i;                    /* measured own velocity (yaw frame) */
     adse_real_t w_i;                    /* measured own yaw rate */
     uint32_t fresh;                     /* bit k: neighbour slot k's message is fresh */
@@ -45,16 +44,14 @@ typedef struct {
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
     adse_real_t lambda_pow_sum;         /* sum over owned edges of lambda^p */
     adse_real_t energy_sum;             /* sum over owned edges of E_ij */
-    adse_vec3_t u_F;                    /* formation terms (formation modes) */
-    adse_real_t w_F;
     int n_out, n_in, n_dist;
     adse_loc_bearing_t loc_out[ADSE_MAX_NEIGHBORS], loc_in[ADSE_MAX_NEIGHBORS];
     adse_loc_dist_t loc_dist[ADSE_MAX_NEIGHBORS];
     /* from the consensus phase */
     adse_real_t cons_in[ADSE_CONS_CHANNELS]; /* this agent's inputs */
-    adse_real_t lambda_bar;
-    adse_vec3_t grad;                   /* (d lambda-bar / d u_i)^T, own frame */
-    adse_vec3_t r_i;                    /* null-space direction of (13) */
+    /* what the motion mode reads (dt_s from the start; u_F, w_F from the pass;
+     * the rest from the consensus phase); formation modes bound u_F, w_F in place */
+    adse_motion_in_t mv;
     /* the estimate this tick publishes (before (6) advances it) */
     adse_pose_t pose_now;
 } adse_tick_t;
@@ -73,8 +70,6 @@ void adse_agent_edges(adse_agent_t *self, const adse_params_t *prm, int64_t now_
 
 /* agent_global.c */
 void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t);
-void adse_agent_motion_in(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t,
-                          adse_motion_in_t *mi);
 
 /* agent_out.c */
 void adse_agent_emit(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t, int64_t t_us,

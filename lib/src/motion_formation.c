@@ -9,7 +9,7 @@
 
 #include "adse/formation.h"
 
-static void start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
+void adse_motion_formation_start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
 {
     (void)prm;
     (void)dir;
@@ -17,51 +17,42 @@ static void start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t
 }
 
 /* u^F within its speed bound (not in the paper: adse/formation.h says why). */
-static void bound_formation(adse_motion_state_t *st, const adse_params_t *prm, const adse_motion_in_t *in,
-                            adse_motion_counters_t *cnt)
+static void bound_formation(const adse_params_t *prm, adse_motion_in_t *in, adse_motion_counters_t *cnt)
 {
-    st->u_F_b = in->u_F;
-    st->w_F = in->w_F;
-    if (adse_formation_saturate(&st->u_F_b, &st->w_F, prm->u_F_max)) cnt->n_formation_saturated++;
+    if (adse_formation_saturate(&in->u_F, &in->w_F, prm->u_F_max)) cnt->n_formation_saturated++;
 }
 
-static adse_status_t step(adse_motion_state_t *st, const adse_params_t *prm, const adse_motion_in_t *in,
+adse_status_t adse_motion_formation_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
                           adse_motion_counters_t *cnt)
 {
-    bound_formation(st, prm, in, cnt);
-    st->u_cmd_b = st->u_F_b;
-    st->w_cmd = st->w_F;
+    bound_formation(prm, in, cnt);
+    st->u_cmd_b = in->u_F;
+    st->w_cmd = in->w_F;
     return ADSE_OK;
 }
 
-const adse_motion_mode_t adse_motion_formation = { "formation", ADSE_MOTION_USES_FORMATION, start, step };
 
 /* w_lambda(t0) = w0, the same in every agent. */
-static void start_active(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
+void adse_motion_formation_active_start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
 {
-    start(st, prm, dir);
+    adse_motion_formation_start(st, prm, dir);
     st->w_lambda = prm->nullspace.w0;
 }
 
 /* (16) on the estimated E, (15) on the estimated sum (14), then (13). */
-static adse_status_t step_active(adse_motion_state_t *st, const adse_params_t *prm, const adse_motion_in_t *in,
+adse_status_t adse_motion_formation_active_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
                                  adse_motion_counters_t *cnt)
 {
     bool clamped = false;
-    bound_formation(st, prm, in, cnt);
+    bound_formation(prm, in, cnt);
     st->k_E = adse_k_E(in->energy_sum, prm->E_lo, prm->E_hi);
     st->w_lambda = adse_wlambda_step(st->w_lambda, in->grad_w_sum, in->lambda_bar, st->k_E, &prm->nullspace,
                                      in->dt_s, &clamped);
-    st->u_cmd_b = adse_v3_axpy(st->u_F_b, st->w_lambda, in->r_i);
-    st->w_cmd = st->w_F + st->w_lambda;
+    st->u_cmd_b = adse_v3_axpy(in->u_F, st->w_lambda, in->r_i);
+    st->w_cmd = in->w_F + st->w_lambda;
     if (clamped) {
         cnt->n_wlambda_clamped++;
         return ADSE_W_CLAMPED;
     }
     return ADSE_OK;
 }
-
-const adse_motion_mode_t adse_motion_formation_active = {
-    "formation-active", ADSE_MOTION_USES_GRAD | ADSE_MOTION_USES_FORMATION | ADSE_MOTION_USES_NULLSPACE,
-    start_active, step_active
-};

@@ -3,15 +3,15 @@
  */
 #include "adse/motion.h"
 
-static void start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
+void adse_motion_hold_start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
 {
     (void)prm;
     (void)dir;
     st->u_cmd_b = adse_v3_zero();
 }
 
-static adse_status_t step(adse_motion_state_t *st, const adse_params_t *prm, const adse_motion_in_t *in,
-                          adse_motion_counters_t *cnt)
+adse_status_t adse_motion_hold_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
+                                      adse_motion_counters_t *cnt)
 {
     (void)prm;
     (void)in;
@@ -20,5 +20,3 @@ static adse_status_t step(adse_motion_state_t *st, const adse_params_t *prm, con
     st->w_cmd = ADSE_R(0.0);
     return ADSE_OK;
 }
-
-const adse_motion_mode_t adse_motion_hold = { "hold", 0u, start, step };

@@ -8,14 +8,14 @@
 
 #include "rng.h"
 
-static void start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
+void adse_motion_random_start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
 {
     st->u_cmd_b = adse_v3_scale(dir, ADSE_SQRT(ADSE_R(2.0) * prm->active.nu_star));
 }
 
 /* The direction diffuses by random_turn rad/sqrt(s). */
-static adse_status_t step(adse_motion_state_t *st, const adse_params_t *prm, const adse_motion_in_t *in,
-                          adse_motion_counters_t *cnt)
+adse_status_t adse_motion_random_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
+                                      adse_motion_counters_t *cnt)
 {
     const adse_real_t speed = ADSE_SQRT(ADSE_R(2.0) * prm->active.nu_star);
     const adse_real_t s = prm->random_turn * ADSE_SQRT(in->dt_s);
@@ -25,5 +25,3 @@ static adse_status_t step(adse_motion_state_t *st, const adse_params_t *prm, con
     st->w_cmd = ADSE_R(0.0);
     return ADSE_OK;
 }
-
-const adse_motion_mode_t adse_motion_random = { "random", 0u, start, step };

@@ -1,0 +1,231 @@
+/*
+ * test_params.c - the one parameter table (adse/params.h):
+ *  - every row's default is inside its own range, and the defaults pass the check;
+ *  - every row, set just below its min and just above its max (and to NaN for
+ *    REAL rows), is rejected, and adse_params_check_field names that row;
+ *  - the cross-field conditions name the field to blame;
+ *  - the rows of each leaf group cover its struct (a member without a row
+ *    would leave bytes of the struct without a row);
+ *  - keys and paths are unique, adse_param_find finds each, get/set round-trip;
+ *  - the leaf defaults functions return the table's values.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "adse/agent.h"
+#include "adse_test.h"
+
+static adse_param_id_t id_at(int i) { return (adse_param_id_t)i; }
+
+static size_t type_size(uint8_t type)
+{
+    switch ((adse_param_type_t)type) {
+    case ADSE_PT_U8: return sizeof(uint8_t);
+    case ADSE_PT_BOOL: return sizeof(bool);
+    case ADSE_PT_MOTION: return sizeof(adse_motion_t);
+    case ADSE_PT_INT: return sizeof(int);
+    case ADSE_PT_I64: return sizeof(int64_t);
+    case ADSE_PT_REAL:
+    default: return sizeof(adse_real_t);
+    }
+}
+
+static void test_defaults_in_range(void **state)
+{
+    adse_params_t p;
+    adse_param_id_t bad = ADSE_PARAM_COUNT;
+    int i;
+    (void)state;
+    memset(&p, 0xA5, sizeof p);
+    adse_params_default(&p);
+    assert_int_equal(adse_params_check_field(&p, &bad), ADSE_OK);
+    assert_int_equal(bad, ADSE_PARAM_COUNT);
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_info_t *r = adse_param_info(id_at(i));
+        const double v = adse_param_get(&p, id_at(i));
+        if (!(v >= (double)r->min && v <= (double)r->max)) {
+            fail_msg("%s: default %g outside [%g, %g]", adse_param_desc(id_at(i))->key, v, (double)r->min,
+                     (double)r->max);
+        }
+    }
+}
+
+/* A value just outside [min, max] for row r: one unit for integer rows, a relative step for REAL rows. */
+static double outside(const adse_param_info_t *r, bool above)
+{
+    const double edge = above ? (double)r->max : (double)r->min;
+    if (r->type != ADSE_PT_REAL) return above ? edge + 1.0 : edge - 1.0;
+    if (edge == 0.0) return above ? 1e-3 : -1e-3;
+    return above ? edge + fabs(edge) * 1e-3 : edge - fabs(edge) * 1e-3;
+}
+
+static void expect_rejected(const adse_params_t *p, adse_param_id_t want, const char *what)
+{
+    adse_param_id_t bad = ADSE_PARAM_COUNT;
+    const adse_status_t st = adse_params_check_field(p, &bad);
+    if (st != ADSE_E_PARAM || bad != want) {
+        fail_msg("%s: got %s naming %s, want ADSE_E_PARAM naming %s", what, adse_status_str(st),
+                 bad < ADSE_PARAM_COUNT ? adse_param_desc(bad)->key : "none", adse_param_desc(want)->key);
+    }
+}
+
+static void test_each_row_range_checked(void **state)
+{
+    int i, side;
+    (void)state;
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_info_t *r = adse_param_info(id_at(i));
+        for (side = 0; side < 2; ++side) {
+            adse_params_t p;
+            const double v = outside(r, side == 1);
+            char what[96];
+            /* a u8 / bool / enum row cannot hold every value outside its range */
+            if (r->type == ADSE_PT_BOOL) continue;
+            if ((r->type == ADSE_PT_U8 || r->type == ADSE_PT_MOTION) && (v < 0.0 || v > 255.0)) continue;
+            adse_params_default(&p);
+            adse_param_set(&p, id_at(i), v);
+            snprintf(what, sizeof what, "%s = %g", adse_param_desc(id_at(i))->key, v);
+            expect_rejected(&p, id_at(i), what);
+        }
+        if (r->type == ADSE_PT_REAL) {
+            adse_params_t p;
+            adse_params_default(&p);
+            adse_param_set(&p, id_at(i), NAN);
+            expect_rejected(&p, id_at(i), adse_param_desc(id_at(i))->key);
+        }
+    }
+}
+
+static void test_cross_field_named(void **state)
+{
+    adse_params_t p;
+    (void)state;
+    adse_params_default(&p);
+    p.max_dt_us = p.tick_us - 1;
+    expect_rejected(&p, ADSE_PARAM_top_max_dt_us, "max_dt_us < tick_us");
+    adse_params_default(&p);
+    p.E_hi = p.E_lo;
+    expect_rejected(&p, ADSE_PARAM_top_E_hi, "E_hi == E_lo");
+    adse_params_default(&p);
+    p.sfm.chi_max = p.sfm.chi_min;
+    expect_rejected(&p, ADSE_PARAM_sfm_chi_max, "chi_max == chi_min");
+    adse_params_default(&p);
+    p.energy_window_us = 1000001;
+    expect_rejected(&p, ADSE_PARAM_top_energy_window_us, "window not a multiple of the blocks");
+    adse_params_default(&p);
+    p.cons.k_i = ADSE_R(1000.0); /* inside the row's range, Euler-unstable at 2 ms */
+    expect_rejected(&p, ADSE_PARAM_cons_k_i, "consensus unstable at 2 ms");
+    adse_params_default(&p);
+    p.nullspace.w0 = p.nullspace.w_max * ADSE_R(2.0);
+    expect_rejected(&p, ADSE_PARAM_nullspace_w0, "|w0| > w_max");
+    adse_params_default(&p);
+    p.nullspace.k_w = ADSE_R(25.0); /* k_w max_dt = 2.5: (15)'s Euler unstable at the longest tick */
+    expect_rejected(&p, ADSE_PARAM_nullspace_k_w, "k_w max_dt >= 2");
+}
+
+/* Bytes of the leaf struct at prefix covered by rows (each byte at most once). */
+static size_t covered(const char *prefix, size_t base, size_t size)
+{
+    unsigned char mark[64];
+    size_t n = 0, b;
+    int i;
+    assert_true(size <= sizeof mark);
+    memset(mark, 0, sizeof mark);
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_info_t *r = adse_param_info(id_at(i));
+        if (strncmp(adse_param_desc(id_at(i))->path, prefix, strlen(prefix)) != 0) continue;
+        assert_true(r->offset >= base && r->offset + type_size(r->type) <= base + size);
+        for (b = 0; b < type_size(r->type); ++b) {
+            assert_int_equal(mark[r->offset - base + b], 0);
+            mark[r->offset - base + b] = 1;
+        }
+    }
+    for (b = 0; b < size; ++b) n += mark[b];
+    return n;
+}
+
+/* Every member of a leaf struct has a row: the rows cover the struct up to its tail padding. */
+#define ASSERT_COVERED(prefix, member, T)                                                             \
+    do {                                                                                              \
+        const size_t c = covered(prefix, offsetof(adse_params_t, member), sizeof(T));                 \
+        if (!(c <= sizeof(T) && sizeof(T) - c < sizeof(adse_real_t)))                                 \
+            fail_msg("%s: rows cover %zu of %zu bytes (a member without a row?)", prefix, c, sizeof(T)); \
+    } while (0)
+
+static void test_leaf_structs_covered(void **state)
+{
+    (void)state;
+    ASSERT_COVERED("loc.", loc, adse_loc_params_t);
+    ASSERT_COVERED("sfm.", sfm, adse_sfm_params_t);
+    ASSERT_COVERED("active.", active, adse_active_params_t);
+    ASSERT_COVERED("cons.", cons, adse_consensus_params_t);
+    ASSERT_COVERED("cons_outer.", cons_outer, adse_consensus_params_t);
+    ASSERT_COVERED("nullspace.", nullspace, adse_nullspace_params_t);
+}
+
+static void test_keys_unique_find_get_set(void **state)
+{
+    adse_params_t p;
+    int i, j;
+    (void)state;
+    adse_params_default(&p);
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_desc_t *d = adse_param_desc(id_at(i));
+        const adse_param_info_t *r = adse_param_info(id_at(i));
+        double v;
+        assert_true(strlen(d->key) > 0 && strlen(d->unit) > 0 && strlen(d->doc) > 0);
+        for (j = 0; j < i; ++j) {
+            assert_string_not_equal(d->key, adse_param_desc(id_at(j))->key);
+            assert_string_not_equal(d->path, adse_param_desc(id_at(j))->path);
+        }
+        assert_int_equal(adse_param_find(d->key), id_at(i));
+        /* a value inside the range survives set/get exactly (integers; REAL rows: to the real type) */
+        v = r->type == ADSE_PT_REAL ? (double)(adse_real_t)(0.5 * ((double)r->min + (double)r->max))
+                                    : floor(0.5 * ((double)r->min + (double)r->max));
+        adse_param_set(&p, id_at(i), v);
+        assert_true(adse_param_get(&p, id_at(i)) == v);
+    }
+    assert_int_equal(adse_param_find("no_such_key"), ADSE_PARAM_COUNT);
+}
+
+static void test_leaf_defaults_from_table(void **state)
+{
+    adse_params_t p;
+    adse_loc_params_t loc = adse_loc_params_paper();
+    adse_sfm_params_t sfm = adse_sfm_params_paper();
+    adse_active_params_t act = adse_active_params_paper();
+    adse_consensus_params_t cons = adse_consensus_params_paper(), outer = adse_consensus_outer_params_paper();
+    adse_nullspace_params_t ns = adse_nullspace_params_paper();
+    (void)state;
+    adse_params_default(&p);
+    assert_memory_equal(&loc, &p.loc, sizeof loc);
+    assert_memory_equal(&sfm, &p.sfm, sizeof sfm);
+    assert_memory_equal(&act, &p.active, sizeof act);
+    assert_memory_equal(&cons, &p.cons, sizeof cons);
+    assert_memory_equal(&outer, &p.cons_outer, sizeof outer);
+    assert_memory_equal(&ns, &p.nullspace, sizeof ns);
+    /* the paper's values (Sect. V) */
+    ADSE_ASSERT_NEAR(loc.k_L, ADSE_R(100.0), 0.0);
+    ADSE_ASSERT_NEAR(sfm.alpha, ADSE_R(10.0), 0.0);
+    ADSE_ASSERT_NEAR(act.nu_star, ADSE_R(0.25), 0.0);
+    ADSE_ASSERT_NEAR(ns.gamma, ADSE_R(0.05), 0.0);
+    assert_int_equal(adse_loc_params_check(&loc), ADSE_OK);
+    assert_int_equal(adse_sfm_params_check(&sfm), ADSE_OK);
+    assert_int_equal(adse_active_params_check(&act), ADSE_OK);
+    assert_int_equal(adse_nullspace_params_check(&ns), ADSE_OK);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_in_range),       cmocka_unit_test(test_each_row_range_checked),
+        cmocka_unit_test(test_cross_field_named),       cmocka_unit_test(test_leaf_structs_covered),
+        cmocka_unit_test(test_keys_unique_find_get_set), cmocka_unit_test(test_leaf_defaults_from_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
