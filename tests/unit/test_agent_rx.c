@@ -1,0 +1,174 @@
+/*
+ * test_agent_rx.c - adse_agent_offer_msg, the intake rule every adapter uses:
+ *  - a batch keeps one message per sender, the newest, whatever the arrival
+ *    order (checked against a brute-force model over random arrival orders);
+ *  - a duplicate is reported as ADSE_E_DUPLICATE, a rejected message with
+ *    adse_agent_check_msg's status, and neither changes anything else;
+ *  - decoding in place into in->msg[n_msgs] copies nothing and takes the slot;
+ *  - the batch it builds is one adse_agent_step accepts.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "adse/agent.h"
+#include "adse_test.h"
+
+#define N_AG 5
+#define T_US 1000000
+
+/* Agent 0 with neighbours 1, 2, 3 (all reciprocal). */
+static void setup_agent(adse_agent_t *a, adse_params_t *prm)
+{
+    adse_agent_config_t cfg;
+    int k;
+    adse_params_default(prm);
+    prm->n_agents = N_AG;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.id = 0u;
+    cfg.n_nbrs = 3u;
+    for (k = 0; k < 3; ++k) {
+        cfg.nbr[k].id = (uint8_t)(k + 1);
+        cfg.nbr[k].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    }
+    cfg.pose0.p = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
+    assert_int_equal(adse_agent_init(a, prm, &cfg), ADSE_OK);
+}
+
+static adse_msg_t msg_from(uint8_t sender, int64_t t_us)
+{
+    adse_msg_t m;
+    memset(&m, 0, sizeof m);
+    m.sender = sender;
+    m.t_us = t_us;
+    m.seq = (uint32_t)t_us;
+    m.pose.p = adse_v3(ADSE_R(1.0), (adse_real_t)sender, ADSE_R(1.0));
+    return m;
+}
+
+static void empty_input(adse_agent_input_t *in)
+{
+    memset(in, 0, sizeof *in);
+    in->t_us = T_US;
+}
+
+static void test_keeps_newest_per_sender(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("test_agent_rx", 0x0FFE5ull);
+    adse_params_t prm;
+    adse_agent_t a;
+    int trial;
+    (void)state;
+    setup_agent(&a, &prm);
+    for (trial = 0; trial < 200; ++trial) {
+        adse_agent_input_t in;
+        adse_msg_t arrivals[8];
+        int64_t newest[N_AG] = { 0 };
+        int n = 2 + (int)(adse_test_rng_u64(&rng) % 7u), k, n_ok = 0, n_dup = 0, senders = 0;
+        empty_input(&in);
+        for (k = 0; k < n; ++k) {
+            const uint8_t s = (uint8_t)(1u + adse_test_rng_u64(&rng) % 3u);
+            const int64_t t = T_US - 2000 * (int64_t)(1u + adse_test_rng_u64(&rng) % 20u);
+            arrivals[k] = msg_from(s, t);
+        }
+        for (k = 0; k < n; ++k) {
+            const adse_status_t st = adse_agent_offer_msg(&a, &prm, &in, &arrivals[k], T_US);
+            const uint8_t s = arrivals[k].sender;
+            if (newest[s] == 0) {
+                assert_int_equal(st, ADSE_OK);
+                n_ok++;
+                senders++;
+            } else {
+                assert_int_equal(st, ADSE_E_DUPLICATE);
+                n_dup++;
+            }
+            if (arrivals[k].t_us > newest[s]) newest[s] = arrivals[k].t_us;
+        }
+        assert_int_equal(in.n_msgs, senders);
+        assert_int_equal(n_ok + n_dup, n);
+        for (k = 0; k < (int)in.n_msgs; ++k) assert_true(in.msg[k].t_us == newest[in.msg[k].sender]);
+        /* the batch is one the step accepts */
+        {
+            adse_agent_t copy = a;
+            adse_agent_output_t out;
+            assert_true(adse_agent_step(&copy, &prm, &in, &out) >= 0);
+        }
+    }
+}
+
+static void test_rejects_leave_batch_unchanged(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in, before;
+    adse_msg_t m;
+    (void)state;
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    m = msg_from(1u, T_US - 2000);
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_OK);
+    before = in;
+    m = msg_from(4u, T_US - 2000); /* a team member, not a neighbour */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_UNKNOWN_ID);
+    m = msg_from(2u, T_US + 2000); /* from the future */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_STALE);
+    m = msg_from(2u, T_US - 2000);
+    m.pose.p.x = (adse_real_t)NAN;
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_NONFINITE);
+    m = msg_from(1u, T_US - 4000); /* older than the one in the batch: dropped */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_DUPLICATE);
+    assert_memory_equal(&in, &before, sizeof in);
+}
+
+static void test_decode_in_place(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    (void)state;
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    in.msg[0] = msg_from(3u, T_US - 2000); /* "decoded" into the next free slot */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &in.msg[0], T_US), ADSE_OK);
+    assert_int_equal(in.n_msgs, 1);
+    in.msg[1] = msg_from(3u, T_US - 1000); /* a newer one of the same sender, in place */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &in.msg[1], T_US), ADSE_E_DUPLICATE);
+    assert_int_equal(in.n_msgs, 1);
+    assert_true(in.msg[0].t_us == T_US - 1000);
+}
+
+static void test_older_than_accepted_is_stale(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    adse_msg_t m;
+    (void)state;
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    m = msg_from(2u, T_US - 2000);
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_OK);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    /* next tick: the same message again, and an older one, are stale */
+    empty_input(&in);
+    in.t_us = T_US + 2000;
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, in.t_us), ADSE_E_MSG_STALE);
+    m.t_us -= 2000;
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, in.t_us), ADSE_E_MSG_STALE);
+    assert_int_equal(in.n_msgs, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_keeps_newest_per_sender),
+        cmocka_unit_test(test_rejects_leave_batch_unchanged),
+        cmocka_unit_test(test_decode_in_place),
+        cmocka_unit_test(test_older_than_accepted_is_stale),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
