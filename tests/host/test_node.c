@@ -145,7 +145,8 @@ static void test_output_bit_exact(void **state)
     assert_int_equal(n1, n2);
     assert_memory_equal(b1, b2, (size_t)n1);
     assert_memory_equal(&back.tel.pose, &node.out.tel.pose, sizeof back.tel.pose);
-    assert_memory_equal(back.tel.cons, node.out.tel.cons, sizeof back.tel.cons);
+    assert_memory_equal(&back.tel.est, &node.out.tel.est, sizeof back.tel.est);
+    assert_memory_equal(&back.tel.share, &node.out.tel.share, sizeof back.tel.share);
     assert_memory_equal(&back.msg.bearing, &node.out.msg.bearing, sizeof back.msg.bearing);
     assert_true(memcmp(&back.u_cmd_b, &node.out.u_cmd_b, sizeof back.u_cmd_b) == 0);
 }
