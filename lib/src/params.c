@@ -48,21 +48,15 @@ const adse_param_info_t *adse_param_info(adse_param_id_t id)
  * their ranges stay below 2^24). */
 static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *r)
 {
-    const unsigned char *at = (const unsigned char *)prm + r->offset;
-    uint8_t u8;
-    bool b;
-    adse_motion_t m;
-    int i;
-    int64_t i64;
-    adse_real_t x;
+    const void *at = (const unsigned char *)prm + r->offset;
     switch ((adse_param_type_t)r->type) {
-    case ADSE_PT_U8: memcpy(&u8, at, sizeof u8); return (adse_real_t)u8;
-    case ADSE_PT_BOOL: memcpy(&b, at, sizeof b); return b ? ADSE_R(1.0) : ADSE_R(0.0);
-    case ADSE_PT_MOTION: memcpy(&m, at, sizeof m); return (adse_real_t)(int)m;
-    case ADSE_PT_INT: memcpy(&i, at, sizeof i); return (adse_real_t)i;
-    case ADSE_PT_I64: memcpy(&i64, at, sizeof i64); return (adse_real_t)i64;
+    case ADSE_PT_U8: return (adse_real_t)*(const uint8_t *)at;
+    case ADSE_PT_BOOL: return *(const bool *)at ? ADSE_R(1.0) : ADSE_R(0.0);
+    case ADSE_PT_MOTION: return (adse_real_t)(int)*(const adse_motion_t *)at;
+    case ADSE_PT_INT: return (adse_real_t)*(const int *)at;
+    case ADSE_PT_I64: return (adse_real_t)*(const int64_t *)at;
     case ADSE_PT_REAL:
-    default: memcpy(&x, at, sizeof x); return x;
+    default: return *(const adse_real_t *)at;
     }
 }
 
@@ -84,12 +78,12 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
     }
     if (prm->energy_window_us % ADSE_ENERGY_BLOCKS != 0) return ADSE_PARAM_top_energy_window_us;
     if (!(prm->E_hi > prm->E_lo)) return ADSE_PARAM_top_E_hi;
-    if (adse_loc_params_check(&prm->loc) != ADSE_OK) return ADSE_PARAM_loc_k_L;
-    if (adse_sfm_params_check(&prm->sfm) != ADSE_OK) return ADSE_PARAM_sfm_chi_max;
-    if (adse_active_params_check(&prm->active) != ADSE_OK) return ADSE_PARAM_active_k_nu;
+    /* the leaf modules' own checks add to the rows' ranges only these relations
+     * (test_params asserts the leaf checks accept every in-range default) */
+    if (!(prm->sfm.chi_min < prm->sfm.chi_max)) return ADSE_PARAM_sfm_chi_max;
+    if (!(ADSE_FABS(prm->nullspace.w0) <= prm->nullspace.w_max)) return ADSE_PARAM_nullspace_w0;
     if (!euler_ok(&prm->cons, prm)) return ADSE_PARAM_cons_k_i;
     if (!euler_ok(&prm->cons_outer, prm)) return ADSE_PARAM_cons_outer_k_i;
-    if (adse_nullspace_params_check(&prm->nullspace) != ADSE_OK) return ADSE_PARAM_nullspace_w0;
     /* explicit Euler of (15) at the longest accepted tick */
     if (!(prm->nullspace.k_w * max_dt_s < ADSE_R(2.0))) return ADSE_PARAM_nullspace_k_w;
     return ADSE_PARAM_COUNT;

@@ -220,12 +220,43 @@ static void test_leaf_defaults_from_table(void **state)
     assert_int_equal(adse_nullspace_params_check(&ns), ADSE_OK);
 }
 
+/* Whatever passes adse_params_check passes the leaf modules' own checks: the
+ * table's ranges plus the cross-field conditions cover them (seeded random
+ * in-range values, one row at a time and all rows at once). */
+static void test_check_implies_leaf_checks(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("test_params", 0x9A8A5ull);
+    int trial, i, n_ok = 0;
+    (void)state;
+    for (trial = 0; trial < 4000; ++trial) {
+        adse_params_t p;
+        adse_params_default(&p);
+        for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+            const adse_param_info_t *r = adse_param_info(id_at(i));
+            double v;
+            if (trial % 2 == 0 && i != trial / 2 % ADSE_PARAM_COUNT) continue;
+            v = adse_test_rng_range(&rng, (double)r->min, (double)r->max);
+            if (r->type != ADSE_PT_REAL) v = floor(v);
+            adse_param_set(&p, id_at(i), v);
+        }
+        if (adse_params_check(&p) != ADSE_OK) continue;
+        n_ok++;
+        assert_int_equal(adse_loc_params_check(&p.loc), ADSE_OK);
+        assert_int_equal(adse_sfm_params_check(&p.sfm), ADSE_OK);
+        assert_int_equal(adse_active_params_check(&p.active), ADSE_OK);
+        assert_int_equal(adse_nullspace_params_check(&p.nullspace), ADSE_OK);
+    }
+    /* enough accepted sets for the property to mean something */
+    assert_true(n_ok > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_in_range),       cmocka_unit_test(test_each_row_range_checked),
         cmocka_unit_test(test_cross_field_named),       cmocka_unit_test(test_leaf_structs_covered),
         cmocka_unit_test(test_keys_unique_find_get_set), cmocka_unit_test(test_leaf_defaults_from_table),
+        cmocka_unit_test(test_check_implies_leaf_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
