@@ -1,20 +1,29 @@
-# host_sim: the scheduler, sensors, bus, scenarios and CLI, on libhostdyn.a
-# (vehicles + CVODE, mk/hostdyn.mk), libadse.a and libadse_msg.a.
-HS_SRC := host_sim/main.c host_sim/scenario.c host_sim/world.c
-# the LCM transport (mk/lcm.mk): one process per agent, logs, replay
-HS_SRC += host_sim/agents.c host_sim/rx.c host_sim/lcm_conv.c host_sim/node.c host_sim/transport_lcm.c host_sim/replay.c
-HS_HDR := $(wildcard host_sim/*.h)
-HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L -Ihost_sim -Ilib/msg -I$(GEN_DIR) -Ifirmware/include -Ifirmware/replay
+# host_sim (host_sim/README.md), on libhostdyn.a (host_sim/dyn, mk/hostdyn.mk), libadse.a and libadse_msg.a:
+#   host_sim/world  the scheduler, the team's configuration, sensors, bus + link model, metrics, recorder
+#   host_sim/lcm    the LCM transport: protocol, agent side, process supervision, event log, replay
+#   host_sim/cli    the programs' command lines: option parser, commands, scenario files, built-ins
+HS_DIRS := world lcm cli dyn
+# in every host_sim program: scenarios, agent configurations, message intake, the agent side of LCM
+HS_CORE_SRC := host_sim/cli/scenario.c host_sim/world/agents.c host_sim/world/rx.c host_sim/lcm/lcm_conv.c \
+               host_sim/lcm/node.c
+# a run (host_sim run, adse_replay): scheduler, world side of LCM, replay, the run command
+HS_RUN_SRC := host_sim/world/world.c host_sim/lcm/transport.c host_sim/lcm/replay.c
+HS_SRC := host_sim/cli/main.c $(HS_RUN_SRC) $(HS_CORE_SRC)
+HS_HDR := $(wildcard host_sim/*/*.h)
+HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) -Ilib/msg -I$(GEN_DIR) \
+             -Ifirmware/include -Ifirmware/replay
 HS_LIBS := $(B)/host/libhostdyn.a $(B)/firmware/host/libadse_replay.a $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a \
            $(B)/host/libadse.a
 LCM_LDLIBS := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
 HS_LDLIBS := -ljansson -lsundials_cvode -lsundials_nvecserial $(LCM_LDLIBS) -lm
+# $(call hs_obj,variant,sources): their objects in build/VARIANT/hs/
+hs_obj = $(patsubst host_sim/%.c,$(B)/$(1)/hs/%.o,$(2))
 
 $(B)/host/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) -c $< -o $@
 
-$(B)/bin/host_sim: $(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(HS_SRC)) $(HS_LIBS)
+$(B)/bin/host_sim: $(call hs_obj,host,$(HS_SRC)) $(HS_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
 

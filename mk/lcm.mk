@@ -31,25 +31,27 @@ endef
 $(eval $(call tp_rules,host,))
 $(eval $(call tp_rules,test-asan,$(SAN)))
 
+# adse_agent, adse_replay, adse_lcmlog2csv: a main in host_sim/cli and what it needs
+HS_AGENT_SRC := host_sim/cli/agent_main.c $(HS_CORE_SRC)
+HS_REPLAY_SRC := host_sim/cli/replay_main.c $(HS_RUN_SRC) $(HS_CORE_SRC)
+HS_L2C_SRC := host_sim/cli/lcmlog2csv.c $(HS_CORE_SRC)
+AGENT_OBJ := $(call hs_obj,host,$(HS_AGENT_SRC))
 # host_sim's objects include the generated headers
-$(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(HS_SRC)) $(B)/host/hs/agent_main.o $(B)/host/hs/replay_main.o \
-    $(B)/host/hs/lcmlog2csv.o $(B)/host/hs/main_nomain.o: $(TP_STAMP)
+$(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)) $(B)/host/hs/cli/main_nomain.o: $(TP_STAMP)
 
-AGENT_OBJ := $(addprefix $(B)/host/hs/,agent_main.o agents.o rx.o lcm_conv.o node.o scenario.o)
 AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
 $(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 
-$(B)/host/hs/main_nomain.o: host_sim/main.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP)
+$(B)/host/hs/cli/main_nomain.o: host_sim/cli/main.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) -DHS_CLI_NO_MAIN -c $< -o $@
-$(B)/bin/adse_replay: $(B)/host/hs/replay_main.o $(B)/host/hs/main_nomain.o \
-        $(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(filter-out host_sim/main.c,$(HS_SRC))) $(HS_LIBS)
+$(B)/bin/adse_replay: $(call hs_obj,host,$(HS_REPLAY_SRC)) $(B)/host/hs/cli/main_nomain.o $(HS_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
 
-$(B)/bin/adse_lcmlog2csv: $(addprefix $(B)/host/hs/,lcmlog2csv.o lcm_conv.o rx.o node.o agents.o scenario.o) $(AGENT_LIBS)
+$(B)/bin/adse_lcmlog2csv: $(call hs_obj,host,$(HS_L2C_SRC)) $(AGENT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 
@@ -73,15 +75,14 @@ $(B)/san/hs/hostile.o: tests/lcm/hostile.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(T
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
 SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_msg.a $(B)/san/libadse.a
-$(B)/san/bin/host_sim: $(patsubst host_sim/%.c,$(B)/san/hs/%.o,$(HS_SRC)) $(B)/host/libhostdyn.a \
+$(B)/san/bin/host_sim: $(call hs_obj,san,$(HS_SRC)) $(B)/host/libhostdyn.a \
         $(B)/firmware/host/libadse_replay.a $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
-$(B)/san/bin/adse_agent: $(patsubst $(B)/host/hs/%,$(B)/san/hs/%,$(AGENT_OBJ)) $(SAN_LIBS)
+$(B)/san/bin/adse_agent: $(call hs_obj,san,$(HS_AGENT_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
-$(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(B)/san/hs/node.o $(B)/san/hs/agents.o $(B)/san/hs/rx.o \
-        $(B)/san/hs/lcm_conv.o $(B)/san/hs/scenario.o $(SAN_LIBS)
+$(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(call hs_obj,san,$(HS_CORE_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
@@ -103,7 +104,7 @@ CHECK_EXTRA += check-lcm-types
 bench: $(B)/bin/adse_agent
 
 # component test of node.c / lcm_conv.c (cmocka), plain and ASan+UBSan
-NODE_TEST_OBJ = $(addprefix $(B)/$(1)/hs/,node.o agents.o rx.o lcm_conv.o scenario.o)
+NODE_TEST_OBJ = $(call hs_obj,$(1),$(HS_CORE_SRC))
 $(B)/host/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) tests/support/adse_test.h
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) -Itests/support $< $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
