@@ -3,12 +3,14 @@
 #   host_sim/lcm    the LCM transport: protocol, agent side, process supervision, event log, replay
 #   host_sim/cli    the programs' command lines: option parser, commands, scenario files, built-ins
 HS_DIRS := world lcm cli dyn
-# in every host_sim program: scenarios, agent configurations, message intake, the agent side of LCM
-HS_CORE_SRC := host_sim/cli/scenario.c host_sim/world/agents.c host_sim/world/rx.c host_sim/lcm/lcm_conv.c \
-               host_sim/lcm/node.c
-# a run (host_sim run, adse_replay): scheduler, world side of LCM, replay, the run command
-HS_RUN_SRC := host_sim/world/world.c host_sim/lcm/transport.c host_sim/lcm/replay.c
-HS_SRC := host_sim/cli/main.c $(HS_RUN_SRC) $(HS_CORE_SRC)
+# in every host_sim program: option parser, scenarios, agent configurations, message intake, the agent side of LCM
+HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c) $(addprefix host_sim/world/,agents.c rx.c) \
+               $(addprefix host_sim/lcm/,lcm_conv.c node.c)
+# a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
+HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c summary.c) \
+              $(addprefix host_sim/world/,world.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
+              $(addprefix host_sim/lcm/,transport.c replay.c)
+HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
 HS_HDR := $(wildcard host_sim/*/*.h)
 HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) -Ilib/msg -I$(GEN_DIR) \
              -Ifirmware/include -Ifirmware/replay

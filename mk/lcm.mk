@@ -32,22 +32,19 @@ $(eval $(call tp_rules,host,))
 $(eval $(call tp_rules,test-asan,$(SAN)))
 
 # adse_agent, adse_replay, adse_lcmlog2csv: a main in host_sim/cli and what it needs
-HS_AGENT_SRC := host_sim/cli/agent_main.c $(HS_CORE_SRC)
+HS_AGENT_SRC := host_sim/cli/agent_main.c host_sim/lcm/agent_proc.c $(HS_CORE_SRC)
 HS_REPLAY_SRC := host_sim/cli/replay_main.c $(HS_RUN_SRC) $(HS_CORE_SRC)
-HS_L2C_SRC := host_sim/cli/lcmlog2csv.c $(HS_CORE_SRC)
+HS_L2C_SRC := host_sim/cli/lcmlog2csv_main.c host_sim/lcm/log2csv.c $(HS_CORE_SRC)
 AGENT_OBJ := $(call hs_obj,host,$(HS_AGENT_SRC))
 # host_sim's objects include the generated headers
-$(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)) $(B)/host/hs/cli/main_nomain.o: $(TP_STAMP)
+$(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)): $(TP_STAMP)
 
 AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
 $(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 
-$(B)/host/hs/cli/main_nomain.o: host_sim/cli/main.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP)
-	@mkdir -p $(@D)
-	$(CC) $(HS_CFLAGS) -DHS_CLI_NO_MAIN -c $< -o $@
-$(B)/bin/adse_replay: $(call hs_obj,host,$(HS_REPLAY_SRC)) $(B)/host/hs/cli/main_nomain.o $(HS_LIBS)
+$(B)/bin/adse_replay: $(call hs_obj,host,$(HS_REPLAY_SRC)) $(HS_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
 

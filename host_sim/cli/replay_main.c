@@ -8,49 +8,44 @@
  * packets in the log rejected the same way), the true states come from the
  * log's ADSE_WORLD, and DIR gets the same timeseries.csv and summary.json as
  * the live run (byte-identical timeseries; wall_s and rtf are the replay's).
- * Exit codes as host_sim run: 0 ok, 1 the replay failed, 2 bad usage or input.
+ * It is host_sim run over the log (cmd_run.c), with run's options that make
+ * sense for a replay. Exit codes as host_sim run: 0 ok, 1 the replay failed,
+ * 2 bad usage or input.
  */
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-
-const char *hs_cli_name = "adse_replay";
+#include "cmd_run.h"
+#include "opts.h"
 
 int main(int argc, char **argv)
 {
-    char **args = calloc((size_t)argc + 1, sizeof *args);
-    int k, n = 0;
-    if (args == NULL) return 1;
-    if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        printf("usage: adse_replay --log FILE (--scenario NAME | --scenario-file FILE) [--seed N] [--out DIR]\n"
-               "Runs the agents offline over the sensor inputs recorded in FILE (host_sim run --transport lcm\n"
-               "--lcm-log FILE) and writes DIR/timeseries.csv and DIR/summary.json, as the live run did.\n"
-               "exit codes: 0 ok, 1 replay failed, 2 bad usage or input.\n");
-        free(args);
-        return 0;
+    static const char *const run_rows[] = { "--scenario", "--scenario-file", "--seed", "--out", NULL };
+    hs_run_args_t a;
+    hs_opt_t o[8] = {
+        { "--log", HS_OPT_STRING, &a.replay_log, NULL, "FILE",
+          "the LCM log of a run (host_sim run --transport lcm --lcm-log FILE)", NULL, 0, 0, NULL },
+        { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL },
+        { "-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL },
+    };
+    hs_opts_t t;
+    int rc;
+    hs_run_args_default(&a, "adse_replay", "adse_replay");
+    memset(&t, 0, sizeof t);
+    t.prog = t.who = "adse_replay";
+    t.unknown = "option '%s' is not for a replay (see --help)";
+    t.incomplete = "unknown or incomplete option '%s' (see --help)";
+    t.usage = "usage: adse_replay --log FILE (--scenario NAME | --scenario-file FILE) [--seed N] [--out DIR]\n"
+              "Runs the agents offline over the sensor inputs recorded in FILE (host_sim run --transport lcm\n"
+              "--lcm-log FILE) and writes DIR/timeseries.csv and DIR/summary.json, as the live run did.\n";
+    t.footer = "exit codes: 0 ok, 1 replay failed, 2 bad usage or input.\n";
+    t.opt = o;
+    t.n_opt = 3 + hs_run_rows(&a, run_rows, o + 3, 5);
+    rc = hs_opts_parse(&t, argc - 1, argv + 1, NULL);
+    if (rc != HS_OPTS_OK) return rc == HS_OPTS_HELP ? 0 : HS_EXIT_USAGE;
+    if (a.replay_log == NULL) {
+        fprintf(stderr, "adse_replay: needs --log FILE (see --help)\n");
+        return HS_EXIT_USAGE;
     }
-    for (k = 1; k < argc; ++k) {
-        if (strcmp(argv[k], "--log") == 0) args[n++] = (char *)"--replay-log";
-        else if (strcmp(argv[k], "--transport") == 0 || strcmp(argv[k], "--replay-log") == 0 ||
-                 strcmp(argv[k], "--duration") == 0 || strcmp(argv[k], "--record-agent") == 0 ||
-                 strncmp(argv[k], "--lcm", 5) == 0 || strstr(argv[k], "-agent") != NULL) {
-            fprintf(stderr, "adse_replay: option '%s' is not for a replay (see --help)\n", argv[k]);
-            free(args);
-            return 2;
-        } else args[n++] = argv[k];
-    }
-    {
-        int have_log = 0;
-        for (k = 0; k < n; ++k) have_log |= strcmp(args[k], "--replay-log") == 0;
-        if (!have_log) {
-            fprintf(stderr, "adse_replay: needs --log FILE (see --help)\n");
-            free(args);
-            return 2;
-        }
-    }
-    k = hs_cli_run(n, args);
-    free(args);
-    return k;
+    return hs_cmd_run(&a);
 }

@@ -168,3 +168,76 @@ void hs_replay_close(hs_replay_t *r, FILE *report)
     lcm_eventlog_destroy(r->log);
     free(r);
 }
+
+/* ------------------------------------------------------------------ agent runner and truth source (world/runner.h) */
+
+static int nop_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
+{
+    (void)self; (void)team; (void)n_ticks; (void)err; (void)errlen;
+    return 0;
+}
+
+static int nop_tick(void *self, hs_tick_t *io, char *err, size_t errlen)
+{
+    (void)self; (void)io; (void)err; (void)errlen;
+    return 0;
+}
+
+static int nop_const_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)
+{
+    (void)self; (void)io; (void)err; (void)errlen;
+    return 0;
+}
+
+static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
+{
+    return hs_replay_tick(self, io->k, io->in, io->out, io->rx_st, io->status, err, errlen);
+}
+
+static int runner_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
+{
+    (void)ok; (void)err; (void)errlen;
+    hs_replay_close(self, report);
+    return 0;
+}
+
+hs_runner_t hs_replay_runner(hs_replay_t *r)
+{
+    hs_runner_t h;
+    h.self = r;
+    h.start = nop_start;
+    h.step = runner_step;
+    h.end_tick = nop_const_tick;
+    h.close = runner_close;
+    return h;
+}
+
+/* The logged truth of tick k, after the agents' step (log order: inputs, replies, then ADSE_WORLD). */
+static int truth_act(void *self, hs_tick_t *io, char *err, size_t errlen)
+{
+    unsigned long long c[3];
+    hs_truth_t *tr = &io->truth;
+    if (hs_replay_state(self, io->k, tr->p_w, tr->v_w, tr->R_w_b, tr->psi, c, err, errlen) != 0) return -1;
+    io->link.sent = c[0];
+    io->link.lost = c[1];
+    io->link.duplicated = c[2];
+    return 0;
+}
+
+static int truth_close(void *self, bool ok, char *err, size_t errlen)
+{
+    (void)self; (void)ok; (void)err; (void)errlen;
+    return 0; /* the runner closes the log */
+}
+
+hs_truth_src_t hs_replay_truth(hs_replay_t *r)
+{
+    hs_truth_src_t h;
+    h.self = r;
+    h.n_ticks = r->n_ticks;
+    h.sense = nop_tick;
+    h.act = truth_act;
+    h.advance = nop_const_tick;
+    h.close = truth_close;
+    return h;
+}

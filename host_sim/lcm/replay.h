@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include "adse/agent.h"
+#include "runner.h"
 #include "rx.h"
 #include "scenario.h"
 
@@ -39,5 +40,13 @@ int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3
 
 /* Print what was rejected (per agent) to report (NULL: nothing) and free r. */
 void hs_replay_close(hs_replay_t *r, FILE *report);
+
+/*
+ * r as the world's agent runner (the logged inputs, stepped again; its close
+ * is hs_replay_close) and as its truth source (the logged true states and link
+ * counters; its close does nothing).
+ */
+hs_runner_t hs_replay_runner(hs_replay_t *r);
+hs_truth_src_t hs_replay_truth(hs_replay_t *r);
 
 #endif /* HS_REPLAY_H */

@@ -23,6 +23,7 @@
 
 #include "adse/agent.h"
 #include "adse_msg_lcm.h"
+#include "runner.h"
 #include "rx.h"
 
 typedef struct {
@@ -64,5 +65,8 @@ int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, con
  * none). Returns -1 with a message if ok and an agent did not end cleanly.
  */
 int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size_t errlen);
+
+/* t as the world's agent runner (world/runner.h): start, tick, state, close above. */
+hs_runner_t hs_lcm_runner(hs_lcm_world_t *t);
 
 #endif /* HS_TRANSPORT_H */

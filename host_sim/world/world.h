@@ -1,20 +1,24 @@
 /*
- * world.h - one host_sim run: N quadrotors (CVODE), their sensors, the agents
- * (adse_agent_step, the same code as the firmware), the message bus, and the
- * metrics of design.md sect. 6.
+ * world.h - one host_sim run, the scheduler: N quadrotors (dyn/, CVODE), their
+ * sensors (sensors.h), the agents (adse_agent_step, the same code as the
+ * firmware) behind an agent runner (runner.h), the message bus (bus.h), and
+ * the metrics of design.md sect. 6 (metrics.h).
  *
  * Per tick k (t = k * tick_us), in this fixed order:
- *   1. read the true states at t;
- *   2. camera frames due at t (every frame_us) -> bearings in the body frame,
- *      de-rotated to the yaw frame with the measured attitude;
- *   3. messages due at t are decoded, checked and handed to their receivers;
- *   4. agents step in id order (in-process, or in their own processes over
- *      LCM: the same inputs and messages out, the whole output back; or
- *      offline over a recorded LCM log, which also supplies steps 1-3);
- *   5. their messages are encoded (LCM bytes) and queued for t + latency;
- *   6. the velocity / yaw-rate commands go to the autopilots;
- *   7. metrics and the timeseries row for t;
- *   8. all vehicles are integrated to t + tick.
+ *   truth.sense   1. the true states at t (live: the fleet, live.c);
+ *                 2. camera frames due at t (every frame_us) -> bearings in the
+ *                    body frame, de-rotated to the yaw frame (sensors.c);
+ *                 3. the wire messages due at t from the bus (bus.c);
+ *   runner.step   4. agents judge their messages and step, in id order
+ *                    (in-process; in their own processes over LCM: the same
+ *                    inputs and messages out, the whole output back; or offline
+ *                    over a recorded LCM log, which also supplies steps 1-3);
+ *   truth.act     5. their messages are encoded (LCM bytes) and queued for
+ *                    t + latency; 6. the velocity / yaw-rate commands go to the
+ *                    autopilots (a log: its truth and link counters instead);
+ *   runner.end_tick  (LCM: the true state of the tick on ADSE_WORLD);
+ *   metrics       7. metrics and the timeseries row for t (metrics.c);
+ *   truth.advance 8. all vehicles are integrated to t + tick.
  * Deterministic: integer microsecond time, seeded per-agent and per-link
  * random streams (adding an agent does not change another agent's noise).
  */
@@ -22,9 +26,8 @@
 #define HS_WORLD_H
 
 #include <stdio.h>
+#include "runner.h"
 #include "scenario.h"
-#include "replay.h"
-#include "transport.h"
 
 typedef struct {
     double t_conv_s;          /* < 0: never converged */
@@ -54,14 +57,12 @@ typedef struct {
 
 typedef struct {
     FILE *csv;                /* timeseries sink, NULL: none */
-    const char *record_path;  /* optional firmware replay recording of agent record_agent, NULL: none */
-    int record_agent;
-    double duration_s;        /* overrides the scenario's when > 0 */
-    hs_lcm_world_t *lcm;      /* step the agents in their own processes over LCM (transport.h), NULL: in-process */
-    hs_replay_t *replay;      /* no physics: true states and agent inputs from an LCM log (replay.h), NULL: live */
+    hs_runner_t *runner;      /* who steps the agents: runner_inproc.h, lcm/transport.h, lcm/replay.h */
+    hs_truth_src_t *truth;    /* where the true states come from: live.h (the fleet), lcm/replay.h (a log) */
 } hs_run_opts_t;
 
-/* Run the scenario. 0 on success; -1 with a message in err on failure. */
+/* Run the scenario (ticks 0..truth->n_ticks). 0 on success; -1 with a message in err on failure.
+ * The runner is started here; runner and truth are the caller's to close. */
 int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t *res, char *err, size_t errlen);
 
 #endif /* HS_WORLD_H */

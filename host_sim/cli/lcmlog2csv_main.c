@@ -1,0 +1,40 @@
+/*
+ * lcmlog2csv_main.c - adse_lcmlog2csv: an LCM log of an adse run as CSV files (lcm/log2csv.h).
+ *
+ *   adse_lcmlog2csv LOG DIR
+ *
+ * Exit: 0 ok, 1 failed, 2 bad usage.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "log2csv.h"
+#include "opts.h"
+
+int main(int argc, char **argv)
+{
+    static const char USAGE[] =
+        "usage: adse_lcmlog2csv LOG DIR   (an LCM log of host_sim run --transport lcm --lcm-log LOG)\n";
+    const hs_opt_t o[] = {
+        { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text (DIR gets events.csv, inputs.csv, outputs.csv, world.csv)",
+          NULL, 0, 0, NULL },
+    };
+    const char *pos[2];
+    hs_opts_t t;
+    int n_pos = 0, rc;
+    memset(&t, 0, sizeof t);
+    t.prog = t.who = "adse_lcmlog2csv";
+    t.unknown = t.incomplete = "unknown option '%s' (see --help)";
+    t.usage = USAGE;
+    t.opt = o;
+    t.n_opt = 1;
+    t.pos = pos;
+    t.max_pos = 2;
+    rc = hs_opts_parse(&t, argc - 1, argv + 1, &n_pos);
+    if (rc != HS_OPTS_OK) return rc == HS_OPTS_HELP ? 0 : HS_EXIT_USAGE;
+    if (n_pos != 2) {
+        fputs(USAGE, stderr);
+        return HS_EXIT_USAGE;
+    }
+    return hs_log2csv(pos[0], pos[1]);
+}

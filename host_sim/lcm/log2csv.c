@@ -1,0 +1,170 @@
+/*
+ * log2csv.c - an LCM log as CSV files (see log2csv.h).
+ */
+#include "log2csv.h"
+
+#include <errno.h>
+#include <lcm/eventlog.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "lcm_conv.h"
+#include "node.h"
+#include "adse_agent_status.h"
+#include "adse_sim_ctrl.h"
+#include "adse_tick_input.h"
+#include "adse_tick_output.h"
+#include "adse_world_state.h"
+
+enum { F_EVENTS, F_INPUTS, F_OUTPUTS, F_WORLD, F_N };
+static const char *const fname[F_N] = { "events.csv", "inputs.csv", "outputs.csv", "world.csv" };
+
+typedef struct {
+    char tmp[F_N][4096], path[F_N][4096];
+    FILE *f[F_N];
+    adse_tick_input in;
+    adse_tick_output out;
+    adse_world_state ws;
+} conv_t;
+
+static const char *classify(const lcm_eventlog_event_t *ev, int64_t hash, int size, const char *name)
+{
+    const int r = hs_lcm_check(ev->data, (size_t)ev->datalen, hash, size);
+    return r == 0 ? name : r == HS_REJ_FINGERPRINT ? "bad-fingerprint" : "bad-size";
+}
+
+static void headers(conv_t *c)
+{
+    int k;
+    fprintf(c->f[F_EVENTS], "event,utime_us,channel,bytes,decoded_as\n");
+    fprintf(c->f[F_INPUTS], "run_id,tick,t_us,agent,u_b_x,u_b_y,u_b_z,w,has_frame,frame_t_us,n_bearings");
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) fprintf(c->f[F_INPUTS], ",b%d_id,b%d_x,b%d_y,b%d_z", k, k, k, k);
+    fprintf(c->f[F_INPUTS], ",n_rx\n");
+    fprintf(c->f[F_OUTPUTS], "run_id,tick,t_us,agent,status,rx_delivered,rx_rejected,msg_seq");
+    hs_output_csv_header(c->f[F_OUTPUTS]);
+    fprintf(c->f[F_OUTPUTS], "\n");
+    fprintf(c->f[F_WORLD], "run_id,tick,t_us,msgs_sent,msgs_lost,msgs_duplicated");
+    for (k = 0; k < ADSE_MAX_AGENTS; ++k) fprintf(c->f[F_WORLD], ",p_w_%d_x,p_w_%d_y,p_w_%d_z,psi_%d", k, k, k, k);
+    fprintf(c->f[F_WORLD], "\n");
+}
+
+static const char *input_row(conv_t *c, const lcm_eventlog_event_t *ev)
+{
+    const char *what = classify(ev, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input), "adse.tick_input");
+    const adse_tick_input *in = &c->in;
+    int k;
+    if (what[0] != 'a' || adse_tick_input_decode(ev->data, 0, ev->datalen, &c->in) != ev->datalen) return what;
+    fprintf(c->f[F_INPUTS], "%lld,%lld,%lld,%d,%.17g,%.17g,%.17g,%.17g,%d,%lld,%d", (long long)in->run_id,
+            (long long)in->tick, (long long)in->t_us, in->agent_id, in->u_b[0], in->u_b[1], in->u_b[2], in->w,
+            in->has_frame ? 1 : 0, (long long)in->frame_t_us, in->n_bearings);
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k)
+        fprintf(c->f[F_INPUTS], ",%d,%.17g,%.17g,%.17g", in->bearing_id[k], in->bearing[k][0], in->bearing[k][1],
+                in->bearing[k][2]);
+    fprintf(c->f[F_INPUTS], ",%d\n", in->n_rx);
+    return what;
+}
+
+static const char *output_row(conv_t *c, const lcm_eventlog_event_t *ev)
+{
+    const char *what = classify(ev, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output), "adse.tick_output");
+    const adse_tick_output *out = &c->out;
+    adse_agent_output_t o;
+    const char *why = "";
+    if (what[0] != 'a' || adse_tick_output_decode(ev->data, 0, ev->datalen, &c->out) != ev->datalen) return what;
+    if (out->status < 0 || hs_output_from_lcm(out, ADSE_MAX_AGENTS, &o, &why) != 0)
+        return out->status < 0 ? "adse.tick_output(refused input)" : "adse.tick_output(invalid)";
+    fprintf(c->f[F_OUTPUTS], "%lld,%lld,%lld,%d,%d,%d,%d,%d", (long long)out->run_id, (long long)out->tick,
+            (long long)out->t_us, out->agent_id, out->status, out->rx_delivered, out->rx_rejected, out->msg.seq);
+    hs_output_csv_row(c->f[F_OUTPUTS], &o);
+    fprintf(c->f[F_OUTPUTS], "\n");
+    return what;
+}
+
+static const char *world_row(conv_t *c, const lcm_eventlog_event_t *ev)
+{
+    const char *what = classify(ev, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state), "adse.world_state");
+    const adse_world_state *ws = &c->ws;
+    int k;
+    if (what[0] != 'a' || adse_world_state_decode(ev->data, 0, ev->datalen, &c->ws) != ev->datalen) return what;
+    fprintf(c->f[F_WORLD], "%lld,%lld,%lld,%lld,%lld,%lld", (long long)ws->run_id, (long long)ws->tick,
+            (long long)ws->t_us, (long long)ws->msgs_sent, (long long)ws->msgs_lost, (long long)ws->msgs_duplicated);
+    for (k = 0; k < ADSE_MAX_AGENTS; ++k)
+        fprintf(c->f[F_WORLD], ",%.17g,%.17g,%.17g,%.17g", ws->p_w[k][0], ws->p_w[k][1], ws->p_w[k][2], ws->psi[k]);
+    fprintf(c->f[F_WORLD], "\n");
+    return what;
+}
+
+/* One event: its row in events.csv, and in the file of its type when it decodes. */
+static void convert(conv_t *c, const lcm_eventlog_event_t *ev)
+{
+    const char *what = "other";
+    if (strcmp(ev->channel, "ADSE_CTRL") == 0)
+        what = classify(ev, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl), "adse.sim_ctrl");
+    else if (strncmp(ev->channel, "ADSE_STATUS_", 12) == 0)
+        what = classify(ev, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status), "adse.agent_status");
+    else if (strncmp(ev->channel, "ADSE_IN_", 8) == 0)
+        what = input_row(c, ev);
+    else if (strncmp(ev->channel, "ADSE_OUT_", 9) == 0)
+        what = output_row(c, ev);
+    else if (strcmp(ev->channel, "ADSE_WORLD") == 0)
+        what = world_row(c, ev);
+    fprintf(c->f[F_EVENTS], "%lld,%lld,%s,%d,%s\n", (long long)ev->eventnum, (long long)ev->timestamp, ev->channel,
+            ev->datalen, what);
+}
+
+static int open_files(conv_t *c, const char *dir)
+{
+    int k;
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "adse_lcmlog2csv: %s: cannot create this folder (%s)\n", dir, strerror(errno));
+        return 2;
+    }
+    for (k = 0; k < F_N; ++k) {
+        snprintf(c->path[k], sizeof c->path[k], "%s/%s", dir, fname[k]);
+        snprintf(c->tmp[k], sizeof c->tmp[k], "%s/.%s.tmp", dir, fname[k]);
+        c->f[k] = fopen(c->tmp[k], "w");
+        if (c->f[k] == NULL) { fprintf(stderr, "adse_lcmlog2csv: cannot write %s (%s)\n", c->tmp[k], strerror(errno)); return 2; }
+    }
+    return 0;
+}
+
+/* Close the files and rename them into place (rc 0), or remove them. */
+static int close_files(conv_t *c, const char *dir, int rc)
+{
+    int k;
+    for (k = 0; k < F_N; ++k) if (c->f[k] != NULL && fclose(c->f[k]) != 0 && rc == 0) rc = 1;
+    for (k = 0; k < F_N && rc == 0; ++k) if (rename(c->tmp[k], c->path[k]) != 0) rc = 1;
+    if (rc == 0) return 0;
+    for (k = 0; k < F_N; ++k) remove(c->tmp[k]);
+    if (rc == 1) fprintf(stderr, "adse_lcmlog2csv: writing the CSV files in %s failed\n", dir);
+    return rc;
+}
+
+int hs_log2csv(const char *log_path, const char *dir)
+{
+    conv_t *c = calloc(1, sizeof *c);
+    lcm_eventlog_t *log;
+    lcm_eventlog_event_t *ev;
+    int rc;
+    if (c == NULL) { fprintf(stderr, "adse_lcmlog2csv: out of memory\n"); return 1; }
+    log = lcm_eventlog_create(log_path, "r");
+    if (log == NULL) {
+        fprintf(stderr, "adse_lcmlog2csv: %s: cannot read it as an LCM log\n", log_path);
+        free(c);
+        return 2;
+    }
+    rc = open_files(c, dir);
+    if (rc == 0) {
+        headers(c);
+        while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+            convert(c, ev);
+            lcm_eventlog_free_event(ev);
+        }
+    }
+    lcm_eventlog_destroy(log);
+    rc = close_files(c, dir, rc);
+    free(c);
+    return rc;
+}

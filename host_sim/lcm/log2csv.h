@@ -1,0 +1,20 @@
+/*
+ * log2csv.h - an LCM log of an adse run as CSV files (adse_lcmlog2csv; its
+ * command line is cli/lcmlog2csv_main.c).
+ *
+ * DIR/events.csv   every event: index, receive time, channel, bytes, what it is
+ *                  (the adse type, or why it is not one: size, fingerprint)
+ * DIR/inputs.csv   ADSE_IN_<i>: tick, agent, sensor input (bearings), messages carried
+ * DIR/outputs.csv  ADSE_OUT_<i>: tick, agent, status, message counts, command and the
+ *                  whole telemetry (columns from lcm/lcm_conv.c)
+ * DIR/world.csv    ADSE_WORLD: tick, true positions and yaws, link counters
+ * Packets that do not decode are listed in events.csv only. Files are written
+ * to temporaries and renamed when complete.
+ */
+#ifndef HS_LOG2CSV_H
+#define HS_LOG2CSV_H
+
+/* Returns the exit code: 0 ok, 1 writing failed, 2 bad input (log unreadable, folder not creatable). */
+int hs_log2csv(const char *log_path, const char *dir);
+
+#endif /* HS_LOG2CSV_H */
