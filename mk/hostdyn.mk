@@ -1,7 +1,7 @@
 # host_sim/dyn: quadrotor model, autopilot, CVODE fleet (and its N_Vector kernels) -> libhostdyn.a,
 # bench_fleet, and the host component tests tests/host/test_{quad,fleet}.c. Independent of lib/
 # (the tests only use the header-only tests/support/adse_test.h).
-HOSTDYN_SRC  := $(addprefix host_sim/dyn/,quad.c autopilot.c fleet.c)
+HOSTDYN_SRC  := $(addprefix host_sim/dyn/,quad.c autopilot.c fleet.c nvec_kernels.c)
 HOSTDYN_HDR  := $(wildcard host_sim/dyn/*.h)
 HOSTDYN_OBJ  := $(patsubst host_sim/dyn/%.c,$(B)/host/hostdyn/%.o,$(HOSTDYN_SRC))
 HOSTDYN_LIB  := $(B)/host/libhostdyn.a

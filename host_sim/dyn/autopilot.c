@@ -49,18 +49,12 @@ void hs_autopilot_params_default(hs_autopilot_params_t *ap)
     hs_autopilot_params_for(ap, &qp);
 }
 
-void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
-                            const double x[HS_QUAD_NX], const double u_sp_b[3], double w_sp_rad_s,
-                            double rotor_cmd[4])
+/* Velocity loop, in the yaw frame: the force F [N] in W asked of the rotors, within the
+ * thrust-vector limits (never push down, tilt at most tilt_max). rxy2 = cos^2(theta). */
+static void velocity_loop(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp, const double R[9],
+                          const double v[3], const double u_sp_b[3], double w_sp_rad_s, double F[3], double *rxy2_out)
 {
-    const double *v = &x[HS_QUAD_V_W];
-    const double *om = &x[HS_QUAD_OMEGA_B];
-    const double *J = qp->J_kgm2;
     const double m = qp->mass_kg;
-    double R[9];
-    hs_quat_to_rot(&x[HS_QUAD_Q], R);
-
-    /* ---- velocity loop, in the yaw frame ---- */
     const double rxy2 = R[0] * R[0] + R[3] * R[3]; /* cos^2(theta) */
     const double rxy = sqrt(rxy2);
     const double cpsi = rxy > 1e-9 ? R[0] / rxy : 1.0;
@@ -71,7 +65,6 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     const double a0 = ap->k_vel_xy_1_s * (u_sp_b[0] - u0) - w_sp_rad_s * u_sp_b[1];
     const double a1 = ap->k_vel_xy_1_s * (u_sp_b[1] - u1) + w_sp_rad_s * u_sp_b[0];
     const double a2 = ap->k_vel_z_1_s * (u_sp_b[2] - v[2]);
-    double F[3];
     F[0] = m * (cpsi * a0 - spsi * a1) + qp->c_drag_Ns_m * v[0];
     F[1] = m * (spsi * a0 + cpsi * a1) + qp->c_drag_Ns_m * v[1];
     F[2] = m * (a2 + qp->g_m_s2) + qp->c_drag_Ns_m * v[2];
@@ -87,15 +80,15 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
         F[0] *= fh_max / fh;
         F[1] *= fh_max / fh;
     }
+    *rxy2_out = rxy2;
+}
+
+/* Attitude loop: tilt error as angle-axis, z_B -> F/|F|; the body-rate setpoint om_sp [rad/s]. */
+static void attitude_loop(const hs_autopilot_params_t *ap, const double R[9], const double F[3], double rxy2,
+                          double w_sp_rad_s, double om_sp[3])
+{
     const double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
     const double bz[3] = {R[2], R[5], R[8]}; /* z_B in W */
-    /* Collective thrust: the vertical force asked for, whatever the current tilt
-     * (T = F_z / z_B,z): the vertical channel stays decoupled from the tilt transient, and
-     * the horizontal force becomes F_z tan(tilt), the g theta of the linear design. */
-    const double bzz = bz[2] > 0.5 ? bz[2] : 0.5;
-    const double thrust = F[2] / bzz;
-
-    /* ---- attitude loop: tilt error as angle-axis, z_B -> F/|F| ---- */
     const double d[3] = {F[0] / fn, F[1] / fn, F[2] / fn};
     const double e_w[3] = {bz[1] * d[2] - bz[2] * d[1], bz[2] * d[0] - bz[0] * d[2],
                            bz[0] * d[1] - bz[1] * d[0]};
@@ -106,7 +99,6 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     /* into B: R^T e_w (its z component is 0 since e_w is normal to z_B) */
     const double eb0 = scale * (R[0] * e_w[0] + R[3] * e_w[1] + R[6] * e_w[2]);
     const double eb1 = scale * (R[1] * e_w[0] + R[4] * e_w[1] + R[7] * e_w[2]);
-    double om_sp[3];
     om_sp[0] = ap->k_att_1_s * eb0;
     om_sp[1] = ap->k_att_1_s * eb1;
     /* limit the tilt rate (PX4 MC_ROLLRATE_MAX, MC_PITCHRATE_MAX): with saturated torques, a
@@ -119,23 +111,31 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
     /* exact yaw kinematics (quad.h): psi' = (R33 w_z + R32 w_y) / (R11^2 + R21^2) */
     const double r33 = R[8] > 0.2 ? R[8] : 0.2;
     om_sp[2] = (w_sp_rad_s * rxy2 - R[7] * om_sp[1]) / r33;
+}
 
-    /* ---- rate loop -> desired wrench ---- */
+/* Rate loop: the desired wrench w_sp = (thrust, torques) from the body-rate setpoint. */
+static void rate_loop(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp, const double om[3],
+                      const double om_sp[3], double thrust, double w_sp[4])
+{
+    const double *J = qp->J_kgm2;
     const double al0 = ap->k_rate_xy_1_s * (om_sp[0] - om[0]);
     const double al1 = ap->k_rate_xy_1_s * (om_sp[1] - om[1]);
     const double al2 = ap->k_rate_yaw_1_s * (om_sp[2] - om[2]);
     const double h0 = J[0] * om[0], h1 = J[1] * om[1], h2 = J[2] * om[2];
-    double w_sp[4];
     w_sp[0] = thrust;
     w_sp[1] = J[0] * al0 + (om[1] * h2 - om[2] * h1);
     w_sp[2] = J[1] * al1 + (om[2] * h0 - om[0] * h2);
     w_sp[3] = J[2] * al2 + (om[0] * h1 - om[1] * h0);
+}
 
-    /* ---- wrench loop around the motor lag, then the mixer ----
-     * Target wrench W_tgt = W + bw tau_m (W_sp - W) from the wrench W the rotors produce now;
-     * its squared rotor speeds w2_tgt = A^-1 W_tgt. Rotor i obeys w_i' = (w_cmd_i - w_i)/tau_m,
-     * i.e. (w_i^2)' = 2 w_i (w_cmd_i - w_i)/tau_m, so w_cmd_i = w_i + (w2_tgt_i - w_i^2)/(2 w_i)
-     * gives (w^2)' = (w2_tgt - w^2)/tau_m and, unsaturated, exactly W' = bw (W_sp - W). */
+/* ---- wrench loop around the motor lag, then the mixer ----
+ * Target wrench W_tgt = W + bw tau_m (W_sp - W) from the wrench W the rotors produce now;
+ * its squared rotor speeds w2_tgt = A^-1 W_tgt. Rotor i obeys w_i' = (w_cmd_i - w_i)/tau_m,
+ * i.e. (w_i^2)' = 2 w_i (w_cmd_i - w_i)/tau_m, so w_cmd_i = w_i + (w2_tgt_i - w_i^2)/(2 w_i)
+ * gives (w^2)' = (w2_tgt - w^2)/tau_m and, unsaturated, exactly W' = bw (W_sp - W). */
+static void wrench_mixer(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp, const double x[HS_QUAD_NX],
+                         const double w_sp[4], double rotor_cmd[4])
+{
     double w_now[4];
     hs_quad_wrench(qp, &x[HS_QUAD_ROTOR_W], w_now);
     const double kt[4] = {ap->bw_thrust_rad_s * qp->tau_motor_s, ap->bw_torque_xy_rad_s * qp->tau_motor_s,
@@ -181,4 +181,21 @@ void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_param
         c = c > qp->w_max_rad_s ? qp->w_max_rad_s : c;
         rotor_cmd[i] = c;
     }
+}
+
+void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
+                            const double x[HS_QUAD_NX], const double u_sp_b[3], double w_sp_rad_s,
+                            double rotor_cmd[4])
+{
+    double R[9], F[3], rxy2, om_sp[3], w_sp[4];
+    hs_quat_to_rot(&x[HS_QUAD_Q], R);
+    velocity_loop(ap, qp, R, &x[HS_QUAD_V_W], u_sp_b, w_sp_rad_s, F, &rxy2);
+    /* Collective thrust: the vertical force asked for, whatever the current tilt
+     * (T = F_z / z_B,z): the vertical channel stays decoupled from the tilt transient, and
+     * the horizontal force becomes F_z tan(tilt), the g theta of the linear design. */
+    const double bzz = R[8] > 0.5 ? R[8] : 0.5;
+    const double thrust = F[2] / bzz;
+    attitude_loop(ap, R, F, rxy2, w_sp_rad_s, om_sp);
+    rate_loop(ap, qp, &x[HS_QUAD_OMEGA_B], om_sp, thrust, w_sp);
+    wrench_mixer(ap, qp, x, w_sp, rotor_cmd);
 }

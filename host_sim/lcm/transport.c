@@ -4,22 +4,19 @@
 #include "transport.h"
 
 #include <errno.h>
-#include <lcm/eventlog.h>
 #include <lcm/lcm.h>
-#include <limits.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/time.h>
-#include <sys/types.h>
-#include <sys/wait.h>
 #include <time.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "agents.h"
+#include "eventlog.h"
 #include "lcm_conv.h"
 #include "node.h"
+#include "supervise.h"
 #include "adse_agent_status.h"
 #include "adse_sim_ctrl.h"
 #include "adse_tick_input.h"
@@ -29,25 +26,21 @@
 #define RESEND_MS 50            /* ask again for a reply missing after this long */
 #define HELLO_MS 100            /* HELLO / STOP repetition */
 #define CLOSE_S 5.0             /* how long STOP waits for the agents to report and exit */
-#define OWN_RING 64             /* fingerprints of its last publications (their loopback copies are not logged twice) */
 
 typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
 typedef char check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
 
 struct hs_lcm_world {
     lcm_t *lcm;
-    lcm_eventlog_t *log;
+    hs_evlog_t log;
     char url[256];
-    char agent_bin[PATH_MAX];
-    const char *const *agent_args;
+    hs_procs_t procs;                    /* the children, when it spawns them */
     bool wait_agents;
     double timeout_s;
     int64_t run_id;
     int n;
     double norm_tol;
     uint64_t digest[ADSE_MAX_AGENTS];
-    pid_t pid[ADSE_MAX_AGENTS];          /* children (0: none / reaped) */
-    int child_status[ADSE_MAX_AGENTS];
     /* handshake / end */
     bool ready[ADSE_MAX_AGENTS], done[ADSE_MAX_AGENTS], mismatch[ADSE_MAX_AGENTS];
     uint64_t their_digest[ADSE_MAX_AGENTS];
@@ -62,10 +55,7 @@ struct hs_lcm_world {
     const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
     /* counts */
     uint64_t rej[HS_NODE_N_REJECT];
-    unsigned long long n_dup_replies, n_resent, n_log_events;
-    bool log_failed;
-    uint64_t own[OWN_RING];
-    unsigned n_own;
+    unsigned long long n_dup_replies, n_resent;
     int64_t last_tick;
     int64_t tick_us, n_ticks;
     /* packet scratch (too big for the stack of an LCM callback) */
@@ -82,43 +72,11 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int64_t utime_now(void)
-{
-    struct timeval tv;
-    gettimeofday(&tv, NULL);
-    return (int64_t)tv.tv_sec * 1000000 + tv.tv_usec;
-}
-
-
-static void log_event(hs_lcm_world_t *t, const char *channel, const void *data, uint32_t len, int64_t utime)
-{
-    lcm_eventlog_event_t ev;
-    memset(&ev, 0, sizeof ev);
-    ev.timestamp = utime;
-    ev.channellen = (int32_t)strlen(channel);
-    ev.channel = (char *)channel;
-    ev.datalen = (int32_t)len;
-    ev.data = (void *)data;
-    if (lcm_eventlog_write_event(t->log, &ev) != 0) t->log_failed = true;
-    t->n_log_events++;
-}
-
-/*
- * The log: what the world publishes is written when it publishes it (so the
- * log has it even if the loopback copy is dropped, in publication order);
- * everything else that arrives is written when it arrives, hostile traffic
- * included. The loopback copies of its own packets are recognised and skipped.
- */
+/* Every packet that arrives, for the log (eventlog.h). */
 static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hs_lcm_world_t *t = user;
-    const uint64_t f = hs_fnv1a(HS_FNV1A_START, rb->data, rb->data_size);
-    unsigned k;
-    if (t->log == NULL || t->log_failed) return;
-    for (k = 0; k < OWN_RING; ++k) {
-        if (t->own[k] == f && f != 0) { t->own[k] = 0; return; }
-    }
-    log_event(t, channel, rb->data, rb->data_size, rb->recv_utime);
+    hs_evlog_received(&t->log, rb, channel);
 }
 
 static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -196,10 +154,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
 static int publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
 {
     if (len <= 0) return -1;
-    if (t->log != NULL && !t->log_failed) {
-        t->own[t->n_own++ % OWN_RING] = hs_fnv1a(HS_FNV1A_START, buf, (size_t)len);
-        log_event(t, ch, buf, (uint32_t)len, utime_now());
-    }
+    hs_evlog_own(&t->log, ch, buf, (uint32_t)len);
     return lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
 }
 
@@ -216,24 +171,15 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
         /* a port of its own per run; ttl=0: multicast never leaves this host */
         snprintf(t->url, sizeof t->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + (int)(getpid() % 40000));
     }
-    if (o->agent_bin != NULL) {
-        snprintf(t->agent_bin, sizeof t->agent_bin, "%s", o->agent_bin);
-    } else {
-        char self[PATH_MAX - 16];
-        const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-        char *slash;
-        if (n <= 0) { snprintf(err, errlen, "cannot locate adse_agent (/proc/self/exe: %s)", strerror(errno)); free(t); return NULL; }
-        self[n] = '\0';
-        slash = strrchr(self, '/');
-        if (slash) *slash = '\0';
-        snprintf(t->agent_bin, sizeof t->agent_bin, "%s/adse_agent", self);
+    if (!o->wait_agents && hs_procs_init(&t->procs, o->agent_bin, o->agent_args, err, errlen) != 0) {
+        free(t);
+        return NULL;
     }
-    t->agent_args = o->agent_args;
     t->wait_agents = o->wait_agents;
     t->timeout_s = o->timeout_s > 0.0 ? o->timeout_s : 10.0;
     t->last_tick = -1;
     /* run id: distinguishes this run's packets from any other on the same group */
-    rid = ((uint64_t)getpid() << 32) ^ (uint64_t)utime_now();
+    rid = ((uint64_t)getpid() << 32) ^ (uint64_t)hs_utime_now();
     ur = fopen("/dev/urandom", "rb");
     if (ur != NULL) {
         uint64_t x = 0;
@@ -249,8 +195,7 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
         return NULL;
     }
     if (o->log_path != NULL) {
-        t->log = lcm_eventlog_create(o->log_path, "w");
-        if (t->log == NULL) {
+        if (hs_evlog_open(&t->log, o->log_path) != 0) {
             snprintf(err, errlen, "--lcm-log '%s': cannot write (%s)", o->log_path, strerror(errno));
             lcm_destroy(t->lcm);
             free(t);
@@ -264,60 +209,6 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
 }
 
 const char *hs_lcm_world_url(const hs_lcm_world_t *t) { return t->url; }
-
-/* Children that exited: reaped, and an error for the first one (running: 0). */
-static int check_children(hs_lcm_world_t *t, char *err, size_t errlen)
-{
-    int i;
-    for (i = 0; i < t->n; ++i) {
-        int stt;
-        if (t->pid[i] <= 0) continue;
-        if (waitpid(t->pid[i], &stt, WNOHANG) == t->pid[i]) {
-            const pid_t p = t->pid[i];
-            t->pid[i] = 0;
-            t->child_status[i] = stt;
-            if (WIFEXITED(stt))
-                snprintf(err, errlen, "agent %d (pid %d) exited with status %d (its messages are above)", i, (int)p,
-                         WEXITSTATUS(stt));
-            else
-                snprintf(err, errlen, "agent %d (pid %d) was killed by signal %d", i, (int)p,
-                         WIFSIGNALED(stt) ? WTERMSIG(stt) : 0);
-            return -1;
-        }
-    }
-    return 0;
-}
-
-static int spawn(hs_lcm_world_t *t, int i, char *err, size_t errlen)
-{
-    char id[16], rid[32];
-    const char *argv[40];
-    int a = 0, k;
-    pid_t p;
-    snprintf(id, sizeof id, "%d", i);
-    snprintf(rid, sizeof rid, "%lld", (long long)t->run_id);
-    argv[a++] = t->agent_bin;
-    argv[a++] = "--id"; argv[a++] = id;
-    argv[a++] = "--lcm-url"; argv[a++] = t->url;
-    argv[a++] = "--run-id"; argv[a++] = rid;
-    argv[a++] = "--parent";
-    for (k = 0; t->agent_args && t->agent_args[k] && a < 38; ++k) argv[a++] = t->agent_args[k];
-    argv[a] = NULL;
-    if (access(t->agent_bin, X_OK) != 0) {
-        snprintf(err, errlen, "cannot run the agent program %s (%s); build it with make", t->agent_bin, strerror(errno));
-        return -1;
-    }
-    fflush(NULL);
-    p = fork();
-    if (p < 0) { snprintf(err, errlen, "fork: %s", strerror(errno)); return -1; }
-    if (p == 0) {
-        execv(t->agent_bin, (char *const *)argv);
-        fprintf(stderr, "host_sim: exec %s: %s\n", t->agent_bin, strerror(errno));
-        _exit(127);
-    }
-    t->pid[i] = p;
-    return 0;
-}
 
 static int publish_ctrl(hs_lcm_world_t *t, int8_t cmd)
 {
@@ -356,7 +247,8 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
     t->tick_us = tick_us;
     t->n_ticks = n_ticks;
     if (!t->wait_agents) {
-        for (i = 0; i < n; ++i) if (spawn(t, i, err, errlen) != 0) return -1;
+        t->procs.n = n;
+        for (i = 0; i < n; ++i) if (hs_procs_spawn(&t->procs, i, t->url, t->run_id, err, errlen) != 0) return -1;
     }
     t0 = now_s();
     for (;;) {
@@ -372,7 +264,7 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
             all &= t->ready[i];
         }
         if (all) break;
-        if (check_children(t, err, errlen) != 0) return -1;
+        if (hs_procs_check(&t->procs, err, errlen) != 0) return -1;
         if (now - t0 > t->timeout_s) {
             char miss[64];
             list_missing(t, t->ready, miss, sizeof miss);
@@ -429,7 +321,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
         for (i = 0, all = true; i < t->n; ++i) all &= t->have[i];
         if (all) break;
         now = now_s();
-        if (check_children(t, err, errlen) != 0) return -1;
+        if (hs_procs_check(&t->procs, err, errlen) != 0) return -1;
         if (now - t0 > t->timeout_s) {
             char miss[64];
             size_t len;
@@ -455,7 +347,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     }
     t->out = NULL;
     t->last_tick = tick;
-    if (t->log_failed) { snprintf(err, errlen, "writing the LCM log failed"); return -1; }
+    if (t->log.failed) { snprintf(err, errlen, "writing the LCM log failed"); return -1; }
     return 0;
 }
 
@@ -479,28 +371,6 @@ int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, con
     return publish(t, "ADSE_WORLD", t->buf, adse_world_state_encode(t->buf, 0, (int)sizeof t->buf, sp));
 }
 
-static void kill_children(hs_lcm_world_t *t, double grace_s)
-{
-    int i, sig;
-    for (sig = 0; sig < 2; ++sig) {
-        const double t0 = now_s();
-        bool any = false;
-        for (i = 0; i < t->n; ++i) if (t->pid[i] > 0) { kill(t->pid[i], sig == 0 ? SIGTERM : SIGKILL); any = true; }
-        while (any && now_s() - t0 < grace_s) {
-            any = false;
-            for (i = 0; i < t->n; ++i) {
-                if (t->pid[i] > 0) {
-                    if (waitpid(t->pid[i], &t->child_status[i], WNOHANG) == t->pid[i]) t->pid[i] = 0;
-                    else any = true;
-                }
-            }
-            if (any) nanosleep(&(struct timespec){ 0, 10000000L }, NULL);
-        }
-    }
-    for (i = 0; i < t->n; ++i) if (t->pid[i] > 0) { (void)waitpid(t->pid[i], &t->child_status[i], 0); t->pid[i] = 0; }
-}
-
-
 int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size_t errlen)
 {
     int i, rc = 0;
@@ -512,7 +382,8 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
             double next = 0.0;
             for (;;) {
                 bool all = true, gone = true;
-                for (i = 0; i < t->n; ++i) { all &= t->done[i]; gone &= t->pid[i] == 0; }
+                for (i = 0; i < t->n; ++i) all &= t->done[i];
+                gone = hs_procs_gone(&t->procs);
                 if (all && (t->wait_agents || gone)) break;
                 if (now_s() - t0 > CLOSE_S) {
                     char miss[64];
@@ -524,24 +395,21 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
                 if (now_s() >= next) { (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP); next = now_s() + HELLO_MS * 1e-3; }
                 (void)lcm_handle_timeout(t->lcm, 10);
                 for (i = 0; i < t->n; ++i) {
-                    if (t->pid[i] > 0 && waitpid(t->pid[i], &t->child_status[i], WNOHANG) == t->pid[i]) {
-                        t->pid[i] = 0;
-                        if (!(WIFEXITED(t->child_status[i]) && WEXITSTATUS(t->child_status[i]) == 0) && rc == 0) {
-                            snprintf(err, errlen, "agent %d did not exit cleanly after STOP (status %d)", i,
-                                     t->child_status[i]);
-                            rc = -1;
-                        }
+                    int stt;
+                    if (hs_procs_exited(&t->procs, i, &stt) && !(WIFEXITED(stt) && WEXITSTATUS(stt) == 0) && rc == 0) {
+                        snprintf(err, errlen, "agent %d did not exit cleanly after STOP (status %d)", i, stt);
+                        rc = -1;
                     }
                 }
             }
         } else {
             (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP);
         }
-        kill_children(t, ok ? 1.0 : 0.5);
+        hs_procs_kill(&t->procs, ok ? 1.0 : 0.5);
         if (report != NULL) {
             (void)hs_print_rejects(report, "lcm: world", t->rej);
             fprintf(report, "\nlcm: world: %llu duplicate replies, %llu inputs sent again, %llu events logged\n",
-                    t->n_dup_replies, t->n_resent, t->n_log_events);
+                    t->n_dup_replies, t->n_resent, t->log.n_events);
             for (i = 0; i < t->n && ok; ++i) {
                 char who[32];
                 snprintf(who, sizeof who, "lcm: agent %d", i);
@@ -550,50 +418,9 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
             }
         }
     }
-    if (t->log != NULL) lcm_eventlog_destroy(t->log);
+    hs_evlog_close(&t->log);
     lcm_destroy(t->lcm);
     free(t);
     return rc;
 }
 
-/* ------------------------------------------------------------------ the agent runner (world/runner.h) */
-
-static int runner_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
-{
-    return hs_lcm_world_start(self, team->n, team->digest, (double)team->sc->params.bearing_norm_tol, team->sc->tick_us,
-                              n_ticks, err, errlen);
-}
-
-static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
-{
-    return hs_lcm_world_tick(self, io->k, io->in, (const uint8_t(*)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE])io->rx, io->n_rx,
-                             io->out, io->rx_st, io->status, err, errlen);
-}
-
-static int runner_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)
-{
-    const hs_truth_t *tr = &io->truth;
-    if (hs_lcm_world_state(self, io->k, io->t_us, io->n, (const double(*)[3])tr->p_w, (const double(*)[3])tr->v_w,
-                           (const double(*)[9])tr->R_w_b, tr->psi, io->link.sent, io->link.lost,
-                           io->link.duplicated) != 0) {
-        snprintf(err, errlen, "LCM publish of ADSE_WORLD failed");
-        return -1;
-    }
-    return 0;
-}
-
-static int runner_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
-{
-    return hs_lcm_world_close(self, ok, report, err, errlen);
-}
-
-hs_runner_t hs_lcm_runner(hs_lcm_world_t *t)
-{
-    hs_runner_t r;
-    r.self = t;
-    r.start = runner_start;
-    r.step = runner_step;
-    r.end_tick = runner_end_tick;
-    r.close = runner_close;
-    return r;
-}

@@ -1,0 +1,37 @@
+/*
+ * eventlog.h - the world's LCM event log of a run (host_sim run --lcm-log):
+ * what the world publishes is written when it publishes it (so the log has
+ * it even if the loopback copy is dropped, in publication order); everything
+ * else that arrives is written when it arrives, hostile traffic included. The
+ * loopback copies of its own packets are recognised and skipped.
+ */
+#ifndef HS_EVENTLOG_H
+#define HS_EVENTLOG_H
+
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#define HS_EVLOG_OWN_RING 64    /* fingerprints of its last publications (their loopback copies are not logged twice) */
+
+typedef struct {
+    lcm_eventlog_t *log;        /* NULL: no log */
+    bool failed;                /* a write failed: nothing more is written */
+    uint64_t own[HS_EVLOG_OWN_RING];
+    unsigned n_own;
+    unsigned long long n_events;
+} hs_evlog_t;
+
+/* Open path for writing; path NULL: no log. -1 when it cannot be created. */
+int hs_evlog_open(hs_evlog_t *l, const char *path);
+/* A packet the world is about to publish on channel. */
+void hs_evlog_own(hs_evlog_t *l, const char *channel, const void *data, uint32_t len);
+/* A packet that arrived (subscribe every channel to this). */
+void hs_evlog_received(hs_evlog_t *l, const lcm_recv_buf_t *rb, const char *channel);
+void hs_evlog_close(hs_evlog_t *l);
+
+/* Wall-clock time [us since the epoch], as LCM stamps events. */
+int64_t hs_utime_now(void);
+
+#endif /* HS_EVENTLOG_H */
