@@ -171,24 +171,6 @@ void hs_replay_close(hs_replay_t *r, FILE *report)
 
 /* ------------------------------------------------------------------ agent runner and truth source (world/runner.h) */
 
-static int nop_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
-{
-    (void)self; (void)team; (void)n_ticks; (void)err; (void)errlen;
-    return 0;
-}
-
-static int nop_tick(void *self, hs_tick_t *io, char *err, size_t errlen)
-{
-    (void)self; (void)io; (void)err; (void)errlen;
-    return 0;
-}
-
-static int nop_const_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)
-{
-    (void)self; (void)io; (void)err; (void)errlen;
-    return 0;
-}
-
 static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
 {
     return hs_replay_tick(self, io->k, io->in, io->out, io->rx_st, io->status, err, errlen);
@@ -203,13 +185,7 @@ static int runner_close(void *self, bool ok, FILE *report, char *err, size_t err
 
 hs_runner_t hs_replay_runner(hs_replay_t *r)
 {
-    hs_runner_t h;
-    h.self = r;
-    h.start = nop_start;
-    h.step = runner_step;
-    h.end_tick = nop_const_tick;
-    h.close = runner_close;
-    return h;
+    return (hs_runner_t){ r, hs_runner_nop_start, runner_step, hs_runner_nop_end_tick, runner_close };
 }
 
 /* The logged truth of tick k, after the agents' step (log order: inputs, replies, then ADSE_WORLD). */
@@ -224,20 +200,8 @@ static int truth_act(void *self, hs_tick_t *io, char *err, size_t errlen)
     return 0;
 }
 
-static int truth_close(void *self, bool ok, char *err, size_t errlen)
-{
-    (void)self; (void)ok; (void)err; (void)errlen;
-    return 0; /* the runner closes the log */
-}
-
 hs_truth_src_t hs_replay_truth(hs_replay_t *r)
 {
-    hs_truth_src_t h;
-    h.self = r;
-    h.n_ticks = r->n_ticks;
-    h.sense = nop_tick;
-    h.act = truth_act;
-    h.advance = nop_const_tick;
-    h.close = truth_close;
-    return h;
+    /* its close does nothing: the runner closes the log */
+    return (hs_truth_src_t){ r, r->n_ticks, hs_truth_nop_sense, truth_act, hs_runner_nop_end_tick, hs_truth_nop_close };
 }

@@ -36,11 +36,5 @@ static int runner_close(void *self, bool ok, FILE *report, char *err, size_t err
 
 hs_runner_t hs_lcm_runner(hs_lcm_world_t *t)
 {
-    hs_runner_t r;
-    r.self = t;
-    r.start = runner_start;
-    r.step = runner_step;
-    r.end_tick = runner_end_tick;
-    r.close = runner_close;
-    return r;
+    return (hs_runner_t){ t, runner_start, runner_step, runner_end_tick, runner_close };
 }

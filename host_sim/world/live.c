@@ -137,11 +137,8 @@ void *hs_live_open(const hs_scenario_t *sc, double duration_s, const char *recor
     if (hs_recorder_open(&w->rec, record_path, record_agent, &sc->params, &cfg, err, errlen) != 0) { free(w); return NULL; }
     w->fleet = create_fleet(sc, err, errlen);
     if (w->fleet == NULL) { (void)live_close(w, false, err, errlen); return NULL; }
-    src->self = w;
-    src->n_ticks = (int64_t)llround((duration_s > 0.0 ? duration_s : sc->duration_s) * 1e6 / (double)sc->tick_us);
-    src->sense = live_sense;
-    src->act = live_act;
-    src->advance = live_advance;
-    src->close = live_close;
+    *src = (hs_truth_src_t){ w, (int64_t)llround((duration_s > 0.0 ? duration_s : sc->duration_s) * 1e6 /
+                                                 (double)sc->tick_us),
+                             live_sense, live_act, live_advance, live_close };
     return w;
 }

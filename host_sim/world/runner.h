@@ -86,4 +86,11 @@ typedef struct {
     int (*close)(void *self, bool ok, char *err, size_t errlen);
 } hs_truth_src_t;
 
+/* Hooks that do nothing and return 0 (runner.c); advance can be hs_runner_nop_end_tick. */
+int hs_runner_nop_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen);
+int hs_runner_nop_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen);
+int hs_runner_nop_close(void *self, bool ok, FILE *report, char *err, size_t errlen);
+int hs_truth_nop_sense(void *self, hs_tick_t *io, char *err, size_t errlen);
+int hs_truth_nop_close(void *self, bool ok, char *err, size_t errlen);
+
 #endif /* HS_RUNNER_H */

@@ -31,33 +31,8 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
     return 0;
 }
 
-static int inproc_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)
-{
-    (void)self;
-    (void)io;
-    (void)err;
-    (void)errlen;
-    return 0;
-}
-
-static int inproc_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
-{
-    (void)self;
-    (void)ok;
-    (void)report;
-    (void)err;
-    (void)errlen;
-    return 0;
-}
-
 hs_runner_t hs_inproc_runner(hs_inproc_t *r)
 {
-    hs_runner_t h;
     memset(r, 0, sizeof *r);
-    h.self = r;
-    h.start = inproc_start;
-    h.step = inproc_step;
-    h.end_tick = inproc_end_tick;
-    h.close = inproc_close;
-    return h;
+    return (hs_runner_t){ r, inproc_start, inproc_step, hs_runner_nop_end_tick, hs_runner_nop_close };
 }
