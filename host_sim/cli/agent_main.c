@@ -62,7 +62,7 @@ static int parse(agent_args_t *a, int argc, char **argv)
     memset(&t, 0, sizeof t);
     t.prog = t.who = "adse_agent";
     t.unknown = "unknown option '%s' (see --help)";
-    t.incomplete = "unknown or incomplete option '%s' (see --help)";
+    t.unknown_last = t.incomplete = "unknown or incomplete option '%s' (see --help)";
     t.usage = USAGE;
     t.footer = "channels: host_sim/README.md, 'LCM channels'. exit: 0 ok, 1 run failed, 2 bad usage or input.\n";
     t.opt = o;

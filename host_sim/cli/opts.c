@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define HELP_COL 20 /* width of the option column in --help */
+#define HELP_COL 23 /* width of the option column in --help */
 
 static int parse_uint(const char *s, unsigned long long max, unsigned long long *out)
 {
@@ -80,7 +80,7 @@ int hs_opts_parse(const hs_opts_t *t, int argc, char **argv, int *n_pos)
         const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
         const hs_opt_t *o = a[0] == '-' ? find(t, a) : NULL;
         if (o == NULL && a[0] != '-' && t->pos != NULL && np < t->max_pos) { t->pos[np++] = a; continue; }
-        if (o == NULL) return complain(t, v != NULL ? t->unknown : t->incomplete, a);
+        if (o == NULL) return complain(t, v == NULL && t->unknown_last != NULL ? t->unknown_last : t->unknown, a);
         if (o->kind == HS_OPT_HELP) { hs_opts_help(t, stdout); return HS_OPTS_HELP; }
         if (o->seen != NULL) *o->seen = true;
         if (o->kind == HS_OPT_FLAG) { *(bool *)o->dst = true; continue; }

@@ -39,8 +39,9 @@ typedef struct {
 typedef struct {
     const char *prog;                /* value errors: "PROG: --name 'value': expected ..." */
     const char *who;                 /* unknown options: "WHO: " + unknown */
-    const char *unknown;             /* an unknown option followed by an argument, one %s for it */
-    const char *incomplete;          /* one at the end, or a known one without its argument, one %s */
+    const char *unknown;             /* an unknown option, one %s for it */
+    const char *unknown_last;        /* an unknown option as the last argument, NULL: as unknown */
+    const char *incomplete;          /* a known option without its argument, one %s */
     const char *usage;               /* --help: before the options */
     const char *footer;              /* --help: after them, NULL: nothing */
     const hs_opt_t *opt;

@@ -25,6 +25,8 @@ int main(int argc, char **argv)
     hs_opt_t o[8] = {
         { "--log", HS_OPT_STRING, &a.replay_log, NULL, "FILE",
           "the LCM log of a run (host_sim run --transport lcm --lcm-log FILE)", NULL, 0, 0, NULL },
+    };
+    const hs_opt_t help[2] = {
         { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL },
         { "-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL },
     };
@@ -40,7 +42,9 @@ int main(int argc, char **argv)
               "--lcm-log FILE) and writes DIR/timeseries.csv and DIR/summary.json, as the live run did.\n";
     t.footer = "exit codes: 0 ok, 1 replay failed, 2 bad usage or input.\n";
     t.opt = o;
-    t.n_opt = 3 + hs_run_rows(&a, run_rows, o + 3, 5);
+    t.n_opt = 1 + hs_run_rows(&a, run_rows, o + 1, 5);
+    o[t.n_opt++] = help[0];
+    o[t.n_opt++] = help[1];
     rc = hs_opts_parse(&t, argc - 1, argv + 1, NULL);
     if (rc != HS_OPTS_OK) return rc == HS_OPTS_HELP ? 0 : HS_EXIT_USAGE;
     if (a.replay_log == NULL) {

@@ -5,9 +5,8 @@
 
 #include <math.h>
 #include <string.h>
+#include "dvec.h"
 #include "rng.h"
-
-static adse_vec3_t to_v3(const double *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
 
 void hs_beta_des(const hs_scenario_t *sc, int e, double beta[3])
 {

@@ -1,6 +1,6 @@
 /*
- * test_node.c - the agent side of the LCM transport (host_sim/node.c) and the
- * C <-> LCM conversion (host_sim/lcm_conv.c), packet by packet: every
+ * test_node.c - the agent side of the LCM transport (host_sim/lcm/node.c) and the
+ * C <-> LCM conversion (host_sim/lcm/lcm_conv.c), packet by packet: every
  * rejected packet leaves the agent byte-for-byte unchanged and is counted
  * under its reason; outputs go through LCM bit for bit.
  */
