@@ -168,3 +168,40 @@ void hs_replay_close(hs_replay_t *r, FILE *report)
     lcm_eventlog_destroy(r->log);
     free(r);
 }
+
+/* ------------------------------------------------------------------ agent runner and truth source (world/runner.h) */
+
+static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
+{
+    return hs_replay_tick(self, io->k, io->in, io->out, io->rx_st, io->status, err, errlen);
+}
+
+static int runner_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
+{
+    (void)ok; (void)err; (void)errlen;
+    hs_replay_close(self, report);
+    return 0;
+}
+
+hs_runner_t hs_replay_runner(hs_replay_t *r)
+{
+    return (hs_runner_t){ r, hs_runner_nop_start, runner_step, hs_runner_nop_end_tick, runner_close };
+}
+
+/* The logged truth of tick k, after the agents' step (log order: inputs, replies, then ADSE_WORLD). */
+static int truth_act(void *self, hs_tick_t *io, char *err, size_t errlen)
+{
+    unsigned long long c[3];
+    hs_truth_t *tr = &io->truth;
+    if (hs_replay_state(self, io->k, tr->p_w, tr->v_w, tr->R_w_b, tr->psi, c, err, errlen) != 0) return -1;
+    io->link.sent = c[0];
+    io->link.lost = c[1];
+    io->link.duplicated = c[2];
+    return 0;
+}
+
+hs_truth_src_t hs_replay_truth(hs_replay_t *r)
+{
+    /* its close does nothing: the runner closes the log */
+    return (hs_truth_src_t){ r, r->n_ticks, hs_truth_nop_sense, truth_act, hs_runner_nop_end_tick, hs_truth_nop_close };
+}
