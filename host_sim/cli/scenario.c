@@ -291,10 +291,7 @@ static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     sc->params.n_agents = (uint8_t)sc->n_agents;
     sc->params.tick_us = sc->tick_us;
     if (sc->params.max_dt_us < sc->tick_us) sc->params.max_dt_us = sc->tick_us;
-    if (adse_params_check(&sc->params) != ADSE_OK) {
-        return hs_json_fail(c, "params", "the combination is rejected by adse_params_check (e.g. consensus gains unstable "
-                    "for tick_us = %lld, or chi_min >= chi_max)", (long long)sc->tick_us);
-    }
+    if (hs_scenario_check_params(c, sc)) return -1;
     /* A team that cannot be localized is a scenario error, not a result; so is
      * a desired formation that does not define a shape. */
     if (check_ibr(c, sc, false, "edges", "the initial framework")) return -1;

@@ -35,8 +35,13 @@ int hs_json_get_int(hs_json_ctx_t *c, json_t *obj, const char *key, const char *
 int hs_json_get_vec3(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, double out[3]);
 int hs_json_get_bool(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, bool *out);
 
-/* root's "params" object (when present) over sc->params (scenario_params.c). */
+/* root's "params" object (when present) over sc->params (scenario_params.c): keys,
+ * types, ranges from lib's parameter table. */
 int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
+/* adse_params_check over the finished sc->params; the message names the row to blame. */
+int hs_scenario_check_params(hs_json_ctx_t *c, const hs_scenario_t *sc);
+/* Rows a scenario sets through its own fields (n_agents, motion, tick_us), not in "params". */
+bool hs_param_is_scenario_level(adse_param_id_t id);
 
 /* Parse a loaded document (root may be NULL: je then says why) into sc and release it (scenario.c). */
 int hs_scenario_parse_doc(hs_scenario_t *sc, json_t *root, const json_error_t *je, const char *source, char *err,

@@ -1,58 +1,92 @@
 /*
- * scenario_params.c - the "params" object of a scenario: the agent
- * parameters (adse_params_t) a scenario may override (see scenario_json.h).
+ * scenario_params.c - the "params" object of a scenario: overrides of the
+ * agent parameters, one key per row of lib's parameter table (adse/params.h).
+ * Keys, types, ranges and units all come from the table: a new parameter
+ * needs no edit here.
  */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
 #include "scenario_json.h"
 
-int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
+/* Rows a scenario sets through its own fields (agents, motion, tick_us), not in "params". */
+bool hs_param_is_scenario_level(adse_param_id_t id)
 {
-    static const char *const keys[] = { "k_L", "k_d", "alpha", "h", "p", "k_nu", "nu_star", "k_lambda",
-                                        "consensus_gamma", "consensus_gamma_outer", "consensus_k_p", "consensus_k_i",
-                                        "predict_bearings",
-                                        "random_turn", "lambda_floor", "chi_min", "chi_max", "k_F", "u_F_max", "k_w", "gamma",
-                                        "k_lambda_w", "w_lambda_max", "w_lambda0", "E_lo", "E_hi", NULL };
-    json_t *o = json_object_get(root, "params");
-    adse_params_t *p = &sc->params;
-    double d;
-    if (o == NULL) return 0;
-    if (!json_is_object(o)) return hs_json_fail(c, "params", "is %s, expected an object", hs_json_type_name(o));
-    if (hs_json_check_keys(c, o, "params", keys)) return -1;
-#define NUM(key, lo, hi, dst) \
-    do { d = (double)(dst); if (hs_json_get_num(c, o, key, "params." key, lo, hi, &d, false)) return -1; dst = (adse_real_t)d; } while (0)
-    NUM("k_L", 0.0, 1e4, p->loc.k_L);
-    NUM("k_d", 0.0, 1e3, p->loc.k_d);
-    NUM("alpha", 1e-6, 1e4, p->sfm.alpha);
-    NUM("h", 1e-6, 1e4, p->sfm.h);
-    NUM("p", -50.0, -0.1, p->p);
-    NUM("k_nu", 0.0, 1e3, p->active.k_nu);
-    NUM("nu_star", 1e-4, 100.0, p->active.nu_star);
-    NUM("k_lambda", 0.0, 1e3, p->active.k_lambda);
-    NUM("consensus_gamma", 1e-3, 1e3, p->cons.gamma);
-    NUM("consensus_gamma_outer", 1e-3, 1e3, p->cons_outer.gamma);
-    NUM("consensus_k_p", 0.0, 1e3, p->cons.k_p);
-    NUM("consensus_k_i", 0.0, 1e3, p->cons.k_i);
-    /* k_p and k_i are shared by both consensus gain sets */
-    p->cons_outer.k_p = p->cons.k_p;
-    p->cons_outer.k_i = p->cons.k_i;
-    NUM("random_turn", 0.0, 100.0, p->random_turn);
-    NUM("lambda_floor", 1e-12, 1.0, p->lambda_floor);
-    NUM("chi_min", 1e-6, 100.0, p->sfm.chi_min);
-    NUM("chi_max", 1e-6, 1e3, p->sfm.chi_max);
-    NUM("k_F", 1e-6, 1e3, p->k_F);
-    NUM("u_F_max", 1e-3, 100.0, p->u_F_max);
-    NUM("k_w", 1e-6, 1e3, p->nullspace.k_w);
-    NUM("gamma", 1e-9, 1e3, p->nullspace.gamma);
-    NUM("k_lambda_w", 1e-9, 1e3, p->nullspace.k_lambda);
-    NUM("w_lambda_max", 1e-6, 100.0, p->nullspace.w_max);
-    NUM("w_lambda0", -100.0, 100.0, p->nullspace.w0);
-    NUM("E_lo", 0.0, 1e3, p->E_lo);
-    NUM("E_hi", 1e-12, 1e3, p->E_hi);
-#undef NUM
-    if (!(p->E_hi > p->E_lo)) {
-        return hs_json_fail(c, "params.E_hi", "value %g is not above E_lo = %g (k_E of (16) maps [E_lo, E_hi] to [0, 1])",
-                    (double)p->E_hi, (double)p->E_lo);
+    return id == ADSE_PARAM_top_n_agents || id == ADSE_PARAM_top_motion || id == ADSE_PARAM_top_tick_us;
+}
+
+static int unknown_key(hs_json_ctx_t *c, const char *key)
+{
+    char keys[2048], field[160];
+    size_t len = 0;
+    int i;
+    keys[0] = '\0';
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_id_t id = (adse_param_id_t)i;
+        int n;
+        if (hs_param_is_scenario_level(id)) continue;
+        n = snprintf(keys + len, sizeof keys - len, "%s%s", len ? ", " : "", adse_param_desc(id)->key);
+        if (n < 0 || (size_t)n >= sizeof keys - len) break;
+        len += (size_t)n;
     }
-    if (hs_json_get_bool(c, o, "predict_bearings", "params.predict_bearings", &p->predict_bearings)) return -1;
+    snprintf(field, sizeof field, "params.%s", key);
+    return hs_json_fail(c, field, "is not a parameter; expected one of: %s (`host_sim params` lists them with units)",
+                        keys);
+}
+
+/* One value v of row id into *p, checked against the row's type and range. */
+static int set_row(hs_json_ctx_t *c, adse_params_t *p, adse_param_id_t id, json_t *v)
+{
+    const adse_param_info_t *r = adse_param_info(id);
+    const adse_param_desc_t *d = adse_param_desc(id);
+    char field[160];
+    double x;
+    snprintf(field, sizeof field, "params.%s", d->key);
+    if (r->type == ADSE_PT_BOOL) {
+        if (!json_is_boolean(v)) return hs_json_fail(c, field, "is %s, expected true or false", hs_json_type_name(v));
+        adse_param_set(p, id, json_is_true(v) ? 1.0 : 0.0);
+        return 0;
+    }
+    if (!json_is_number(v)) return hs_json_fail(c, field, "is %s, expected a number", hs_json_type_name(v));
+    x = json_number_value(v);
+    if (!isfinite(x) || x < (double)r->min || x > (double)r->max) {
+        return hs_json_fail(c, field, "value %g is outside [%g, %g] %s (%s)", x, (double)r->min, (double)r->max,
+                            d->unit, d->doc);
+    }
+    if (r->type != ADSE_PT_REAL && x != floor(x)) {
+        return hs_json_fail(c, field, "value %g is not an integer (%s)", x, d->doc);
+    }
+    adse_param_set(p, id, x);
     return 0;
 }
 
+int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
+{
+    json_t *o = json_object_get(root, "params");
+    const char *key;
+    json_t *v;
+    if (o == NULL) return 0;
+    if (!json_is_object(o)) return hs_json_fail(c, "params", "is %s, expected an object", hs_json_type_name(o));
+    json_object_foreach(o, key, v) {
+        const adse_param_id_t id = adse_param_find(key);
+        if (id == ADSE_PARAM_COUNT) return unknown_key(c, key);
+        if (hs_param_is_scenario_level(id)) {
+            char field[160];
+            snprintf(field, sizeof field, "params.%s", key);
+            return hs_json_fail(c, field, "is set by the scenario itself (its agents, motion and tick_us), not in params");
+        }
+        if (set_row(c, &sc->params, id, v)) return -1;
+    }
+    return 0;
+}
+
+int hs_scenario_check_params(hs_json_ctx_t *c, const hs_scenario_t *sc)
+{
+    adse_param_id_t bad;
+    char field[160];
+    if (adse_params_check_field(&sc->params, &bad) == ADSE_OK) return 0;
+    snprintf(field, sizeof field, "params.%s", adse_param_desc(bad)->key);
+    return hs_json_fail(c, field, "value %g is rejected: %s (tick_us = %lld)", adse_param_get(&sc->params, bad),
+                        adse_params_relation(bad), (long long)sc->tick_us);
+}

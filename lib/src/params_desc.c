@@ -18,6 +18,24 @@ const adse_param_desc_t *adse_param_desc(adse_param_id_t id)
     return &DESC[id];
 }
 
+const char *adse_params_relation(adse_param_id_t id)
+{
+    switch (id) {
+    case ADSE_PARAM_top_max_dt_us: return "max_dt_us must be at least tick_us";
+    case ADSE_PARAM_top_lambda_floor: return "lambda_floor^p times the most edges must stay finite";
+    case ADSE_PARAM_top_energy_window_us: return "energy_window_us must be a multiple of 50 us (the blocks of (10))";
+    case ADSE_PARAM_top_E_hi: return "E_hi must be above E_lo (k_E of (16) maps [E_lo, E_hi] to [0, 1])";
+    case ADSE_PARAM_sfm_chi_max: return "chi_max must be above chi_min";
+    case ADSE_PARAM_nullspace_w0: return "|w_lambda0| must not exceed w_lambda_max";
+    case ADSE_PARAM_cons_k_i:
+    case ADSE_PARAM_cons_outer_k_i:
+        return "the consensus gains must keep explicit Euler stable at tick_us for degree <= ADSE_MAX_NEIGHBORS "
+               "(adse/consensus.h)";
+    case ADSE_PARAM_nullspace_k_w: return "k_w * max_dt_us must stay below 2 (explicit Euler of (15))";
+    default: return "it must be inside the range of its row (adse/params.h)";
+    }
+}
+
 adse_param_id_t adse_param_find(const char *key)
 {
     adse_param_id_t id;

@@ -74,6 +74,18 @@ expect 2 "--out '$T/file/sub': cannot create or write" run --scenario paper-1 --
 "$HS" list > "$T/list" && grep -q paper-1 "$T/list" && grep -q paper-2 "$T/list" && { pass=$((pass + 1)); echo "ok   list"; } || { fail=$((fail + 1)); echo "FAIL list"; }
 "$HS" --help > "$T/help" && grep -q -- "--scenario" "$T/help" && { pass=$((pass + 1)); echo "ok   --help"; } || { fail=$((fail + 1)); echo "FAIL --help"; }
 
+/usr/bin/python3 -c "
+import json; d=json.load(open('$T/good.json')); d.setdefault('params',{})['kL']=1; json.dump(d,open('$T/bad_param.json','w'))
+d=json.load(open('$T/good.json')); d.setdefault('params',{}).update(E_lo=1e-4, E_hi=1e-4); json.dump(d,open('$T/bad_cross.json','w'))"
+# the parameter table in host_sim/README.md is exactly what `host_sim params --markdown` prints
+readme=$(dirname "$0")/../../host_sim/README.md
+sed -n '/<!-- params-table/,/<!-- \/params-table/p' "$readme" | sed '1d;$d' > "$T/readme_params"
+"$HS" params --markdown > "$T/params_md"
+if [ -s "$T/params_md" ] && cmp -s "$T/readme_params" "$T/params_md"; then pass=$((pass + 1)); echo "ok   README parameter table"; else
+    fail=$((fail + 1)); echo "FAIL README parameter table differs from host_sim params --markdown:"; diff "$T/readme_params" "$T/params_md" | head -5; fi
+expect 2 "field 'params.kL': is not a parameter; expected one of: max_dt_us," run --scenario-file "$T/bad_param.json" --out "$T/o2"
+expect 2 "field 'params.E_hi': value 0.0001 is rejected: E_hi must be above E_lo" run --scenario-file "$T/bad_cross.json" --out "$T/o2"
+
 # a good short run writes exactly the two files
 "$HS" run --scenario paper-1 --duration 0.2 --out "$T/o3" > /dev/null 2>&1
 if [ "$(ls "$T/o3" | tr '\n' ' ')" = "summary.json timeseries.csv " ]; then pass=$((pass + 1)); echo "ok   outputs"; else fail=$((fail + 1)); echo "FAIL outputs: $(ls -a "$T/o3")"; fi

@@ -174,6 +174,9 @@ adse_status_t adse_params_check(const adse_params_t *prm);
 /* Row id in [0, ADSE_PARAM_COUNT) -> its info / its strings. */
 const adse_param_info_t *adse_param_info(adse_param_id_t id);
 const adse_param_desc_t *adse_param_desc(adse_param_id_t id);
+/* What row id must satisfy, in words: its range, and for the rows that
+ * adse_params_check_field blames for a cross-field condition, that condition. */
+const char *adse_params_relation(adse_param_id_t id);
 /* The row whose key is key, or ADSE_PARAM_COUNT. */
 adse_param_id_t adse_param_find(const char *key);
 
