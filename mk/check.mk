@@ -1,10 +1,17 @@
 # Structure gates of `make check` (besides check-lib in the Makefile and check-lcm-types in lcm.mk):
 #   check-format    every project C file as .clang-format says (scripts/check-format.sh)
-CHECK_EXTRA += check-format
+#   check-includes  the layer arrows: lib -> nothing, host_sim <-/-> firmware, codec -> lib only
+#                   (scripts/check-includes.sh, after its --self-test on planted violations)
+CHECK_EXTRA += check-format check-includes
 
 check-format: $(DEPS_STAMP)
 	@sh scripts/check-format.sh
 .PHONY: check-format
+
+check-includes:
+	@sh scripts/check-includes.sh --self-test
+	@sh scripts/check-includes.sh
+.PHONY: check-includes
 
 # ---------------------------------------------------------------- clang-tidy beyond lib/
 #   check-tidy      host_sim/, firmware/ (host-built parts and, as the M4F build, the boards),
