@@ -2,7 +2,9 @@
 #   check-format    every project C file as .clang-format says (scripts/check-format.sh)
 #   check-includes  the layer arrows: lib -> nothing, host_sim <-/-> firmware, codec -> lib only
 #                   (scripts/check-includes.sh, after its --self-test on planted violations)
-CHECK_EXTRA += check-format check-includes
+#   check-size      no function over 80 lines, no file over 450 in lib/ host_sim/ codec/
+#                   (scripts/check-size.py; --list prints every function's length)
+CHECK_EXTRA += check-format check-includes check-size
 
 check-format: $(DEPS_STAMP)
 	@sh scripts/check-format.sh
@@ -12,6 +14,11 @@ check-includes:
 	@sh scripts/check-includes.sh --self-test
 	@sh scripts/check-includes.sh
 .PHONY: check-includes
+
+check-size:
+	@$(PYTHON) scripts/check-size.py --self-test
+	@$(PYTHON) scripts/check-size.py
+.PHONY: check-size
 
 # ---------------------------------------------------------------- clang-tidy beyond lib/
 #   check-tidy      host_sim/, firmware/ (host-built parts and, as the M4F build, the boards),
