@@ -15,11 +15,13 @@ run: $(DEPS_STAMP) $(HOST_SIM)
 	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, plots: $(OUT)/fig3.png $(OUT)/fig4.png, table: $(OUT)/comparison.md"
 .PHONY: run
 
-# Scenario tests: the CLI contract, then the paper-level outcomes.
+# Scenario tests: the CLI contract, then the paper-level outcomes, then the golden CSVs
+# (tests/golden/README.md).
 test-scenario: $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd scenario-cli -- sh tests/scenario/test_cli.sh $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd scenario-paper -- sh tests/scenario/test_paper.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-formation -- sh tests/scenario/test_formation.sh $(HOST_SIM) $(PYTHON)
+	@sh scripts/run-tests.sh cmd scenario-golden -- $(PYTHON) tools/golden.py --check $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd install -- sh tests/scenario/test_install.sh
 .PHONY: test-scenario
 TEST_EXTRA += test-scenario
