@@ -90,11 +90,20 @@ UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 TEST_LIBS := -lcmocka -lm
 
+# tests/support/: adse_test.h (header only) and the kinematic team harness team.c, linked into every unit test
+TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
+TEST_SUPPORT_HDR := $(sort $(wildcard tests/support/*.h))
+
 # $(call unit_rules,variant,cflags)
 define unit_rules
-$(B)/$(1)/tests/%: tests/unit/%.c $(B)/$(1)/libadse.a tests/support/adse_test.h $(LIB_HDR)
+$(B)/$(1)/support/%.o: tests/support/%.c $(TEST_SUPPORT_HDR) $(LIB_HDR)
 	@mkdir -p $$(@D)
-	$$(CC) $(2) -Itests/support $$< $(B)/$(1)/libadse.a $(TEST_LIBS) -o $$@
+	$$(CC) $(2) -Itests/support -c $$< -o $$@
+$(B)/$(1)/tests/%: tests/unit/%.c $(patsubst tests/support/%.c,$(B)/$(1)/support/%.o,$(TEST_SUPPORT_SRC)) \
+        $(B)/$(1)/libadse.a $(TEST_SUPPORT_HDR) $(LIB_HDR)
+	@mkdir -p $$(@D)
+	$$(CC) $(2) -Itests/support $$< $(patsubst tests/support/%.c,$(B)/$(1)/support/%.o,$(TEST_SUPPORT_SRC)) \
+	    $(B)/$(1)/libadse.a $(TEST_LIBS) -o $$@
 UNIT_BINS_$(1) := $(addprefix $(B)/$(1)/tests/,$(UNIT_NAMES))
 endef
 $(eval $(call unit_rules,test-float,$(HOST_CFLAGS) $(TEST_DEFS)))

@@ -7,12 +7,9 @@
  * metric scale of the localization, active vs random excitation, and
  * bit-identical reruns.
  *
- * The team harness below integrates model (1) exactly in double, feeds each
- * agent the true yaw-frame bearings at 50 Hz (every 10th 2 ms tick) and its
- * own exact velocity, and delivers every message one tick after it was sent.
- * The velocity applied over [t_k, t_k+1] is the command returned at tick
- * k-1 (one tick of actuation delay), so the u_b an agent is given at tick k
- * is exactly its velocity over the following tick.
+ * The team runs on the kinematic team harness (tests/support/team.h): model
+ * (1) integrated exactly in double, true yaw-frame bearings at 50 Hz, own
+ * exact velocity, every message delivered one tick after it was sent.
  */
 #include "adse_test.h"
 
@@ -21,203 +18,11 @@
 #include "adse/agent.h"
 #include "adse/rigidity.h"
 #include "adse/status.h"
+#include "team.h"
 
 #define N_AG 6
-#define TICK_US INT64_C(2000)
-#define FRAME_EVERY 10
-#define T0_US INT64_C(1000000)
-
-/* ================================================================ team harness */
-
-typedef struct { int i, j; } edge_t;
-
-typedef struct {
-    adse_params_t prm;
-    int n;
-    uint8_t flags[N_AG][N_AG];          /* ADSE_NBR_* of j as seen by i */
-    adse_agent_t ag[N_AG];
-    adse_agent_output_t out[N_AG];      /* last outputs: the messages delivered next tick */
-    adse_agent_output_t nout[N_AG];     /* scratch */
-    adse_agent_input_t in;              /* scratch */
-    bool have_out;
-    bool fixed_vel;                     /* velocities are the test's, not the commands */
-    double p[N_AG][3], psi[N_AG];       /* truth */
-    double u[N_AG][3], w[N_AG];         /* velocity over the next tick (own yaw frame) */
-    long k;
-    int64_t t_us;
-    /* statistics */
-    double lbar_sum;                    /* sum over ticks of the true lambda-bar */
-    long lbar_n;
-    double speed_dev_max;               /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
-} fleet_t;
-
-/* Exact flow of model (1) with constant (u, w) over tau (midpoint form). */
-static void flow(double p[3], double *psi, const double u[3], double w, double tau)
-{
-    const double half = 0.5 * w * tau;
-    const double kk = half == 0.0 ? tau : 2.0 * sin(half) / w;
-    const double a = *psi + half, c = cos(a), s = sin(a);
-    p[0] += kk * (c * u[0] - s * u[1]);
-    p[1] += kk * (s * u[0] + c * u[1]);
-    p[2] += tau * u[2];
-    *psi += w * tau;
-}
-
-static double dist3(const double a[3], const double b[3])
-{
-    const double d0 = b[0] - a[0], d1 = b[1] - a[1], d2 = b[2] - a[2];
-    return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
-}
-
-/* (2): true beta_ij in i's yaw frame, double. */
-static void true_bearing(const fleet_t *f, int i, int j, double b[3])
-{
-    const double d = dist3(f->p[i], f->p[j]);
-    const double x = (f->p[j][0] - f->p[i][0]) / d, y = (f->p[j][1] - f->p[i][1]) / d;
-    const double c = cos(f->psi[i]), s = sin(f->psi[i]);
-    b[0] = c * x + s * y;
-    b[1] = -s * x + c * y;
-    b[2] = (f->p[j][2] - f->p[i][2]) / d;
-}
-
-static adse_vec3_t v3d(const double a[3]) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
-
-/* True lambda-bar (11) over the reciprocal edges, from true relative velocities and bearings. */
-static double true_lambda_bar(const fleet_t *f)
-{
-    double sum = 0.0;
-    int i, j;
-    for (i = 0; i < f->n; ++i) {
-        for (j = i + 1; j < f->n; ++j) {
-            double vi[3], vj[3], rel[3], b[3], d, dot, lam = 0.0;
-            int a;
-            if (f->flags[i][j] != (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) continue;
-            vi[0] = cos(f->psi[i]) * f->u[i][0] - sin(f->psi[i]) * f->u[i][1];
-            vi[1] = sin(f->psi[i]) * f->u[i][0] + cos(f->psi[i]) * f->u[i][1];
-            vi[2] = f->u[i][2];
-            vj[0] = cos(f->psi[j]) * f->u[j][0] - sin(f->psi[j]) * f->u[j][1];
-            vj[1] = sin(f->psi[j]) * f->u[j][0] + cos(f->psi[j]) * f->u[j][1];
-            vj[2] = f->u[j][2];
-            d = dist3(f->p[i], f->p[j]);
-            dot = 0.0;
-            for (a = 0; a < 3; ++a) {
-                rel[a] = vj[a] - vi[a];
-                b[a] = (f->p[j][a] - f->p[i][a]) / d;
-                dot += b[a] * rel[a];
-            }
-            for (a = 0; a < 3; ++a) lam += (rel[a] - dot * b[a]) * (rel[a] - dot * b[a]);
-            sum += pow(fmax(lam, 1e-12), (double)f->prm.p);
-        }
-    }
-    return pow(sum, 1.0 / (double)f->prm.p);
-}
-
-/*
- * Team of n agents: truth (p[3n], psi[n]), directed sensing edges, initial
- * estimates (p_hat0[3n], psi_hat0[n]). Every agent's neighbour list is ascending.
- */
-static void fleet_setup(fleet_t *f, const adse_params_t *prm, int n, const double *p, const double *psi,
-                        const edge_t *edges, int n_edges, const double *p_hat0, const double *psi_hat0)
-{
-    int i, j, e;
-    memset(f, 0, sizeof *f);
-    f->prm = *prm;
-    f->prm.n_agents = (uint8_t)n;
-    f->n = n;
-    for (e = 0; e < n_edges; ++e) {
-        f->flags[edges[e].i][edges[e].j] |= ADSE_NBR_SENSES;
-        f->flags[edges[e].j][edges[e].i] |= ADSE_NBR_SENSED;
-    }
-    for (i = 0; i < n; ++i) {
-        adse_agent_config_t cfg;
-        memset(&cfg, 0, sizeof cfg);
-        cfg.id = (uint8_t)i;
-        for (j = 0; j < n; ++j) {
-            if (f->flags[i][j] == 0u) continue;
-            cfg.nbr[cfg.n_nbrs].id = (uint8_t)j;
-            cfg.nbr[cfg.n_nbrs].flags = f->flags[i][j];
-            cfg.n_nbrs++;
-        }
-        cfg.pose0.p = v3d(&p_hat0[3 * i]);
-        cfg.pose0.psi = (adse_real_t)psi_hat0[i];
-        cfg.seed = 0x5EED0000u + (uint64_t)i;
-        assert_int_equal(adse_agent_init(&f->ag[i], &f->prm, &cfg), ADSE_OK);
-        memcpy(f->p[i], &p[3 * i], sizeof f->p[i]);
-        f->psi[i] = psi[i];
-        f->u[i][0] = (double)f->ag[i].u_cmd_b.x;
-        f->u[i][1] = (double)f->ag[i].u_cmd_b.y;
-        f->u[i][2] = (double)f->ag[i].u_cmd_b.z;
-        f->w[i] = 0.0;
-    }
-    f->t_us = T0_US;
-}
-
-/* Agent i's input for the current tick. */
-static void fleet_input(const fleet_t *f, int i, adse_agent_input_t *in)
-{
-    int j;
-    memset(in, 0, sizeof *in);
-    in->t_us = f->t_us;
-    in->u_b = v3d(f->u[i]);
-    in->w = (adse_real_t)f->w[i];
-    if (f->k % FRAME_EVERY == 0) {
-        in->has_frame = true;
-        in->frame_t_us = f->t_us;
-        for (j = 0; j < f->n; ++j) {
-            double b[3];
-            if ((f->flags[i][j] & ADSE_NBR_SENSES) == 0u) continue;
-            true_bearing(f, i, j, b);
-            in->bearing[in->n_bearings].id = (uint8_t)j;
-            in->bearing[in->n_bearings].beta = v3d(b);
-            in->n_bearings++;
-        }
-    }
-    if (f->have_out) {
-        for (j = 0; j < f->n; ++j) {
-            if (f->flags[i][j] != 0u) in->msg[in->n_msgs++] = f->out[j].msg;
-        }
-    }
-}
-
-/* One tick of the whole team; every step must complete (status >= 0). */
-static void fleet_tick(fleet_t *f)
-{
-    const double speed = sqrt(2.0 * (double)f->prm.active.nu_star);
-    const double dt = (double)TICK_US * 1e-6;
-    int i;
-    for (i = 0; i < f->n; ++i) {
-        adse_status_t st;
-        fleet_input(f, i, &f->in);
-        st = adse_agent_step(&f->ag[i], &f->prm, &f->in, &f->nout[i]);
-        if (st < 0) fail_msg("tick %ld agent %d: %s", f->k, i, adse_status_str(st));
-        if (f->prm.motion != ADSE_MOTION_HOLD) {
-            const double dev = fabs((double)adse_v3_norm(f->nout[i].u_cmd_b) / speed - 1.0);
-            if (dev > f->speed_dev_max) f->speed_dev_max = dev;
-        }
-    }
-    f->lbar_sum += true_lambda_bar(f);
-    f->lbar_n++;
-    for (i = 0; i < f->n; ++i) flow(f->p[i], &f->psi[i], f->u[i], f->w[i], dt);
-    memcpy(f->out, f->nout, sizeof f->out);
-    f->have_out = true;
-    if (!f->fixed_vel) {
-        for (i = 0; i < f->n; ++i) {
-            f->u[i][0] = (double)f->out[i].u_cmd_b.x;
-            f->u[i][1] = (double)f->out[i].u_cmd_b.y;
-            f->u[i][2] = (double)f->out[i].u_cmd_b.z;
-            f->w[i] = (double)f->out[i].w_cmd;
-        }
-    }
-    f->k++;
-    f->t_us += TICK_US;
-}
-
-static fleet_t *fleet_new(void)
-{
-    fleet_t *f = (fleet_t *)calloc(1, sizeof *f);
-    assert_non_null(f);
-    return f;
-}
+#define TICK_US ADSE_TEAM_TICK_US
+#define FRAME_EVERY ADSE_TEAM_FRAME_EVERY
 
 /* ---------------------------------------------------------------- the six-agent team */
 
@@ -231,7 +36,7 @@ static const double P_TRUE[N_AG][3] = {
     { 0.0, 0.0, 1.0 }, { 2.0, 0.4, 1.3 }, { 1.4, 2.2, 0.7 }, { -0.9, 1.8, 1.6 }, { -1.6, -0.6, 0.9 }, { 0.6, -2.0, 1.5 },
 };
 static const double PSI_TRUE_DEG[N_AG] = { 0.0, 35.0, -60.0, 100.0, 170.0, -130.0 };
-static const edge_t EDGES[] = {
+static const adse_team_edge_t EDGES[] = {
     { 0, 1 }, { 1, 0 }, { 1, 2 }, { 2, 1 }, { 2, 3 }, { 3, 2 }, { 3, 4 }, { 4, 3 }, { 4, 5 }, { 5, 4 },
     { 5, 0 }, { 0, 5 }, { 0, 2 }, { 3, 0 }, { 1, 5 }, { 2, 4 }, { 5, 3 },
 };
@@ -243,7 +48,7 @@ static const edge_t EDGES[] = {
  * coordinate perturbed by up to +-0.3 m and each yaw by up to +-0.15 rad
  * (seeded, printed), so both scale and shape are wrong.
  */
-static void team_setup(fleet_t *f, adse_motion_t motion, uint64_t seed)
+static void team_setup(adse_team_t *f, adse_motion_t motion, uint64_t seed)
 {
     adse_params_t prm;
     double psi[N_AG], p_hat[N_AG][3], psi_hat[N_AG], c[3] = { 0.0, 0.0, 0.0 };
@@ -259,7 +64,7 @@ static void team_setup(fleet_t *f, adse_motion_t motion, uint64_t seed)
         for (a = 0; a < 3; ++a) p_hat[i][a] = c[a] + 1.5 * (P_TRUE[i][a] - c[a]) + adse_test_rng_range(&rng, -0.3, 0.3);
         psi_hat[i] = psi[i] + adse_test_rng_range(&rng, -0.15, 0.15);
     }
-    fleet_setup(f, &prm, N_AG, &P_TRUE[0][0], psi, EDGES, N_EDGES, &p_hat[0][0], psi_hat);
+    adse_team_setup(f, &prm, N_AG, &P_TRUE[0][0], psi, EDGES, N_EDGES, &p_hat[0][0], psi_hat);
 }
 
 static int slot(const adse_agent_t *a, int id)
@@ -273,7 +78,7 @@ static int slot(const adse_agent_t *a, int id)
 }
 
 /* max over owned edges of |chi_hat - 1/d| [1/m]; *n_active counts the active observers. */
-static double chi_err_max(const fleet_t *f, int *n_active)
+static double chi_err_max(const adse_team_t *f, int *n_active)
 {
     double e = 0.0;
     int i, k;
@@ -284,7 +89,7 @@ static double chi_err_max(const fleet_t *f, int *n_active)
             if (!n->owner) continue;
             if (!n->sfm_active) return INFINITY;
             (*n_active)++;
-            e = fmax(e, fabs((double)n->sfm.chi_hat - 1.0 / dist3(f->p[i], f->p[f->ag[i].cfg.nbr[k].id])));
+            e = fmax(e, fabs((double)n->sfm.chi_hat - 1.0 / adse_team_dist(f->p[i], f->p[f->ag[i].cfg.nbr[k].id])));
         }
     }
     return e;
@@ -300,7 +105,7 @@ static void test_team_is_rigid(void **state)
     int i, n_recip = 0;
     (void)state;
     for (i = 0; i < N_AG; ++i) {
-        p[i] = v3d(P_TRUE[i]);
+        p[i] = adse_team_v3(P_TRUE[i]);
         psi[i] = (adse_real_t)(PSI_TRUE_DEG[i] * (3.14159265358979323846 / 180.0));
     }
     for (i = 0; i < N_EDGES; ++i) {
@@ -478,7 +283,7 @@ static void test_init_rejects_bad_config(void **state)
  * for tick 40 (with a frame: bearings of 1, 2, 5; messages from 1, 2, 3, 5).
  */
 typedef struct {
-    fleet_t *f;
+    adse_team_t *f;
     adse_agent_t *a;          /* agent 0 (inside f) */
     adse_agent_t *before;
     adse_agent_t *copy;
@@ -492,15 +297,15 @@ static fixture_t *fixture_new(void)
     fixture_t *x = (fixture_t *)calloc(1, sizeof *x);
     int k;
     assert_non_null(x);
-    x->f = fleet_new();
+    x->f = adse_team_new();
     x->before = (adse_agent_t *)malloc(sizeof *x->before);
     x->copy = (adse_agent_t *)malloc(sizeof *x->copy);
     assert_non_null(x->before);
     assert_non_null(x->copy);
     team_setup(x->f, ADSE_MOTION_ACTIVE, 1u);
-    for (k = 0; k < 40; ++k) fleet_tick(x->f);
+    for (k = 0; k < 40; ++k) adse_team_tick(x->f);
     x->a = &x->f->ag[0];
-    fleet_input(x->f, 0, &x->base);
+    adse_team_input(x->f, 0, &x->base);
 
     /* the state is non-trivial */
     assert_true(x->a->started);
@@ -898,16 +703,16 @@ static void run_two(bool predict, double *err_max)
 {
     static const double P2[2][3] = { { 0.0, 0.0, 1.0 }, { 2.0, 0.5, 1.3 } };
     static const double PSI2[2] = { 0.2, -2.5 };
-    static const edge_t E2[2] = { { 0, 1 }, { 1, 0 } };
+    static const adse_team_edge_t E2[2] = { { 0, 1 }, { 1, 0 } };
     static const double U2[2][3] = { { 0.4, 0.3, 0.1 }, { -0.3, 0.5, -0.05 } };
     static const double W2[2] = { 0.2, -0.3 };
-    fleet_t *f = fleet_new();
+    adse_team_t *f = adse_team_new();
     adse_params_t prm;
     int i, k;
     adse_params_default(&prm);
     prm.motion = ADSE_MOTION_HOLD;
     prm.predict_bearings = predict;
-    fleet_setup(f, &prm, 2, &P2[0][0], PSI2, E2, 2, &P2[0][0], PSI2);
+    adse_team_setup(f, &prm, 2, &P2[0][0], PSI2, E2, 2, &P2[0][0], PSI2);
     f->fixed_vel = true;
     for (i = 0; i < 2; ++i) {
         memcpy(f->u[i], U2[i], sizeof f->u[i]);
@@ -918,10 +723,10 @@ static void run_two(bool predict, double *err_max)
         const bool measure = f->k % FRAME_EVERY == FRAME_EVERY - 1 && f->k > 2 * FRAME_EVERY;
         double tb[2][3];
         if (measure) {
-            true_bearing(f, 0, 1, tb[0]); /* truth at this tick's time */
-            true_bearing(f, 1, 0, tb[1]);
+            adse_team_true_bearing(f, 0, 1, tb[0]); /* truth at this tick's time */
+            adse_team_true_bearing(f, 1, 0, tb[1]);
         }
-        fleet_tick(f);
+        adse_team_tick(f);
         for (i = 0; measure && i < 2; ++i) {
             /* the bearing the agent holds at this tick (propagated to its t_us) */
             const adse_vec3_t held = f->out[i].msg.bearing[0];
@@ -960,14 +765,14 @@ typedef struct {
     double speed_dev;    /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
 } run_result_t;
 
-static double dist_err_max(const fleet_t *f)
+static double dist_err_max(const adse_team_t *f)
 {
     double e = 0.0;
     int i, j;
     for (i = 0; i < f->n; ++i) {
         for (j = i + 1; j < f->n; ++j) {
             const double dh = (double)adse_v3_norm(adse_v3_sub(f->ag[j].pose.p, f->ag[i].pose.p));
-            e = fmax(e, fabs(dh / dist3(f->p[i], f->p[j]) - 1.0));
+            e = fmax(e, fabs(dh / adse_team_dist(f->p[i], f->p[j]) - 1.0));
         }
     }
     return e;
@@ -975,13 +780,13 @@ static double dist_err_max(const fleet_t *f)
 
 static void run_team(adse_motion_t motion, long ticks, run_result_t *r)
 {
-    fleet_t *f = fleet_new();
+    adse_team_t *f = adse_team_new();
     memset(r, 0, sizeof *r);
     r->t_conv = -1.0;
     team_setup(f, motion, 1u);
     r->d_err0 = dist_err_max(f);
     while (f->k < ticks) {
-        fleet_tick(f);
+        adse_team_tick(f);
         r->chi_err = chi_err_max(f, &r->n_active);
         if (r->chi_err < 0.01) {
             if (r->t_conv < 0.0) r->t_conv = (double)f->k * 2e-3;
@@ -1057,14 +862,14 @@ static void test_closed_loop_random_less_excited(void **state)
 /* Two identical 1 s runs: bit-identical agent states and outputs. */
 static void test_deterministic(void **state)
 {
-    fleet_t *a = fleet_new(), *b = fleet_new();
+    adse_team_t *a = adse_team_new(), *b = adse_team_new();
     int i;
     (void)state;
     team_setup(a, ADSE_MOTION_ACTIVE, 1u);
     team_setup(b, ADSE_MOTION_ACTIVE, 1u);
     while (a->k < 500) {
-        fleet_tick(a);
-        fleet_tick(b);
+        adse_team_tick(a);
+        adse_team_tick(b);
     }
     for (i = 0; i < N_AG; ++i) {
         assert_true(a->ag[i].counters.n_ticks == 500u);

@@ -10,6 +10,7 @@
  */
 #include "adse_test.h"
 #include "adse/localize.h"
+#include "team.h"
 
 #define NA 6
 #define NE 12
@@ -43,28 +44,15 @@ static truth_t truth_scaled(double s)
     return t;
 }
 
-/* (2) in double: Rz(psi)^T (pj - pi) / |pj - pi|. */
-static void bearing_d(double out[3], const double pi[3], double psi, const double pj[3])
-{
-    const double dx = pj[0] - pi[0], dy = pj[1] - pi[1], dz = pj[2] - pi[2];
-    const double n = sqrt(dx * dx + dy * dy + dz * dz), c = cos(psi), s = sin(psi);
-    out[0] = (c * dx + s * dy) / n;
-    out[1] = (-s * dx + c * dy) / n;
-    out[2] = dz / n;
-}
-
+/* (2) in double (tests/support/team.h): Rz(psi)^T (pj - pi) / |pj - pi|. */
 static adse_vec3_t true_bearing(const truth_t *t, int i, int j)
 {
     double b[3];
-    bearing_d(b, t->p[i], t->psi[i], t->p[j]);
-    return adse_v3((adse_real_t)b[0], (adse_real_t)b[1], (adse_real_t)b[2]);
+    adse_team_bearing(b, t->p[i], t->psi[i], t->p[j]);
+    return adse_team_v3(b);
 }
 
-static double true_dist(const truth_t *t, int i, int j)
-{
-    const double dx = t->p[j][0] - t->p[i][0], dy = t->p[j][1] - t->p[i][1], dz = t->p[j][2] - t->p[i][2];
-    return sqrt(dx * dx + dy * dy + dz * dz);
-}
+static double true_dist(const truth_t *t, int i, int j) { return adse_team_dist(t->p[i], t->p[j]); }
 
 static bool has_edge(int i, int j)
 {
@@ -90,8 +78,8 @@ static double bearing_error(const adse_pose_t *q, const truth_t *t)
         double pi[3], pj[3], bh[3], b[3];
         pi[0] = (double)q[i].p.x; pi[1] = (double)q[i].p.y; pi[2] = (double)q[i].p.z;
         pj[0] = (double)q[j].p.x; pj[1] = (double)q[j].p.y; pj[2] = (double)q[j].p.z;
-        bearing_d(bh, pi, (double)q[i].psi, pj);
-        bearing_d(b, t->p[i], t->psi[i], t->p[j]);
+        adse_team_bearing(bh, pi, (double)q[i].psi, pj);
+        adse_team_bearing(b, t->p[i], t->psi[i], t->p[j]);
         for (k = 0; k < 3; ++k) s += (bh[k] - b[k]) * (bh[k] - b[k]);
     }
     return sqrt(s);
@@ -204,12 +192,12 @@ static double align_obj(const double x[4], const adse_loc_bearing_t *out, int n_
     int e;
     for (e = 0; e < n_out; ++e) {
         pn[0] = (double)out[e].nbr.p.x; pn[1] = (double)out[e].nbr.p.y; pn[2] = (double)out[e].nbr.p.z;
-        bearing_d(b, x, x[3], pn);
+        adse_team_bearing(b, x, x[3], pn);
         f += b[0] * (double)out[e].beta_meas.x + b[1] * (double)out[e].beta_meas.y + b[2] * (double)out[e].beta_meas.z;
     }
     for (e = 0; e < n_in; ++e) {
         pn[0] = (double)in[e].nbr.p.x; pn[1] = (double)in[e].nbr.p.y; pn[2] = (double)in[e].nbr.p.z;
-        bearing_d(b, pn, (double)in[e].nbr.psi, x);
+        adse_team_bearing(b, pn, (double)in[e].nbr.psi, x);
         f += b[0] * (double)in[e].beta_meas.x + b[1] * (double)in[e].beta_meas.y + b[2] * (double)in[e].beta_meas.z;
     }
     return f;
@@ -476,11 +464,8 @@ static void test_moving_team_converges(void **state)
         /* estimate from the bearings at t_k, then the truth moves by (1) (Euler, same tick) */
         (void)team_step(q, &t, u, w, &prm, DT, &clamped);
         for (i = 0; i < NA; ++i) {
-            const double c = cos(t.psi[i]), s = sin(t.psi[i]);
-            t.p[i][0] += (double)DT * (c * (double)u[i].x - s * (double)u[i].y);
-            t.p[i][1] += (double)DT * (s * (double)u[i].x + c * (double)u[i].y);
-            t.p[i][2] += (double)DT * (double)u[i].z;
-            t.psi[i] += (double)DT * (double)w[i];
+            const double ud[3] = { (double)u[i].x, (double)u[i].y, (double)u[i].z };
+            adse_team_flow_euler(t.p[i], &t.psi[i], ud, (double)w[i], (double)DT);
         }
         if (!(bearing_error(q, &t) < 1e-3 && scale_error(q, &t) < 1e-3)) t_conv = (double)k * (double)DT;
         if (getenv("ADSE_TEST_TRACE") && k % 1000 == 0)

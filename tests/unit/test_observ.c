@@ -2,6 +2,7 @@
 #include "adse_test.h"
 
 #include "adse/observ.h"
+#include "team.h"
 
 #define P_PAPER ADSE_R(-5.0)
 #define FLOOR ADSE_R(1e-6)
@@ -272,16 +273,7 @@ static void test_active_direction(void **state)
 #define NA 6
 #define NE 6
 
-/* Exact flow of model (1) with constant (u, w) over tau (midpoint form of int Rz). */
-static void model1_flow(adse_vec3_t *p, adse_real_t *psi, adse_vec3_t u, adse_real_t w, adse_real_t tau)
-{
-    const adse_real_t half = ADSE_R(0.5) * w * tau;
-    const adse_real_t k = (half == ADSE_R(0.0)) ? tau : ADSE_R(2.0) * ADSE_SIN(half) / w;
-    const adse_vec3_t d = adse_v3_rotz(*psi + half, adse_v3(u.x, u.y, ADSE_R(0.0)));
-    *p = adse_v3_add(*p, adse_v3(k * d.x, k * d.y, tau * u.z));
-    *psi += w * tau;
-}
-
+/* model (1) and (2) in adse_real_t: adse_team_flow_r, adse_team_bearing_r (tests/support/team.h) */
 typedef struct {
     adse_vec3_t p[NA];
     adse_real_t psi[NA];
@@ -295,8 +287,7 @@ static const adse_real_t yaw_rate[NA] = { ADSE_R(0.05), ADSE_R(-0.03), ADSE_R(0.
 /* beta_ij and u_ij of an edge in i's yaw frame, from the true state. */
 static void edge_in_i(adse_vec3_t *beta, adse_vec3_t *u_ij, const team_t *t, int i, int j)
 {
-    const adse_vec3_t d = adse_v3_sub(t->p[j], t->p[i]);
-    *beta = adse_v3_rotz(-t->psi[i], adse_v3_scale(d, ADSE_R(1.0) / adse_v3_norm(d)));
+    *beta = adse_team_bearing_r(t->p[i], t->psi[i], t->p[j]);
     *u_ij = adse_v3_sub(adse_v3_rotz(t->psi[j] - t->psi[i], t->u[j]), t->u[i]);
 }
 
@@ -386,7 +377,7 @@ static void test_six_agents_active_vs_random(void **state)
             }
             for (i = 0; i < NA; ++i) {
                 t.u[i] = u_next[i];
-                model1_flow(&t.p[i], &t.psi[i], t.u[i], yaw_rate[i], dt);
+                adse_team_flow_r(&t.p[i], &t.psi[i], t.u[i], yaw_rate[i], dt);
             }
         }
         dmin[mode] = (double)d_min;

@@ -6,6 +6,7 @@
 #include "adse/energy.h"
 #include "adse/observ.h"
 #include "adse/sfm.h"
+#include "team.h"
 
 static adse_sfm_params_t paper_params(void)
 {
@@ -16,30 +17,6 @@ static adse_sfm_params_t paper_params(void)
     p.chi_max = ADSE_R(10.0);
     p.lambda_floor = ADSE_R(1e-6);
     return p;
-}
-
-/*
- * Exact flow of model (1) with constant (u, w) over tau (tau may be < 0):
- * p(tau) = p + int_0^tau Rz(psi + w s) u ds, psi(tau) = psi + w tau.
- * int Rz(psi + w s) ds = k Rz(psi + w tau/2) on the xy block with
- * k = 2 sin(w tau/2)/w (midpoint form: no cancellation for small tau).
- */
-static void model1_flow(adse_vec3_t *p_out, adse_real_t *psi_out, adse_vec3_t p, adse_real_t psi, adse_vec3_t u,
-                        adse_real_t w, adse_real_t tau)
-{
-    const adse_real_t half = ADSE_R(0.5) * w * tau;
-    const adse_real_t k = (half == ADSE_R(0.0)) ? tau : ADSE_R(2.0) * ADSE_SIN(half) / w;
-    adse_vec3_t d = adse_v3_rotz(psi + half, adse_v3(u.x, u.y, ADSE_R(0.0)));
-    d = adse_v3(k * d.x, k * d.y, tau * u.z);
-    *p_out = adse_v3_add(p, d);
-    *psi_out = psi + w * tau;
-}
-
-/* (2): beta_ij = R_i^T p_ij / d_ij. */
-static adse_vec3_t bearing(adse_vec3_t p_i, adse_real_t psi_i, adse_vec3_t p_j)
-{
-    adse_vec3_t d = adse_v3_sub(p_j, p_i);
-    return adse_v3_rotz(-psi_i, adse_v3_scale(d, ADSE_R(1.0) / adse_v3_norm(d)));
 }
 
 /* ---------------------------------------------------------------- (7) */
@@ -72,15 +49,19 @@ static void test_bearing_kinematics_fd(void **state)
         const adse_vec3_t u_j = adse_v3_scale(adse_test_rng_unit(&rng), (adse_real_t)adse_test_rng_range(&rng, 0.1, 1.0));
         adse_vec3_t pi_p, pi_m, pj_p, pj_m, b_p, b_m, fd, model, beta, u_ij;
         adse_real_t yi_p, yi_m, yj_p, yj_m, chi;
-        model1_flow(&pi_p, &yi_p, p_i, psi_i, u_i, w_i, h);
-        model1_flow(&pi_m, &yi_m, p_i, psi_i, u_i, w_i, -h);
-        model1_flow(&pj_p, &yj_p, p_j, psi_j, u_j, w_j, h);
-        model1_flow(&pj_m, &yj_m, p_j, psi_j, u_j, w_j, -h);
-        b_p = bearing(pi_p, yi_p, pj_p);
-        b_m = bearing(pi_m, yi_m, pj_m);
+        pi_p = pi_m = p_i;
+        yi_p = yi_m = psi_i;
+        pj_p = pj_m = p_j;
+        yj_p = yj_m = psi_j;
+        adse_team_flow_r(&pi_p, &yi_p, u_i, w_i, h);
+        adse_team_flow_r(&pi_m, &yi_m, u_i, w_i, -h);
+        adse_team_flow_r(&pj_p, &yj_p, u_j, w_j, h);
+        adse_team_flow_r(&pj_m, &yj_m, u_j, w_j, -h);
+        b_p = adse_team_bearing_r(pi_p, yi_p, pj_p);
+        b_m = adse_team_bearing_r(pi_m, yi_m, pj_m);
         fd = adse_v3_scale(adse_v3_sub(b_p, b_m), ADSE_R(1.0) / (ADSE_R(2.0) * h));
 
-        beta = bearing(p_i, psi_i, p_j);
+        beta = adse_team_bearing_r(p_i, psi_i, p_j);
         chi = ADSE_R(1.0) / adse_v3_norm(adse_v3_sub(p_j, p_i));
         u_ij = adse_v3_sub(adse_v3_rotz(psi_j - psi_i, u_j), u_i);
         model = adse_v3_axpy(adse_v3_scale(adse_v3_skew_e3(beta), -w_i), chi, adse_v3_project(beta, u_ij));
@@ -263,7 +244,7 @@ static edge_sample_t exciting_motion(double t)
                                     (adse_real_t)(0.15 * cos(0.5 * t)));
     const adse_vec3_t u_i = adse_v3_rotz((adse_real_t)-psi_i, v_i);
     const adse_vec3_t u_j = adse_v3_rotz((adse_real_t)-psi_j, v_j);
-    e.beta = bearing(p_i, (adse_real_t)psi_i, p_j);
+    e.beta = adse_team_bearing_r(p_i, (adse_real_t)psi_i, p_j);
     e.u_ij = adse_v3_sub(adse_v3_rotz((adse_real_t)(psi_j - psi_i), u_j), u_i); /* as the agent forms it */
     e.w_i = (adse_real_t)w_i;
     e.chi = ADSE_R(1.0) / adse_v3_norm(adse_v3_sub(p_j, p_i));
@@ -362,14 +343,14 @@ static void test_no_convergence_common_translation(void **state)
     int k;
     (void)state;
     assert_int_equal(adse_energy_init(&en, 1000000), ADSE_OK);
-    adse_sfm_init(&s, &prm, bearing(adse_v3_zero(), ADSE_R(0.0), p0), chi + off);
+    adse_sfm_init(&s, &prm, adse_team_bearing_r(adse_v3_zero(), ADSE_R(0.0), p0), chi + off);
     for (k = 0; k < 2500; ++k) {
         const adse_real_t t = (adse_real_t)k * DT_S;
         const adse_real_t psi_i = ADSE_R(0.3) * t, psi_j = ADSE_R(-0.2) * t;
         const adse_vec3_t p_i = adse_v3_scale(v, t), p_j = adse_v3_add(p0, p_i);
         const adse_vec3_t u_ij =
             adse_v3_sub(adse_v3_rotz(psi_j - psi_i, adse_v3_rotz(-psi_j, v)), adse_v3_rotz(-psi_i, v));
-        assert_int_equal(adse_sfm_step(&s, &prm, bearing(p_i, psi_i, p_j), u_ij, ADSE_R(0.3), DT_S), ADSE_W_DEGENERATE);
+        assert_int_equal(adse_sfm_step(&s, &prm, adse_team_bearing_r(p_i, psi_i, p_j), u_ij, ADSE_R(0.3), DT_S), ADSE_W_DEGENERATE);
         adse_energy_push(&en, adse_v3_norm2(s.xi), DT_US);
     }
     assert_int_equal((int)s.n_degenerate, 2500);
