@@ -134,9 +134,13 @@ check-lib: $(DEPS_STAMP) $(B)/host/libadse.a $(B)/m4f/libadse.a
 .PHONY: check-lib
 
 # ---------------------------------------------------------------- install
+# The public surface: the seam headers (those of them that exist) and what they include, found by
+# the compiler (-MM), so the set follows the includes; every other lib header is internal.
+INSTALL_SEAM = $(wildcard $(addprefix lib/include/adse/,config.h status.h params.h agent.h msg.h rigidity.h))
+INSTALL_HDR_CMD = $(CC) -MM -Ilib/include -x c $(INSTALL_SEAM) | tr ' \\' '\n\n' | grep '^lib/include/adse/' | sort -u
 install: $(B)/host/libadse.a
 	install -d $(DESTDIR)$(PREFIX)/include/adse $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 $(LIB_HDR) $(DESTDIR)$(PREFIX)/include/adse/
+	hdr=$$($(INSTALL_HDR_CMD)) && [ -n "$$hdr" ] && install -m 644 $$hdr $(DESTDIR)$(PREFIX)/include/adse/
 	install -m 644 $(B)/host/libadse.a $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' lib/adse.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/adse.pc
 .PHONY: install
