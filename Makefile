@@ -2,11 +2,12 @@
 #
 #   make            host build (library, host_sim, agents)
 #   make test       every test: unit (float, double, sanitizers), host, scenario, on-target
-#   make check      cppcheck, clang-tidy, lib include/allocation gate, Cortex-M4F lib build
+#   make check      cppcheck, clang-tidy, lib include/allocation gate, Cortex-M4F lib build, and
+#                   mk/check.mk: format, include graph, function/file size, clang-tidy beyond lib
 #   make run        the main job: paper scenarios, results and plots in out/
 #   make bench      benchmarks (printed figures)
 #   make firmware   firmware images under build/firmware/<board>/
-#   make install    headers, libadse.a, adse.pc under $(DESTDIR)$(PREFIX)
+#   make install    the seam headers, libadse.a, adse.pc under $(DESTDIR)$(PREFIX)
 
 .DEFAULT_GOAL := all
 SHELL := /bin/sh
