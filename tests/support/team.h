@@ -51,26 +51,28 @@ adse_vec3_t adse_team_bearing_r(adse_vec3_t p_i, adse_real_t psi_i, adse_vec3_t 
 
 /* ---- closed-loop team of adse_agent_t */
 
-typedef struct { int i, j; } adse_team_edge_t;
+typedef struct {
+    int i, j;
+} adse_team_edge_t;
 
 typedef struct {
     adse_params_t prm;
     int n;
-    uint8_t flags[ADSE_TEAM_MAX][ADSE_TEAM_MAX];   /* ADSE_NBR_* of j as seen by i */
+    uint8_t flags[ADSE_TEAM_MAX][ADSE_TEAM_MAX]; /* ADSE_NBR_* of j as seen by i */
     adse_agent_t ag[ADSE_TEAM_MAX];
-    adse_agent_output_t out[ADSE_TEAM_MAX];        /* last outputs: the messages delivered next tick */
-    adse_agent_output_t nout[ADSE_TEAM_MAX];       /* scratch */
-    adse_agent_input_t in;                         /* scratch */
+    adse_agent_output_t out[ADSE_TEAM_MAX];  /* last outputs: the messages delivered next tick */
+    adse_agent_output_t nout[ADSE_TEAM_MAX]; /* scratch */
+    adse_agent_input_t in;                   /* scratch */
     bool have_out;
-    bool fixed_vel;                                /* velocities are the test's, not the commands */
+    bool fixed_vel;                                 /* velocities are the test's, not the commands */
     double p[ADSE_TEAM_MAX][3], psi[ADSE_TEAM_MAX]; /* truth */
     double u[ADSE_TEAM_MAX][3], w[ADSE_TEAM_MAX];   /* velocity over the next tick (own yaw frame) */
     long k;
     int64_t t_us;
     /* statistics */
-    double lbar_sum;                               /* sum over ticks of the true lambda-bar */
+    double lbar_sum; /* sum over ticks of the true lambda-bar */
     long lbar_n;
-    double speed_dev_max;                          /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
+    double speed_dev_max; /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
 } adse_team_t;
 
 /* A zeroed team on the heap (it is large); free() it. */
