@@ -2,11 +2,12 @@
 #
 #   make            host build (library, host_sim, agents)
 #   make test       every test: unit (float, double, sanitizers), host, scenario, on-target
-#   make check      cppcheck, clang-tidy, lib include/allocation gate, Cortex-M4F lib build
+#   make check      cppcheck, clang-tidy, lib include/allocation gate, Cortex-M4F lib build, and
+#                   mk/check.mk: format, include graph, function/file size, clang-tidy beyond lib
 #   make run        the main job: paper scenarios, results and plots in out/
 #   make bench      benchmarks (printed figures)
 #   make firmware   firmware images under build/firmware/<board>/
-#   make install    headers, libadse.a, adse.pc under $(DESTDIR)$(PREFIX)
+#   make install    the seam headers, libadse.a, adse.pc under $(DESTDIR)$(PREFIX)
 
 .DEFAULT_GOAL := all
 SHELL := /bin/sh
@@ -92,11 +93,20 @@ UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 TEST_LIBS := -lcmocka -lm
 
+# tests/support/: adse_test.h (header only) and the kinematic team harness team.c, linked into every unit test
+TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
+TEST_SUPPORT_HDR := $(sort $(wildcard tests/support/*.h))
+
 # $(call unit_rules,variant,cflags)
 define unit_rules
-$(B)/$(1)/tests/%: tests/unit/%.c $(B)/$(1)/libadse.a tests/support/adse_test.h $(LIB_HDR)
+$(B)/$(1)/support/%.o: tests/support/%.c $(TEST_SUPPORT_HDR) $(LIB_HDR)
 	@mkdir -p $$(@D)
-	$$(CC) $(2) -Itests/support $$< $(B)/$(1)/libadse.a $(TEST_LIBS) -o $$@
+	$$(CC) $(2) -Itests/support -c $$< -o $$@
+$(B)/$(1)/tests/%: tests/unit/%.c $(patsubst tests/support/%.c,$(B)/$(1)/support/%.o,$(TEST_SUPPORT_SRC)) \
+        $(B)/$(1)/libadse.a $(TEST_SUPPORT_HDR) $(LIB_HDR)
+	@mkdir -p $$(@D)
+	$$(CC) $(2) -Itests/support $$< $(patsubst tests/support/%.c,$(B)/$(1)/support/%.o,$(TEST_SUPPORT_SRC)) \
+	    $(B)/$(1)/libadse.a $(TEST_LIBS) -o $$@
 UNIT_BINS_$(1) := $(addprefix $(B)/$(1)/tests/,$(UNIT_NAMES))
 endef
 $(eval $(call unit_rules,test-float,$(HOST_CFLAGS) $(TEST_DEFS)))
@@ -127,9 +137,13 @@ check-lib: $(DEPS_STAMP) $(B)/host/libadse.a $(B)/m4f/libadse.a
 .PHONY: check-lib
 
 # ---------------------------------------------------------------- install
+# The public surface: the seam headers (those of them that exist) and what they include, found by
+# the compiler (-MM), so the set follows the includes; every other lib header is internal.
+INSTALL_SEAM = $(wildcard $(addprefix lib/include/adse/,config.h status.h params.h agent.h msg.h rigidity.h))
+INSTALL_HDR_CMD = $(CC) -MM -Ilib/include -x c $(INSTALL_SEAM) | tr ' \\' '\n\n' | grep '^lib/include/adse/' | sort -u
 install: $(B)/host/libadse.a
 	install -d $(DESTDIR)$(PREFIX)/include/adse $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 $(LIB_HDR) $(DESTDIR)$(PREFIX)/include/adse/
+	hdr=$$($(INSTALL_HDR_CMD)) && [ -n "$$hdr" ] && install -m 644 $$hdr $(DESTDIR)$(PREFIX)/include/adse/
 	install -m 644 $(B)/host/libadse.a $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' lib/adse.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/adse.pc
 .PHONY: install
