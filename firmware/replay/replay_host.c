@@ -75,7 +75,8 @@ int main(int argc, char **argv)
         printf("replay_host: %u ticks, %llu ok, %llu warn, %llu rejected, rx %llu (dropped %llu)\n", (unsigned)n,
                (unsigned long long)c->n_steps_ok, (unsigned long long)c->n_steps_warn,
                (unsigned long long)c->n_steps_rejected, (unsigned long long)c->n_rx,
-               (unsigned long long)(c->n_rx_size + c->n_rx_decode + c->n_rx_invalid + c->n_rx_superseded));
+               (unsigned long long)c->n_rx_size + (unsigned long long)c->n_rx_decode +
+                   (unsigned long long)c->n_rx_invalid + (unsigned long long)c->n_rx_superseded);
     }
     return 0;
 }

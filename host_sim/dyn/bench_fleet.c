@@ -13,6 +13,7 @@
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -106,7 +107,7 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
         wall = w1 < wall ? w1 : wall;
     }
     hs_fleet_stats(f, &st);
-    const double ticks = (double)(T_us / TICK_US);
+    const double ticks = (double)T_us / (double)TICK_US; /* whole ticks: T_us is a multiple of TICK_US */
     /* tracking check so that a broken controller cannot look fast */
     double u_b[3];
     hs_quad_u_b(hs_fleet_state(f, 0), u_b);
@@ -120,12 +121,21 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
     return 0;
 }
 
+/* s as a whole finite number > 0 */
+static bool positive(const char *s, double *out)
+{
+    char *end;
+    const double v = strtod(s, &end);
+    if (end == s || *end != '\0' || !(v > 0.0) || !isfinite(v)) return false;
+    *out = v;
+    return true;
+}
+
 int main(int argc, char **argv)
 {
-    const double T_s = argc > 1 ? atof(argv[1]) : 20.0;
-    const double rtol = argc > 2 ? atof(argv[2]) : 1e-6;
-    const double atol = argc > 3 ? atof(argv[3]) : 1e-6;
-    if (!(T_s > 0.0) || !(rtol > 0.0) || !(atol > 0.0)) {
+    double T_s = 20.0, rtol = 1e-6, atol = 1e-6;
+    if ((argc > 1 && !positive(argv[1], &T_s)) || (argc > 2 && !positive(argv[2], &rtol)) ||
+        (argc > 3 && !positive(argv[3], &atol))) {
         fprintf(stderr, "usage: bench_fleet [T_s > 0] [rtol > 0] [atol > 0] [foh|zoh|both]\n");
         return 2;
     }

@@ -36,7 +36,7 @@
 #define NBR_REALS(X) X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
 #define NBR_FLAGS(X) X(owned, owned, owned) X(sfm_active, sfm_active, sfm_active)
 
-#define COUNT(name, c, l) +1
+#define COUNT(name, c, l) +1 /* NOLINT(bugprone-macro-parentheses): a term of a sum */
 /*
  * Size guards: a field added to the C structs and not to the lists above
  * stops the build here. (One uint8 count / id + flags pad to one real.)

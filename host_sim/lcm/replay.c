@@ -53,7 +53,7 @@ hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err
                      sc->name, (long long)sc->tick_us);
             goto fail;
         }
-        r->n = c.n_agents;
+        r->n = sc->n_agents; /* == c.n_agents, checked above */
         r->run_id = c.run_id;
         r->n_ticks = c.n_ticks;
         for (i = 0; i < r->n; ++i) {

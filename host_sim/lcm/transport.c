@@ -166,7 +166,7 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     if (t == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
     if (o->url != NULL) {
         if (strlen(o->url) >= sizeof t->url) { snprintf(err, errlen, "--lcm-url: too long"); free(t); return NULL; }
-        strcpy(t->url, o->url);
+        memcpy(t->url, o->url, strlen(o->url) + 1);
     } else {
         /* a port of its own per run; ttl=0: multicast never leaves this host */
         snprintf(t->url, sizeof t->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + (int)(getpid() % 40000));
