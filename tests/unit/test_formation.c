@@ -9,6 +9,7 @@
 
 #include <string.h>
 
+#include "adse/params.h"
 #include "adse/agent.h"
 #include "adse/formation.h"
 #include "adse/observ.h"
@@ -361,16 +362,8 @@ static void test_k_E(void **state)
     assert_true(adse_k_E(lo + ADSE_R(0.02) * (hi - lo), lo, hi) < ADSE_R(1e-20) + ADSE_R(1e-20));
 }
 
-static adse_nullspace_params_t paper_ns(void)
-{
-    adse_nullspace_params_t p;
-    p.k_w = ADSE_R(1.0); /* Sect. V */
-    p.gamma = ADSE_R(0.05);
-    p.k_lambda = ADSE_R(2.0);
-    p.w_max = ADSE_R(0.6);
-    p.w0 = ADSE_R(0.0);
-    return p;
-}
+/* Sect. V: k_w = 1, gamma = 0.05, k'_lambda = 2; w_max 0.6 rad/s, w0 = 0 (the table's defaults) */
+static adse_nullspace_params_t paper_ns(void) { return adse_nullspace_params_paper(); }
 
 /* (15): damping, the gamma/(gamma + lambda-bar) factor, k_E, the bound. */
 static void test_wlambda_step(void **state)

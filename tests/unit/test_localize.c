@@ -9,6 +9,7 @@
  *    static (nominal and short distances) and moving with feed-forward.
  */
 #include "adse_test.h"
+#include "adse/params.h"
 #include "adse/localize.h"
 #include "team.h"
 
@@ -154,11 +155,11 @@ static int team_step(adse_pose_t *q, const truth_t *t, const adse_vec3_t *u, con
     return max_sub;
 }
 
+/* The paper's k_L, k_d (the table's defaults), with room for the close pairs and
+ * long ticks these tests stress: d_min 0.05 m, up to 64 sub-steps. */
 static adse_loc_params_t paper_params(void)
 {
-    adse_loc_params_t p;
-    p.k_L = ADSE_R(100.0);
-    p.k_d = ADSE_R(1.0);
+    adse_loc_params_t p = adse_loc_params_paper();
     p.d_min = ADSE_R(0.05);
     p.max_substeps = 64;
     return p;

@@ -1,20 +1,15 @@
 /* test_observ.c - observability index (11) and the active law (12). */
 #include "adse_test.h"
 
+#include "adse/params.h"
 #include "adse/observ.h"
 #include "team.h"
 
 #define P_PAPER ADSE_R(-5.0)
 #define FLOOR ADSE_R(1e-6)
 
-static adse_active_params_t paper_active(void)
-{
-    adse_active_params_t a;
-    a.k_nu = ADSE_R(10.0); /* Sect. V */
-    a.nu_star = ADSE_R(0.25);
-    a.k_lambda = ADSE_R(15.0);
-    return a;
-}
+/* Sect. V: k_nu = 10, nu* = 0.25, k_lambda = 15 (the table's defaults) */
+static adse_active_params_t paper_active(void) { return adse_active_params_paper(); }
 
 /* ---------------------------------------------------------------- (11) */
 

@@ -3,19 +3,18 @@
 
 #include <string.h>
 
+#include "adse/params.h"
 #include "adse/energy.h"
 #include "adse/observ.h"
 #include "adse/sfm.h"
 #include "team.h"
 
+/* Sect. V: alpha = 10, h = 10 (the table's defaults); chi_min 0.02 1/m here (50 m),
+ * as these tests were written with. */
 static adse_sfm_params_t paper_params(void)
 {
-    adse_sfm_params_t p;
-    p.alpha = ADSE_R(10.0); /* Sect. V */
-    p.h = ADSE_R(10.0);
+    adse_sfm_params_t p = adse_sfm_params_paper();
     p.chi_min = ADSE_R(0.02);
-    p.chi_max = ADSE_R(10.0);
-    p.lambda_floor = ADSE_R(1e-6);
     return p;
 }
 
