@@ -105,8 +105,8 @@ test-unit: $(UNIT_BINS_test-float) $(UNIT_BINS_test-double) $(UNIT_BINS_test-asa
 	@sh scripts/run-tests.sh unit $^
 .PHONY: test-unit
 
-include mk/msg.mk
--include $(filter-out mk/msg.mk,$(sort $(wildcard mk/*.mk)))
+include mk/codec.mk
+-include $(filter-out mk/codec.mk,$(sort $(wildcard mk/*.mk)))
 
 # ---------------------------------------------------------------- aggregate
 all: lib $(ALL_EXTRA)

@@ -12,29 +12,18 @@ FW_BOARDS := qemu-mps2-an386 stm32f405
 QEMU_ARM ?= qemu-system-arm
 FW_QEMU := $(QEMU_ARM) -M mps2-an386 -nographic -semihosting-config enable=on,target=native
 
-FW_INC := -Ifirmware/include -Ifirmware/src -Ilib/msg -I$(B)/gen
+FW_INC := -Ifirmware/include -Ifirmware/src $(CODEC_INC)
 FW_CROSS_CFLAGS := $(CROSS_CFLAGS) $(FW_INC) -Ifirmware/boards/common
 FW_LDFLAGS := $(CROSS_ARCH) -nostartfiles --specs=nano.specs -Wl,--gc-sections -Lfirmware/boards/common
-FW_LIBS := $(B)/m4f/libadse_msg.a $(B)/m4f/libadse.a -lm -lc -lgcc
-FW_HDR := $(wildcard firmware/include/*.h firmware/src/*.h firmware/boards/common/*.h) $(LIB_HDR) lib/msg/adse_msg_lcm.h
+FW_LIBS := $(B)/m4f/libadse_codec.a $(B)/m4f/libadse.a -lm -lc -lgcc
+FW_HDR := $(wildcard firmware/include/*.h firmware/src/*.h firmware/boards/common/*.h) $(LIB_HDR) $(CODEC_HDR)
 
 # Allocator symbols that must not be in an image (defined or referenced).
 FW_ALLOC_RE := ' (malloc|free|calloc|realloc|reallocf|memalign|valloc|pvalloc|aligned_alloc|posix_memalign|_malloc_r|_free_r|_calloc_r|_realloc_r|_memalign_r|_sbrk|_sbrk_r|sbrk|__malloc_lock|_malloc_trim_r|mallinfo)$$'
 
-# The cross-built codec includes <lcm/lcm_coretypes.h> (header-only); the cross compiler does
-# not search /usr/include, so give it a directory holding just that header.
-# (mk/msg.mk's m4f rules would be the better home for this.)
-FW_LCM_HDR := $(firstword $(wildcard $(shell pkg-config --variable=includedir lcm 2>/dev/null)/lcm/lcm_coretypes.h) /usr/include/lcm/lcm_coretypes.h)
-FW_LCM_INC := $(abspath $(FW_OUT)/lcm-include)
-$(FW_LCM_INC)/lcm/lcm_coretypes.h: $(FW_LCM_HDR)
-	@mkdir -p $(@D)
-	cp $< $@
-$(B)/m4f/msg/gen_agent_msg.o $(B)/m4f/msg/adse_msg_lcm.o: export C_INCLUDE_PATH := $(FW_LCM_INC)
-$(B)/m4f/msg/gen_agent_msg.o $(B)/m4f/msg/adse_msg_lcm.o: | $(FW_LCM_INC)/lcm/lcm_coretypes.h
-
 # ---------------------------------------------------------------- cross objects
 # Board-independent firmware sources, built once for the M4F.
-FW_CORE := loop replay_fmt replay_hal
+FW_CORE := loop replay_hal
 $(FW_OUT)/m4f/%.o: firmware/src/%.c $(FW_HDR) $(B)/gen/.stamp
 	@mkdir -p $(@D)
 	$(CROSS_CC) $(FW_CROSS_CFLAGS) -c $< -o $@
@@ -49,7 +38,7 @@ $(FW_OUT)/$(1)/obj/cm4_startup.o: firmware/boards/common/cm4_startup.c
 	$(CROSS_CC) $(FW_CROSS_CFLAGS) -DADSE_BOARD_NUM_IRQ=$(4) -c $$< -o $$@
 FW_OBJS_$(1) := $(FW_OUT)/$(1)/obj/cm4_startup.o $(addprefix $(FW_OUT)/$(1)/obj/,$(addsuffix .o,$(2))) \
                 $(addprefix $(FW_OUT)/m4f/,$(addsuffix .o,$(3)))
-$(FW_OUT)/$(1)/adse-$(1).elf: $$(FW_OBJS_$(1)) $(B)/m4f/libadse.a $(B)/m4f/libadse_msg.a \
+$(FW_OUT)/$(1)/adse-$(1).elf: $$(FW_OBJS_$(1)) $(B)/m4f/libadse.a $(B)/m4f/libadse_codec.a \
         firmware/boards/$(1)/link.ld firmware/boards/common/cm4.ld.inc
 	$(CROSS_CC) $(FW_LDFLAGS) -T firmware/boards/$(1)/link.ld -Wl,-Map=$(FW_OUT)/$(1)/adse-$(1).map \
 	    $$(FW_OBJS_$(1)) $(FW_LIBS) -o $$@
@@ -66,37 +55,26 @@ FW_ELFS := $(foreach b,$(FW_BOARDS),$(FW_OUT)/$(b)/adse-$(b).elf)
 FW_QEMU_ELF := $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.elf
 
 # ---------------------------------------------------------------- host side
-FW_HOST_SRC := firmware/src/loop.c firmware/src/replay_fmt.c firmware/src/replay_hal.c
-FW_HOST_CFLAGS := $(HOST_CFLAGS) $(FW_INC) -Ifirmware/replay
+FW_HOST_SRC := firmware/src/loop.c firmware/src/replay_hal.c
+FW_HOST_CFLAGS := $(HOST_CFLAGS) $(FW_INC)
 $(FW_OUT)/host/replay_host: firmware/replay/replay_host.c $(FW_HOST_SRC) $(FW_HDR) \
-        $(B)/host/libadse.a $(B)/host/libadse_msg.a
+        $(B)/host/libadse.a $(B)/host/libadse_codec.a
 	@mkdir -p $(@D)
 	$(CC) $(FW_HOST_CFLAGS) firmware/replay/replay_host.c $(FW_HOST_SRC) \
-	    $(B)/host/libadse_msg.a $(B)/host/libadse.a -lm -o $@
-# What host_sim links to record a stream.
-$(FW_OUT)/host/libadse_replay.a: firmware/replay/replay_write.c firmware/src/replay_fmt.c $(FW_HDR) \
-        firmware/replay/replay_write.h $(B)/gen/.stamp
-	@mkdir -p $(@D)/obj
-	$(CC) $(FW_HOST_CFLAGS) -c firmware/replay/replay_write.c -o $(@D)/obj/replay_write.o
-	$(CC) $(FW_HOST_CFLAGS) -c firmware/src/replay_fmt.c -o $(@D)/obj/replay_fmt.o
-	@rm -f $@
-	$(AR) rcs $@ $(@D)/obj/replay_write.o $(@D)/obj/replay_fmt.o
+	    $(B)/host/libadse_codec.a $(B)/host/libadse.a -lm -o $@
 
-firmware: $(FW_ELFS) $(FW_OUT)/host/replay_host $(FW_OUT)/host/libadse_replay.a
+firmware: $(FW_ELFS) $(FW_OUT)/host/replay_host
 .PHONY: firmware
 
 # ---------------------------------------------------------------- on-target test
 FW_T := $(FW_OUT)/test
-$(FW_T)/make_stream: tests/target/make_stream.c $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse.a \
-        $(B)/host/libadse_msg.a $(FW_HDR)
+$(FW_T)/make_stream: tests/target/make_stream.c $(B)/host/libadse_codec.a $(B)/host/libadse.a $(FW_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(FW_HOST_CFLAGS) $< $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse_msg.a $(B)/host/libadse.a \
-	    -lm -o $@
-$(FW_T)/compare_replay: tests/target/compare_replay.c $(FW_OUT)/host/libadse_replay.a $(FW_HDR) \
+	$(CC) $(FW_HOST_CFLAGS) $< $(B)/host/libadse_codec.a $(B)/host/libadse.a -lm -o $@
+$(FW_T)/compare_replay: tests/target/compare_replay.c $(B)/host/libadse_codec.a $(FW_HDR) \
         tests/support/adse_test.h
 	@mkdir -p $(@D)
-	$(CC) $(FW_HOST_CFLAGS) -Itests/support $< $(FW_OUT)/host/libadse_replay.a $(B)/host/libadse_msg.a \
-	    $(B)/host/libadse.a -lcmocka -lm -o $@
+	$(CC) $(FW_HOST_CFLAGS) -Itests/support $< $(B)/host/libadse_codec.a $(B)/host/libadse.a -lcmocka -lm -o $@
 # The test program run-tests.sh runs: a wrapper with the paths baked in.
 # (rewritten every time: FW_STREAM may change between runs)
 $(FW_T)/target_replay: tests/target/run_replay.sh $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host \
@@ -139,4 +117,4 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
-    --su-dir $(B)/m4f/msg --root adse_loop_tick
+    --su-dir $(B)/m4f/codec --root adse_loop_tick

@@ -1,5 +1,5 @@
 # LCM transport: one process per agent (host_sim/README.md, "LCM channels").
-#   host_sim/lcm/*.lcm      transport types, lcm-gen'd at build time (like lib/msg, --c-no-pubsub)
+#   host_sim/lcm/*.lcm      transport types, lcm-gen'd at build time (like codec/lcm, --c-no-pubsub)
 #   build/bin/adse_agent    one agent as its own process
 #   build/bin/adse_replay   the agents offline over a recorded LCM log
 #   build/bin/adse_lcmlog2csv  an LCM log as CSV files
@@ -36,7 +36,7 @@ $(patsubst host_sim/%.c,$(B)/host/hs/%.o,$(HS_SRC)) $(B)/host/hs/agent_main.o $(
     $(B)/host/hs/lcmlog2csv.o $(B)/host/hs/main_nomain.o: $(TP_STAMP)
 
 AGENT_OBJ := $(addprefix $(B)/host/hs/,agent_main.o agents.o rx.o lcm_conv.o node.o scenario.o)
-AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
+AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_codec.a $(B)/host/libadse.a
 $(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
@@ -64,7 +64,7 @@ ALL_EXTRA += $(LCM_BINS)
 # truncation paths in main.c's bounded snprintf calls that -O2 does not: -Wno-format-truncation.)
 SAN_CFLAGS := $(HOST_CFLAGS) $(SAN) -O1
 $(eval $(call lib_rules,san,$(SAN_CFLAGS)))
-$(eval $(call msg_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR)))
+$(eval $(call codec_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR),$(CODEC_SRC) $(CODEC_HOST_SRC)))
 $(eval $(call tp_rules,san,$(SAN)))
 $(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
@@ -72,9 +72,8 @@ $(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(
 $(B)/san/hs/hostile.o: tests/lcm/hostile.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
-SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_msg.a $(B)/san/libadse.a
-$(B)/san/bin/host_sim: $(patsubst host_sim/%.c,$(B)/san/hs/%.o,$(HS_SRC)) $(B)/host/libhostdyn.a \
-        $(B)/firmware/host/libadse_replay.a $(SAN_LIBS)
+SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_codec.a $(B)/san/libadse.a
+$(B)/san/bin/host_sim: $(patsubst host_sim/%.c,$(B)/san/hs/%.o,$(HS_SRC)) $(B)/host/libhostdyn.a $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
 $(B)/san/bin/adse_agent: $(patsubst $(B)/host/hs/%,$(B)/san/hs/%,$(AGENT_OBJ)) $(SAN_LIBS)

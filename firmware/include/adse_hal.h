@@ -11,17 +11,9 @@
  *    it needs before returning and keeps no pointer.
  *  - No dynamic memory.
  *
- * Frames (design.md sect. 3):
- *  - body frame B: x forward, y left, z up (FLU), attached to the airframe;
- *    the camera's bearings arrive expressed in B (the camera-to-body extrinsic
- *    rotation is the HAL's job).
- *  - yaw frame Y: B rotated back by roll and pitch, i.e. z along gravity-up
- *    and x the horizontal projection of the body x axis. Attitude convention:
- *    R_w_b = Rz(yaw) Ry(pitch) Rx(roll) (Tait-Bryan z-y'-x''), so
- *    v_y = Ry(pitch) Rx(roll) v_b. loop.c performs this de-rotation; the HAL
- *    never does.
- *  - Yaw itself is not needed by the algorithm (there is no common frame); it
- *    is carried for logging only.
+ * Frames and the attitude convention: codec/sensor/adse_sensor.h. The HAL hands
+ * over body-frame data; the loop de-rotates it (adse_sensor_*_to_input), the
+ * HAL never does.
  */
 #ifndef ADSE_HAL_H
 #define ADSE_HAL_H
@@ -30,31 +22,12 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/config.h"
+#include "adse_sensor.h"
 
-/* Own state, as estimated by the autopilot's attitude/velocity filter. */
-typedef struct {
-    int64_t t_us;        /* sample time, same clock as adse_hal_time_us() */
-    float v_b[3];        /* own velocity in the body frame B [m/s] (e.g. optical flow + baro) */
-    float roll_rad;      /* attitude, R_w_b = Rz(yaw) Ry(pitch) Rx(roll) [rad] */
-    float pitch_rad;     /*   |pitch| < pi/2 */
-    float yaw_rad;       /*   logging only */
-    float rate_b[3];     /* body angular rate (p, q, r) about B's x, y, z [rad/s] */
-} adse_hal_state_t;
-
-/* One detection in a camera frame. */
-typedef struct {
-    uint8_t id;          /* the neighbour recognised (marker / LED code) */
-    float beta_b[3];     /* unit bearing towards it, body frame B */
-} adse_hal_bearing_t;
-
-/* A processed camera frame. */
-typedef struct {
-    int64_t t_us;        /* exposure time (same clock), <= the time it is polled */
-    float roll_rad;      /* attitude at exposure, used for the de-rotation [rad] */
-    float pitch_rad;
-    uint8_t n;           /* detections, <= ADSE_MAX_NEIGHBORS */
-    adse_hal_bearing_t b[ADSE_MAX_NEIGHBORS];
-} adse_hal_frame_t;
+/* Own state, one detection, one camera frame: the codec's sensor types. */
+typedef adse_sensor_state_t adse_hal_state_t;
+typedef adse_sensor_bearing_t adse_hal_bearing_t;
+typedef adse_sensor_frame_t adse_hal_frame_t;
 
 /* Monotonic time since boot [us]. Never decreases, never wraps (64 bit). */
 int64_t adse_hal_time_us(void);

@@ -8,10 +8,10 @@
  */
 #include "loop.h"
 
-#include <math.h>
 #include <string.h>
 #include "adse_hal.h"
 #include "adse_msg_lcm.h"
+#include "adse_sensor.h"
 
 typedef struct {
     adse_params_t prm;
@@ -30,38 +30,6 @@ typedef struct {
 } loop_t;
 
 static loop_t L;
-
-/* cos/sin of roll and pitch, computed once per attitude (adse_sincosf: linalg.h). */
-typedef struct { float cr, sr, cp, sp; } att_cs_t;
-
-static att_cs_t att_cs(float roll_rad, float pitch_rad)
-{
-    att_cs_t a;
-    adse_sincosf(roll_rad, &a.sr, &a.cr);
-    adse_sincosf(pitch_rad, &a.sp, &a.cp);
-    return a;
-}
-
-static adse_vec3_t derotate_cs(const float v_b[3], const att_cs_t *a)
-{
-    /* Rx(roll) v_b, then Ry(pitch) of that. */
-    const float y1 = a->cr * v_b[1] - a->sr * v_b[2];
-    const float z1 = a->sr * v_b[1] + a->cr * v_b[2];
-    return adse_v3((adse_real_t)(a->cp * v_b[0] + a->sp * z1), (adse_real_t)y1,
-                   (adse_real_t)(-a->sp * v_b[0] + a->cp * z1));
-}
-
-adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad)
-{
-    const att_cs_t a = att_cs(roll_rad, pitch_rad);
-    return derotate_cs(v_b, &a);
-}
-
-static bool attitude_ok(float roll_rad, float pitch_rad)
-{
-    /* |pitch| < 80 deg keeps 1/cos(pitch) of the yaw-rate map bounded. */
-    return isfinite(roll_rad) && isfinite(pitch_rad) && fabsf(pitch_rad) < 1.396f;
-}
 
 adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t *cfg)
 {
@@ -122,24 +90,11 @@ static void receive(int64_t now_us)
 
 static void camera(void)
 {
-    uint8_t k;
-    att_cs_t a;
     L.in.has_frame = false;
     L.in.n_bearings = 0;
     if (!adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) return;
     L.cnt.n_frames_dropped = L.hal_frames_dropped;
-    if (L.frame.n > ADSE_MAX_NEIGHBORS || !attitude_ok(L.frame.roll_rad, L.frame.pitch_rad)) {
-        L.cnt.n_frame_bad++;
-        return;
-    }
-    L.in.has_frame = true;
-    L.in.frame_t_us = L.frame.t_us;
-    L.in.n_bearings = L.frame.n;
-    a = att_cs(L.frame.roll_rad, L.frame.pitch_rad);
-    for (k = 0; k < L.frame.n; ++k) {
-        L.in.bearing[k].id = L.frame.b[k].id;
-        L.in.bearing[k].beta = derotate_cs(L.frame.b[k].beta_b, &a);
-    }
+    if (adse_sensor_frame_to_input(&L.in, &L.frame) != ADSE_SENSOR_OK) L.cnt.n_frame_bad++;
 }
 
 static void command(const float u[3], float w)
@@ -156,7 +111,6 @@ adse_status_t adse_loop_tick(void)
     static const float hover[3] = {0.0f, 0.0f, 0.0f};
     const int64_t now_us = adse_hal_time_us();
     adse_status_t s;
-    att_cs_t a;
     float u[3];
 
     L.cnt.n_ticks++;
@@ -168,17 +122,13 @@ adse_status_t adse_loop_tick(void)
     }
     receive(now_us);
     camera();
-    if (!adse_hal_state_read(&L.st) || !attitude_ok(L.st.roll_rad, L.st.pitch_rad)) {
+    if (!adse_hal_state_read(&L.st) || adse_sensor_state_to_input(&L.in, &L.st) != ADSE_SENSOR_OK) {
         L.cnt.n_state_invalid++;
         L.rep.status = ADSE_E_STATE;
         command(hover, 0.0f);
         return ADSE_E_STATE;
     }
     L.in.t_us = now_us;
-    a = att_cs(L.st.roll_rad, L.st.pitch_rad);
-    L.in.u_b = derotate_cs(L.st.v_b, &a);
-    /* Euler-angle kinematics: yaw rate = (q sin(roll) + r cos(roll)) / cos(pitch). */
-    L.in.w = (adse_real_t)((L.st.rate_b[1] * a.sr + L.st.rate_b[2] * a.cr) / a.cp);
 
     s = adse_agent_step(&L.agent, &L.prm, &L.in, &L.out);
     L.rep.status = s;

@@ -2,7 +2,7 @@
  * loop.h - the fixed-rate adse loop (design.md sect. 1, 2): every tick
  * (2 ms nominal) it reads the HAL (adse_hal.h), decodes and screens the
  * received LCM frames, de-rotates the camera bearings and own velocity into
- * the yaw frame, runs adse_agent_step, sends the velocity/yaw-rate setpoint
+ * the yaw frame (adse_sensor.h), runs adse_agent_step, sends the velocity/yaw-rate setpoint
  * and broadcasts the encoded outgoing message.
  *
  * Storage: one loop instance in static storage inside loop.c (the agent state
@@ -63,8 +63,5 @@ const adse_loop_report_t *adse_loop_report(void);
 const adse_loop_counters_t *adse_loop_counters(void);
 /* The agent (read-only: telemetry, debugging). */
 const adse_agent_t *adse_loop_agent(void);
-
-/* Exposed for tests: v_y = Ry(pitch) Rx(roll) v_b (see adse_hal.h). */
-adse_vec3_t adse_loop_derotate(const float v_b[3], float roll_rad, float pitch_rad);
 
 #endif /* ADSE_LOOP_H */

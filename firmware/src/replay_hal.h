@@ -13,6 +13,7 @@
 #ifndef ADSE_REPLAY_HAL_H
 #define ADSE_REPLAY_HAL_H
 
+#include "adse_hal.h"
 #include "adse_replay.h"
 
 void adse_replay_hal_feed(const adse_replay_in_t *rec);

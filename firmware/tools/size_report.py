@@ -3,9 +3,11 @@
 
 Every input section placed in the image is attributed to the object (or
 archive member) it came from, then to a component: lib (libadse.a), msg
-codec (libadse_msg.a), loop (loop.o), libm / libgcc / libc (what those pull
-in), replay + console (QEMU board only: semihosting, stream I/O) and board
-(startup, vectors, HAL stubs). "lib + loop" = lib + codec + loop + the libm,
+codec and sensor (libadse_codec.a: the LCM message, the body -> yaw frame
+adapter), loop (loop.o), libm / libgcc / libc (what those pull in), replay +
+console (QEMU board only: semihosting, the stream format of libadse_codec.a,
+stream I/O) and board (startup, vectors, HAL stubs). "lib + loop" = lib +
+msg codec + sensor + loop + the libm,
 libgcc and libc members in the image; for the stm32f405 image nothing else
 uses libc, so that figure is what the algorithm costs on a real target.
 Flash = .isr_vector + .text + .rodata + .ARM.* + .data (load image); RAM =
@@ -22,7 +24,7 @@ import sys
 
 FLASH_SECTIONS = ('.isr_vector', '.text', '.rodata', '.ARM.extab', '.ARM.exidx', '.data')
 RAM_SECTIONS = ('.data', '.bss')
-CORE = ('lib', 'msg codec', 'loop', 'libm', 'libgcc', 'libc')
+CORE = ('lib', 'msg codec', 'sensor', 'loop', 'libm', 'libgcc', 'libc')
 ORDER = CORE + ('replay', 'console', 'board', 'padding')
 
 TARGETS = {'flash': 32 * 1024, 'ram': 8 * 1024, 'stack': 1536, 'insn': 20000}
@@ -32,8 +34,9 @@ def component(path):
     b = os.path.basename(path)
     if 'libadse.a(' in b:
         return 'lib'
-    if 'libadse_msg.a(' in b:
-        return 'msg codec'
+    if 'libadse_codec.a(' in b:
+        member = b[b.index('(') + 1:].rstrip(')')
+        return {'replay_fmt.o': 'replay', 'sensor.o': 'sensor'}.get(member, 'msg codec')
     if b == 'loop.o':
         return 'loop'
     if b.startswith('libm.a(') or b.startswith('libm_nano.a('):
@@ -42,7 +45,7 @@ def component(path):
         return 'libgcc'
     if b.startswith('libc'):
         return 'libc'
-    if b in ('replay_fmt.o', 'replay_hal.o'):
+    if b == 'replay_hal.o':
         return 'replay'
     if b == 'semihost.o':
         return 'console'

@@ -72,7 +72,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
-#include "adse_hal.h"
+#include "adse_sensor.h"
 
 #define ADSE_REPLAY_VERSION 2u
 #define ADSE_REPLAY_IN_MAGIC 0x49524441u  /* "ADRI" as a little-endian u32 */
@@ -93,14 +93,14 @@ typedef enum {
     ADSE_REPLAY_E_FIELD = -2     /* a count exceeds its maximum */
 } adse_replay_status_t;
 
-/* One tick of input, exactly what the HAL hands the loop. */
+/* One tick of input, exactly what the HAL hands the loop (adse_sensor.h). */
 typedef struct {
     uint32_t index;
     int64_t t_us;
     bool state_valid;
-    adse_hal_state_t state;
+    adse_sensor_state_t state;
     bool has_frame;
-    adse_hal_frame_t frame;      /* frame.n = n_bearings */
+    adse_sensor_frame_t frame;     /* frame.n = n_bearings */
     uint8_t n_rx;
     uint16_t rx_len[ADSE_REPLAY_MAX_RX];
     uint8_t rx[ADSE_REPLAY_MAX_RX][ADSE_REPLAY_RX_CAP];
