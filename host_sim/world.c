@@ -196,6 +196,11 @@ static void sense_camera(world_t *w, int i, int64_t t_us, adse_agent_input_t *in
         /* optional field of view: a cone about the body x axis */
         if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) continue;
         perturb_bearing(b_body, sc->bearing_noise_rad, &w->sensor_rng[i]);
+        if (i == w->rec_agent) { /* the recording holds what the camera measured: the body frame */
+            adse_sensor_bearing_t *rb = &w->rec.frame.b[in->n_bearings];
+            rb->id = sc->edge[e].j;
+            for (k = 0; k < 3; ++k) rb->beta_b[k] = (float)b_body[k];
+        }
         mat_mul(w->R[i], b_body, b_world);
         rotz_t(w->psi[i], b_world, b_yaw);
         n = v3_norm(b_yaw);
@@ -280,13 +285,7 @@ static void record_tick(world_t *w, const hs_fleet_t *fleet, int64_t t_us)
         r->frame.t_us = w->in[i].frame_t_us;
         r->frame.roll_rad = roll;
         r->frame.pitch_rad = pitch;
-        r->frame.n = w->in[i].n_bearings;
-        for (k = 0; k < (int)w->in[i].n_bearings; ++k) {
-            const float y[3] = { (float)w->in[i].bearing[k].beta.x, (float)w->in[i].bearing[k].beta.y,
-                                 (float)w->in[i].bearing[k].beta.z };
-            r->frame.b[k].id = w->in[i].bearing[k].id;
-            adse_replay_yaw_to_body(r->frame.b[k].beta_b, y, roll, pitch);
-        }
+        r->frame.n = w->in[i].n_bearings; /* the bearings: sense_camera */
     }
 }
 

@@ -3,7 +3,6 @@
  */
 #include "replay_write.h"
 
-#include <math.h>
 #include <string.h>
 
 int adse_replay_writer_open(adse_replay_writer_t *w, const char *path, const adse_params_t *prm,
@@ -61,16 +60,4 @@ int adse_replay_in_add_rx(adse_replay_in_t *rec, const uint8_t *bytes, size_t le
     rec->rx_len[rec->n_rx] = (uint16_t)len;
     rec->n_rx++;
     return 0;
-}
-
-void adse_replay_yaw_to_body(float v_b[3], const float v_y[3], float roll_rad, float pitch_rad)
-{
-    const float cr = cosf(roll_rad), sr = sinf(roll_rad);
-    const float cp = cosf(pitch_rad), sp = sinf(pitch_rad);
-    /* Ry(pitch)^T v_y, then Rx(roll)^T of that. */
-    const float x1 = cp * v_y[0] - sp * v_y[2];
-    const float z1 = sp * v_y[0] + cp * v_y[2];
-    v_b[0] = x1;
-    v_b[1] = cr * v_y[1] + sr * z1;
-    v_b[2] = -sr * v_y[1] + cr * z1;
 }

@@ -9,10 +9,10 @@
  *             adse_replay_writer_tick(&w, &rec);
  *   adse_replay_writer_close(&w);
  *
- * The record holds what the agent's HAL would have seen: own velocity in the
- * body frame, attitude (R_w_b = Rz(yaw) Ry(pitch) Rx(roll)) and body rates,
- * bearings in the body frame (adse_replay_yaw_to_body converts host_sim's
- * yaw-frame bearings), received frames as raw LCM bytes.
+ * The record holds what the agent's HAL would have seen (adse_sensor.h): own
+ * velocity in the body frame, attitude (R_w_b = Rz(yaw) Ry(pitch) Rx(roll))
+ * and body rates, the camera's bearings in the body frame as it measured
+ * them, received frames as raw LCM bytes.
  * Uses stdio; not for the target. Errors are sticky: after a failed call the
  * writer refuses everything and close reports the failure.
  */
@@ -41,7 +41,5 @@ int adse_replay_writer_close(adse_replay_writer_t *w);
 void adse_replay_in_clear(adse_replay_in_t *rec, int64_t t_us);
 /* Append one received frame (len <= ADSE_REPLAY_RX_CAP). 0, or -1 when the record is full / too long. */
 int adse_replay_in_add_rx(adse_replay_in_t *rec, const uint8_t *bytes, size_t len);
-/* v_b = Rx(roll)^T Ry(pitch)^T v_y: the inverse of the loop's de-rotation. */
-void adse_replay_yaw_to_body(float v_b[3], const float v_y[3], float roll_rad, float pitch_rad);
 
 #endif /* ADSE_REPLAY_WRITE_H */

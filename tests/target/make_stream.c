@@ -156,7 +156,6 @@ int main(int argc, char **argv)
     for (k = 0; k < n_ticks; ++k) {
         const int64_t t_us = (int64_t)(k + 1) * TICK_US;
         const double t = (double)t_us * 1e-6;
-        float vy[3];
         const v3 u_y = rotz_t(yaw(0, t), vel_w(0, t));
         const double ph = roll0(t), th = pitch0(t), ps_dot = yaw_rate(0, t);
         const double ph_dot = (roll0(t + H) - roll0(t - H)) * 0.5 / H;
@@ -165,8 +164,8 @@ int main(int argc, char **argv)
         adse_replay_in_clear(&r, t_us);
         r.state_valid = true;
         r.state.t_us = t_us;
-        vy[0] = (float)u_y.x; vy[1] = (float)u_y.y; vy[2] = (float)u_y.z;
-        adse_replay_yaw_to_body(r.state.v_b, vy, (float)ph, (float)th);
+        adse_sensor_rotate_to_body(r.state.v_b, adse_v3((adse_real_t)u_y.x, (adse_real_t)u_y.y, (adse_real_t)u_y.z),
+                                   (float)ph, (float)th);
         r.state.roll_rad = (float)ph;
         r.state.pitch_rad = (float)th;
         r.state.yaw_rad = (float)yaw(0, t);
@@ -185,10 +184,9 @@ int main(int argc, char **argv)
             r.frame.pitch_rad = (float)pitch0(te);
             for (j = 1; j < N_AG; ++j) {
                 const v3 b = bearing_y(0, j, te);
-                float by[3];
-                by[0] = (float)b.x; by[1] = (float)b.y; by[2] = (float)b.z;
                 r.frame.b[n].id = (uint8_t)j;
-                adse_replay_yaw_to_body(r.frame.b[n].beta_b, by, r.frame.roll_rad, r.frame.pitch_rad);
+                adse_sensor_rotate_to_body(r.frame.b[n].beta_b, adse_v3((adse_real_t)b.x, (adse_real_t)b.y, (adse_real_t)b.z),
+                                           r.frame.roll_rad, r.frame.pitch_rad);
                 n++;
             }
             r.frame.n = (uint8_t)n;
