@@ -2,68 +2,47 @@
  * adse_replay.h - the replay stream format: the inputs one agent's loop saw,
  * tick by tick (recorded from host_sim), and the outputs it produced.
  *
- * Two files, both little-endian, both "header + N fixed-size records", no
- * padding, every multi-byte field at the byte offset listed here (the
- * put/get functions below are the only code that touches the bytes):
+ * Two files, both little-endian, both "header + N fixed-size records":
  *
  *   input stream   (host_sim -> replay)    magic "ADRI", header ADSE_REPLAY_IN_HDR_SIZE,
  *                                          records ADSE_REPLAY_IN_REC_SIZE
  *   output stream  (replay -> comparison)  magic "ADRO", header ADSE_REPLAY_OUT_HDR_SIZE,
  *                                          records ADSE_REPLAY_OUT_REC_SIZE
  *
- * Types: u8/u16/u32/u64, i32/i64 two's complement, f32 IEEE-754 binary32.
+ * The tables below ARE the layout: each row X(t, name, type, count, lvalue) is
+ * one field of `count` elements of `type`, written in row order with no
+ * padding and no hole, so a field's byte offset is the sum of the sizes of the
+ * rows above it (the enums ADSE_REPLAY_<TABLE>_<name> hold them;
+ * tests/codec/test_replay.c prints and checks them). A row whose type is
+ * another table (STATE, FRAME, BEARING, NBR, PARAMS) embeds that table
+ * `count` times. Nothing else touches the bytes: replay_fmt.c generates the
+ * (de)serialisers from these tables.
+ *
+ * Wire types: U8 U16 U32 U64, I32 I64 two's complement, F32 IEEE-754
+ * binary32, BOOL one byte 0/1, REAL adse_real_t in memory and F32 on the wire
+ * (the replay is a float stream by definition).
+ *
  * Reader's rule: refuse a file whose magic, version, header size or record
- * size differ from these (ADSE_REPLAY_E_FORMAT); a trailing partial record is
- * an error too. A new field = a new version.
+ * size (and, for the input, the LCM wire size and fingerprint) differ from
+ * this build's (ADSE_REPLAY_E_FORMAT; adse_replay_version names the version
+ * found); a trailing partial record is an error too. A new field = a new
+ * version.
  *
- * Input header (ADSE_REPLAY_IN_HDR_SIZE = 400 bytes):
- *   0   u32 magic 0x49524441 ("ADRI")        4  u16 version (2)
- *   6   u16 header size (400)                8  u32 record size
- *   12  u32 LCM wire size (292)              16 u64 LCM fingerprint of adse.agent_msg
- *   24  params (adse_params_t, field by field, in declaration order):
- *       24 u8 n_agents, 25 u8 motion, 26 u8 predict_bearings, 27 u8 0,
- *       28 i64 tick_us, 36 i64 max_dt_us, 44 i64 max_msg_age_us, 52 i64 energy_window_us,
- *       60 f32 bearing_norm_tol, 64 bearing_zero, 68 relyaw_min_xy, 72 p, 76 lambda_floor,
- *       80 loc.k_L, 84 loc.k_d, 88 loc.d_min, 92 i32 loc.max_substeps,
- *       96 sfm.alpha, 100 sfm.h, 104 sfm.chi_min, 108 sfm.chi_max, 112 sfm.lambda_floor,
- *       116 active.k_nu, 120 active.nu_star, 124 active.k_lambda,
- *       128 cons.gamma, 132 cons.k_p, 136 cons.k_i, 140 random_turn,
- *       144 k_F, 148 nullspace.k_w, 152 nullspace.gamma, 156 nullspace.k_lambda,
- *       160 E_lo, 164 E_hi
- *   168 agent config (adse_agent_config_t):
- *       168 u8 id, 169 u8 n_nbrs, 170 u16 0, 172 u64 seed,
- *       180 f32 pose0 x y z psi, 196 f32 u0_b x y z,
- *       208 6 x { u8 id, u8 flags, u16 0, f32 beta_des x y z } (16 bytes each)
- *   304 f32 nullspace.w_max
- *   308 6 x f32 beta_des_in x y z (12 bytes each, neighbour slot order)
- *   380 f32 nullspace.w0
- *   384 f32 u_F_max
- *   388 f32 cons_outer.gamma, 392 cons_outer.k_p, 396 cons_outer.k_i
+ * Version 3 (v2: the same content with holes and five parameters appended
+ * after the configuration): every table in field order; the parameter block
+ * is adse_params_t in declaration order; the record's bearings are in the
+ * body frame exactly as the camera measured them.
  *
- * Input record (one per tick, ADSE_REPLAY_IN_REC_SIZE bytes):
- *   0   u32 sync 0x4B434954 ("TICK")         4  u32 tick index (0, 1, ...)
- *   8   i64 t_us  tick time = what adse_hal_time_us() returns during that tick
- *   16  u8 state_valid, 17 u8 has_frame, 18 u8 n_bearings, 19 u8 n_rx
- *   20  state: i64 t_us, f32 v_b x y z, roll, pitch, yaw, rate_b p q r    (44 bytes)
- *   64  frame: i64 t_us, f32 roll, pitch                                 (16 bytes)
- *   80  6 x bearing { u8 id, u8 0, u16 0, f32 beta_b x y z }             (16 bytes each)
- *   176 ADSE_REPLAY_MAX_RX x rx slot { u16 len, u16 0, u8 bytes[ADSE_REPLAY_RX_CAP] }
- *       len = the frame's byte count as received (may be anything up to
- *       ADSE_REPLAY_RX_CAP, so hostile frames can be recorded); slots >= n_rx are zero.
- *   Frames and bearings are in the body frame with the attitude convention of
- *   adse_hal.h; received frames are the raw LCM bytes.
- *
- * Output header (ADSE_REPLAY_OUT_HDR_SIZE = 16 bytes):
- *   0 u32 magic 0x4F524441 ("ADRO"), 4 u16 version (1), 6 u16 header size,
- *   8 u32 record size, 12 u8 agent id, 13 u8 n_nbrs, 14 u16 0
- * Output record (ADSE_REPLAY_OUT_REC_SIZE bytes):
- *   0   u32 sync "TICK", 4 u32 tick index, 8 i64 t_us, 16 i32 status (adse_status_t),
- *   20  f32 u_cmd_y x y z, 32 f32 w_cmd, 36 f32 pose x y z psi, 52 f32 lambda_bar,
- *   56  u8 n_nbrs, 57 u8 owned mask (bit k: nbr k owned), 58 u8 sfm_active mask, 59 u8 0,
- *   60  6 x u8 nbr id, 66 u16 0, 68 6 x f32 chi_hat (0 when not owned/active),
- *   92  u32 loop counters: rx, rx_size, rx_decode, rx_invalid, rx_superseded, steps_rejected,
- *       frame_bad, tx_fail (8 x 4 bytes), 124 u32 0
- *   When status < 0 the pose/chi fields repeat the agent's state (unchanged by the step).
+ * Input stream: the agent's HAL view (adse_sensor.h): own velocity in the body
+ * frame, attitude (R_w_b = Rz(yaw) Ry(pitch) Rx(roll)), body rates, camera
+ * bearings in the body frame, received frames as the raw LCM bytes (rx_len =
+ * the frame's byte count as received, up to ADSE_REPLAY_RX_CAP, so hostile
+ * frames can be recorded). t_us = what adse_hal_time_us() returns during the
+ * tick. The writer zeroes the frame when has_frame is 0, bearings >= frame.n
+ * and rx slots >= n_rx.
+ * Output stream: the loop's report; when status < 0 the pose/chi fields
+ * repeat the agent's state (unchanged by the step); chi_hat is 0 when the
+ * edge is not owned or its SfM not active.
  */
 #ifndef ADSE_REPLAY_H
 #define ADSE_REPLAY_H
@@ -74,18 +53,14 @@
 #include "adse/agent.h"
 #include "adse_sensor.h"
 
-#define ADSE_REPLAY_VERSION 2u
+#define ADSE_REPLAY_VERSION 3u
 #define ADSE_REPLAY_IN_MAGIC 0x49524441u  /* "ADRI" as a little-endian u32 */
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */
 
 #define ADSE_REPLAY_MAX_RX 8              /* received frames per tick that a record can hold */
 #define ADSE_REPLAY_RX_CAP 300            /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE) */
-
-#define ADSE_REPLAY_IN_HDR_SIZE 400
-#define ADSE_REPLAY_IN_REC_SIZE (176 + ADSE_REPLAY_MAX_RX * (4 + ADSE_REPLAY_RX_CAP))
-#define ADSE_REPLAY_OUT_HDR_SIZE 16
-#define ADSE_REPLAY_OUT_REC_SIZE 128
+#define ADSE_REPLAY_N_COUNTERS 8          /* loop counters in an output record */
 
 typedef enum {
     ADSE_REPLAY_OK = 0,
@@ -93,14 +68,14 @@ typedef enum {
     ADSE_REPLAY_E_FIELD = -2     /* a count exceeds its maximum */
 } adse_replay_status_t;
 
-/* One tick of input, exactly what the HAL hands the loop (adse_sensor.h). */
+/* One tick of input, exactly what the HAL hands the loop. */
 typedef struct {
     uint32_t index;
     int64_t t_us;
     bool state_valid;
     adse_sensor_state_t state;
     bool has_frame;
-    adse_sensor_frame_t frame;     /* frame.n = n_bearings */
+    adse_sensor_frame_t frame;
     uint8_t n_rx;
     uint16_t rx_len[ADSE_REPLAY_MAX_RX];
     uint8_t rx[ADSE_REPLAY_MAX_RX][ADSE_REPLAY_RX_CAP];
@@ -110,25 +85,190 @@ typedef struct {
 typedef struct {
     uint32_t index;
     int64_t t_us;
-    int32_t status;
+    int32_t status;              /* adse_status_t */
     float u_cmd_y[3];
     float w_cmd;
-    float pose[4];
+    float pose[4];               /* x y z psi */
     float lambda_bar;
     uint8_t n_nbrs;
-    uint8_t owned_mask, sfm_mask;
+    uint8_t owned_mask, sfm_mask; /* bit k: neighbour slot k owned / SfM active */
     uint8_t nbr_id[ADSE_MAX_NEIGHBORS];
     float chi_hat[ADSE_MAX_NEIGHBORS];
-    uint32_t cnt[8];
+    uint32_t cnt[ADSE_REPLAY_N_COUNTERS]; /* loop counters: rx, rx_size, rx_decode, rx_invalid,
+                                             rx_superseded, steps_rejected, frame_bad, tx_fail */
 } adse_replay_out_t;
 
-/* Serialisers. buf has exactly the documented size; all return ADSE_REPLAY_* or write only. */
+/* ------------------------------------------------------------------ the tables */
+/* Element k of an adse_vec3_t as an lvalue (x, y, z). */
+#define ADSE_REPLAY_V3(v, k) (*((k) == 0 ? &(v).x : (k) == 1 ? &(v).y : &(v).z))
+
+/* Framing words (f: replay_fmt.c's frame_t) open every header and record. */
+#define ADSE_REPLAY_IN_HDR_TABLE(X, t) \
+    X(t, magic,        U32,    1, f.magic) \
+    X(t, version,      U16,    1, f.version) \
+    X(t, hdr_size,     U16,    1, f.hdr_size) \
+    X(t, rec_size,     U32,    1, f.rec_size) \
+    X(t, wire_size,    U32,    1, f.wire_size)   /* ADSE_MSG_WIRE_SIZE */ \
+    X(t, fingerprint,  U64,    1, f.fingerprint) /* LCM fingerprint of adse.agent_msg */ \
+    X(t, params,       PARAMS, 1, *prm) \
+    X(t, id,           U8,     1, cfg->id)       /* adse_agent_config_t from here */ \
+    X(t, n_nbrs,       U8,     1, cfg->n_nbrs) \
+    X(t, nbr,          NBR,    ADSE_MAX_NEIGHBORS, cfg->nbr[k]) \
+    X(t, pose0_p,      REAL,   3, ADSE_REPLAY_V3(cfg->pose0.p, k)) \
+    X(t, pose0_psi,    REAL,   1, cfg->pose0.psi) \
+    X(t, u0_b,         REAL,   3, ADSE_REPLAY_V3(cfg->u0_b, k)) \
+    X(t, seed,         U64,    1, cfg->seed)
+
+#define ADSE_REPLAY_NBR_TABLE(X, t) \
+    X(t, id,           U8,     1, r->id) \
+    X(t, flags,        U8,     1, r->flags) \
+    X(t, beta_des,     REAL,   3, ADSE_REPLAY_V3(r->beta_des, k)) \
+    X(t, beta_des_in,  REAL,   3, ADSE_REPLAY_V3(r->beta_des_in, k))
+
+#define ADSE_REPLAY_IN_REC_TABLE(X, t) \
+    X(t, sync,         U32,    1, f.sync) \
+    X(t, index,        U32,    1, r->index) \
+    X(t, t_us,         I64,    1, r->t_us) \
+    X(t, state_valid,  BOOL,   1, r->state_valid) \
+    X(t, state,        STATE,  1, r->state) \
+    X(t, has_frame,    BOOL,   1, r->has_frame) \
+    X(t, frame,        FRAME,  1, r->frame) \
+    X(t, n_rx,         U8,     1, r->n_rx) \
+    X(t, rx_len,       U16,    ADSE_REPLAY_MAX_RX, r->rx_len[k]) \
+    X(t, rx,           U8,     ADSE_REPLAY_MAX_RX * ADSE_REPLAY_RX_CAP, \
+                               r->rx[k / ADSE_REPLAY_RX_CAP][k % ADSE_REPLAY_RX_CAP])
+
+#define ADSE_REPLAY_STATE_TABLE(X, t) \
+    X(t, t_us,         I64,    1, r->t_us) \
+    X(t, v_b,          F32,    3, r->v_b[k]) \
+    X(t, roll_rad,     F32,    1, r->roll_rad) \
+    X(t, pitch_rad,    F32,    1, r->pitch_rad) \
+    X(t, yaw_rad,      F32,    1, r->yaw_rad) \
+    X(t, rate_b,       F32,    3, r->rate_b[k])
+
+#define ADSE_REPLAY_FRAME_TABLE(X, t) \
+    X(t, t_us,         I64,    1, r->t_us) \
+    X(t, roll_rad,     F32,    1, r->roll_rad) \
+    X(t, pitch_rad,    F32,    1, r->pitch_rad) \
+    X(t, n,            U8,     1, r->n) \
+    X(t, b,            BEARING, ADSE_MAX_NEIGHBORS, r->b[k])
+
+#define ADSE_REPLAY_BEARING_TABLE(X, t) \
+    X(t, id,           U8,     1, r->id) \
+    X(t, beta_b,       F32,    3, r->beta_b[k])
+
+#define ADSE_REPLAY_OUT_HDR_TABLE(X, t) \
+    X(t, magic,        U32,    1, f.magic) \
+    X(t, version,      U16,    1, f.version) \
+    X(t, hdr_size,     U16,    1, f.hdr_size) \
+    X(t, rec_size,     U32,    1, f.rec_size) \
+    X(t, agent_id,     U8,     1, *agent_id) \
+    X(t, n_nbrs,       U8,     1, *n_nbrs)
+
+#define ADSE_REPLAY_OUT_REC_TABLE(X, t) \
+    X(t, sync,         U32,    1, f.sync) \
+    X(t, index,        U32,    1, r->index) \
+    X(t, t_us,         I64,    1, r->t_us) \
+    X(t, status,       I32,    1, r->status) \
+    X(t, u_cmd_y,      F32,    3, r->u_cmd_y[k]) \
+    X(t, w_cmd,        F32,    1, r->w_cmd) \
+    X(t, pose,         F32,    4, r->pose[k]) \
+    X(t, lambda_bar,   F32,    1, r->lambda_bar) \
+    X(t, n_nbrs,       U8,     1, r->n_nbrs) \
+    X(t, owned_mask,   U8,     1, r->owned_mask) \
+    X(t, sfm_mask,     U8,     1, r->sfm_mask) \
+    X(t, nbr_id,       U8,     ADSE_MAX_NEIGHBORS, r->nbr_id[k]) \
+    X(t, chi_hat,      F32,    ADSE_MAX_NEIGHBORS, r->chi_hat[k]) \
+    X(t, cnt,          U32,    ADSE_REPLAY_N_COUNTERS, r->cnt[k])
+
+/*
+ * The parameter block: adse_params_t field by field in declaration order.
+ * (Until lib has one parameter table, this list is kept by hand; the test
+ * checks its size against adse_params_t's fields.)
+ */
+#define ADSE_REPLAY_PARAMS_TABLE(X, t) \
+    X(t, n_agents,         U8,    1, r->n_agents) \
+    X(t, motion,           ENUM8, 1, r->motion) \
+    X(t, tick_us,          I64,   1, r->tick_us) \
+    X(t, max_dt_us,        I64,   1, r->max_dt_us) \
+    X(t, max_msg_age_us,   I64,   1, r->max_msg_age_us) \
+    X(t, bearing_norm_tol, REAL,  1, r->bearing_norm_tol) \
+    X(t, bearing_zero,     REAL,  1, r->bearing_zero) \
+    X(t, relyaw_min_xy,    REAL,  1, r->relyaw_min_xy) \
+    X(t, predict_bearings, BOOL,  1, r->predict_bearings) \
+    X(t, p,                REAL,  1, r->p) \
+    X(t, lambda_floor,     REAL,  1, r->lambda_floor) \
+    X(t, energy_window_us, I64,   1, r->energy_window_us) \
+    X(t, loc_k_L,          REAL,  1, r->loc.k_L) \
+    X(t, loc_k_d,          REAL,  1, r->loc.k_d) \
+    X(t, loc_d_min,        REAL,  1, r->loc.d_min) \
+    X(t, loc_max_substeps, I32,   1, r->loc.max_substeps) \
+    X(t, sfm_alpha,        REAL,  1, r->sfm.alpha) \
+    X(t, sfm_h,            REAL,  1, r->sfm.h) \
+    X(t, sfm_chi_min,      REAL,  1, r->sfm.chi_min) \
+    X(t, sfm_chi_max,      REAL,  1, r->sfm.chi_max) \
+    X(t, sfm_lambda_floor, REAL,  1, r->sfm.lambda_floor) \
+    X(t, active_k_nu,      REAL,  1, r->active.k_nu) \
+    X(t, active_nu_star,   REAL,  1, r->active.nu_star) \
+    X(t, active_k_lambda,  REAL,  1, r->active.k_lambda) \
+    X(t, cons_gamma,       REAL,  1, r->cons.gamma) \
+    X(t, cons_k_p,         REAL,  1, r->cons.k_p) \
+    X(t, cons_k_i,         REAL,  1, r->cons.k_i) \
+    X(t, cons_outer_gamma, REAL,  1, r->cons_outer.gamma) \
+    X(t, cons_outer_k_p,   REAL,  1, r->cons_outer.k_p) \
+    X(t, cons_outer_k_i,   REAL,  1, r->cons_outer.k_i) \
+    X(t, random_turn,      REAL,  1, r->random_turn) \
+    X(t, k_F,              REAL,  1, r->k_F) \
+    X(t, u_F_max,          REAL,  1, r->u_F_max) \
+    X(t, ns_k_w,           REAL,  1, r->nullspace.k_w) \
+    X(t, ns_gamma,         REAL,  1, r->nullspace.gamma) \
+    X(t, ns_k_lambda,      REAL,  1, r->nullspace.k_lambda) \
+    X(t, ns_w_max,         REAL,  1, r->nullspace.w_max) \
+    X(t, ns_w0,            REAL,  1, r->nullspace.w0) \
+    X(t, E_lo,             REAL,  1, r->E_lo) \
+    X(t, E_hi,             REAL,  1, r->E_hi)
+
+/* ------------------------------------------------------------------ offsets and sizes */
+/* Bytes of one element of each wire type; a table's type is the table's size. */
+#define ADSE_REPLAY_WIRE_U8 1
+#define ADSE_REPLAY_WIRE_BOOL 1
+#define ADSE_REPLAY_WIRE_ENUM8 1
+#define ADSE_REPLAY_WIRE_U16 2
+#define ADSE_REPLAY_WIRE_U32 4
+#define ADSE_REPLAY_WIRE_I32 4
+#define ADSE_REPLAY_WIRE_F32 4
+#define ADSE_REPLAY_WIRE_REAL 4
+#define ADSE_REPLAY_WIRE_U64 8
+#define ADSE_REPLAY_WIRE_I64 8
+#define ADSE_REPLAY_WIRE_PARAMS ADSE_REPLAY_PARAMS_SIZE
+#define ADSE_REPLAY_WIRE_NBR ADSE_REPLAY_NBR_SIZE
+#define ADSE_REPLAY_WIRE_STATE ADSE_REPLAY_STATE_SIZE
+#define ADSE_REPLAY_WIRE_BEARING ADSE_REPLAY_BEARING_SIZE
+#define ADSE_REPLAY_WIRE_FRAME ADSE_REPLAY_FRAME_SIZE
+
+/* ADSE_REPLAY_<T>_<name> = offset of the field in table T; ADSE_REPLAY_<T>_SIZE = its size. */
+#define ADSE_REPLAY_OFFSET_ROW(t, name, type, n, lv) \
+    t##_##name, t##_##name##_last = t##_##name + ADSE_REPLAY_WIRE_##type * (n) - 1,
+enum { ADSE_REPLAY_PARAMS_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_PARAMS) ADSE_REPLAY_PARAMS_SIZE };
+enum { ADSE_REPLAY_NBR_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_NBR) ADSE_REPLAY_NBR_SIZE };
+enum { ADSE_REPLAY_STATE_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_STATE) ADSE_REPLAY_STATE_SIZE };
+enum { ADSE_REPLAY_BEARING_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_BEARING) ADSE_REPLAY_BEARING_SIZE };
+enum { ADSE_REPLAY_FRAME_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_FRAME) ADSE_REPLAY_FRAME_SIZE };
+enum { ADSE_REPLAY_IN_HDR_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_IH) ADSE_REPLAY_IN_HDR_SIZE };
+enum { ADSE_REPLAY_IN_REC_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_IR) ADSE_REPLAY_IN_REC_SIZE };
+enum { ADSE_REPLAY_OUT_HDR_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_OH) ADSE_REPLAY_OUT_HDR_SIZE };
+enum { ADSE_REPLAY_OUT_REC_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_OR) ADSE_REPLAY_OUT_REC_SIZE };
+
+/* ------------------------------------------------------------------ serialisers */
+/* buf has exactly the documented size. put_* write every byte; get_* return ADSE_REPLAY_*
+ * and write *out only on success. */
 void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_params_t *prm,
                                const adse_agent_config_t *cfg);
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
                                                const uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE]);
+/* Every field as is (the writer zeroes the unused parts first, see above). */
 void adse_replay_put_in(uint8_t buf[ADSE_REPLAY_IN_REC_SIZE], const adse_replay_in_t *r);
-/* Checks the sync word and that r->index == expected_index. */
+/* Checks the sync word and that the record's index == expected_index (E_FORMAT), the counts (E_FIELD). */
 adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[ADSE_REPLAY_IN_REC_SIZE],
                                         uint32_t expected_index);
 
@@ -137,5 +277,8 @@ adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nb
                                                 const uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE]);
 void adse_replay_put_out(uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE], const adse_replay_out_t *r);
 adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE]);
+
+/* The version field of a header of either stream (its first 6 bytes), for error messages. */
+uint16_t adse_replay_version(const uint8_t *hdr);
 
 #endif /* ADSE_REPLAY_H */

@@ -1,7 +1,8 @@
 /*
- * replay_fmt.c - byte-exact (de)serialisation of the replay streams
- * (adse_replay.h is the normative layout). Portable C99: builds for the host
- * (writer, runner, tests) and for the target (the QEMU replay board).
+ * replay_fmt.c - byte-exact (de)serialisation of the replay streams, generated
+ * from the tables of adse_replay.h (the normative layout). Portable C99:
+ * builds for the host (writer, runner, tests) and for the target (the QEMU
+ * replay board).
  */
 #include "adse_replay.h"
 
@@ -31,11 +32,6 @@ static void put_f32(uint8_t *b, size_t o, float v)
     uint32_t u;
     memcpy(&u, &v, sizeof u);
     put_u32(b, o, u);
-}
-static void put_f32v(uint8_t *b, size_t o, const float *v, int n)
-{
-    int k;
-    for (k = 0; k < n; ++k) put_f32(b, o + 4u * (size_t)k, v[k]);
 }
 
 static uint8_t get_u8(const uint8_t *b, size_t o) { return b[o]; }
@@ -75,291 +71,203 @@ static float get_f32(const uint8_t *b, size_t o)
     memcpy(&v, &u, sizeof v);
     return v;
 }
-static void get_f32v(float *v, const uint8_t *b, size_t o, int n)
+
+/* ------------------------------------------------------------------ one element per wire type */
+#define PUT_U8(b, o, v) put_u8(b, o, v)
+#define PUT_BOOL(b, o, v) put_u8(b, o, (v) ? 1u : 0u)
+#define PUT_ENUM8(b, o, v) put_u8(b, o, (uint8_t)(v))
+#define PUT_U16(b, o, v) put_u16(b, o, v)
+#define PUT_U32(b, o, v) put_u32(b, o, v)
+#define PUT_I32(b, o, v) put_i32(b, o, (int32_t)(v))
+#define PUT_U64(b, o, v) put_u64(b, o, v)
+#define PUT_I64(b, o, v) put_i64(b, o, v)
+#define PUT_F32(b, o, v) put_f32(b, o, v)
+#define PUT_REAL(b, o, v) put_f32(b, o, (float)(v))
+#define PUT_PARAMS(b, o, v) put_params(b, o, &(v))
+#define PUT_NBR(b, o, v) put_nbr(b, o, &(v))
+#define PUT_STATE(b, o, v) put_state(b, o, &(v))
+#define PUT_BEARING(b, o, v) put_bearing(b, o, &(v))
+#define PUT_FRAME(b, o, v) put_frame(b, o, &(v))
+
+#define GET_U8(b, o, v) (v) = get_u8(b, o)
+#define GET_BOOL(b, o, v) (v) = get_u8(b, o) != 0u
+#define GET_ENUM8(b, o, v) (v) = get_u8(b, o)
+#define GET_U16(b, o, v) (v) = get_u16(b, o)
+#define GET_U32(b, o, v) (v) = get_u32(b, o)
+#define GET_I32(b, o, v) (v) = get_i32(b, o)
+#define GET_U64(b, o, v) (v) = get_u64(b, o)
+#define GET_I64(b, o, v) (v) = get_i64(b, o)
+#define GET_F32(b, o, v) (v) = get_f32(b, o)
+#define GET_REAL(b, o, v) (v) = (adse_real_t)get_f32(b, o)
+#define GET_PARAMS(b, o, v) get_params(&(v), b, o)
+#define GET_NBR(b, o, v) get_nbr(&(v), b, o)
+#define GET_STATE(b, o, v) get_state(&(v), b, o)
+#define GET_BEARING(b, o, v) get_bearing(&(v), b, o)
+#define GET_FRAME(b, o, v) get_frame(&(v), b, o)
+
+/* One table row: its `n` elements at the row's offset (+ o, where the table is embedded). */
+#define ELEM_AT(t, name, type) (o + (size_t)t##_##name + (size_t)ADSE_REPLAY_WIRE_##type * k)
+#define PUT_ROW(t, name, type, n, lv) \
+    for (k = 0; k < (size_t)(n); ++k) PUT_##type(b, ELEM_AT(t, name, type), lv);
+#define GET_ROW(t, name, type, n, lv) \
+    for (k = 0; k < (size_t)(n); ++k) GET_##type(b, ELEM_AT(t, name, type), lv);
+
+/* put_<fn>/get_<fn> of an embedded table over *r of type ctype. */
+#define TABLE_CODEC(fn, TABLE, t, ctype) \
+    static void put_##fn(uint8_t *b, size_t o, const ctype *r) \
+    { \
+        size_t k; \
+        TABLE(PUT_ROW, t) \
+    } \
+    static void get_##fn(ctype *r, const uint8_t *b, size_t o) \
+    { \
+        size_t k; \
+        TABLE(GET_ROW, t) \
+    }
+
+TABLE_CODEC(params, ADSE_REPLAY_PARAMS_TABLE, ADSE_REPLAY_PARAMS, adse_params_t)
+TABLE_CODEC(nbr, ADSE_REPLAY_NBR_TABLE, ADSE_REPLAY_NBR, adse_nbr_config_t)
+TABLE_CODEC(state, ADSE_REPLAY_STATE_TABLE, ADSE_REPLAY_STATE, adse_sensor_state_t)
+TABLE_CODEC(bearing, ADSE_REPLAY_BEARING_TABLE, ADSE_REPLAY_BEARING, adse_sensor_bearing_t)
+TABLE_CODEC(frame, ADSE_REPLAY_FRAME_TABLE, ADSE_REPLAY_FRAME, adse_sensor_frame_t)
+
+/* The framing words of headers and records (the tables' f.* rows). */
+typedef struct {
+    uint32_t magic, rec_size, wire_size, sync;
+    uint16_t version, hdr_size;
+    uint64_t fingerprint;
+} frame_t;
+
+static frame_t framing(uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
 {
-    int k;
-    for (k = 0; k < n; ++k) v[k] = get_f32(b, o + 4u * (size_t)k);
+    frame_t f;
+    f.magic = magic;
+    f.version = (uint16_t)ADSE_REPLAY_VERSION;
+    f.hdr_size = hdr_size;
+    f.rec_size = rec_size;
+    f.wire_size = (uint32_t)ADSE_MSG_WIRE_SIZE;
+    f.fingerprint = adse_msg_fingerprint();
+    f.sync = ADSE_REPLAY_SYNC;
+    return f;
 }
 
-/* adse_real_t <-> f32 on the wire (the replay is a float stream by definition). */
-static void put_r(uint8_t *b, size_t o, adse_real_t v) { put_f32(b, o, (float)v); }
-static adse_real_t get_r(const uint8_t *b, size_t o) { return (adse_real_t)get_f32(b, o); }
-static void put_v3(uint8_t *b, size_t o, adse_vec3_t v)
-{
-    put_r(b, o, v.x);
-    put_r(b, o + 4, v.y);
-    put_r(b, o + 8, v.z);
-}
-static adse_vec3_t get_v3(const uint8_t *b, size_t o) { return adse_v3(get_r(b, o), get_r(b, o + 4), get_r(b, o + 8)); }
+/* Both headers open with magic, version, header size, record size. */
+typedef char version_at_4_in_both_headers[(ADSE_REPLAY_IH_version == 4 && ADSE_REPLAY_OH_version == 4) ? 1 : -1];
 
+static bool framing_ok(const uint8_t *b, uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
+{
+    return get_u32(b, ADSE_REPLAY_IH_magic) == magic && get_u16(b, ADSE_REPLAY_IH_version) == ADSE_REPLAY_VERSION &&
+           get_u16(b, ADSE_REPLAY_IH_hdr_size) == hdr_size && get_u32(b, ADSE_REPLAY_IH_rec_size) == rec_size;
+}
+
+uint16_t adse_replay_version(const uint8_t *hdr) { return get_u16(hdr, ADSE_REPLAY_IH_version); }
+
+/* ------------------------------------------------------------------ input stream */
 void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_params_t *prm,
                                const adse_agent_config_t *cfg)
 {
-    int k;
-    memset(buf, 0, ADSE_REPLAY_IN_HDR_SIZE);
-    put_u32(buf, 0, ADSE_REPLAY_IN_MAGIC);
-    put_u16(buf, 4, (uint16_t)ADSE_REPLAY_VERSION);
-    put_u16(buf, 6, (uint16_t)ADSE_REPLAY_IN_HDR_SIZE);
-    put_u32(buf, 8, (uint32_t)ADSE_REPLAY_IN_REC_SIZE);
-    put_u32(buf, 12, (uint32_t)ADSE_MSG_WIRE_SIZE);
-    put_u64(buf, 16, adse_msg_fingerprint());
-    put_u8(buf, 24, prm->n_agents);
-    put_u8(buf, 25, (uint8_t)prm->motion);
-    put_u8(buf, 26, prm->predict_bearings ? 1u : 0u);
-    put_i64(buf, 28, prm->tick_us);
-    put_i64(buf, 36, prm->max_dt_us);
-    put_i64(buf, 44, prm->max_msg_age_us);
-    put_i64(buf, 52, prm->energy_window_us);
-    put_r(buf, 60, prm->bearing_norm_tol);
-    put_r(buf, 64, prm->bearing_zero);
-    put_r(buf, 68, prm->relyaw_min_xy);
-    put_r(buf, 72, prm->p);
-    put_r(buf, 76, prm->lambda_floor);
-    put_r(buf, 80, prm->loc.k_L);
-    put_r(buf, 84, prm->loc.k_d);
-    put_r(buf, 88, prm->loc.d_min);
-    put_i32(buf, 92, (int32_t)prm->loc.max_substeps);
-    put_r(buf, 96, prm->sfm.alpha);
-    put_r(buf, 100, prm->sfm.h);
-    put_r(buf, 104, prm->sfm.chi_min);
-    put_r(buf, 108, prm->sfm.chi_max);
-    put_r(buf, 112, prm->sfm.lambda_floor);
-    put_r(buf, 116, prm->active.k_nu);
-    put_r(buf, 120, prm->active.nu_star);
-    put_r(buf, 124, prm->active.k_lambda);
-    put_r(buf, 128, prm->cons.gamma);
-    put_r(buf, 132, prm->cons.k_p);
-    put_r(buf, 136, prm->cons.k_i);
-    put_r(buf, 140, prm->random_turn);
-    put_r(buf, 144, prm->k_F);
-    put_r(buf, 148, prm->nullspace.k_w);
-    put_r(buf, 152, prm->nullspace.gamma);
-    put_r(buf, 156, prm->nullspace.k_lambda);
-    put_r(buf, 160, prm->E_lo);
-    put_r(buf, 164, prm->E_hi);
-    put_u8(buf, 168, cfg->id);
-    put_u8(buf, 169, cfg->n_nbrs);
-    put_u64(buf, 172, cfg->seed);
-    put_v3(buf, 180, cfg->pose0.p);
-    put_r(buf, 192, cfg->pose0.psi);
-    put_v3(buf, 196, cfg->u0_b);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        const size_t o = 208u + 16u * (size_t)k;
-        put_u8(buf, o, cfg->nbr[k].id);
-        put_u8(buf, o + 1, cfg->nbr[k].flags);
-        put_v3(buf, o + 4, cfg->nbr[k].beta_des);
-        put_v3(buf, 308u + 12u * (size_t)k, cfg->nbr[k].beta_des_in);
-    }
-    put_r(buf, 304, prm->nullspace.w_max);
-    put_r(buf, 380, prm->nullspace.w0);
-    put_r(buf, 384, prm->u_F_max);
-    put_r(buf, 388, prm->cons_outer.gamma);
-    put_r(buf, 392, prm->cons_outer.k_p);
-    put_r(buf, 396, prm->cons_outer.k_i);
+    const frame_t f = framing(ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE);
+    uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    ADSE_REPLAY_IN_HDR_TABLE(PUT_ROW, ADSE_REPLAY_IH)
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
                                                const uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE])
 {
-    int k;
-    if (get_u32(buf, 0) != ADSE_REPLAY_IN_MAGIC || get_u16(buf, 4) != ADSE_REPLAY_VERSION ||
-        get_u16(buf, 6) != ADSE_REPLAY_IN_HDR_SIZE || get_u32(buf, 8) != (uint32_t)ADSE_REPLAY_IN_REC_SIZE ||
-        get_u32(buf, 12) != (uint32_t)ADSE_MSG_WIRE_SIZE || get_u64(buf, 16) != adse_msg_fingerprint()) {
+    frame_t f;
+    const uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    if (!framing_ok(buf, ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE) ||
+        get_u32(buf, ADSE_REPLAY_IH_wire_size) != (uint32_t)ADSE_MSG_WIRE_SIZE ||
+        get_u64(buf, ADSE_REPLAY_IH_fingerprint) != adse_msg_fingerprint()) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    if (get_u8(buf, 169) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
+    if (get_u8(buf, ADSE_REPLAY_IH_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
     memset(prm, 0, sizeof *prm);
     memset(cfg, 0, sizeof *cfg);
-    prm->n_agents = get_u8(buf, 24);
-    prm->motion = (adse_motion_t)get_u8(buf, 25);
-    prm->predict_bearings = get_u8(buf, 26) != 0u;
-    prm->tick_us = get_i64(buf, 28);
-    prm->max_dt_us = get_i64(buf, 36);
-    prm->max_msg_age_us = get_i64(buf, 44);
-    prm->energy_window_us = get_i64(buf, 52);
-    prm->bearing_norm_tol = get_r(buf, 60);
-    prm->bearing_zero = get_r(buf, 64);
-    prm->relyaw_min_xy = get_r(buf, 68);
-    prm->p = get_r(buf, 72);
-    prm->lambda_floor = get_r(buf, 76);
-    prm->loc.k_L = get_r(buf, 80);
-    prm->loc.k_d = get_r(buf, 84);
-    prm->loc.d_min = get_r(buf, 88);
-    prm->loc.max_substeps = (int)get_i32(buf, 92);
-    prm->sfm.alpha = get_r(buf, 96);
-    prm->sfm.h = get_r(buf, 100);
-    prm->sfm.chi_min = get_r(buf, 104);
-    prm->sfm.chi_max = get_r(buf, 108);
-    prm->sfm.lambda_floor = get_r(buf, 112);
-    prm->active.k_nu = get_r(buf, 116);
-    prm->active.nu_star = get_r(buf, 120);
-    prm->active.k_lambda = get_r(buf, 124);
-    prm->cons.gamma = get_r(buf, 128);
-    prm->cons.k_p = get_r(buf, 132);
-    prm->cons.k_i = get_r(buf, 136);
-    prm->random_turn = get_r(buf, 140);
-    prm->k_F = get_r(buf, 144);
-    prm->nullspace.k_w = get_r(buf, 148);
-    prm->nullspace.gamma = get_r(buf, 152);
-    prm->nullspace.k_lambda = get_r(buf, 156);
-    prm->E_lo = get_r(buf, 160);
-    prm->E_hi = get_r(buf, 164);
-    cfg->id = get_u8(buf, 168);
-    cfg->n_nbrs = get_u8(buf, 169);
-    cfg->seed = get_u64(buf, 172);
-    cfg->pose0.p = get_v3(buf, 180);
-    cfg->pose0.psi = get_r(buf, 192);
-    cfg->u0_b = get_v3(buf, 196);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        const size_t o = 208u + 16u * (size_t)k;
-        cfg->nbr[k].id = get_u8(buf, o);
-        cfg->nbr[k].flags = get_u8(buf, o + 1);
-        cfg->nbr[k].beta_des = get_v3(buf, o + 4);
-        cfg->nbr[k].beta_des_in = get_v3(buf, 308u + 12u * (size_t)k);
-    }
-    prm->nullspace.w_max = get_r(buf, 304);
-    prm->nullspace.w0 = get_r(buf, 380);
-    prm->u_F_max = get_r(buf, 384);
-    prm->cons_outer.gamma = get_r(buf, 388);
-    prm->cons_outer.k_p = get_r(buf, 392);
-    prm->cons_outer.k_i = get_r(buf, 396);
+    ADSE_REPLAY_IN_HDR_TABLE(GET_ROW, ADSE_REPLAY_IH)
+    (void)f;
     return ADSE_REPLAY_OK;
 }
 
 void adse_replay_put_in(uint8_t buf[ADSE_REPLAY_IN_REC_SIZE], const adse_replay_in_t *r)
 {
-    int k;
-    const uint8_t nb = r->has_frame ? r->frame.n : 0u;
-    memset(buf, 0, ADSE_REPLAY_IN_REC_SIZE);
-    put_u32(buf, 0, ADSE_REPLAY_SYNC);
-    put_u32(buf, 4, r->index);
-    put_i64(buf, 8, r->t_us);
-    put_u8(buf, 16, r->state_valid ? 1u : 0u);
-    put_u8(buf, 17, r->has_frame ? 1u : 0u);
-    put_u8(buf, 18, nb);
-    put_u8(buf, 19, r->n_rx);
-    put_i64(buf, 20, r->state.t_us);
-    put_f32v(buf, 28, r->state.v_b, 3);
-    put_f32(buf, 40, r->state.roll_rad);
-    put_f32(buf, 44, r->state.pitch_rad);
-    put_f32(buf, 48, r->state.yaw_rad);
-    put_f32v(buf, 52, r->state.rate_b, 3);
-    if (r->has_frame) {
-        put_i64(buf, 64, r->frame.t_us);
-        put_f32(buf, 72, r->frame.roll_rad);
-        put_f32(buf, 76, r->frame.pitch_rad);
-        for (k = 0; k < ADSE_MAX_NEIGHBORS && k < (int)nb; ++k) {
-            const size_t o = 80u + 16u * (size_t)k;
-            put_u8(buf, o, r->frame.b[k].id);
-            put_f32v(buf, o + 4, r->frame.b[k].beta_b, 3);
-        }
-    }
-    for (k = 0; k < ADSE_REPLAY_MAX_RX && k < (int)r->n_rx; ++k) {
-        const size_t o = 176u + (size_t)(4 + ADSE_REPLAY_RX_CAP) * (size_t)k;
-        const uint16_t len = r->rx_len[k] > ADSE_REPLAY_RX_CAP ? (uint16_t)ADSE_REPLAY_RX_CAP : r->rx_len[k];
-        put_u16(buf, o, len);
-        memcpy(buf + o + 4, r->rx[k], len);
-    }
+    const frame_t f = framing(ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE);
+    uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    ADSE_REPLAY_IN_REC_TABLE(PUT_ROW, ADSE_REPLAY_IR)
 }
 
 adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[ADSE_REPLAY_IN_REC_SIZE],
                                         uint32_t expected_index)
 {
-    int k;
-    if (get_u32(buf, 0) != ADSE_REPLAY_SYNC || get_u32(buf, 4) != expected_index) return ADSE_REPLAY_E_FORMAT;
-    if (get_u8(buf, 18) > ADSE_MAX_NEIGHBORS || get_u8(buf, 19) > ADSE_REPLAY_MAX_RX) return ADSE_REPLAY_E_FIELD;
-    for (k = 0; k < (int)get_u8(buf, 19); ++k) {
-        if (get_u16(buf, 176u + (size_t)(4 + ADSE_REPLAY_RX_CAP) * (size_t)k) > ADSE_REPLAY_RX_CAP) {
-            return ADSE_REPLAY_E_FIELD;
-        }
+    frame_t f;
+    const uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    const uint8_t n_rx = get_u8(buf, ADSE_REPLAY_IR_n_rx);
+    if (get_u32(buf, ADSE_REPLAY_IR_sync) != ADSE_REPLAY_SYNC || get_u32(buf, ADSE_REPLAY_IR_index) != expected_index) {
+        return ADSE_REPLAY_E_FORMAT;
     }
-    r->index = expected_index;
-    r->t_us = get_i64(buf, 8);
-    r->state_valid = get_u8(buf, 16) != 0u;
-    r->has_frame = get_u8(buf, 17) != 0u;
-    r->frame.n = get_u8(buf, 18);
-    r->n_rx = get_u8(buf, 19);
-    r->state.t_us = get_i64(buf, 20);
-    get_f32v(r->state.v_b, buf, 28, 3);
-    r->state.roll_rad = get_f32(buf, 40);
-    r->state.pitch_rad = get_f32(buf, 44);
-    r->state.yaw_rad = get_f32(buf, 48);
-    get_f32v(r->state.rate_b, buf, 52, 3);
-    r->frame.t_us = get_i64(buf, 64);
-    r->frame.roll_rad = get_f32(buf, 72);
-    r->frame.pitch_rad = get_f32(buf, 76);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        const size_t o = 80u + 16u * (size_t)k;
-        r->frame.b[k].id = get_u8(buf, o);
-        get_f32v(r->frame.b[k].beta_b, buf, o + 4, 3);
+    if (get_u8(buf, ADSE_REPLAY_IR_frame + ADSE_REPLAY_FRAME_n) > ADSE_MAX_NEIGHBORS || n_rx > ADSE_REPLAY_MAX_RX) {
+        return ADSE_REPLAY_E_FIELD;
     }
-    for (k = 0; k < ADSE_REPLAY_MAX_RX; ++k) {
-        const size_t o = 176u + (size_t)(4 + ADSE_REPLAY_RX_CAP) * (size_t)k;
-        r->rx_len[k] = get_u16(buf, o);
-        memcpy(r->rx[k], buf + o + 4, ADSE_REPLAY_RX_CAP);
+    for (k = 0; k < n_rx; ++k) {
+        if (get_u16(buf, ADSE_REPLAY_IR_rx_len + 2u * k) > ADSE_REPLAY_RX_CAP) return ADSE_REPLAY_E_FIELD;
     }
+    ADSE_REPLAY_IN_REC_TABLE(GET_ROW, ADSE_REPLAY_IR)
+    (void)f;
     return ADSE_REPLAY_OK;
 }
 
-void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t agent_id, uint8_t n_nbrs)
+/* ------------------------------------------------------------------ output stream */
+void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t agent_id_v, uint8_t n_nbrs_v)
 {
-    memset(buf, 0, ADSE_REPLAY_OUT_HDR_SIZE);
-    put_u32(buf, 0, ADSE_REPLAY_OUT_MAGIC);
-    put_u16(buf, 4, (uint16_t)ADSE_REPLAY_VERSION);
-    put_u16(buf, 6, (uint16_t)ADSE_REPLAY_OUT_HDR_SIZE);
-    put_u32(buf, 8, (uint32_t)ADSE_REPLAY_OUT_REC_SIZE);
-    put_u8(buf, 12, agent_id);
-    put_u8(buf, 13, n_nbrs);
+    const frame_t f = framing(ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE);
+    const uint8_t *const agent_id = &agent_id_v, *const n_nbrs = &n_nbrs_v;
+    uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    ADSE_REPLAY_OUT_HDR_TABLE(PUT_ROW, ADSE_REPLAY_OH)
 }
 
 adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nbrs,
                                                 const uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE])
 {
-    if (get_u32(buf, 0) != ADSE_REPLAY_OUT_MAGIC || get_u16(buf, 4) != ADSE_REPLAY_VERSION ||
-        get_u16(buf, 6) != ADSE_REPLAY_OUT_HDR_SIZE || get_u32(buf, 8) != ADSE_REPLAY_OUT_REC_SIZE) {
+    frame_t f;
+    const uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    if (!framing_ok(buf, ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE)) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    *agent_id = get_u8(buf, 12);
-    *n_nbrs = get_u8(buf, 13);
+    ADSE_REPLAY_OUT_HDR_TABLE(GET_ROW, ADSE_REPLAY_OH)
+    (void)f;
     return ADSE_REPLAY_OK;
 }
 
 void adse_replay_put_out(uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE], const adse_replay_out_t *r)
 {
-    int k;
-    memset(buf, 0, ADSE_REPLAY_OUT_REC_SIZE);
-    put_u32(buf, 0, ADSE_REPLAY_SYNC);
-    put_u32(buf, 4, r->index);
-    put_i64(buf, 8, r->t_us);
-    put_i32(buf, 16, r->status);
-    put_f32v(buf, 20, r->u_cmd_y, 3);
-    put_f32(buf, 32, r->w_cmd);
-    put_f32v(buf, 36, r->pose, 4);
-    put_f32(buf, 52, r->lambda_bar);
-    put_u8(buf, 56, r->n_nbrs);
-    put_u8(buf, 57, r->owned_mask);
-    put_u8(buf, 58, r->sfm_mask);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) put_u8(buf, 60u + (size_t)k, r->nbr_id[k]);
-    put_f32v(buf, 68, r->chi_hat, ADSE_MAX_NEIGHBORS);
-    for (k = 0; k < 8; ++k) put_u32(buf, 92u + 4u * (size_t)k, r->cnt[k]);
+    const frame_t f = framing(ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE);
+    uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    ADSE_REPLAY_OUT_REC_TABLE(PUT_ROW, ADSE_REPLAY_OR)
 }
 
 adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE])
 {
-    int k;
-    if (get_u32(buf, 0) != ADSE_REPLAY_SYNC || get_u8(buf, 56) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FORMAT;
-    r->index = get_u32(buf, 4);
-    r->t_us = get_i64(buf, 8);
-    r->status = get_i32(buf, 16);
-    get_f32v(r->u_cmd_y, buf, 20, 3);
-    r->w_cmd = get_f32(buf, 32);
-    get_f32v(r->pose, buf, 36, 4);
-    r->lambda_bar = get_f32(buf, 52);
-    r->n_nbrs = get_u8(buf, 56);
-    r->owned_mask = get_u8(buf, 57);
-    r->sfm_mask = get_u8(buf, 58);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) r->nbr_id[k] = get_u8(buf, 60u + (size_t)k);
-    get_f32v(r->chi_hat, buf, 68, ADSE_MAX_NEIGHBORS);
-    for (k = 0; k < 8; ++k) r->cnt[k] = get_u32(buf, 92u + 4u * (size_t)k);
+    frame_t f;
+    const uint8_t *const b = buf;
+    const size_t o = 0;
+    size_t k;
+    if (get_u32(buf, ADSE_REPLAY_OR_sync) != ADSE_REPLAY_SYNC) return ADSE_REPLAY_E_FORMAT;
+    if (get_u8(buf, ADSE_REPLAY_OR_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
+    ADSE_REPLAY_OUT_REC_TABLE(GET_ROW, ADSE_REPLAY_OR)
+    (void)f;
     return ADSE_REPLAY_OK;
 }

@@ -35,9 +35,14 @@ int main(int argc, char **argv)
         return 1;
     }
     fi = fopen(argv[1], "rb");
-    if (fi == NULL || fread(hdr, 1, sizeof hdr, fi) != sizeof hdr ||
-        adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
-        fprintf(stderr, "replay_host: %s: not a replay input stream (v%u)\n", argv[1], ADSE_REPLAY_VERSION);
+    if (fi == NULL || fread(hdr, 1, sizeof hdr, fi) != sizeof hdr) {
+        fprintf(stderr, "replay_host: %s: cannot read a %d-byte replay input header\n", argv[1],
+                (int)ADSE_REPLAY_IN_HDR_SIZE);
+        return 1;
+    }
+    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+        fprintf(stderr, "replay_host: %s: not a replay input stream of version %u (magic, sizes or LCM type differ; "
+                "the file says version %u)\n", argv[1], ADSE_REPLAY_VERSION, (unsigned)adse_replay_version(hdr));
         return 1;
     }
     s = adse_loop_init(&prm, &cfg);

@@ -143,10 +143,18 @@ int main(void)
         }
     }
     fi = sh_open(in_path, SH_MODE_RB);
-    if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u || adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+    if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u) {
         sh_puts("adse-fw: cannot read replay header from ");
         sh_puts(in_path);
         sh_puts("\n");
+        sh_exit(1);
+    }
+    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+        sh_puts("adse-fw: not a replay input stream of this build's version (magic, sizes or LCM type differ): ");
+        sh_puts(in_path);
+        sh_puts("\n");
+        say("adse-fw: the file says version ", adse_replay_version(hdr));
+        say("adse-fw: this build reads version ", ADSE_REPLAY_VERSION);
         sh_exit(1);
     }
     s = adse_loop_init(&prm, &cfg);
