@@ -65,3 +65,21 @@ $(B)/m4f/codec/gen_agent_msg.o $(B)/m4f/codec/adse_msg_lcm.o: | $(CODEC_LCM_INC)
 codec: $(B)/host/libadse_codec.a
 .PHONY: codec
 ALL_EXTRA += codec
+
+# ---------------------------------------------------------------- tests (cmocka), float and ASan+UBSan
+CODEC_TESTS := $(patsubst tests/codec/%.c,%,$(sort $(wildcard tests/codec/test_*.c)))
+# $(call codec_test_rules,variant,cflags)
+define codec_test_rules
+$(B)/$(1)/tests-codec/%: tests/codec/%.c $(B)/$(1)/libadse_codec.a $(B)/$(1)/libadse.a $(CODEC_HDR) \
+        tests/support/adse_test.h $(LIB_HDR)
+	@mkdir -p $$(@D)
+	$$(CC) $(2) -D_POSIX_C_SOURCE=200809L $(CODEC_INC) -Itests/support $$< $(B)/$(1)/libadse_codec.a \
+	    $(B)/$(1)/libadse.a -lcmocka -lm -o $$@
+endef
+$(eval $(call codec_test_rules,test-float,$(HOST_CFLAGS) $(TEST_DEFS)))
+$(eval $(call codec_test_rules,test-asan,$(HOST_CFLAGS) $(TEST_DEFS) $(SAN) -O1))
+CODEC_TEST_BINS := $(foreach v,test-float test-asan,$(addprefix $(B)/$(v)/tests-codec/,$(CODEC_TESTS)))
+test-codec: $(CODEC_TEST_BINS)
+	@sh scripts/run-tests.sh codec $^
+.PHONY: test-codec
+TEST_EXTRA += test-codec

@@ -152,15 +152,15 @@ static frame_t framing(uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
 }
 
 /* Both headers open with magic, version, header size, record size. */
-typedef char version_at_4_in_both_headers[(ADSE_REPLAY_IH_version == 4 && ADSE_REPLAY_OH_version == 4) ? 1 : -1];
+typedef char version_at_4_in_both_headers[(ADSE_REPLAY_IN_HDR_version == 4 && ADSE_REPLAY_OUT_HDR_version == 4) ? 1 : -1];
 
 static bool framing_ok(const uint8_t *b, uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
 {
-    return get_u32(b, ADSE_REPLAY_IH_magic) == magic && get_u16(b, ADSE_REPLAY_IH_version) == ADSE_REPLAY_VERSION &&
-           get_u16(b, ADSE_REPLAY_IH_hdr_size) == hdr_size && get_u32(b, ADSE_REPLAY_IH_rec_size) == rec_size;
+    return get_u32(b, ADSE_REPLAY_IN_HDR_magic) == magic && get_u16(b, ADSE_REPLAY_IN_HDR_version) == ADSE_REPLAY_VERSION &&
+           get_u16(b, ADSE_REPLAY_IN_HDR_hdr_size) == hdr_size && get_u32(b, ADSE_REPLAY_IN_HDR_rec_size) == rec_size;
 }
 
-uint16_t adse_replay_version(const uint8_t *hdr) { return get_u16(hdr, ADSE_REPLAY_IH_version); }
+uint16_t adse_replay_version(const uint8_t *hdr) { return get_u16(hdr, ADSE_REPLAY_IN_HDR_version); }
 
 /* ------------------------------------------------------------------ input stream */
 void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_params_t *prm,
@@ -170,7 +170,7 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
     uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    ADSE_REPLAY_IN_HDR_TABLE(PUT_ROW, ADSE_REPLAY_IH)
+    ADSE_REPLAY_IN_HDR_TABLE(PUT_ROW, ADSE_REPLAY_IN_HDR)
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
@@ -181,14 +181,14 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
     const size_t o = 0;
     size_t k;
     if (!framing_ok(buf, ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE) ||
-        get_u32(buf, ADSE_REPLAY_IH_wire_size) != (uint32_t)ADSE_MSG_WIRE_SIZE ||
-        get_u64(buf, ADSE_REPLAY_IH_fingerprint) != adse_msg_fingerprint()) {
+        get_u32(buf, ADSE_REPLAY_IN_HDR_wire_size) != (uint32_t)ADSE_MSG_WIRE_SIZE ||
+        get_u64(buf, ADSE_REPLAY_IN_HDR_fingerprint) != adse_msg_fingerprint()) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    if (get_u8(buf, ADSE_REPLAY_IH_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
+    if (get_u8(buf, ADSE_REPLAY_IN_HDR_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
     memset(prm, 0, sizeof *prm);
     memset(cfg, 0, sizeof *cfg);
-    ADSE_REPLAY_IN_HDR_TABLE(GET_ROW, ADSE_REPLAY_IH)
+    ADSE_REPLAY_IN_HDR_TABLE(GET_ROW, ADSE_REPLAY_IN_HDR)
     (void)f;
     return ADSE_REPLAY_OK;
 }
@@ -199,7 +199,7 @@ void adse_replay_put_in(uint8_t buf[ADSE_REPLAY_IN_REC_SIZE], const adse_replay_
     uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    ADSE_REPLAY_IN_REC_TABLE(PUT_ROW, ADSE_REPLAY_IR)
+    ADSE_REPLAY_IN_REC_TABLE(PUT_ROW, ADSE_REPLAY_IN_REC)
 }
 
 adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[ADSE_REPLAY_IN_REC_SIZE],
@@ -209,17 +209,17 @@ adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[A
     const uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    const uint8_t n_rx = get_u8(buf, ADSE_REPLAY_IR_n_rx);
-    if (get_u32(buf, ADSE_REPLAY_IR_sync) != ADSE_REPLAY_SYNC || get_u32(buf, ADSE_REPLAY_IR_index) != expected_index) {
+    const uint8_t n_rx = get_u8(buf, ADSE_REPLAY_IN_REC_n_rx);
+    if (get_u32(buf, ADSE_REPLAY_IN_REC_sync) != ADSE_REPLAY_SYNC || get_u32(buf, ADSE_REPLAY_IN_REC_index) != expected_index) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    if (get_u8(buf, ADSE_REPLAY_IR_frame + ADSE_REPLAY_FRAME_n) > ADSE_MAX_NEIGHBORS || n_rx > ADSE_REPLAY_MAX_RX) {
+    if (get_u8(buf, ADSE_REPLAY_IN_REC_frame + ADSE_REPLAY_FRAME_n) > ADSE_MAX_NEIGHBORS || n_rx > ADSE_REPLAY_MAX_RX) {
         return ADSE_REPLAY_E_FIELD;
     }
     for (k = 0; k < n_rx; ++k) {
-        if (get_u16(buf, ADSE_REPLAY_IR_rx_len + 2u * k) > ADSE_REPLAY_RX_CAP) return ADSE_REPLAY_E_FIELD;
+        if (get_u16(buf, ADSE_REPLAY_IN_REC_rx_len + 2u * k) > ADSE_REPLAY_RX_CAP) return ADSE_REPLAY_E_FIELD;
     }
-    ADSE_REPLAY_IN_REC_TABLE(GET_ROW, ADSE_REPLAY_IR)
+    ADSE_REPLAY_IN_REC_TABLE(GET_ROW, ADSE_REPLAY_IN_REC)
     (void)f;
     return ADSE_REPLAY_OK;
 }
@@ -232,7 +232,7 @@ void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t a
     uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    ADSE_REPLAY_OUT_HDR_TABLE(PUT_ROW, ADSE_REPLAY_OH)
+    ADSE_REPLAY_OUT_HDR_TABLE(PUT_ROW, ADSE_REPLAY_OUT_HDR)
 }
 
 adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nbrs,
@@ -245,7 +245,7 @@ adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nb
     if (!framing_ok(buf, ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE)) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    ADSE_REPLAY_OUT_HDR_TABLE(GET_ROW, ADSE_REPLAY_OH)
+    ADSE_REPLAY_OUT_HDR_TABLE(GET_ROW, ADSE_REPLAY_OUT_HDR)
     (void)f;
     return ADSE_REPLAY_OK;
 }
@@ -256,7 +256,7 @@ void adse_replay_put_out(uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE], const adse_repla
     uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    ADSE_REPLAY_OUT_REC_TABLE(PUT_ROW, ADSE_REPLAY_OR)
+    ADSE_REPLAY_OUT_REC_TABLE(PUT_ROW, ADSE_REPLAY_OUT_REC)
 }
 
 adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE])
@@ -265,9 +265,9 @@ adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf
     const uint8_t *const b = buf;
     const size_t o = 0;
     size_t k;
-    if (get_u32(buf, ADSE_REPLAY_OR_sync) != ADSE_REPLAY_SYNC) return ADSE_REPLAY_E_FORMAT;
-    if (get_u8(buf, ADSE_REPLAY_OR_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
-    ADSE_REPLAY_OUT_REC_TABLE(GET_ROW, ADSE_REPLAY_OR)
+    if (get_u32(buf, ADSE_REPLAY_OUT_REC_sync) != ADSE_REPLAY_SYNC) return ADSE_REPLAY_E_FORMAT;
+    if (get_u8(buf, ADSE_REPLAY_OUT_REC_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
+    ADSE_REPLAY_OUT_REC_TABLE(GET_ROW, ADSE_REPLAY_OUT_REC)
     (void)f;
     return ADSE_REPLAY_OK;
 }
