@@ -15,8 +15,9 @@
  * rows above it (the enums ADSE_REPLAY_<TABLE>_<name> hold them;
  * tests/codec/test_replay.c prints and checks them). A row whose type is
  * another table (STATE, FRAME, BEARING, NBR, PARAMS) embeds that table
- * `count` times. Nothing else touches the bytes: replay_fmt.c generates the
- * (de)serialisers from these tables.
+ * `count` times; the parameter block is lib's parameter table (below).
+ * Nothing else touches the bytes: replay_fmt.c generates the (de)serialisers
+ * from these tables.
  *
  * Wire types: U8 U16 U32 U64, I32 I64 two's complement, F32 IEEE-754
  * binary32, BOOL one byte 0/1, REAL adse_real_t in memory and F32 on the wire
@@ -51,6 +52,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "adse/params.h"
 #include "adse_sensor.h"
 
 #define ADSE_REPLAY_VERSION 3u
@@ -182,60 +184,24 @@ typedef struct {
     X(t, cnt,          U32,    ADSE_REPLAY_N_COUNTERS, r->cnt[k])
 
 /*
- * The parameter block: adse_params_t field by field in declaration order.
- * (Until lib has one parameter table, this list is kept by hand; the test
- * checks its size against adse_params_t's fields.)
+ * The parameter block (row type PARAMS above) is lib's parameter table
+ * (adse/params.h, ADSE_PARAMS_TABLE): every row in table order, each as its
+ * type's wire type (U8, BOOL, MOTION as one byte, INT as I32, I64, REAL as
+ * F32). replay_fmt.c walks the runtime descriptors (adse_param_info), so a new
+ * parameter needs no edit here; it changes the header size, which is a new
+ * version: bump ADSE_REPLAY_VERSION (test_replay's size check fails until then).
+ * Field offsets: ADSE_REPLAY_PARAMS_<group>_<name>.
  */
-#define ADSE_REPLAY_PARAMS_TABLE(X, t) \
-    X(t, n_agents,         U8,    1, r->n_agents) \
-    X(t, motion,           ENUM8, 1, r->motion) \
-    X(t, tick_us,          I64,   1, r->tick_us) \
-    X(t, max_dt_us,        I64,   1, r->max_dt_us) \
-    X(t, max_msg_age_us,   I64,   1, r->max_msg_age_us) \
-    X(t, bearing_norm_tol, REAL,  1, r->bearing_norm_tol) \
-    X(t, bearing_zero,     REAL,  1, r->bearing_zero) \
-    X(t, relyaw_min_xy,    REAL,  1, r->relyaw_min_xy) \
-    X(t, predict_bearings, BOOL,  1, r->predict_bearings) \
-    X(t, p,                REAL,  1, r->p) \
-    X(t, lambda_floor,     REAL,  1, r->lambda_floor) \
-    X(t, energy_window_us, I64,   1, r->energy_window_us) \
-    X(t, loc_k_L,          REAL,  1, r->loc.k_L) \
-    X(t, loc_k_d,          REAL,  1, r->loc.k_d) \
-    X(t, loc_d_min,        REAL,  1, r->loc.d_min) \
-    X(t, loc_max_substeps, I32,   1, r->loc.max_substeps) \
-    X(t, sfm_alpha,        REAL,  1, r->sfm.alpha) \
-    X(t, sfm_h,            REAL,  1, r->sfm.h) \
-    X(t, sfm_chi_min,      REAL,  1, r->sfm.chi_min) \
-    X(t, sfm_chi_max,      REAL,  1, r->sfm.chi_max) \
-    X(t, sfm_lambda_floor, REAL,  1, r->sfm.lambda_floor) \
-    X(t, active_k_nu,      REAL,  1, r->active.k_nu) \
-    X(t, active_nu_star,   REAL,  1, r->active.nu_star) \
-    X(t, active_k_lambda,  REAL,  1, r->active.k_lambda) \
-    X(t, cons_gamma,       REAL,  1, r->cons.gamma) \
-    X(t, cons_k_p,         REAL,  1, r->cons.k_p) \
-    X(t, cons_k_i,         REAL,  1, r->cons.k_i) \
-    X(t, cons_outer_gamma, REAL,  1, r->cons_outer.gamma) \
-    X(t, cons_outer_k_p,   REAL,  1, r->cons_outer.k_p) \
-    X(t, cons_outer_k_i,   REAL,  1, r->cons_outer.k_i) \
-    X(t, random_turn,      REAL,  1, r->random_turn) \
-    X(t, k_F,              REAL,  1, r->k_F) \
-    X(t, u_F_max,          REAL,  1, r->u_F_max) \
-    X(t, ns_k_w,           REAL,  1, r->nullspace.k_w) \
-    X(t, ns_gamma,         REAL,  1, r->nullspace.gamma) \
-    X(t, ns_k_lambda,      REAL,  1, r->nullspace.k_lambda) \
-    X(t, ns_w_max,         REAL,  1, r->nullspace.w_max) \
-    X(t, ns_w0,            REAL,  1, r->nullspace.w0) \
-    X(t, E_lo,             REAL,  1, r->E_lo) \
-    X(t, E_hi,             REAL,  1, r->E_hi)
 
 /* ------------------------------------------------------------------ offsets and sizes */
 /* Bytes of one element of each wire type; a table's type is the table's size. */
 #define ADSE_REPLAY_WIRE_U8 1
 #define ADSE_REPLAY_WIRE_BOOL 1
-#define ADSE_REPLAY_WIRE_ENUM8 1
+#define ADSE_REPLAY_WIRE_MOTION 1
 #define ADSE_REPLAY_WIRE_U16 2
 #define ADSE_REPLAY_WIRE_U32 4
 #define ADSE_REPLAY_WIRE_I32 4
+#define ADSE_REPLAY_WIRE_INT 4
 #define ADSE_REPLAY_WIRE_F32 4
 #define ADSE_REPLAY_WIRE_REAL 4
 #define ADSE_REPLAY_WIRE_U64 8
@@ -249,7 +215,9 @@ typedef struct {
 /* ADSE_REPLAY_<T>_<name> = offset of the field in table T; ADSE_REPLAY_<T>_SIZE = its size. */
 #define ADSE_REPLAY_OFFSET_ROW(t, name, type, n, lv) \
     t##_##name, t##_##name##_last = t##_##name + ADSE_REPLAY_WIRE_##type * (n) - 1,
-enum { ADSE_REPLAY_PARAMS_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_PARAMS) ADSE_REPLAY_PARAMS_SIZE };
+#define ADSE_REPLAY_PARAM_OFFSET_ROW(g, type, n, k, d, lo, hi, u, doc) \
+    ADSE_REPLAY_OFFSET_ROW(ADSE_REPLAY_PARAMS, g##_##n, type, 1, -)
+enum { ADSE_PARAMS_TABLE(ADSE_REPLAY_PARAM_OFFSET_ROW) ADSE_REPLAY_PARAMS_SIZE };
 enum { ADSE_REPLAY_NBR_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_NBR) ADSE_REPLAY_NBR_SIZE };
 enum { ADSE_REPLAY_STATE_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_STATE) ADSE_REPLAY_STATE_SIZE };
 enum { ADSE_REPLAY_BEARING_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_BEARING) ADSE_REPLAY_BEARING_SIZE };

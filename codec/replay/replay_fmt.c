@@ -75,7 +75,6 @@ static float get_f32(const uint8_t *b, size_t o)
 /* ------------------------------------------------------------------ one element per wire type */
 #define PUT_U8(b, o, v) put_u8(b, o, v)
 #define PUT_BOOL(b, o, v) put_u8(b, o, (v) ? 1u : 0u)
-#define PUT_ENUM8(b, o, v) put_u8(b, o, (uint8_t)(v))
 #define PUT_U16(b, o, v) put_u16(b, o, v)
 #define PUT_U32(b, o, v) put_u32(b, o, v)
 #define PUT_I32(b, o, v) put_i32(b, o, (int32_t)(v))
@@ -91,7 +90,6 @@ static float get_f32(const uint8_t *b, size_t o)
 
 #define GET_U8(b, o, v) (v) = get_u8(b, o)
 #define GET_BOOL(b, o, v) (v) = get_u8(b, o) != 0u
-#define GET_ENUM8(b, o, v) (v) = get_u8(b, o)
 #define GET_U16(b, o, v) (v) = get_u16(b, o)
 #define GET_U32(b, o, v) (v) = get_u32(b, o)
 #define GET_I32(b, o, v) (v) = get_i32(b, o)
@@ -125,7 +123,46 @@ static float get_f32(const uint8_t *b, size_t o)
         TABLE(GET_ROW, t) \
     }
 
-TABLE_CODEC(params, ADSE_REPLAY_PARAMS_TABLE, ADSE_REPLAY_PARAMS, adse_params_t)
+/*
+ * The parameter block: one loop over lib's parameter descriptors, table order
+ * (adse_replay.h). Members are reached through their offsets, as in params.c.
+ */
+static void put_params(uint8_t *b, size_t o, const adse_params_t *prm)
+{
+    int id;
+    for (id = 0; id < (int)ADSE_PARAM_COUNT; ++id) {
+        const adse_param_info_t *r = adse_param_info((adse_param_id_t)id);
+        const void *at = (const unsigned char *)prm + r->offset;
+        switch ((adse_param_type_t)r->type) {
+        case ADSE_PT_U8: put_u8(b, o, *(const uint8_t *)at); o += ADSE_REPLAY_WIRE_U8; break;
+        case ADSE_PT_BOOL: put_u8(b, o, *(const bool *)at ? 1u : 0u); o += ADSE_REPLAY_WIRE_BOOL; break;
+        case ADSE_PT_MOTION: put_u8(b, o, (uint8_t)*(const adse_motion_t *)at); o += ADSE_REPLAY_WIRE_MOTION; break;
+        case ADSE_PT_INT: put_i32(b, o, (int32_t)*(const int *)at); o += ADSE_REPLAY_WIRE_INT; break;
+        case ADSE_PT_I64: put_i64(b, o, *(const int64_t *)at); o += ADSE_REPLAY_WIRE_I64; break;
+        case ADSE_PT_REAL:
+        default: put_f32(b, o, (float)*(const adse_real_t *)at); o += ADSE_REPLAY_WIRE_REAL; break;
+        }
+    }
+}
+
+static void get_params(adse_params_t *prm, const uint8_t *b, size_t o)
+{
+    int id;
+    for (id = 0; id < (int)ADSE_PARAM_COUNT; ++id) {
+        const adse_param_info_t *r = adse_param_info((adse_param_id_t)id);
+        void *at = (unsigned char *)prm + r->offset;
+        switch ((adse_param_type_t)r->type) {
+        case ADSE_PT_U8: *(uint8_t *)at = get_u8(b, o); o += ADSE_REPLAY_WIRE_U8; break;
+        case ADSE_PT_BOOL: *(bool *)at = get_u8(b, o) != 0u; o += ADSE_REPLAY_WIRE_BOOL; break;
+        case ADSE_PT_MOTION: *(adse_motion_t *)at = (adse_motion_t)get_u8(b, o); o += ADSE_REPLAY_WIRE_MOTION; break;
+        case ADSE_PT_INT: *(int *)at = (int)get_i32(b, o); o += ADSE_REPLAY_WIRE_INT; break;
+        case ADSE_PT_I64: *(int64_t *)at = get_i64(b, o); o += ADSE_REPLAY_WIRE_I64; break;
+        case ADSE_PT_REAL:
+        default: *(adse_real_t *)at = (adse_real_t)get_f32(b, o); o += ADSE_REPLAY_WIRE_REAL; break;
+        }
+    }
+}
+
 TABLE_CODEC(nbr, ADSE_REPLAY_NBR_TABLE, ADSE_REPLAY_NBR, adse_nbr_config_t)
 TABLE_CODEC(state, ADSE_REPLAY_STATE_TABLE, ADSE_REPLAY_STATE, adse_sensor_state_t)
 TABLE_CODEC(bearing, ADSE_REPLAY_BEARING_TABLE, ADSE_REPLAY_BEARING, adse_sensor_bearing_t)

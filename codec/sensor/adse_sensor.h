@@ -18,9 +18,11 @@
 #ifndef ADSE_SENSOR_H
 #define ADSE_SENSOR_H
 
+#include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "adse/linalg.h"
 
 /* Own state, as estimated by the autopilot's attitude/velocity filter. */
 typedef struct {
@@ -60,16 +62,52 @@ typedef enum {
  * The adapter. Pure float math (adse_sincosf: bit-identical on the host and the
  * M4F), no state, reentrant. Cost: one adse_sincosf pair per call plus 12 flops
  * per de-rotated vector.
+ *
+ * Why the adapters are static inline and the two kernels (sensor.c) are not:
+ * that is the shape the firmware loop had when it de-rotated by itself, and
+ * its cost on the M4F. All out of line, the extra call level measured +18
+ * instructions/tick and +12 B flash; all inline, +24 B of tick stack.
  */
 
-/* ADSE_SENSOR_OK when roll and pitch are finite and |pitch| < ADSE_SENSOR_PITCH_MAX_RAD. */
-adse_sensor_status_t adse_sensor_check_attitude(float roll_rad, float pitch_rad);
+/* cos/sin of roll and pitch, computed once per attitude. */
+typedef struct { float cr, sr, cp, sp; } adse_sensor_att_t;
+
+adse_sensor_att_t adse_sensor_att(float roll_rad, float pitch_rad);
+
+/* v_y = Ry(pitch) Rx(roll) v_b with the attitude's cos/sin. */
+adse_vec3_t adse_sensor_derotate_cs(const float v_b[3], const adse_sensor_att_t *a);
+
+/* True when roll is finite and |pitch| < ADSE_SENSOR_PITCH_MAX_RAD (false for a NaN or +-Inf pitch too). */
+static inline bool adse_sensor_attitude_ok(float roll_rad, float pitch_rad)
+{
+    return isfinite(roll_rad) && fabsf(pitch_rad) < ADSE_SENSOR_PITCH_MAX_RAD;
+}
+
+/* ADSE_SENSOR_OK when adse_sensor_attitude_ok, else ADSE_SENSOR_E_ATTITUDE. */
+static inline adse_sensor_status_t adse_sensor_check_attitude(float roll_rad, float pitch_rad)
+{
+    return adse_sensor_attitude_ok(roll_rad, pitch_rad) ? ADSE_SENSOR_OK : ADSE_SENSOR_E_ATTITUDE;
+}
 
 /* v_y = Ry(pitch) Rx(roll) v_b (body frame -> yaw frame). */
-adse_vec3_t adse_sensor_derotate(const float v_b[3], float roll_rad, float pitch_rad);
+static inline adse_vec3_t adse_sensor_derotate(const float v_b[3], float roll_rad, float pitch_rad)
+{
+    const adse_sensor_att_t a = adse_sensor_att(roll_rad, pitch_rad);
+    return adse_sensor_derotate_cs(v_b, &a);
+}
 
 /* v_b = Rx(roll)^T Ry(pitch)^T v_y, the inverse (synthetic streams and tests; not used by the loop). */
-void adse_sensor_rotate_to_body(float v_b[3], adse_vec3_t v_y, float roll_rad, float pitch_rad);
+static inline void adse_sensor_rotate_to_body(float v_b[3], adse_vec3_t v_y, float roll_rad, float pitch_rad)
+{
+    const adse_sensor_att_t a = adse_sensor_att(roll_rad, pitch_rad);
+    const float x = (float)v_y.x, y = (float)v_y.y, z = (float)v_y.z;
+    /* Ry(pitch)^T v_y, then Rx(roll)^T of that. */
+    const float x1 = a.cp * x - a.sp * z;
+    const float z1 = a.sp * x + a.cp * z;
+    v_b[0] = x1;
+    v_b[1] = a.cr * y + a.sr * z1;
+    v_b[2] = -a.sr * y + a.cr * z1;
+}
 
 /*
  * Camera frame -> in->has_frame, frame_t_us, n_bearings, bearing[0..n) (ids as
@@ -78,13 +116,36 @@ void adse_sensor_rotate_to_body(float v_b[3], adse_vec3_t v_y, float roll_rad, f
  * refused frame must leave no frame); the status says why. The agent
  * validates the bearings themselves (adse_agent_step).
  */
-adse_sensor_status_t adse_sensor_frame_to_input(adse_agent_input_t *in, const adse_sensor_frame_t *f);
+static inline adse_sensor_status_t adse_sensor_frame_to_input(adse_agent_input_t *in, const adse_sensor_frame_t *f)
+{
+    adse_sensor_att_t a;
+    uint8_t k;
+    if (f->n > ADSE_MAX_NEIGHBORS) return ADSE_SENSOR_E_COUNT;
+    if (!adse_sensor_attitude_ok(f->roll_rad, f->pitch_rad)) return ADSE_SENSOR_E_ATTITUDE;
+    in->has_frame = true;
+    in->frame_t_us = f->t_us;
+    in->n_bearings = f->n;
+    a = adse_sensor_att(f->roll_rad, f->pitch_rad);
+    for (k = 0; k < f->n; ++k) {
+        in->bearing[k].id = f->b[k].id;
+        in->bearing[k].beta = adse_sensor_derotate_cs(f->b[k].beta_b, &a);
+    }
+    return ADSE_SENSOR_OK;
+}
 
 /*
  * Own state -> in->u_b (v_b de-rotated) and in->w, the yaw rate from the Euler
  * kinematics (q sin(roll) + r cos(roll)) / cos(pitch). On an error *in is
  * untouched. in->t_us (the tick time) is the caller's.
  */
-adse_sensor_status_t adse_sensor_state_to_input(adse_agent_input_t *in, const adse_sensor_state_t *st);
+static inline adse_sensor_status_t adse_sensor_state_to_input(adse_agent_input_t *in, const adse_sensor_state_t *st)
+{
+    adse_sensor_att_t a;
+    if (!adse_sensor_attitude_ok(st->roll_rad, st->pitch_rad)) return ADSE_SENSOR_E_ATTITUDE;
+    a = adse_sensor_att(st->roll_rad, st->pitch_rad);
+    in->u_b = adse_sensor_derotate_cs(st->v_b, &a);
+    in->w = (adse_real_t)((st->rate_b[1] * a.sr + st->rate_b[2] * a.cr) / a.cp);
+    return ADSE_SENSOR_OK;
+}
 
 #endif /* ADSE_SENSOR_H */

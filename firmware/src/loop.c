@@ -75,13 +75,16 @@ static void receive(int64_t now_us)
     }
 }
 
+/* The new camera frame de-rotated into the step's input, or no frame (none arrived, or refused). */
 static void camera(void)
 {
+    if (adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) {
+        L.cnt.n_frames_dropped = L.hal_frames_dropped;
+        if (adse_sensor_frame_to_input(&L.in, &L.frame) == ADSE_SENSOR_OK) return;
+        L.cnt.n_frame_bad++;
+    }
     L.in.has_frame = false;
     L.in.n_bearings = 0;
-    if (!adse_hal_camera_poll(&L.frame, &L.hal_frames_dropped)) return;
-    L.cnt.n_frames_dropped = L.hal_frames_dropped;
-    if (adse_sensor_frame_to_input(&L.in, &L.frame) != ADSE_SENSOR_OK) L.cnt.n_frame_bad++;
 }
 
 static void command(const float u[3], float w)

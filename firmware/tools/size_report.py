@@ -3,11 +3,11 @@
 
 Every input section placed in the image is attributed to the object (or
 archive member) it came from, then to a component: lib (libadse.a), msg
-codec and sensor (libadse_codec.a: the LCM message, the body -> yaw frame
-adapter), loop (loop.o), libm / libgcc / libc (what those pull in), replay +
+codec (libadse_codec.a: the LCM message), loop (loop.o, with codec/sensor's
+inline body -> yaw frame adapter), libm / libgcc / libc (what those pull in), replay +
 console (QEMU board only: semihosting, the stream format of libadse_codec.a,
 stream I/O) and board (startup, vectors, HAL stubs). "lib + loop" = lib +
-msg codec + sensor + loop + the libm,
+msg codec + loop + the libm,
 libgcc and libc members in the image; for the stm32f405 image nothing else
 uses libc, so that figure is what the algorithm costs on a real target.
 Flash = .isr_vector + .text + .rodata + .ARM.* + .data (load image); RAM =
@@ -24,7 +24,7 @@ import sys
 
 FLASH_SECTIONS = ('.isr_vector', '.text', '.rodata', '.ARM.extab', '.ARM.exidx', '.data')
 RAM_SECTIONS = ('.data', '.bss')
-CORE = ('lib', 'msg codec', 'sensor', 'loop', 'libm', 'libgcc', 'libc')
+CORE = ('lib', 'msg codec', 'loop', 'libm', 'libgcc', 'libc')
 ORDER = CORE + ('replay', 'console', 'board', 'padding')
 
 TARGETS = {'flash': 32 * 1024, 'ram': 8 * 1024, 'stack': 1536, 'insn': 20000}
@@ -36,7 +36,7 @@ def component(path):
         return 'lib'
     if 'libadse_codec.a(' in b:
         member = b[b.index('(') + 1:].rstrip(')')
-        return {'replay_fmt.o': 'replay', 'sensor.o': 'sensor'}.get(member, 'msg codec')
+        return 'replay' if member == 'replay_fmt.o' else 'msg codec'
     if b == 'loop.o':
         return 'loop'
     if b.startswith('libm.a(') or b.startswith('libm_nano.a('):

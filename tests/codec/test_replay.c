@@ -25,8 +25,9 @@ static void test_layout_sizes_of_version_3(void **state)
 {
     (void)state;
     assert_int_equal(ADSE_REPLAY_VERSION, 3);
-    /* 2 u8 + 4 i64 + 1 bool + 1 i32 + 32 real */
-    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 2 + 4 * 8 + 1 + 4 + 32 * 4);
+    /* lib's 40 parameters today: n_agents, motion, predict_bearings 1 byte; 4 i64, 1 int, 32 real */
+    assert_int_equal(ADSE_PARAM_COUNT, 40);
+    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 3 + 4 * 8 + 4 + 32 * 4);
     assert_int_equal(ADSE_REPLAY_NBR_SIZE, 1 + 1 + 12 + 12);
     assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 2 + 6 * 26 + 16 + 12 + 8);
     assert_int_equal(ADSE_REPLAY_STATE_SIZE, 8 + 3 * 4 + 3 * 4 + 3 * 4);
@@ -132,6 +133,35 @@ static void test_put_writes_every_byte(void **state)
 }
 
 /* ------------------------------------------------------------------ round trips */
+/* The parameter block follows lib's descriptors: its size and every row, whatever the table holds. */
+static void test_params_block_follows_the_descriptors(void **state)
+{
+    static uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE];
+    adse_params_t prm, prm2;
+    adse_agent_config_t cfg, cfg2;
+    int id, bytes = 0;
+    (void)state;
+    fixture_header(&prm, &cfg);
+    for (id = 0; id < (int)ADSE_PARAM_COUNT; ++id) {
+        const adse_param_info_t *r = adse_param_info((adse_param_id_t)id);
+        /* a distinct non-zero value in the upper half of the row's range */
+        const double f = 0.5 + 0.5 * (double)(id + 1) / (double)(ADSE_PARAM_COUNT + 1);
+        adse_param_set(&prm, (adse_param_id_t)id, (double)r->min + f * ((double)r->max - (double)r->min));
+        bytes += r->type == ADSE_PT_I64 ? 8 : r->type == ADSE_PT_INT || r->type == ADSE_PT_REAL ? 4 : 1;
+    }
+    assert_int_equal(bytes, ADSE_REPLAY_PARAMS_SIZE);
+    adse_replay_put_in_header(buf, &prm, &cfg);
+    assert_int_equal(adse_replay_get_in_header(&prm2, &cfg2, buf), ADSE_REPLAY_OK);
+    for (id = 0; id < (int)ADSE_PARAM_COUNT; ++id) {
+        const double a = adse_param_get(&prm, (adse_param_id_t)id), b = adse_param_get(&prm2, (adse_param_id_t)id);
+        if (a != b) fail_msg("parameter %s: %.9g written, %.9g read", adse_param_desc((adse_param_id_t)id)->key, a, b);
+        assert_true(a != 0.0);
+    }
+    /* the first and last rows at their offsets */
+    assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params + ADSE_REPLAY_PARAMS_top_n_agents], prm.n_agents);
+    assert_int_equal(ADSE_REPLAY_PARAMS_nullspace_w0, ADSE_REPLAY_PARAMS_SIZE - 4);
+}
+
 static void test_header_round_trip(void **state)
 {
     static uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], buf2[ADSE_REPLAY_IN_HDR_SIZE];
@@ -312,6 +342,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_layout_sizes_of_version_3),
         cmocka_unit_test(test_put_writes_every_byte),
+        cmocka_unit_test(test_params_block_follows_the_descriptors),
         cmocka_unit_test(test_header_round_trip),
         cmocka_unit_test(test_record_round_trip),
         cmocka_unit_test(test_output_round_trip),
