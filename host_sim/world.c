@@ -36,12 +36,6 @@ static void mat_tmul(const double *R, const double *a, double *o)
     int i;
     for (i = 0; i < 3; ++i) o[i] = R[0 + i] * a[0] + R[3 + i] * a[1] + R[6 + i] * a[2];
 }
-/* o = R a */
-static void mat_mul(const double *R, const double *a, double *o)
-{
-    int i;
-    for (i = 0; i < 3; ++i) o[i] = R[3 * i] * a[0] + R[3 * i + 1] * a[1] + R[3 * i + 2] * a[2];
-}
 /* o = Rz(psi)^T a */
 static void rotz_t(double psi, const double *a, double *o)
 {
@@ -165,28 +159,48 @@ static void read_truth(world_t *w, const hs_fleet_t *fleet)
     }
 }
 
-/* Own-motion sensing: yaw-frame velocity, yaw rate (from the true state + noise). */
-static void sense_motion(world_t *w, const hs_fleet_t *fleet, int i, adse_agent_input_t *in)
+/* Roll and pitch of R_w_b = Rz(yaw) Ry(pitch) Rx(roll) (row-major). */
+static void attitude(const double *R, float *roll_rad, float *pitch_rad)
 {
-    const double *x = hs_fleet_state(fleet, i);
-    double u[3];
-    int k;
-    hs_quad_u_b(x, u);
-    for (k = 0; k < 3 && w->sc->velocity_noise_mps > 0.0; ++k) u[k] += w->sc->velocity_noise_mps * rng_normal(&w->sensor_rng[i]);
-    in->u_b = to_v3(u);
-    in->w = (adse_real_t)hs_quad_yaw_rate(x + HS_QUAD_Q, x + HS_QUAD_OMEGA_B);
+    *roll_rad = (float)atan2(R[7], R[8]);
+    *pitch_rad = (float)-asin(fmax(-1.0, fmin(1.0, R[6])));
 }
 
-/* Camera: bearing in the body frame, then de-rotated with the attitude to the yaw frame (2). */
+/*
+ * Own-motion sensing as a flight controller has it (body-frame velocity + noise,
+ * attitude, body rates), turned into the input by the shared adapter
+ * (adse_sensor.h, the firmware loop's). -1 when the attitude is beyond its range.
+ */
+static int sense_motion(world_t *w, const hs_fleet_t *fleet, int i, int64_t t_us, adse_agent_input_t *in)
+{
+    const double *x = hs_fleet_state(fleet, i);
+    adse_sensor_state_t st;
+    double v_b[3];
+    int k;
+    mat_tmul(w->R[i], w->v_w[i], v_b);
+    for (k = 0; k < 3 && w->sc->velocity_noise_mps > 0.0; ++k) v_b[k] += w->sc->velocity_noise_mps * rng_normal(&w->sensor_rng[i]);
+    st.t_us = t_us;
+    for (k = 0; k < 3; ++k) {
+        st.v_b[k] = (float)v_b[k];
+        st.rate_b[k] = (float)x[HS_QUAD_OMEGA_B + k];
+    }
+    attitude(w->R[i], &st.roll_rad, &st.pitch_rad);
+    st.yaw_rad = (float)w->psi[i];
+    if (i == w->rec_agent) w->rec.state = st;
+    return adse_sensor_state_to_input(in, &st) == ADSE_SENSOR_OK ? 0 : -1;
+}
+
+/* Camera: bearings in the body frame, de-rotated with the attitude by the shared adapter (2). */
 static void sense_camera(world_t *w, int i, int64_t t_us, adse_agent_input_t *in)
 {
     const hs_scenario_t *sc = w->sc;
+    adse_sensor_frame_t f;
     int e;
-    in->has_frame = true;
-    in->frame_t_us = t_us;
-    in->n_bearings = 0;
+    f.t_us = t_us;
+    attitude(w->R[i], &f.roll_rad, &f.pitch_rad);
+    f.n = 0;
     for (e = 0; e < sc->n_edges; ++e) {
-        double d[3], b_body[3], b_world[3], b_yaw[3], n;
+        double d[3], b_body[3], n;
         int k;
         if (sc->edge[e].i != i) continue;
         v3_sub(w->p_w[sc->edge[e].j], w->p_w[i], d);
@@ -196,19 +210,12 @@ static void sense_camera(world_t *w, int i, int64_t t_us, adse_agent_input_t *in
         /* optional field of view: a cone about the body x axis */
         if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) continue;
         perturb_bearing(b_body, sc->bearing_noise_rad, &w->sensor_rng[i]);
-        if (i == w->rec_agent) { /* the recording holds what the camera measured: the body frame */
-            adse_sensor_bearing_t *rb = &w->rec.frame.b[in->n_bearings];
-            rb->id = sc->edge[e].j;
-            for (k = 0; k < 3; ++k) rb->beta_b[k] = (float)b_body[k];
-        }
-        mat_mul(w->R[i], b_body, b_world);
-        rotz_t(w->psi[i], b_world, b_yaw);
-        n = v3_norm(b_yaw);
-        for (k = 0; k < 3; ++k) b_yaw[k] /= n;
-        in->bearing[in->n_bearings].id = sc->edge[e].j;
-        in->bearing[in->n_bearings].beta = to_v3(b_yaw);
-        in->n_bearings++;
+        f.b[f.n].id = sc->edge[e].j;
+        for (k = 0; k < 3; ++k) f.b[f.n].beta_b[k] = (float)b_body[k];
+        f.n++;
     }
+    if (i == w->rec_agent) w->rec.frame = f; /* the recording holds what the camera measured */
+    (void)adse_sensor_frame_to_input(in, &f); /* refused (attitude): no frame, as on the vehicle */
 }
 
 /* res's message counters += st (the in-process bus and the LCM replies count alike) */
@@ -260,33 +267,11 @@ static int deliver(world_t *w, int i, int64_t t_us, adse_agent_input_t *in, hs_r
     return 0;
 }
 
-/* The recorded agent's tick as its HAL would have seen it (body frame, attitude, LCM bytes). */
-static void record_tick(world_t *w, const hs_fleet_t *fleet, int64_t t_us)
+/* The recorded agent's tick as its HAL would have seen it: state and frame come from the sensing. */
+static void record_tick(world_t *w)
 {
-    const int i = w->rec_agent;
-    const double *x = hs_fleet_state(fleet, i);
-    const double *R = w->R[i];
-    adse_replay_in_t *r = &w->rec;
-    double v_b[3];
-    const float roll = (float)atan2(R[7], R[8]), pitch = (float)-asin(fmax(-1.0, fmin(1.0, R[6])));
-    int k;
-    mat_tmul(R, w->v_w[i], v_b);
-    r->state_valid = true;
-    r->state.t_us = t_us;
-    for (k = 0; k < 3; ++k) {
-        r->state.v_b[k] = (float)v_b[k];
-        r->state.rate_b[k] = (float)x[HS_QUAD_OMEGA_B + k];
-    }
-    r->state.roll_rad = roll;
-    r->state.pitch_rad = pitch;
-    r->state.yaw_rad = (float)w->psi[i];
-    r->has_frame = w->in[i].has_frame;
-    if (r->has_frame) {
-        r->frame.t_us = w->in[i].frame_t_us;
-        r->frame.roll_rad = roll;
-        r->frame.pitch_rad = pitch;
-        r->frame.n = w->in[i].n_bearings; /* the bearings: sense_camera */
-    }
+    w->rec.state_valid = true;
+    w->rec.has_frame = w->in[w->rec_agent].has_frame;
 }
 
 static int send_all(world_t *w, int i, int64_t t_us, hs_result_t *res, char *err, size_t errlen)
@@ -642,7 +627,11 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
         for (i = 0; i < w->n && fleet != NULL; ++i) {
             adse_agent_input_t *in = &w->in[i];
             in->t_us = t_us;
-            sense_motion(w, fleet, i, in);
+            if (sense_motion(w, fleet, i, t_us, in) != 0) {
+                snprintf(err, errlen, "t = %.3f s: agent %d: attitude beyond the sensor adapter's range (|pitch| >= %.0f deg)",
+                         (double)t_us * 1e-6, i, (double)ADSE_SENSOR_PITCH_MAX_RAD * 180.0 / 3.14159265358979);
+                goto done;
+            }
             in->has_frame = false;
             in->n_bearings = 0;
             if (frame) sense_camera(w, i, t_us, in);
@@ -650,7 +639,7 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
         }
         if (frame) res->n_frames++;
         if (w->rec_agent >= 0 && fleet != NULL) {
-            record_tick(w, fleet, t_us);
+            record_tick(w);
             if (adse_replay_writer_tick(&writer, &w->rec) != 0) {
                 snprintf(err, errlen, "writing the replay recording failed");
                 goto done;
