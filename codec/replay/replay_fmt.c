@@ -163,6 +163,22 @@ static void get_params(adse_params_t *prm, const uint8_t *b, size_t o)
     }
 }
 
+/* A top-level table over buf (offset 0); the framing rows read/write the local f. */
+#define PUT_TABLE(TABLE, t) do { \
+        uint8_t *const b = buf; \
+        const size_t o = 0; \
+        size_t k; \
+        TABLE(PUT_ROW, t) \
+    } while (0)
+#define GET_TABLE(TABLE, t) do { \
+        frame_t f; \
+        const uint8_t *const b = buf; \
+        const size_t o = 0; \
+        size_t k; \
+        TABLE(GET_ROW, t) \
+        (void)f; \
+    } while (0)
+
 TABLE_CODEC(nbr, ADSE_REPLAY_NBR_TABLE, ADSE_REPLAY_NBR, adse_nbr_config_t)
 TABLE_CODEC(state, ADSE_REPLAY_STATE_TABLE, ADSE_REPLAY_STATE, adse_sensor_state_t)
 TABLE_CODEC(bearing, ADSE_REPLAY_BEARING_TABLE, ADSE_REPLAY_BEARING, adse_sensor_bearing_t)
@@ -204,19 +220,12 @@ void adse_replay_put_in_header(uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], const adse_
                                const adse_agent_config_t *cfg)
 {
     const frame_t f = framing(ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE);
-    uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
-    ADSE_REPLAY_IN_HDR_TABLE(PUT_ROW, ADSE_REPLAY_IN_HDR)
+    PUT_TABLE(ADSE_REPLAY_IN_HDR_TABLE, ADSE_REPLAY_IN_HDR);
 }
 
 adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_config_t *cfg,
                                                const uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE])
 {
-    frame_t f;
-    const uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
     if (!framing_ok(buf, ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE) ||
         get_u32(buf, ADSE_REPLAY_IN_HDR_wire_size) != (uint32_t)ADSE_MSG_WIRE_SIZE ||
         get_u64(buf, ADSE_REPLAY_IN_HDR_fingerprint) != adse_msg_fingerprint()) {
@@ -225,39 +234,32 @@ adse_replay_status_t adse_replay_get_in_header(adse_params_t *prm, adse_agent_co
     if (get_u8(buf, ADSE_REPLAY_IN_HDR_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
     memset(prm, 0, sizeof *prm);
     memset(cfg, 0, sizeof *cfg);
-    ADSE_REPLAY_IN_HDR_TABLE(GET_ROW, ADSE_REPLAY_IN_HDR)
-    (void)f;
+    GET_TABLE(ADSE_REPLAY_IN_HDR_TABLE, ADSE_REPLAY_IN_HDR);
     return ADSE_REPLAY_OK;
 }
 
 void adse_replay_put_in(uint8_t buf[ADSE_REPLAY_IN_REC_SIZE], const adse_replay_in_t *r)
 {
     const frame_t f = framing(ADSE_REPLAY_IN_MAGIC, ADSE_REPLAY_IN_HDR_SIZE, ADSE_REPLAY_IN_REC_SIZE);
-    uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
-    ADSE_REPLAY_IN_REC_TABLE(PUT_ROW, ADSE_REPLAY_IN_REC)
+    PUT_TABLE(ADSE_REPLAY_IN_REC_TABLE, ADSE_REPLAY_IN_REC);
 }
 
 adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[ADSE_REPLAY_IN_REC_SIZE],
                                         uint32_t expected_index)
 {
-    frame_t f;
-    const uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
     const uint8_t n_rx = get_u8(buf, ADSE_REPLAY_IN_REC_n_rx);
-    if (get_u32(buf, ADSE_REPLAY_IN_REC_sync) != ADSE_REPLAY_SYNC || get_u32(buf, ADSE_REPLAY_IN_REC_index) != expected_index) {
+    size_t j;
+    if (get_u32(buf, ADSE_REPLAY_IN_REC_sync) != ADSE_REPLAY_SYNC ||
+        get_u32(buf, ADSE_REPLAY_IN_REC_index) != expected_index) {
         return ADSE_REPLAY_E_FORMAT;
     }
     if (get_u8(buf, ADSE_REPLAY_IN_REC_frame + ADSE_REPLAY_FRAME_n) > ADSE_MAX_NEIGHBORS || n_rx > ADSE_REPLAY_MAX_RX) {
         return ADSE_REPLAY_E_FIELD;
     }
-    for (k = 0; k < n_rx; ++k) {
-        if (get_u16(buf, ADSE_REPLAY_IN_REC_rx_len + 2u * k) > ADSE_REPLAY_RX_CAP) return ADSE_REPLAY_E_FIELD;
+    for (j = 0; j < n_rx; ++j) {
+        if (get_u16(buf, ADSE_REPLAY_IN_REC_rx_len + 2u * j) > ADSE_REPLAY_RX_CAP) return ADSE_REPLAY_E_FIELD;
     }
-    ADSE_REPLAY_IN_REC_TABLE(GET_ROW, ADSE_REPLAY_IN_REC)
-    (void)f;
+    GET_TABLE(ADSE_REPLAY_IN_REC_TABLE, ADSE_REPLAY_IN_REC);
     return ADSE_REPLAY_OK;
 }
 
@@ -266,45 +268,29 @@ void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t a
 {
     const frame_t f = framing(ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE);
     const uint8_t *const agent_id = &agent_id_v, *const n_nbrs = &n_nbrs_v;
-    uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
-    ADSE_REPLAY_OUT_HDR_TABLE(PUT_ROW, ADSE_REPLAY_OUT_HDR)
+    PUT_TABLE(ADSE_REPLAY_OUT_HDR_TABLE, ADSE_REPLAY_OUT_HDR);
 }
 
 adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nbrs,
                                                 const uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE])
 {
-    frame_t f;
-    const uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
     if (!framing_ok(buf, ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE)) {
         return ADSE_REPLAY_E_FORMAT;
     }
-    ADSE_REPLAY_OUT_HDR_TABLE(GET_ROW, ADSE_REPLAY_OUT_HDR)
-    (void)f;
+    GET_TABLE(ADSE_REPLAY_OUT_HDR_TABLE, ADSE_REPLAY_OUT_HDR);
     return ADSE_REPLAY_OK;
 }
 
 void adse_replay_put_out(uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE], const adse_replay_out_t *r)
 {
     const frame_t f = framing(ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE);
-    uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
-    ADSE_REPLAY_OUT_REC_TABLE(PUT_ROW, ADSE_REPLAY_OUT_REC)
+    PUT_TABLE(ADSE_REPLAY_OUT_REC_TABLE, ADSE_REPLAY_OUT_REC);
 }
 
 adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE])
 {
-    frame_t f;
-    const uint8_t *const b = buf;
-    const size_t o = 0;
-    size_t k;
     if (get_u32(buf, ADSE_REPLAY_OUT_REC_sync) != ADSE_REPLAY_SYNC) return ADSE_REPLAY_E_FORMAT;
     if (get_u8(buf, ADSE_REPLAY_OUT_REC_n_nbrs) > ADSE_MAX_NEIGHBORS) return ADSE_REPLAY_E_FIELD;
-    ADSE_REPLAY_OUT_REC_TABLE(GET_ROW, ADSE_REPLAY_OUT_REC)
-    (void)f;
+    GET_TABLE(ADSE_REPLAY_OUT_REC_TABLE, ADSE_REPLAY_OUT_REC);
     return ADSE_REPLAY_OK;
 }
