@@ -1,4 +1,4 @@
-# host_sim (host_sim/README.md), on libhostdyn.a (host_sim/dyn, mk/hostdyn.mk), libadse.a and libadse_msg.a:
+# host_sim (host_sim/README.md), on libhostdyn.a (host_sim/dyn, mk/hostdyn.mk), libadse.a and libadse_codec.a (codec/):
 #   host_sim/world  the scheduler, the team's configuration, sensors, bus + link model, metrics, recorder
 #   host_sim/lcm    the LCM transport: protocol, agent side, process supervision, event log, replay
 #   host_sim/cli    the programs' command lines: option parser, commands, scenario files, built-ins
@@ -12,10 +12,8 @@ HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c summary.c) \
               $(addprefix host_sim/lcm/,transport.c runner_lcm.c supervise.c eventlog.c replay.c)
 HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
 HS_HDR := $(wildcard host_sim/*/*.h)
-HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) -Ilib/msg -I$(GEN_DIR) \
-             -Ifirmware/include -Ifirmware/replay
-HS_LIBS := $(B)/host/libhostdyn.a $(B)/firmware/host/libadse_replay.a $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a \
-           $(B)/host/libadse.a
+HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC)
+HS_LIBS := $(B)/host/libhostdyn.a $(B)/host/libadse_tp.a $(B)/host/libadse_codec.a $(B)/host/libadse.a
 LCM_LDLIBS := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
 HS_LDLIBS := -ljansson -lsundials_cvode -lsundials_nvecserial $(LCM_LDLIBS) -lm
 # $(call hs_obj,variant,sources): their objects in build/VARIANT/hs/

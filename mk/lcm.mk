@@ -1,5 +1,5 @@
 # LCM transport: one process per agent (host_sim/README.md, "LCM channels").
-#   host_sim/lcm/*.lcm      transport types, lcm-gen'd at build time (like lib/msg, --c-no-pubsub)
+#   host_sim/lcm/*.lcm      transport types, lcm-gen'd at build time (like codec/lcm, --c-no-pubsub)
 #   build/bin/adse_agent    one agent as its own process
 #   build/bin/adse_replay   the agents offline over a recorded LCM log
 #   build/bin/adse_lcmlog2csv  an LCM log as CSV files
@@ -39,7 +39,7 @@ AGENT_OBJ := $(call hs_obj,host,$(HS_AGENT_SRC))
 # host_sim's objects include the generated headers
 $(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)): $(TP_STAMP)
 
-AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_msg.a $(B)/host/libadse.a
+AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_codec.a $(B)/host/libadse.a
 $(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
@@ -63,7 +63,7 @@ ALL_EXTRA += $(LCM_BINS)
 # truncation paths in main.c's bounded snprintf calls that -O2 does not: -Wno-format-truncation.)
 SAN_CFLAGS := $(HOST_CFLAGS) $(SAN) -O1
 $(eval $(call lib_rules,san,$(SAN_CFLAGS)))
-$(eval $(call msg_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR)))
+$(eval $(call codec_rules,san,$(CC),$(SAN_CFLAGS),$(SAN),$(AR),$(CODEC_SRC) $(CODEC_HOST_SRC)))
 $(eval $(call tp_rules,san,$(SAN)))
 $(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
@@ -71,9 +71,8 @@ $(B)/san/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(
 $(B)/san/hs/hostile.o: tests/lcm/hostile.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Wno-format-truncation -c $< -o $@
-SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_msg.a $(B)/san/libadse.a
-$(B)/san/bin/host_sim: $(call hs_obj,san,$(HS_SRC)) $(B)/host/libhostdyn.a \
-        $(B)/firmware/host/libadse_replay.a $(SAN_LIBS)
+SAN_LIBS := $(B)/san/libadse_tp.a $(B)/san/libadse_codec.a $(B)/san/libadse.a
+$(B)/san/bin/host_sim: $(call hs_obj,san,$(HS_SRC)) $(B)/host/libhostdyn.a $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
 $(B)/san/bin/adse_agent: $(call hs_obj,san,$(HS_AGENT_SRC)) $(SAN_LIBS)

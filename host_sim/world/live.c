@@ -48,16 +48,22 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
     hs_recorder_begin(&w->rec, io->t_us);
     for (i = 0; i < w->n; ++i) {
         adse_agent_input_t *in = &io->in[i];
+        adse_sensor_state_t st;
+        adse_sensor_frame_t f;
         in->t_us = io->t_us;
-        hs_sense_motion(w->sc, hs_fleet_state(w->fleet, i), &w->sensor_rng[i], in);
+        if (hs_sense_motion(w->sc, &io->truth, i, hs_fleet_state(w->fleet, i), io->t_us, &w->sensor_rng[i], &st, in)) {
+            snprintf(err, errlen, "t = %.3f s: agent %d: attitude beyond the sensor adapter's range (|pitch| >= %.0f deg)",
+                     (double)io->t_us * 1e-6, i, (double)ADSE_SENSOR_PITCH_MAX_RAD * 57.29577951308232);
+            return -1;
+        }
         in->has_frame = false;
         in->n_bearings = 0;
-        if (io->frame) hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], in);
+        if (io->frame) hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
+        hs_recorder_sensed(&w->rec, i, &st, io->frame ? &f : NULL);
         if (hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], err, errlen) != 0) return -1;
         hs_recorder_rx(&w->rec, i, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->n_rx[i]);
     }
-    if (w->rec.agent < 0) return 0;
-    return hs_recorder_tick(&w->rec, hs_fleet_state(w->fleet, w->rec.agent), io, err, errlen);
+    return hs_recorder_tick(&w->rec, err, errlen);
 }
 
 /* The agents' messages onto the bus, their velocity / yaw-rate commands to the autopilots. */

@@ -1,7 +1,7 @@
 /*
  * recorder.h - the recording hook: one agent's input stream as its firmware
  * HAL would have seen it (body-frame state and bearings, attitude, the LCM
- * bytes delivered), in the firmware replay format (firmware/replay), for
+ * bytes delivered), in the replay stream format (codec/replay), for
  * host_sim run --record-agent I.
  */
 #ifndef HS_RECORDER_H
@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "adse_sensor.h"
 #include "replay_write.h"
 #include "runner.h"
 
@@ -28,8 +29,11 @@ int hs_recorder_open(hs_recorder_t *r, const char *path, int agent, const adse_p
 void hs_recorder_begin(hs_recorder_t *r, int64_t t_us);
 /* The n wire messages delivered to agent i this tick. */
 void hs_recorder_rx(hs_recorder_t *r, int i, const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n);
-/* The tick's record from the recorded agent's quad state x and io, written out. */
-int hs_recorder_tick(hs_recorder_t *r, const double *x, const hs_tick_t *io, char *err, size_t errlen);
+/* What agent i's sensors gave its HAL this tick (f: the camera frame, NULL if none):
+ * the record holds exactly what the shared adapter received. */
+void hs_recorder_sensed(hs_recorder_t *r, int i, const adse_sensor_state_t *st, const adse_sensor_frame_t *f);
+/* The tick's record written out. */
+int hs_recorder_tick(hs_recorder_t *r, char *err, size_t errlen);
 /* Flush and close; -1 with a message when any write failed. */
 int hs_recorder_close(hs_recorder_t *r, char *err, size_t errlen);
 

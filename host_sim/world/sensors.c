@@ -29,27 +29,39 @@ static void perturb_bearing(double *b, double sigma, rng_t *r)
     }
 }
 
-/* Own-motion sensing: yaw-frame velocity, yaw rate (from the true state + noise). */
-void hs_sense_motion(const hs_scenario_t *sc, const double *x, rng_t *rng, adse_agent_input_t *in)
+/* Roll and pitch of R_w_b = Rz(yaw) Ry(pitch) Rx(roll) (row-major). */
+static void attitude(const double *R, float *roll_rad, float *pitch_rad)
 {
-    double u[3];
-    int k;
-    hs_quad_u_b(x, u);
-    for (k = 0; k < 3 && sc->velocity_noise_mps > 0.0; ++k) u[k] += sc->velocity_noise_mps * rng_normal(rng);
-    in->u_b = to_v3(u);
-    in->w = (adse_real_t)hs_quad_yaw_rate(x + HS_QUAD_Q, x + HS_QUAD_OMEGA_B);
+    *roll_rad = (float)atan2(R[7], R[8]);
+    *pitch_rad = (float)-asin(fmax(-1.0, fmin(1.0, R[6])));
 }
 
-/* Camera: bearing in the body frame, then de-rotated with the attitude to the yaw frame (2). */
+int hs_sense_motion(const hs_scenario_t *sc, const hs_truth_t *tr, int i, const double *x, int64_t t_us, rng_t *rng,
+                    adse_sensor_state_t *st, adse_agent_input_t *in)
+{
+    double v_b[3];
+    int k;
+    mat_tmul(tr->R_w_b[i], tr->v_w[i], v_b);
+    for (k = 0; k < 3 && sc->velocity_noise_mps > 0.0; ++k) v_b[k] += sc->velocity_noise_mps * rng_normal(rng);
+    st->t_us = t_us;
+    for (k = 0; k < 3; ++k) {
+        st->v_b[k] = (float)v_b[k];
+        st->rate_b[k] = (float)x[HS_QUAD_OMEGA_B + k];
+    }
+    attitude(tr->R_w_b[i], &st->roll_rad, &st->pitch_rad);
+    st->yaw_rad = (float)tr->psi[i];
+    return adse_sensor_state_to_input(in, st) == ADSE_SENSOR_OK ? 0 : -1;
+}
+
 void hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
-                     adse_agent_input_t *in)
+                     adse_sensor_frame_t *f, adse_agent_input_t *in)
 {
     int e;
-    in->has_frame = true;
-    in->frame_t_us = t_us;
-    in->n_bearings = 0;
+    f->t_us = t_us;
+    attitude(tr->R_w_b[i], &f->roll_rad, &f->pitch_rad);
+    f->n = 0;
     for (e = 0; e < sc->n_edges; ++e) {
-        double d[3], b_body[3], b_world[3], b_yaw[3], n;
+        double d[3], b_body[3], n;
         int k;
         if (sc->edge[e].i != i) continue;
         v3_sub(tr->p_w[sc->edge[e].j], tr->p_w[i], d);
@@ -59,12 +71,9 @@ void hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64
         /* optional field of view: a cone about the body x axis */
         if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) continue;
         perturb_bearing(b_body, sc->bearing_noise_rad, rng);
-        mat_mul(tr->R_w_b[i], b_body, b_world);
-        rotz_t(tr->psi[i], b_world, b_yaw);
-        n = v3_norm(b_yaw);
-        for (k = 0; k < 3; ++k) b_yaw[k] /= n;
-        in->bearing[in->n_bearings].id = sc->edge[e].j;
-        in->bearing[in->n_bearings].beta = to_v3(b_yaw);
-        in->n_bearings++;
+        f->b[f->n].id = sc->edge[e].j;
+        for (k = 0; k < 3; ++k) f->b[f->n].beta_b[k] = (float)b_body[k];
+        f->n++;
     }
+    (void)adse_sensor_frame_to_input(in, f); /* refused (attitude): no frame, as on the vehicle */
 }

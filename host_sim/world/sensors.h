@@ -1,8 +1,10 @@
 /*
  * sensors.h - what an agent's own sensors give it at a tick, from the true
- * state: yaw-frame velocity and yaw rate (every tick), and the camera's
- * bearings to the neighbours it sees (every frame), body frame de-rotated to
- * the yaw frame with the measured attitude, (2). Noise from the agent's own
+ * state, as a flight controller has it: body-frame velocity (+ noise),
+ * attitude and body rates (every tick), and the camera's body-frame bearings
+ * to the neighbours it sees (every frame). The shared adapter of codec/sensor
+ * (the firmware loop's) turns them into the step's input: de-rotation to the
+ * yaw frame with the measured attitude, (2). Noise from the agent's own
  * seeded stream (scenario "sensors").
  */
 #ifndef HS_SENSORS_H
@@ -10,15 +12,19 @@
 
 #include <stdint.h>
 #include "adse/agent.h"
+#include "adse_sensor.h"
 #include "rng.h"
 #include "runner.h"
 #include "scenario.h"
 
-/* Own-motion sensing of agent i from its quad state x (quad.h layout): in->u_b, in->w. */
-void hs_sense_motion(const hs_scenario_t *sc, const double *x, rng_t *rng, adse_agent_input_t *in);
+/* Own-motion sensing of agent i (truth tr, its quad state x, quad.h layout) at t_us into
+ * *st (what the HAL reads) and in->u_b, in->w; -1 when the attitude is beyond the
+ * adapter's range (|pitch| >= ADSE_SENSOR_PITCH_MAX_RAD). */
+int hs_sense_motion(const hs_scenario_t *sc, const hs_truth_t *tr, int i, const double *x, int64_t t_us, rng_t *rng,
+                    adse_sensor_state_t *st, adse_agent_input_t *in);
 
-/* Agent i's camera frame at t_us: in->has_frame, frame_t_us, bearing[], n_bearings. */
+/* Agent i's camera frame at t_us into *f (body frame) and in's frame fields. */
 void hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
-                     adse_agent_input_t *in);
+                     adse_sensor_frame_t *f, adse_agent_input_t *in);
 
 #endif /* HS_SENSORS_H */

@@ -70,7 +70,7 @@ typedef float adse_real_t;
 #error "ADSE_MAX_NEIGHBORS must be in [1, ADSE_MAX_AGENTS-1]"
 #endif
 #if ADSE_MAX_NEIGHBORS != 6
-/* The LCM message type (lib/msg/adse_agent_msg.lcm) fixes its arrays at 6. */
+/* The LCM message type (codec/lcm/adse_agent_msg.lcm) fixes its arrays at 6. */
 #error "ADSE_MAX_NEIGHBORS must match the array size of the LCM message (6)"
 #endif
 
