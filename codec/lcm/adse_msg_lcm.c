@@ -16,17 +16,26 @@ static void to_wire(adse_agent_msg *w, const adse_msg_t *m)
     w->sender = (int8_t)m->sender;
     w->seq = (int32_t)m->seq;
     w->t_us = m->t_us;
-    w->pose[0] = (float)m->pose.p.x; w->pose[1] = (float)m->pose.p.y; w->pose[2] = (float)m->pose.p.z;
+    w->pose[0] = (float)m->pose.p.x;
+    w->pose[1] = (float)m->pose.p.y;
+    w->pose[2] = (float)m->pose.p.z;
     w->pose[3] = (float)m->pose.psi;
-    w->pose_rate[0] = (float)m->p_dot.x; w->pose_rate[1] = (float)m->p_dot.y; w->pose_rate[2] = (float)m->p_dot.z;
+    w->pose_rate[0] = (float)m->p_dot.x;
+    w->pose_rate[1] = (float)m->p_dot.y;
+    w->pose_rate[2] = (float)m->p_dot.z;
     w->pose_rate[3] = (float)m->psi_dot;
-    w->vel[0] = (float)m->u_b.x; w->vel[1] = (float)m->u_b.y; w->vel[2] = (float)m->u_b.z; w->vel[3] = (float)m->w;
+    w->vel[0] = (float)m->u_b.x;
+    w->vel[1] = (float)m->u_b.y;
+    w->vel[2] = (float)m->u_b.z;
+    w->vel[3] = (float)m->w;
     w->n_bearings = (int8_t)m->n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
         w->bearing_id[k] = (int8_t)m->bearing_id[k];
-        w->bearing[k][0] = (float)m->bearing[k].x; w->bearing[k][1] = (float)m->bearing[k].y;
+        w->bearing[k][0] = (float)m->bearing[k].x;
+        w->bearing[k][1] = (float)m->bearing[k].y;
         w->bearing[k][2] = (float)m->bearing[k].z;
-        w->bearing_rate[k][0] = (float)m->bearing_rate[k].x; w->bearing_rate[k][1] = (float)m->bearing_rate[k].y;
+        w->bearing_rate[k][0] = (float)m->bearing_rate[k].x;
+        w->bearing_rate[k][1] = (float)m->bearing_rate[k].y;
         w->bearing_rate[k][2] = (float)m->bearing_rate[k].z;
         w->chi_hat[k] = (float)m->chi_hat[k];
     }
@@ -76,9 +85,12 @@ adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len
     m->sender = (uint8_t)w.sender;
     m->seq = (uint32_t)w.seq;
     m->t_us = w.t_us;
-    m->pose.p = v3f(w.pose); m->pose.psi = (adse_real_t)w.pose[3];
-    m->p_dot = v3f(w.pose_rate); m->psi_dot = (adse_real_t)w.pose_rate[3];
-    m->u_b = v3f(w.vel); m->w = (adse_real_t)w.vel[3];
+    m->pose.p = v3f(w.pose);
+    m->pose.psi = (adse_real_t)w.pose[3];
+    m->p_dot = v3f(w.pose_rate);
+    m->psi_dot = (adse_real_t)w.pose_rate[3];
+    m->u_b = v3f(w.vel);
+    m->w = (adse_real_t)w.vel[3];
     m->n_bearings = (uint8_t)w.n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
         m->bearing_id[k] = (uint8_t)w.bearing_id[k];

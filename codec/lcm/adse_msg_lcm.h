@@ -17,9 +17,9 @@
 
 typedef enum {
     ADSE_WIRE_OK = 0,
-    ADSE_WIRE_E_SIZE = -1,         /* buffer too small, or a packet that is not exactly one message */
-    ADSE_WIRE_E_FINGERPRINT = -2,  /* not an adse.agent_msg (LCM fingerprint mismatch) */
-    ADSE_WIRE_E_FIELD = -3         /* a field does not fit adse_msg_t (negative id or count) */
+    ADSE_WIRE_E_SIZE = -1,        /* buffer too small, or a packet that is not exactly one message */
+    ADSE_WIRE_E_FINGERPRINT = -2, /* not an adse.agent_msg (LCM fingerprint mismatch) */
+    ADSE_WIRE_E_FIELD = -3        /* a field does not fit adse_msg_t (negative id or count) */
 } adse_wire_status_t;
 
 /* Encode *m into buf (cap >= ADSE_MSG_WIRE_SIZE). Returns the byte count or ADSE_WIRE_E_SIZE. */

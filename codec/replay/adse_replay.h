@@ -60,14 +60,14 @@
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */
 
-#define ADSE_REPLAY_MAX_RX 8              /* received frames per tick that a record can hold */
-#define ADSE_REPLAY_RX_CAP 300            /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE) */
-#define ADSE_REPLAY_N_COUNTERS 8          /* loop counters in an output record */
+#define ADSE_REPLAY_MAX_RX 8     /* received frames per tick that a record can hold */
+#define ADSE_REPLAY_RX_CAP 300   /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE) */
+#define ADSE_REPLAY_N_COUNTERS 8 /* loop counters in an output record */
 
 typedef enum {
     ADSE_REPLAY_OK = 0,
-    ADSE_REPLAY_E_FORMAT = -1,   /* magic, version or sizes differ; or a record's sync/index is wrong */
-    ADSE_REPLAY_E_FIELD = -2     /* a count exceeds its maximum */
+    ADSE_REPLAY_E_FORMAT = -1, /* magic, version or sizes differ; or a record's sync/index is wrong */
+    ADSE_REPLAY_E_FIELD = -2   /* a count exceeds its maximum */
 } adse_replay_status_t;
 
 /* One tick of input, exactly what the HAL hands the loop. */
@@ -87,10 +87,10 @@ typedef struct {
 typedef struct {
     uint32_t index;
     int64_t t_us;
-    int32_t status;              /* adse_status_t */
+    int32_t status; /* adse_status_t */
     float u_cmd_y[3];
     float w_cmd;
-    float pose[4];               /* x y z psi */
+    float pose[4]; /* x y z psi */
     float lambda_bar;
     uint8_t n_nbrs;
     uint8_t owned_mask, sfm_mask; /* bit k: neighbour slot k owned / SfM active */
@@ -105,6 +105,7 @@ typedef struct {
 #define ADSE_REPLAY_V3(v, k) (*((k) == 0 ? &(v).x : (k) == 1 ? &(v).y : &(v).z))
 
 /* Framing words (f: replay_fmt.c's frame_t) open every header and record. */
+/* clang-format off */
 #define ADSE_REPLAY_IN_HDR_TABLE(X, t) \
     X(t, magic,        U32,    1, f.magic) \
     X(t, version,      U16,    1, f.version) \
@@ -120,13 +121,17 @@ typedef struct {
     X(t, pose0_psi,    REAL,   1, cfg->pose0.psi) \
     X(t, u0_b,         REAL,   3, ADSE_REPLAY_V3(cfg->u0_b, k)) \
     X(t, seed,         U64,    1, cfg->seed)
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_NBR_TABLE(X, t) \
     X(t, id,           U8,     1, r->id) \
     X(t, flags,        U8,     1, r->flags) \
     X(t, beta_des,     REAL,   3, ADSE_REPLAY_V3(r->beta_des, k)) \
     X(t, beta_des_in,  REAL,   3, ADSE_REPLAY_V3(r->beta_des_in, k))
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_IN_REC_TABLE(X, t) \
     X(t, sync,         U32,    1, f.sync) \
     X(t, index,        U32,    1, r->index) \
@@ -139,7 +144,9 @@ typedef struct {
     X(t, rx_len,       U16,    ADSE_REPLAY_MAX_RX, r->rx_len[k]) \
     X(t, rx,           U8,     ADSE_REPLAY_MAX_RX * ADSE_REPLAY_RX_CAP, \
                                r->rx[k / ADSE_REPLAY_RX_CAP][k % ADSE_REPLAY_RX_CAP])
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_STATE_TABLE(X, t) \
     X(t, t_us,         I64,    1, r->t_us) \
     X(t, v_b,          F32,    3, r->v_b[k]) \
@@ -147,18 +154,24 @@ typedef struct {
     X(t, pitch_rad,    F32,    1, r->pitch_rad) \
     X(t, yaw_rad,      F32,    1, r->yaw_rad) \
     X(t, rate_b,       F32,    3, r->rate_b[k])
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_FRAME_TABLE(X, t) \
     X(t, t_us,         I64,    1, r->t_us) \
     X(t, roll_rad,     F32,    1, r->roll_rad) \
     X(t, pitch_rad,    F32,    1, r->pitch_rad) \
     X(t, n,            U8,     1, r->n) \
     X(t, b,            BEARING, ADSE_MAX_NEIGHBORS, r->b[k])
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_BEARING_TABLE(X, t) \
     X(t, id,           U8,     1, r->id) \
     X(t, beta_b,       F32,    3, r->beta_b[k])
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_OUT_HDR_TABLE(X, t) \
     X(t, magic,        U32,    1, f.magic) \
     X(t, version,      U16,    1, f.version) \
@@ -166,7 +179,9 @@ typedef struct {
     X(t, rec_size,     U32,    1, f.rec_size) \
     X(t, agent_id,     U8,     1, *agent_id) \
     X(t, n_nbrs,       U8,     1, *n_nbrs)
+/* clang-format on */
 
+/* clang-format off */
 #define ADSE_REPLAY_OUT_REC_TABLE(X, t) \
     X(t, sync,         U32,    1, f.sync) \
     X(t, index,        U32,    1, r->index) \
@@ -182,6 +197,7 @@ typedef struct {
     X(t, nbr_id,       U8,     ADSE_MAX_NEIGHBORS, r->nbr_id[k]) \
     X(t, chi_hat,      F32,    ADSE_MAX_NEIGHBORS, r->chi_hat[k]) \
     X(t, cnt,          U32,    ADSE_REPLAY_N_COUNTERS, r->cnt[k])
+/* clang-format on */
 
 /*
  * The parameter block (row type PARAMS above) is lib's parameter table
@@ -213,9 +229,9 @@ typedef struct {
 #define ADSE_REPLAY_WIRE_FRAME ADSE_REPLAY_FRAME_SIZE
 
 /* ADSE_REPLAY_<T>_<name> = offset of the field in table T; ADSE_REPLAY_<T>_SIZE = its size. */
-#define ADSE_REPLAY_OFFSET_ROW(t, name, type, n, lv) \
-    t##_##name, t##_##name##_last = t##_##name + ADSE_REPLAY_WIRE_##type * (n) - 1,
-#define ADSE_REPLAY_PARAM_OFFSET_ROW(g, type, n, k, d, lo, hi, u, doc) \
+#define ADSE_REPLAY_OFFSET_ROW(t, name, type, n, lv)                                                                   \
+    t##_##name, t##_##name##_last = t##_##name + ADSE_REPLAY_WIRE_##type * (n)-1,
+#define ADSE_REPLAY_PARAM_OFFSET_ROW(g, type, n, k, d, lo, hi, u, doc)                                                 \
     ADSE_REPLAY_OFFSET_ROW(ADSE_REPLAY_PARAMS, g##_##n, type, 1, -)
 enum { ADSE_PARAMS_TABLE(ADSE_REPLAY_PARAM_OFFSET_ROW) ADSE_REPLAY_PARAMS_SIZE };
 enum { ADSE_REPLAY_NBR_TABLE(ADSE_REPLAY_OFFSET_ROW, ADSE_REPLAY_NBR) ADSE_REPLAY_NBR_SIZE };

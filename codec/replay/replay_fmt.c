@@ -105,22 +105,22 @@ static float get_f32(const uint8_t *b, size_t o)
 
 /* One table row: its `n` elements at the row's offset (+ o, where the table is embedded). */
 #define ELEM_AT(t, name, type) (o + (size_t)t##_##name + (size_t)ADSE_REPLAY_WIRE_##type * k)
-#define PUT_ROW(t, name, type, n, lv) \
+#define PUT_ROW(t, name, type, n, lv)                                                                                  \
     for (k = 0; k < (size_t)(n); ++k) PUT_##type(b, ELEM_AT(t, name, type), lv);
-#define GET_ROW(t, name, type, n, lv) \
+#define GET_ROW(t, name, type, n, lv)                                                                                  \
     for (k = 0; k < (size_t)(n); ++k) GET_##type(b, ELEM_AT(t, name, type), lv);
 
 /* put_<fn>/get_<fn> of an embedded table over *r of type ctype. */
-#define TABLE_CODEC(fn, TABLE, t, ctype) \
-    static void put_##fn(uint8_t *b, size_t o, const ctype *r) \
-    { \
-        size_t k; \
-        TABLE(PUT_ROW, t) \
-    } \
-    static void get_##fn(ctype *r, const uint8_t *b, size_t o) \
-    { \
-        size_t k; \
-        TABLE(GET_ROW, t) \
+#define TABLE_CODEC(fn, TABLE, t, ctype)                                                                               \
+    static void put_##fn(uint8_t *b, size_t o, const ctype *r)                                                         \
+    {                                                                                                                  \
+        size_t k;                                                                                                      \
+        TABLE(PUT_ROW, t)                                                                                              \
+    }                                                                                                                  \
+    static void get_##fn(ctype *r, const uint8_t *b, size_t o)                                                         \
+    {                                                                                                                  \
+        size_t k;                                                                                                      \
+        TABLE(GET_ROW, t)                                                                                              \
     }
 
 /*
@@ -134,13 +134,31 @@ static void put_params(uint8_t *b, size_t o, const adse_params_t *prm)
         const adse_param_info_t *r = adse_param_info((adse_param_id_t)id);
         const void *at = (const unsigned char *)prm + r->offset;
         switch ((adse_param_type_t)r->type) {
-        case ADSE_PT_U8: put_u8(b, o, *(const uint8_t *)at); o += ADSE_REPLAY_WIRE_U8; break;
-        case ADSE_PT_BOOL: put_u8(b, o, *(const bool *)at ? 1u : 0u); o += ADSE_REPLAY_WIRE_BOOL; break;
-        case ADSE_PT_MOTION: put_u8(b, o, (uint8_t)*(const adse_motion_t *)at); o += ADSE_REPLAY_WIRE_MOTION; break;
-        case ADSE_PT_INT: put_i32(b, o, (int32_t)*(const int *)at); o += ADSE_REPLAY_WIRE_INT; break;
-        case ADSE_PT_I64: put_i64(b, o, *(const int64_t *)at); o += ADSE_REPLAY_WIRE_I64; break;
+        case ADSE_PT_U8:
+            put_u8(b, o, *(const uint8_t *)at);
+            o += ADSE_REPLAY_WIRE_U8;
+            break;
+        case ADSE_PT_BOOL:
+            put_u8(b, o, *(const bool *)at ? 1u : 0u);
+            o += ADSE_REPLAY_WIRE_BOOL;
+            break;
+        case ADSE_PT_MOTION:
+            put_u8(b, o, (uint8_t) * (const adse_motion_t *)at);
+            o += ADSE_REPLAY_WIRE_MOTION;
+            break;
+        case ADSE_PT_INT:
+            put_i32(b, o, (int32_t) * (const int *)at);
+            o += ADSE_REPLAY_WIRE_INT;
+            break;
+        case ADSE_PT_I64:
+            put_i64(b, o, *(const int64_t *)at);
+            o += ADSE_REPLAY_WIRE_I64;
+            break;
         case ADSE_PT_REAL:
-        default: put_f32(b, o, (float)*(const adse_real_t *)at); o += ADSE_REPLAY_WIRE_REAL; break;
+        default:
+            put_f32(b, o, (float)*(const adse_real_t *)at);
+            o += ADSE_REPLAY_WIRE_REAL;
+            break;
         }
     }
 }
@@ -152,31 +170,51 @@ static void get_params(adse_params_t *prm, const uint8_t *b, size_t o)
         const adse_param_info_t *r = adse_param_info((adse_param_id_t)id);
         void *at = (unsigned char *)prm + r->offset;
         switch ((adse_param_type_t)r->type) {
-        case ADSE_PT_U8: *(uint8_t *)at = get_u8(b, o); o += ADSE_REPLAY_WIRE_U8; break;
-        case ADSE_PT_BOOL: *(bool *)at = get_u8(b, o) != 0u; o += ADSE_REPLAY_WIRE_BOOL; break;
-        case ADSE_PT_MOTION: *(adse_motion_t *)at = (adse_motion_t)get_u8(b, o); o += ADSE_REPLAY_WIRE_MOTION; break;
-        case ADSE_PT_INT: *(int *)at = (int)get_i32(b, o); o += ADSE_REPLAY_WIRE_INT; break;
-        case ADSE_PT_I64: *(int64_t *)at = get_i64(b, o); o += ADSE_REPLAY_WIRE_I64; break;
+        case ADSE_PT_U8:
+            *(uint8_t *)at = get_u8(b, o);
+            o += ADSE_REPLAY_WIRE_U8;
+            break;
+        case ADSE_PT_BOOL:
+            *(bool *)at = get_u8(b, o) != 0u;
+            o += ADSE_REPLAY_WIRE_BOOL;
+            break;
+        case ADSE_PT_MOTION:
+            *(adse_motion_t *)at = (adse_motion_t)get_u8(b, o);
+            o += ADSE_REPLAY_WIRE_MOTION;
+            break;
+        case ADSE_PT_INT:
+            *(int *)at = (int)get_i32(b, o);
+            o += ADSE_REPLAY_WIRE_INT;
+            break;
+        case ADSE_PT_I64:
+            *(int64_t *)at = get_i64(b, o);
+            o += ADSE_REPLAY_WIRE_I64;
+            break;
         case ADSE_PT_REAL:
-        default: *(adse_real_t *)at = (adse_real_t)get_f32(b, o); o += ADSE_REPLAY_WIRE_REAL; break;
+        default:
+            *(adse_real_t *)at = (adse_real_t)get_f32(b, o);
+            o += ADSE_REPLAY_WIRE_REAL;
+            break;
         }
     }
 }
 
 /* A top-level table over buf (offset 0); the framing rows read/write the local f. */
-#define PUT_TABLE(TABLE, t) do { \
-        uint8_t *const b = buf; \
-        const size_t o = 0; \
-        size_t k; \
-        TABLE(PUT_ROW, t) \
+#define PUT_TABLE(TABLE, t)                                                                                            \
+    do {                                                                                                               \
+        uint8_t *const b = buf;                                                                                        \
+        const size_t o = 0;                                                                                            \
+        size_t k;                                                                                                      \
+        TABLE(PUT_ROW, t)                                                                                              \
     } while (0)
-#define GET_TABLE(TABLE, t) do { \
-        frame_t f; \
-        const uint8_t *const b = buf; \
-        const size_t o = 0; \
-        size_t k; \
-        TABLE(GET_ROW, t) \
-        (void)f; \
+#define GET_TABLE(TABLE, t)                                                                                            \
+    do {                                                                                                               \
+        frame_t f;                                                                                                     \
+        const uint8_t *const b = buf;                                                                                  \
+        const size_t o = 0;                                                                                            \
+        size_t k;                                                                                                      \
+        TABLE(GET_ROW, t)                                                                                              \
+        (void)f;                                                                                                       \
     } while (0)
 
 TABLE_CODEC(nbr, ADSE_REPLAY_NBR_TABLE, ADSE_REPLAY_NBR, adse_nbr_config_t)
@@ -205,11 +243,13 @@ static frame_t framing(uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
 }
 
 /* Both headers open with magic, version, header size, record size. */
-typedef char version_at_4_in_both_headers[(ADSE_REPLAY_IN_HDR_version == 4 && ADSE_REPLAY_OUT_HDR_version == 4) ? 1 : -1];
+typedef char
+    version_at_4_in_both_headers[(ADSE_REPLAY_IN_HDR_version == 4 && ADSE_REPLAY_OUT_HDR_version == 4) ? 1 : -1];
 
 static bool framing_ok(const uint8_t *b, uint32_t magic, uint16_t hdr_size, uint32_t rec_size)
 {
-    return get_u32(b, ADSE_REPLAY_IN_HDR_magic) == magic && get_u16(b, ADSE_REPLAY_IN_HDR_version) == ADSE_REPLAY_VERSION &&
+    return get_u32(b, ADSE_REPLAY_IN_HDR_magic) == magic &&
+           get_u16(b, ADSE_REPLAY_IN_HDR_version) == ADSE_REPLAY_VERSION &&
            get_u16(b, ADSE_REPLAY_IN_HDR_hdr_size) == hdr_size && get_u32(b, ADSE_REPLAY_IN_HDR_rec_size) == rec_size;
 }
 

@@ -25,7 +25,7 @@
 typedef struct {
     FILE *f;
     uint32_t n_records;
-    int err;                                     /* 0, or -1 after any failure */
+    int err; /* 0, or -1 after any failure */
     uint8_t buf[ADSE_REPLAY_IN_REC_SIZE];
 } adse_replay_writer_t;
 

@@ -26,33 +26,33 @@
 
 /* Own state, as estimated by the autopilot's attitude/velocity filter. */
 typedef struct {
-    int64_t t_us;        /* sample time, same clock as the tick [us] */
-    float v_b[3];        /* own velocity in the body frame B [m/s] (e.g. optical flow + baro) */
-    float roll_rad;      /* attitude, R_w_b = Rz(yaw) Ry(pitch) Rx(roll) [rad] */
-    float pitch_rad;     /*   |pitch| < pi/2 */
-    float yaw_rad;       /*   logging only */
-    float rate_b[3];     /* body angular rate (p, q, r) about B's x, y, z [rad/s] */
+    int64_t t_us;    /* sample time, same clock as the tick [us] */
+    float v_b[3];    /* own velocity in the body frame B [m/s] (e.g. optical flow + baro) */
+    float roll_rad;  /* attitude, R_w_b = Rz(yaw) Ry(pitch) Rx(roll) [rad] */
+    float pitch_rad; /*   |pitch| < pi/2 */
+    float yaw_rad;   /*   logging only */
+    float rate_b[3]; /* body angular rate (p, q, r) about B's x, y, z [rad/s] */
 } adse_sensor_state_t;
 
 /* One detection in a camera frame. */
 typedef struct {
-    uint8_t id;          /* the neighbour recognised (marker / LED code) */
-    float beta_b[3];     /* unit bearing towards it, body frame B */
+    uint8_t id;      /* the neighbour recognised (marker / LED code) */
+    float beta_b[3]; /* unit bearing towards it, body frame B */
 } adse_sensor_bearing_t;
 
 /* A processed camera frame. */
 typedef struct {
-    int64_t t_us;        /* exposure time (same clock), <= the time it is used */
-    float roll_rad;      /* attitude at exposure, used for the de-rotation [rad] */
+    int64_t t_us;   /* exposure time (same clock), <= the time it is used */
+    float roll_rad; /* attitude at exposure, used for the de-rotation [rad] */
     float pitch_rad;
-    uint8_t n;           /* detections, <= ADSE_MAX_NEIGHBORS */
+    uint8_t n; /* detections, <= ADSE_MAX_NEIGHBORS */
     adse_sensor_bearing_t b[ADSE_MAX_NEIGHBORS];
 } adse_sensor_frame_t;
 
 typedef enum {
     ADSE_SENSOR_OK = 0,
-    ADSE_SENSOR_E_COUNT = -1,     /* more detections than ADSE_MAX_NEIGHBORS */
-    ADSE_SENSOR_E_ATTITUDE = -2   /* roll or pitch not finite, or |pitch| >= ADSE_SENSOR_PITCH_MAX_RAD */
+    ADSE_SENSOR_E_COUNT = -1,   /* more detections than ADSE_MAX_NEIGHBORS */
+    ADSE_SENSOR_E_ATTITUDE = -2 /* roll or pitch not finite, or |pitch| >= ADSE_SENSOR_PITCH_MAX_RAD */
 } adse_sensor_status_t;
 
 /* |pitch| below 80 deg keeps 1/cos(pitch) of the yaw-rate map bounded. */
@@ -70,7 +70,9 @@ typedef enum {
  */
 
 /* cos/sin of roll and pitch, computed once per attitude. */
-typedef struct { float cr, sr, cp, sp; } adse_sensor_att_t;
+typedef struct {
+    float cr, sr, cp, sp;
+} adse_sensor_att_t;
 
 adse_sensor_att_t adse_sensor_att(float roll_rad, float pitch_rad);
 

@@ -41,8 +41,10 @@ int main(int argc, char **argv)
         return 1;
     }
     if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
-        fprintf(stderr, "replay_host: %s: not a replay input stream of version %u (magic, sizes or LCM type differ; "
-                "the file says version %u)\n", argv[1], ADSE_REPLAY_VERSION, (unsigned)adse_replay_version(hdr));
+        fprintf(stderr,
+                "replay_host: %s: not a replay input stream of version %u (magic, sizes or LCM type differ; "
+                "the file says version %u)\n",
+                argv[1], ADSE_REPLAY_VERSION, (unsigned)adse_replay_version(hdr));
         return 1;
     }
     s = adse_loop_init(&prm, &cfg);

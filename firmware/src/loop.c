@@ -70,8 +70,10 @@ static void receive(int64_t now_us)
         }
         /* lib's intake rule: one message per sender, the newest */
         st = adse_agent_offer_msg(&L.agent, &L.prm, &L.in, m, now_us);
-        if (st == ADSE_E_DUPLICATE) L.cnt.n_rx_superseded++;
-        else if (st != ADSE_OK) L.cnt.n_rx_invalid++;
+        if (st == ADSE_E_DUPLICATE)
+            L.cnt.n_rx_superseded++;
+        else if (st != ADSE_OK)
+            L.cnt.n_rx_invalid++;
     }
 }
 
@@ -128,7 +130,10 @@ adse_status_t adse_loop_tick(void)
         command(hover, 0.0f);
         return s;
     }
-    if (s == ADSE_OK) L.cnt.n_steps_ok++; else L.cnt.n_steps_warn++;
+    if (s == ADSE_OK)
+        L.cnt.n_steps_ok++;
+    else
+        L.cnt.n_steps_warn++;
     u[0] = (float)L.out.u_cmd_b.x;
     u[1] = (float)L.out.u_cmd_b.y;
     u[2] = (float)L.out.u_cmd_b.z;

@@ -25,27 +25,27 @@
 #define ADSE_LOOP_MAX_RX 16
 
 typedef struct {
-    uint64_t n_ticks;            /* adse_loop_tick calls */
-    uint64_t n_steps_ok;         /* steps that returned ADSE_OK */
-    uint64_t n_steps_warn;       /* steps that returned ADSE_W_* */
-    uint64_t n_steps_rejected;   /* steps that returned a negative status (hover commanded) */
-    uint64_t n_state_invalid;    /* adse_hal_state_read returned false (step skipped, hover) */
-    uint64_t n_rx;               /* frames received */
-    uint64_t n_rx_size;          /* dropped: too long or not ADSE_MSG_WIRE_SIZE bytes */
-    uint64_t n_rx_decode;        /* dropped: LCM fingerprint/field error */
-    uint64_t n_rx_invalid;       /* dropped: adse_agent_check_msg refused (bad field, unknown, stale...) */
-    uint64_t n_rx_superseded;    /* dropped: a newer message from the same sender in the same tick */
-    uint64_t n_frames_dropped;   /* camera frames dropped by the HAL (overrun) */
-    uint64_t n_frame_bad;        /* camera frames with too many detections or a bad attitude (dropped) */
-    uint64_t n_tx_fail;          /* adse_hal_radio_send refused */
+    uint64_t n_ticks;          /* adse_loop_tick calls */
+    uint64_t n_steps_ok;       /* steps that returned ADSE_OK */
+    uint64_t n_steps_warn;     /* steps that returned ADSE_W_* */
+    uint64_t n_steps_rejected; /* steps that returned a negative status (hover commanded) */
+    uint64_t n_state_invalid;  /* adse_hal_state_read returned false (step skipped, hover) */
+    uint64_t n_rx;             /* frames received */
+    uint64_t n_rx_size;        /* dropped: too long or not ADSE_MSG_WIRE_SIZE bytes */
+    uint64_t n_rx_decode;      /* dropped: LCM fingerprint/field error */
+    uint64_t n_rx_invalid;     /* dropped: adse_agent_check_msg refused (bad field, unknown, stale...) */
+    uint64_t n_rx_superseded;  /* dropped: a newer message from the same sender in the same tick */
+    uint64_t n_frames_dropped; /* camera frames dropped by the HAL (overrun) */
+    uint64_t n_frame_bad;      /* camera frames with too many detections or a bad attitude (dropped) */
+    uint64_t n_tx_fail;        /* adse_hal_radio_send refused */
 } adse_loop_counters_t;
 
 /* What the last tick did (a view for telemetry/replay; valid until the next tick). */
 typedef struct {
-    int64_t t_us;                /* tick time */
-    adse_status_t status;        /* adse_agent_step's status, or ADSE_E_STATE when the step was skipped */
-    float u_cmd_y[3];            /* setpoint sent [m/s], yaw frame */
-    float w_cmd;                 /* [rad/s] */
+    int64_t t_us;                   /* tick time */
+    adse_status_t status;           /* adse_agent_step's status, or ADSE_E_STATE when the step was skipped */
+    float u_cmd_y[3];               /* setpoint sent [m/s], yaw frame */
+    float w_cmd;                    /* [rad/s] */
     const adse_agent_output_t *out; /* the step's output (meaningful when status >= 0) */
 } adse_loop_report_t;
 

@@ -36,26 +36,27 @@ static int parse(agent_args_t *a, int argc, char **argv)
 {
     char id_expect[64];
     const hs_opt_t o[] = {
-        { "--id", HS_OPT_UINT, &a->id, &a->have_id, "I", "this agent's id in the scenario", id_expect,
-          ADSE_MAX_AGENTS - 1, 0, NULL },
-        { "--lcm-url", HS_OPT_STRING, &a->url, NULL, "URL", "e.g. udpm://239.255.76.67:7667?ttl=1 (the world's URL)",
-          NULL, 0, 0, NULL },
-        { "--scenario", HS_OPT_STRING, &a->name, NULL, "NAME", "the world's scenario (or --scenario-file FILE) and seed:",
-          NULL, 0, 0, NULL },
-        { "--scenario-file", HS_OPT_STRING, &a->file, NULL, "FILE",
-          "the world refuses an agent whose configuration differs", NULL, 0, 0, NULL },
-        { "--seed", HS_OPT_UINT, &a->seed, &a->have_seed, "N", "the world's seed", "an integer in [0, 4294967295]",
-          4294967295ULL, 0, NULL },
-        { "--run-id", HS_OPT_UINT, &a->run_id, &a->have_run_id, "R", "join only this run (default: the first HELLO seen)",
-          "a non-negative integer", 9223372036854775807ULL, 0, NULL },
-        { "--wait", HS_OPT_SECONDS, &a->wait_s, NULL, "S", "give up if no world says HELLO within S seconds (default 60)",
-          "seconds in (0, 86400]", 0, 86400.0, NULL },
-        { "--idle-timeout", HS_OPT_SECONDS, &a->idle_s, NULL, "S",
-          "give up if a joined world is silent for S seconds (default 30)", "seconds in (0, 86400]", 0, 86400.0, NULL },
-        { "--parent", HS_OPT_FLAG, &a->parent, NULL, NULL,
-          "exit when the parent process exits (set by host_sim for its children)", NULL, 0, 0, NULL },
-        { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL },
-        { "-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL },
+        {"--id", HS_OPT_UINT, &a->id, &a->have_id, "I", "this agent's id in the scenario", id_expect,
+         ADSE_MAX_AGENTS - 1, 0, NULL},
+        {"--lcm-url", HS_OPT_STRING, &a->url, NULL, "URL", "e.g. udpm://239.255.76.67:7667?ttl=1 (the world's URL)",
+         NULL, 0, 0, NULL},
+        {"--scenario", HS_OPT_STRING, &a->name, NULL, "NAME",
+         "the world's scenario (or --scenario-file FILE) and seed:", NULL, 0, 0, NULL},
+        {"--scenario-file", HS_OPT_STRING, &a->file, NULL, "FILE",
+         "the world refuses an agent whose configuration differs", NULL, 0, 0, NULL},
+        {"--seed", HS_OPT_UINT, &a->seed, &a->have_seed, "N", "the world's seed", "an integer in [0, 4294967295]",
+         4294967295ULL, 0, NULL},
+        {"--run-id", HS_OPT_UINT, &a->run_id, &a->have_run_id, "R",
+         "join only this run (default: the first HELLO seen)", "a non-negative integer", 9223372036854775807ULL, 0,
+         NULL},
+        {"--wait", HS_OPT_SECONDS, &a->wait_s, NULL, "S",
+         "give up if no world says HELLO within S seconds (default 60)", "seconds in (0, 86400]", 0, 86400.0, NULL},
+        {"--idle-timeout", HS_OPT_SECONDS, &a->idle_s, NULL, "S",
+         "give up if a joined world is silent for S seconds (default 30)", "seconds in (0, 86400]", 0, 86400.0, NULL},
+        {"--parent", HS_OPT_FLAG, &a->parent, NULL, NULL,
+         "exit when the parent process exits (set by host_sim for its children)", NULL, 0, 0, NULL},
+        {"--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL},
+        {"-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL},
     };
     hs_opts_t t;
     snprintf(id_expect, sizeof id_expect, "an agent id in [0, %d]", ADSE_MAX_AGENTS - 1);
@@ -83,7 +84,8 @@ int main(int argc, char **argv)
     rc = parse(&a, argc - 1, argv + 1);
     if (rc != HS_OPTS_OK) return rc == HS_OPTS_HELP ? 0 : HS_EXIT_USAGE;
     if (!a.have_id || a.url == NULL || (a.name == NULL) == (a.file == NULL)) {
-        fprintf(stderr, "adse_agent: needs --id I, --lcm-url URL and exactly one of --scenario NAME or --scenario-file FILE\n");
+        fprintf(stderr,
+                "adse_agent: needs --id I, --lcm-url URL and exactly one of --scenario NAME or --scenario-file FILE\n");
         return HS_EXIT_USAGE;
     }
     if (a.parent) {
@@ -92,8 +94,12 @@ int main(int argc, char **argv)
         (void)prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() != pp || pp == 1) return 1;
     }
-    rc = a.name ? hs_scenario_load_builtin(&sc, a.name, err, sizeof err) : hs_scenario_load_file(&sc, a.file, err, sizeof err);
-    if (rc != 0) { fprintf(stderr, "adse_agent: %s\n", err); return HS_EXIT_USAGE; }
+    rc = a.name ? hs_scenario_load_builtin(&sc, a.name, err, sizeof err)
+                : hs_scenario_load_file(&sc, a.file, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "adse_agent: %s\n", err);
+        return HS_EXIT_USAGE;
+    }
     if (a.have_seed) sc.seed = a.seed;
     po.url = a.url;
     po.id = (int)a.id;

@@ -43,22 +43,21 @@ static const char BASE_JSON[] =
  * at load), e_F(0) = 0.70. A gentle primary task, as in the paper's case 3:
  * the formation motion alone does not excite the SfM observers enough.
  */
-static const char FORMATION_JSON[] =
-    "["
-    " {\"p\": [0.3, 0.0, 1.3],   \"psi_deg\": 0},"
-    " {\"p\": [2.0, 0.7, 1.0],   \"psi_deg\": 35},"
-    " {\"p\": [1.4, 2.2, 0.7],   \"psi_deg\": -60},"
-    " {\"p\": [-0.6, 1.8, 1.6],  \"psi_deg\": 100},"
-    " {\"p\": [-1.6, -0.6, 0.6], \"psi_deg\": 170},"
-    " {\"p\": [0.9, -1.7, 1.5],  \"psi_deg\": -130}"
-    "]";
+static const char FORMATION_JSON[] = "["
+                                     " {\"p\": [0.3, 0.0, 1.3],   \"psi_deg\": 0},"
+                                     " {\"p\": [2.0, 0.7, 1.0],   \"psi_deg\": 35},"
+                                     " {\"p\": [1.4, 2.2, 0.7],   \"psi_deg\": -60},"
+                                     " {\"p\": [-0.6, 1.8, 1.6],  \"psi_deg\": 100},"
+                                     " {\"p\": [-1.6, -0.6, 0.6], \"psi_deg\": 170},"
+                                     " {\"p\": [0.9, -1.7, 1.5],  \"psi_deg\": -130}"
+                                     "]";
 
 typedef struct {
     const char *name;
     const char *motion;
     const char *description;
-    double duration_s;          /* 0: the base's */
-    const char *params_json;    /* NULL: paper defaults */
+    double duration_s;       /* 0: the base's */
+    const char *params_json; /* NULL: paper defaults */
 } builtin_t;
 
 /*
@@ -67,16 +66,16 @@ typedef struct {
  * gradient law's final approach has rate ~ k_F lambda_6^B = 0.12 1/s.
  */
 static const builtin_t BUILTINS[] = {
-    { "paper-1", "active", "Sect. V-A case 1: unconstrained active scale estimation, law (12)", 0.0, NULL },
-    { "paper-2", "random", "Sect. V-A case 2: random motion at the same constant speed norm", 0.0, NULL },
-    { "paper-3", "formation", "Sect. V-B case 3: bearing formation control only", 30.0, NULL },
-    { "paper-4", "formation-active", "Sect. V-B case 4: formation control + null-space active perception (13)-(16)",
-      30.0, "{\"w_lambda0\": 0.6}" },
-    { "hold", "hold", "static team: localization from the initial estimate, no motion (no scale)", 0.0, NULL },
+    {"paper-1", "active", "Sect. V-A case 1: unconstrained active scale estimation, law (12)", 0.0, NULL},
+    {"paper-2", "random", "Sect. V-A case 2: random motion at the same constant speed norm", 0.0, NULL},
+    {"paper-3", "formation", "Sect. V-B case 3: bearing formation control only", 30.0, NULL},
+    {"paper-4", "formation-active", "Sect. V-B case 4: formation control + null-space active perception (13)-(16)",
+     30.0, "{\"w_lambda0\": 0.6}"},
+    {"hold", "hold", "static team: localization from the initial estimate, no motion (no scale)", 0.0, NULL},
 };
 #define N_BUILTINS (sizeof BUILTINS / sizeof BUILTINS[0])
 
-static const char *const BUILTIN_NAMES[] = { "paper-1", "paper-2", "paper-3", "paper-4", "hold", NULL };
+static const char *const BUILTIN_NAMES[] = {"paper-1", "paper-2", "paper-3", "paper-4", "hold", NULL};
 
 const char *const *hs_scenario_builtin_names(void) { return BUILTIN_NAMES; }
 
@@ -107,12 +106,18 @@ static json_t *builtin_doc(const builtin_t *b)
     if (b->duration_s > 0.0) json_object_set_new(root, "duration_s", json_real(b->duration_s));
     if (strncmp(b->motion, "formation", 9) == 0) {
         json_t *f = json_loads(FORMATION_JSON, 0, &je);
-        if (f == NULL) { json_decref(root); return NULL; }
+        if (f == NULL) {
+            json_decref(root);
+            return NULL;
+        }
         json_object_set_new(root, "formation", f);
     }
     if (b->params_json != NULL) {
         json_t *f = json_loads(b->params_json, 0, &je);
-        if (f == NULL) { json_decref(root); return NULL; }
+        if (f == NULL) {
+            json_decref(root);
+            return NULL;
+        }
         json_object_set_new(root, "params", f);
     }
     return root;
@@ -123,8 +128,10 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
     const builtin_t *b = find_builtin(name);
     json_error_t je;
     if (b == NULL) {
-        snprintf(err, errlen, "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, paper-3, paper-4, hold; "
-                 "see 'host_sim list', or pass a JSON file with --scenario-file)", name);
+        snprintf(err, errlen,
+                 "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, paper-3, paper-4, hold; "
+                 "see 'host_sim list', or pass a JSON file with --scenario-file)",
+                 name);
         return -1;
     }
     memset(&je, 0, sizeof je);

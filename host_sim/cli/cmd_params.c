@@ -17,12 +17,16 @@ static void print_row(const adse_params_t *def, adse_param_id_t id, bool markdow
     const adse_param_desc_t *d = adse_param_desc(id);
     const double v = adse_param_get(def, id);
     char dflt[32];
-    if (r->type == ADSE_PT_BOOL) snprintf(dflt, sizeof dflt, "%s", v != 0.0 ? "true" : "false");
-    else if (r->type == ADSE_PT_MOTION) snprintf(dflt, sizeof dflt, "%s", adse_motion_name((adse_motion_t)(int)v));
-    else snprintf(dflt, sizeof dflt, "%.7g", v);
+    if (r->type == ADSE_PT_BOOL)
+        snprintf(dflt, sizeof dflt, "%s", v != 0.0 ? "true" : "false");
+    else if (r->type == ADSE_PT_MOTION)
+        snprintf(dflt, sizeof dflt, "%s", adse_motion_name((adse_motion_t)(int)v));
+    else
+        snprintf(dflt, sizeof dflt, "%.7g", v);
     if (markdown) {
         printf("| `%s` | `%s` | %s | [%.7g, %.7g] | %s | %s%s |\n", d->key, d->path, dflt, (double)r->min,
-               (double)r->max, d->unit, d->doc, hs_param_is_scenario_level(id) ? " (set by the scenario, not in params)" : "");
+               (double)r->max, d->unit, d->doc,
+               hs_param_is_scenario_level(id) ? " (set by the scenario, not in params)" : "");
     } else {
         printf("%-22s %-24s %-10s [%g, %g] %s\n", d->key, d->path, dflt, (double)r->min, (double)r->max, d->unit);
     }

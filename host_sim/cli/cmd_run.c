@@ -21,11 +21,11 @@
 #include "world.h"
 
 #define HS_PATH_MAX 4096
-#define HS_FILE_MAX (HS_PATH_MAX + 64)    /* a file in the output folder */
+#define HS_FILE_MAX (HS_PATH_MAX + 64) /* a file in the output folder */
 #define HS_ERR_MAX (3 * HS_FILE_MAX)
 #define N_RUN_OPTS 14
 
-static const char *const TRANSPORTS[] = { "inproc", "lcm", NULL };
+static const char *const TRANSPORTS[] = {"inproc", "lcm", NULL};
 
 void hs_run_args_default(hs_run_args_t *a, const char *prog, const char *who)
 {
@@ -40,37 +40,42 @@ void hs_run_args_default(hs_run_args_t *a, const char *prog, const char *who)
 static void run_table(hs_run_args_t *a, hs_opt_t *o, char *rec_expect, size_t n)
 {
     const hs_opt_t rows[N_RUN_OPTS] = {
-        { "--scenario", HS_OPT_STRING, &a->name, NULL, "NAME", "a built-in scenario (see 'host_sim list')", NULL, 0, 0, NULL },
-        { "--scenario-file", HS_OPT_STRING, &a->file, NULL, "FILE",
-          "a scenario JSON file (format: 'host_sim show paper-1', host_sim/README.md)", NULL, 0, 0, NULL },
-        { "--seed", HS_OPT_UINT, &a->seed, &a->have_seed, "N",
-          "random seed, integer in [0, 4294967295] (default: the scenario's)", "an integer in [0, 4294967295]",
-          4294967295ULL, 0, NULL },
-        { "--duration", HS_OPT_SECONDS, &a->duration, NULL, "S", "simulated seconds, in (0, 3600] (default: the scenario's)",
-          "seconds in (0, 3600]", 0, 3600.0, NULL },
-        { "--out", HS_OPT_STRING, &a->out, NULL, "DIR", "output folder (default: out/NAME); created if missing", NULL, 0, 0,
-          NULL },
-        { "--record-agent", HS_OPT_UINT, &a->rec, &a->have_rec, "I",
-          "also record agent I's input stream for the firmware replay\n(DIR/replay_agent_I.adri)", rec_expect,
-          ADSE_MAX_AGENTS - 1, 0, NULL },
-        { "--transport", HS_OPT_CHOICE, &a->transport, NULL, "T",
-          "inproc (default): agents step inside host_sim;\nlcm: one adse_agent process per agent over LCM, lockstep on "
-          "simulated\ntime, same results (channels: host_sim/README.md, 'LCM channels')", "inproc or lcm", 0, 0, TRANSPORTS },
-        { "--lcm-url", HS_OPT_STRING, &a->lcm_url, NULL, "URL",
-          "LCM URL (default: udpm://239.255.76.67:PORT?ttl=0, a port of this run's own)", NULL, 0, 0, NULL },
-        { "--spawn-agents", HS_OPT_FLAG, &a->spawn_flag, NULL, NULL,
-          "start the agents as child processes (default with --transport lcm)", NULL, 0, 0, NULL },
-        { "--wait-agents", HS_OPT_FLAG, &a->wait_flag, NULL, NULL,
-          "wait for agents started elsewhere: adse_agent --id I --lcm-url URL\n--scenario NAME --seed N (on this host or "
-          "another on the same network)", NULL, 0, 0, NULL },
-        { "--agent-timeout", HS_OPT_SECONDS, &a->agent_timeout, NULL, "S",
-          "how long to wait for the agents' READY and for each tick (default 10)", "seconds in (0, 3600]", 0, 3600.0, NULL },
-        { "--agent-bin", HS_OPT_STRING, &a->agent_bin, NULL, "PATH",
-          "the agent program to spawn (default: adse_agent next to host_sim)", NULL, 0, 0, NULL },
-        { "--lcm-log", HS_OPT_STRING, &a->lcm_log, NULL, "FILE",
-          "LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\nadse_replay)", NULL, 0, 0, NULL },
-        { "--replay-log", HS_OPT_STRING, &a->replay_log, NULL, "FILE",
-          "no simulation: the agents offline over FILE's inputs (what adse_replay runs)", NULL, 0, 0, NULL },
+        {"--scenario", HS_OPT_STRING, &a->name, NULL, "NAME", "a built-in scenario (see 'host_sim list')", NULL, 0, 0,
+         NULL},
+        {"--scenario-file", HS_OPT_STRING, &a->file, NULL, "FILE",
+         "a scenario JSON file (format: 'host_sim show paper-1', host_sim/README.md)", NULL, 0, 0, NULL},
+        {"--seed", HS_OPT_UINT, &a->seed, &a->have_seed, "N",
+         "random seed, integer in [0, 4294967295] (default: the scenario's)", "an integer in [0, 4294967295]",
+         4294967295ULL, 0, NULL},
+        {"--duration", HS_OPT_SECONDS, &a->duration, NULL, "S",
+         "simulated seconds, in (0, 3600] (default: the scenario's)", "seconds in (0, 3600]", 0, 3600.0, NULL},
+        {"--out", HS_OPT_STRING, &a->out, NULL, "DIR", "output folder (default: out/NAME); created if missing", NULL, 0,
+         0, NULL},
+        {"--record-agent", HS_OPT_UINT, &a->rec, &a->have_rec, "I",
+         "also record agent I's input stream for the firmware replay\n(DIR/replay_agent_I.adri)", rec_expect,
+         ADSE_MAX_AGENTS - 1, 0, NULL},
+        {"--transport", HS_OPT_CHOICE, &a->transport, NULL, "T",
+         "inproc (default): agents step inside host_sim;\nlcm: one adse_agent process per agent over LCM, lockstep on "
+         "simulated\ntime, same results (channels: host_sim/README.md, 'LCM channels')",
+         "inproc or lcm", 0, 0, TRANSPORTS},
+        {"--lcm-url", HS_OPT_STRING, &a->lcm_url, NULL, "URL",
+         "LCM URL (default: udpm://239.255.76.67:PORT?ttl=0, a port of this run's own)", NULL, 0, 0, NULL},
+        {"--spawn-agents", HS_OPT_FLAG, &a->spawn_flag, NULL, NULL,
+         "start the agents as child processes (default with --transport lcm)", NULL, 0, 0, NULL},
+        {"--wait-agents", HS_OPT_FLAG, &a->wait_flag, NULL, NULL,
+         "wait for agents started elsewhere: adse_agent --id I --lcm-url URL\n--scenario NAME --seed N (on this host "
+         "or "
+         "another on the same network)",
+         NULL, 0, 0, NULL},
+        {"--agent-timeout", HS_OPT_SECONDS, &a->agent_timeout, NULL, "S",
+         "how long to wait for the agents' READY and for each tick (default 10)", "seconds in (0, 3600]", 0, 3600.0,
+         NULL},
+        {"--agent-bin", HS_OPT_STRING, &a->agent_bin, NULL, "PATH",
+         "the agent program to spawn (default: adse_agent next to host_sim)", NULL, 0, 0, NULL},
+        {"--lcm-log", HS_OPT_STRING, &a->lcm_log, NULL, "FILE",
+         "LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\nadse_replay)", NULL, 0, 0, NULL},
+        {"--replay-log", HS_OPT_STRING, &a->replay_log, NULL, "FILE",
+         "no simulation: the agents offline over FILE's inputs (what adse_replay runs)", NULL, 0, 0, NULL},
     };
     snprintf(rec_expect, n, "an agent id in [0, %d]", ADSE_MAX_AGENTS - 1);
     memcpy(o, rows, sizeof rows);
@@ -112,7 +117,8 @@ int hs_run_rows(hs_run_args_t *a, const char *const *names, hs_opt_t *o, int max
     int k, j, n = 0;
     run_table(a, all, rec_expect, sizeof rec_expect);
     for (k = 0; names[k] != NULL && n < max; ++k) {
-        for (j = 0; j < N_RUN_OPTS; ++j) if (strcmp(all[j].name, names[k]) == 0) o[n++] = all[j];
+        for (j = 0; j < N_RUN_OPTS; ++j)
+            if (strcmp(all[j].name, names[k]) == 0) o[n++] = all[j];
     }
     return n;
 }
@@ -169,7 +175,8 @@ static int check_args(run_t *r)
 {
     const hs_run_args_t *a = r->a;
     int rc;
-    if ((a->name == NULL) == (a->file == NULL)) return usage_error(r, "give exactly one of --scenario NAME or --scenario-file FILE");
+    if ((a->name == NULL) == (a->file == NULL))
+        return usage_error(r, "give exactly one of --scenario NAME or --scenario-file FILE");
     rc = a->name ? hs_scenario_load_builtin(&r->sc, a->name, r->err, sizeof r->err)
                  : hs_scenario_load_file(&r->sc, a->file, r->err, sizeof r->err);
     if (rc != 0) {
@@ -179,12 +186,15 @@ static int check_args(run_t *r)
     if (a->have_seed) r->sc.seed = a->seed;
     r->lcm = strcmp(a->transport, "lcm") == 0;
     if (!r->lcm && (a->lcm_url || a->lcm_log || a->agent_bin || a->spawn_flag || a->wait_flag))
-        return usage_error(r, "--lcm-url, --lcm-log, --agent-bin, --spawn-agents and --wait-agents need --transport lcm");
+        return usage_error(r,
+                           "--lcm-url, --lcm-log, --agent-bin, --spawn-agents and --wait-agents need --transport lcm");
     if (a->spawn_flag && a->wait_flag) return usage_error(r, "give at most one of --spawn-agents and --wait-agents");
     if (a->replay_log != NULL && (r->lcm || a->have_rec || a->duration > 0.0))
-        return usage_error(r, "a replay takes its transport and duration from the log (no --transport, --duration, --record-agent)");
+        return usage_error(
+            r, "a replay takes its transport and duration from the log (no --transport, --duration, --record-agent)");
     if (a->have_rec && (int)a->rec >= r->sc.n_agents) {
-        fprintf(stderr, "%s: --record-agent %llu: the scenario has agents 0 to %d\n", a->prog, a->rec, r->sc.n_agents - 1);
+        fprintf(stderr, "%s: --record-agent %llu: the scenario has agents 0 to %d\n", a->prog, a->rec,
+                r->sc.n_agents - 1);
         return HS_EXIT_USAGE;
     }
     return 0;
@@ -217,7 +227,8 @@ static int open_outputs(run_t *r)
     }
     r->out = out;
     if (mkdir_p(out) != 0 || access(out, W_OK) != 0) {
-        fprintf(stderr, "%s: --out '%s': cannot create or write to this folder (%s)\n", r->a->prog, out, strerror(errno));
+        fprintf(stderr, "%s: --out '%s': cannot create or write to this folder (%s)\n", r->a->prog, out,
+                strerror(errno));
         return HS_EXIT_USAGE;
     }
     snprintf(r->csv_path, sizeof r->csv_path, "%s/timeseries.csv", out);
@@ -388,7 +399,10 @@ int hs_cmd_run(const hs_run_args_t *a)
 {
     run_t *r = calloc(1, sizeof *r);
     int rc;
-    if (r == NULL) { fprintf(stderr, "%s: out of memory\n", a->prog); return HS_EXIT_FAIL; }
+    if (r == NULL) {
+        fprintf(stderr, "%s: out of memory\n", a->prog);
+        return HS_EXIT_FAIL;
+    }
     r->a = a;
     rc = check_args(r);
     if (rc == 0) rc = open_outputs(r);

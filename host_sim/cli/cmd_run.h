@@ -14,13 +14,13 @@
 #include "opts.h"
 
 typedef struct {
-    const char *prog;        /* in messages: "host_sim", "adse_replay" */
-    const char *who;         /* in usage messages: "host_sim run", "adse_replay" */
+    const char *prog; /* in messages: "host_sim", "adse_replay" */
+    const char *who;  /* in usage messages: "host_sim run", "adse_replay" */
     const char *name, *file, *out;
     unsigned long long seed, rec;
     bool have_seed, have_rec;
-    double duration;         /* 0: the scenario's */
-    const char *transport;   /* "inproc" or "lcm" */
+    double duration;       /* 0: the scenario's */
+    const char *transport; /* "inproc" or "lcm" */
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;
     bool spawn_flag, wait_flag;
     double agent_timeout;

@@ -12,7 +12,10 @@ int hs_cmd_list(int argc, char **argv)
 {
     const char *const *n = hs_scenario_builtin_names();
     (void)argv;
-    if (argc != 0) { fprintf(stderr, "host_sim list: takes no arguments\n"); return HS_EXIT_USAGE; }
+    if (argc != 0) {
+        fprintf(stderr, "host_sim list: takes no arguments\n");
+        return HS_EXIT_USAGE;
+    }
     for (; *n; ++n) printf("%-10s %s\n", *n, hs_scenario_builtin_description(*n));
     return 0;
 }

@@ -16,8 +16,8 @@ int main(int argc, char **argv)
     static const char USAGE[] =
         "usage: adse_lcmlog2csv LOG DIR   (an LCM log of host_sim run --transport lcm --lcm-log LOG)\n";
     const hs_opt_t o[] = {
-        { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text (DIR gets events.csv, inputs.csv, outputs.csv, world.csv)",
-          NULL, 0, 0, NULL },
+        {"--help", HS_OPT_HELP, NULL, NULL, NULL, "this text (DIR gets events.csv, inputs.csv, outputs.csv, world.csv)",
+         NULL, 0, 0, NULL},
     };
     const char *pos[2];
     hs_opts_t t;

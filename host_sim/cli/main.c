@@ -20,8 +20,7 @@ int main(int argc, char **argv)
     static const struct {
         const char *name;
         int (*fn)(int argc, char **argv);
-    } cmds[] = { { "run", hs_cmd_run_main }, { "list", hs_cmd_list }, { "show", hs_cmd_show },
-                 { "params", hs_cmd_params } };
+    } cmds[] = {{"run", hs_cmd_run_main}, {"list", hs_cmd_list}, {"show", hs_cmd_show}, {"params", hs_cmd_params}};
     size_t k;
     if (argc < 2) {
         hs_run_help(stderr);

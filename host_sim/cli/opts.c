@@ -38,7 +38,10 @@ static int parse_choice(const char *s, const char *const *choices, const char **
 {
     int k;
     for (k = 0; choices[k] != NULL; ++k) {
-        if (strcmp(s, choices[k]) == 0) { *out = choices[k]; return 0; }
+        if (strcmp(s, choices[k]) == 0) {
+            *out = choices[k];
+            return 0;
+        }
     }
     return -1;
 }
@@ -60,7 +63,8 @@ static int store(const hs_opt_t *o, const char *v)
     case HS_OPT_UINT: return parse_uint(v, o->max_u, o->dst);
     case HS_OPT_SECONDS: return parse_seconds(v, o->max_s, o->dst);
     case HS_OPT_CHOICE: return parse_choice(v, o->choices, o->dst);
-    case HS_OPT_FLAG: case HS_OPT_HELP: break;
+    case HS_OPT_FLAG:
+    case HS_OPT_HELP: break;
     }
     return -1;
 }
@@ -79,11 +83,20 @@ int hs_opts_parse(const hs_opts_t *t, int argc, char **argv, int *n_pos)
     for (k = 0; k < argc; ++k) {
         const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
         const hs_opt_t *o = a[0] == '-' ? find(t, a) : NULL;
-        if (o == NULL && a[0] != '-' && t->pos != NULL && np < t->max_pos) { t->pos[np++] = a; continue; }
+        if (o == NULL && a[0] != '-' && t->pos != NULL && np < t->max_pos) {
+            t->pos[np++] = a;
+            continue;
+        }
         if (o == NULL) return complain(t, v == NULL && t->unknown_last != NULL ? t->unknown_last : t->unknown, a);
-        if (o->kind == HS_OPT_HELP) { hs_opts_help(t, stdout); return HS_OPTS_HELP; }
+        if (o->kind == HS_OPT_HELP) {
+            hs_opts_help(t, stdout);
+            return HS_OPTS_HELP;
+        }
         if (o->seen != NULL) *o->seen = true;
-        if (o->kind == HS_OPT_FLAG) { *(bool *)o->dst = true; continue; }
+        if (o->kind == HS_OPT_FLAG) {
+            *(bool *)o->dst = true;
+            continue;
+        }
         if (v == NULL) return complain(t, t->incomplete, a);
         if (store(o, v) != 0) {
             fprintf(stderr, "%s: %s '%s': expected %s\n", t->prog, a, v, o->expect);

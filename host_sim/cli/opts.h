@@ -15,38 +15,38 @@
 #include <stdio.h>
 
 typedef enum {
-    HS_OPT_FLAG,     /* no argument: *(bool *)dst = true */
-    HS_OPT_STRING,   /* *(const char **)dst = the argument */
-    HS_OPT_UINT,     /* *(unsigned long long *)dst: decimal, no sign, in [0, max_u] */
-    HS_OPT_SECONDS,  /* *(double *)dst: finite, in (0, max_s] */
-    HS_OPT_CHOICE,   /* *(const char **)dst: one of choices */
-    HS_OPT_HELP      /* print the help to stdout: hs_opts_parse returns HS_OPTS_HELP */
+    HS_OPT_FLAG,    /* no argument: *(bool *)dst = true */
+    HS_OPT_STRING,  /* *(const char **)dst = the argument */
+    HS_OPT_UINT,    /* *(unsigned long long *)dst: decimal, no sign, in [0, max_u] */
+    HS_OPT_SECONDS, /* *(double *)dst: finite, in (0, max_s] */
+    HS_OPT_CHOICE,  /* *(const char **)dst: one of choices */
+    HS_OPT_HELP     /* print the help to stdout: hs_opts_parse returns HS_OPTS_HELP */
 } hs_opt_kind_t;
 
 typedef struct {
-    const char *name;                /* "--seed" */
+    const char *name; /* "--seed" */
     hs_opt_kind_t kind;
-    void *dst;                       /* as the kind says; NULL for HS_OPT_HELP */
-    bool *seen;                      /* set true when given; NULL: not tracked */
-    const char *arg;                 /* the argument in --help ("N", "FILE"); NULL: none */
-    const char *help;                /* one or more lines, '\n' between them */
-    const char *expect;              /* UINT, SECONDS, CHOICE: "an integer in [0, 4294967295]" */
-    unsigned long long max_u;        /* UINT */
-    double max_s;                    /* SECONDS */
-    const char *const *choices;      /* CHOICE, NULL-terminated */
+    void *dst;                  /* as the kind says; NULL for HS_OPT_HELP */
+    bool *seen;                 /* set true when given; NULL: not tracked */
+    const char *arg;            /* the argument in --help ("N", "FILE"); NULL: none */
+    const char *help;           /* one or more lines, '\n' between them */
+    const char *expect;         /* UINT, SECONDS, CHOICE: "an integer in [0, 4294967295]" */
+    unsigned long long max_u;   /* UINT */
+    double max_s;               /* SECONDS */
+    const char *const *choices; /* CHOICE, NULL-terminated */
 } hs_opt_t;
 
 typedef struct {
-    const char *prog;                /* value errors: "PROG: --name 'value': expected ..." */
-    const char *who;                 /* unknown options: "WHO: " + unknown */
-    const char *unknown;             /* an unknown option, one %s for it */
-    const char *unknown_last;        /* an unknown option as the last argument, NULL: as unknown */
-    const char *incomplete;          /* a known option without its argument, one %s */
-    const char *usage;               /* --help: before the options */
-    const char *footer;              /* --help: after them, NULL: nothing */
+    const char *prog;         /* value errors: "PROG: --name 'value': expected ..." */
+    const char *who;          /* unknown options: "WHO: " + unknown */
+    const char *unknown;      /* an unknown option, one %s for it */
+    const char *unknown_last; /* an unknown option as the last argument, NULL: as unknown */
+    const char *incomplete;   /* a known option without its argument, one %s */
+    const char *usage;        /* --help: before the options */
+    const char *footer;       /* --help: after them, NULL: nothing */
     const hs_opt_t *opt;
     int n_opt;
-    const char **pos;                /* positional arguments go here, NULL: none allowed */
+    const char **pos; /* positional arguments go here, NULL: none allowed */
     int max_pos;
 } hs_opts_t;
 

@@ -20,15 +20,15 @@
 
 int main(int argc, char **argv)
 {
-    static const char *const run_rows[] = { "--scenario", "--scenario-file", "--seed", "--out", NULL };
+    static const char *const run_rows[] = {"--scenario", "--scenario-file", "--seed", "--out", NULL};
     hs_run_args_t a;
     hs_opt_t o[8] = {
-        { "--log", HS_OPT_STRING, &a.replay_log, NULL, "FILE",
-          "the LCM log of a run (host_sim run --transport lcm --lcm-log FILE)", NULL, 0, 0, NULL },
+        {"--log", HS_OPT_STRING, &a.replay_log, NULL, "FILE",
+         "the LCM log of a run (host_sim run --transport lcm --lcm-log FILE)", NULL, 0, 0, NULL},
     };
     const hs_opt_t help[2] = {
-        { "--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL },
-        { "-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL },
+        {"--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL},
+        {"-h", HS_OPT_HELP, NULL, NULL, NULL, NULL, NULL, 0, 0, NULL},
     };
     hs_opts_t t;
     int rc;

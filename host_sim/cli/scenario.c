@@ -46,12 +46,12 @@ static int item_deg(hs_json_ctx_t *c, json_t *a, const char *what, size_t k, con
 
 static int parse_agents(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = { "p", "psi_deg", "p_hat0", "psi_hat0_deg", NULL };
+    static const char *const keys[] = {"p", "psi_deg", "p_hat0", "psi_hat0_deg", NULL};
     json_t *arr = json_object_get(root, "agents");
     size_t k;
     if (arr == NULL || !json_is_array(arr)) {
-        return hs_json_fail(c, "agents", "%s, expected an array of 2 to %d agent objects", arr ? hs_json_type_name(arr) : "missing",
-                    ADSE_MAX_AGENTS);
+        return hs_json_fail(c, "agents", "%s, expected an array of 2 to %d agent objects",
+                            arr ? hs_json_type_name(arr) : "missing", ADSE_MAX_AGENTS);
     }
     if (json_array_size(arr) < 2 || json_array_size(arr) > ADSE_MAX_AGENTS) {
         return hs_json_fail(c, "agents", "has %zu agents, expected 2 to %d", json_array_size(arr), ADSE_MAX_AGENTS);
@@ -61,7 +61,8 @@ static int parse_agents(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         json_t *a = json_array_get(arr, k);
         hs_agent_init_t *ai = &sc->agent[k];
         if (item_object(c, a, "agents", k, keys) || item_vec3(c, a, "agents", k, "p", ai->p_w) ||
-            item_vec3(c, a, "agents", k, "p_hat0", ai->p_hat0) || item_deg(c, a, "agents", k, "psi_deg", &ai->psi_rad) ||
+            item_vec3(c, a, "agents", k, "p_hat0", ai->p_hat0) ||
+            item_deg(c, a, "agents", k, "psi_deg", &ai->psi_rad) ||
             item_deg(c, a, "agents", k, "psi_hat0_deg", &ai->psi_hat0_rad))
             return -1;
     }
@@ -93,7 +94,8 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         i = json_integer_value(json_array_get(e, 0));
         j = json_integer_value(json_array_get(e, 1));
         if (i < 0 || j < 0 || i >= sc->n_agents || j >= sc->n_agents || i == j) {
-            return hs_json_fail(c, f, "[%lld, %lld]: expected two different agent indices in [0, %d]", i, j, sc->n_agents - 1);
+            return hs_json_fail(c, f, "[%lld, %lld]: expected two different agent indices in [0, %d]", i, j,
+                                sc->n_agents - 1);
         }
         for (m = 0; m < k; ++m) {
             if (sc->edge[m].i == (uint8_t)i && sc->edge[m].j == (uint8_t)j) {
@@ -107,12 +109,15 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     }
     for (k = 0; k < (size_t)sc->n_agents; ++k) {
         uint32_t b = nbrs[k];
-        while (b) { deg[k] += (int)(b & 1u); b >>= 1; }
+        while (b) {
+            deg[k] += (int)(b & 1u);
+            b >>= 1;
+        }
         if (deg[k] > ADSE_MAX_NEIGHBORS) {
             char f[32];
             snprintf(f, sizeof f, "edges");
-            return hs_json_fail(c, f, "agent %zu has %d neighbours, at most %d are supported (ADSE_MAX_NEIGHBORS)", k, deg[k],
-                        ADSE_MAX_NEIGHBORS);
+            return hs_json_fail(c, f, "agent %zu has %d neighbours, at most %d are supported (ADSE_MAX_NEIGHBORS)", k,
+                                deg[k], ADSE_MAX_NEIGHBORS);
         }
         if (deg[k] == 0) return hs_json_fail(c, "edges", "agent %zu has no neighbour", k);
     }
@@ -122,22 +127,27 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 /* The desired formation: one {"p": [x, y, z], "psi_deg": a} per agent. */
 static int parse_formation(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = { "p", "psi_deg", NULL };
+    static const char *const keys[] = {"p", "psi_deg", NULL};
     json_t *arr = json_object_get(root, "formation");
     const bool needed = sc->params.motion == ADSE_MOTION_FORMATION || sc->params.motion == ADSE_MOTION_FORMATION_ACTIVE;
     size_t k;
     if (arr == NULL) {
-        if (needed) return hs_json_fail(c, "formation", "missing: motion \"formation\" and \"formation-active\" need the "
-                                "desired formation, an array of %d {\"p\", \"psi_deg\"} objects", sc->n_agents);
+        if (needed)
+            return hs_json_fail(c, "formation",
+                                "missing: motion \"formation\" and \"formation-active\" need the "
+                                "desired formation, an array of %d {\"p\", \"psi_deg\"} objects",
+                                sc->n_agents);
         return 0;
     }
     if (!needed) {
-        return hs_json_fail(c, "formation", "is given but unused: only motion \"formation\" and \"formation-active\" "
-                    "use a desired formation");
+        return hs_json_fail(c, "formation",
+                            "is given but unused: only motion \"formation\" and \"formation-active\" "
+                            "use a desired formation");
     }
     if (!json_is_array(arr) || json_array_size(arr) != (size_t)sc->n_agents) {
-        return hs_json_fail(c, "formation", "is %s%s, expected an array of %d {\"p\", \"psi_deg\"} objects (one per agent)",
-                    hs_json_type_name(arr), json_is_array(arr) ? " of the wrong length" : "", sc->n_agents);
+        return hs_json_fail(c, "formation",
+                            "is %s%s, expected an array of %d {\"p\", \"psi_deg\"} objects (one per agent)",
+                            hs_json_type_name(arr), json_is_array(arr) ? " of the wrong length" : "", sc->n_agents);
     }
     for (k = 0; k < json_array_size(arr); ++k) {
         json_t *a = json_array_get(arr, k);
@@ -169,8 +179,8 @@ static int check_ibr(hs_json_ctx_t *c, const hs_scenario_t *sc, bool desired, co
     st = adse_rigidity_analyze(&info, p, psi, sc->n_agents, sc->edge, sc->n_edges, ADSE_R(1e-5), work, work_len);
     free(work);
     if (st < 0 || !info.ibr) {
-        return hs_json_fail(c, field, "%s is not infinitesimally bearing rigid with these edges (rank %d, expected %d)", what,
-                    info.rank, 4 * sc->n_agents - 5);
+        return hs_json_fail(c, field, "%s is not infinitesimally bearing rigid with these edges (rank %d, expected %d)",
+                            what, info.rank, 4 * sc->n_agents - 5);
     }
     return 0;
 }
@@ -191,12 +201,18 @@ static int parse_header(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     v = json_object_get(root, "motion");
 #define MOTIONS "\"active\", \"random\", \"formation\", \"formation-active\", \"hold\""
     if (v == NULL || !json_is_string(v)) return hs_json_fail(c, "motion", "expected one of " MOTIONS);
-    if (strcmp(json_string_value(v), "active") == 0) sc->params.motion = ADSE_MOTION_ACTIVE;
-    else if (strcmp(json_string_value(v), "random") == 0) sc->params.motion = ADSE_MOTION_RANDOM;
-    else if (strcmp(json_string_value(v), "formation") == 0) sc->params.motion = ADSE_MOTION_FORMATION;
-    else if (strcmp(json_string_value(v), "formation-active") == 0) sc->params.motion = ADSE_MOTION_FORMATION_ACTIVE;
-    else if (strcmp(json_string_value(v), "hold") == 0) sc->params.motion = ADSE_MOTION_HOLD;
-    else return hs_json_fail(c, "motion", "value \"%s\" is unknown, expected one of " MOTIONS, json_string_value(v));
+    if (strcmp(json_string_value(v), "active") == 0)
+        sc->params.motion = ADSE_MOTION_ACTIVE;
+    else if (strcmp(json_string_value(v), "random") == 0)
+        sc->params.motion = ADSE_MOTION_RANDOM;
+    else if (strcmp(json_string_value(v), "formation") == 0)
+        sc->params.motion = ADSE_MOTION_FORMATION;
+    else if (strcmp(json_string_value(v), "formation-active") == 0)
+        sc->params.motion = ADSE_MOTION_FORMATION_ACTIVE;
+    else if (strcmp(json_string_value(v), "hold") == 0)
+        sc->params.motion = ADSE_MOTION_HOLD;
+    else
+        return hs_json_fail(c, "motion", "value \"%s\" is unknown, expected one of " MOTIONS, json_string_value(v));
 #undef MOTIONS
     return 0;
 }
@@ -218,7 +234,7 @@ static int parse_timing(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     sc->frame_us = ll;
     if (sc->frame_us % sc->tick_us != 0) {
         return hs_json_fail(c, "frame_us", "value %lld is not a multiple of tick_us = %lld", (long long)sc->frame_us,
-                    (long long)sc->tick_us);
+                            (long long)sc->tick_us);
     }
     ll = 5;
     if (hs_json_get_int(c, root, "log_every", "log_every", 1, 100000, &ll, false)) return -1;
@@ -232,17 +248,19 @@ static json_t *section(hs_json_ctx_t *c, json_t *root, const char *name, const c
     json_t *v = json_object_get(root, name);
     *bad = 0;
     if (v == NULL) return NULL;
-    if (!json_is_object(v)) *bad = hs_json_fail(c, name, "is %s, expected an object", hs_json_type_name(v));
-    else *bad = hs_json_check_keys(c, v, name, keys);
+    if (!json_is_object(v))
+        *bad = hs_json_fail(c, name, "is %s, expected an object", hs_json_type_name(v));
+    else
+        *bad = hs_json_check_keys(c, v, name, keys);
     return *bad ? NULL : v;
 }
 
 /* sensors, link, integrator (with their defaults) */
 static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const sensor_keys[] = { "bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", NULL };
-    static const char *const link_keys[] = { "latency_ticks", "loss", "duplicate", NULL };
-    static const char *const integ_keys[] = { "rtol", "atol", NULL };
+    static const char *const sensor_keys[] = {"bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", NULL};
+    static const char *const link_keys[] = {"latency_ticks", "loss", "duplicate", NULL};
+    static const char *const integ_keys[] = {"rtol", "atol", NULL};
     json_t *v;
     long long ll;
     double d;
@@ -252,7 +270,8 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         if (hs_json_get_num(c, v, "bearing_noise_deg", "sensors.bearing_noise_deg", 0.0, 10.0, &d, false)) return -1;
         sc->bearing_noise_rad = d * HS_DEG;
         if (hs_json_get_num(c, v, "velocity_noise_mps", "sensors.velocity_noise_mps", 0.0, 1.0, &sc->velocity_noise_mps,
-                    false)) return -1;
+                            false))
+            return -1;
         d = 0.0;
         if (hs_json_get_num(c, v, "fov_half_angle_deg", "sensors.fov_half_angle_deg", 0.0, 180.0, &d, false)) return -1;
         sc->fov_half_angle_rad = d * HS_DEG;
@@ -278,9 +297,9 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 
 static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = { "name", "description", "motion", "duration_s", "seed", "tick_us", "frame_us",
-                                        "log_every", "agents", "edges", "formation", "sensors", "link", "integrator",
-                                        "params", NULL };
+    static const char *const keys[] = {"name",     "description", "motion", "duration_s", "seed",      "tick_us",
+                                       "frame_us", "log_every",   "agents", "edges",      "formation", "sensors",
+                                       "link",     "integrator",  "params", NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
     if (hs_json_check_keys(c, root, "", keys)) return -1;
     memset(sc, 0, sizeof *sc);
@@ -300,7 +319,7 @@ static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 }
 
 int hs_scenario_parse_doc(hs_scenario_t *sc, json_t *root, const json_error_t *je, const char *source, char *err,
-                     size_t errlen)
+                          size_t errlen)
 {
     hs_json_ctx_t c;
     int rc;
@@ -329,4 +348,3 @@ int hs_scenario_load_file(hs_scenario_t *sc, const char *path, char *err, size_t
     json_error_t je;
     return hs_scenario_parse_doc(sc, json_load_file(path, JSON_REJECT_DUPLICATES, &je), &je, path, err, errlen);
 }
-

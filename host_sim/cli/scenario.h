@@ -18,18 +18,18 @@
 #define HS_MAX_EDGES (ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS)
 
 typedef struct {
-    double p_w[3];          /* true initial position [m] */
-    double psi_rad;         /* true initial yaw */
-    double p_hat0[3];       /* initial estimate, shared estimation frame */
+    double p_w[3];    /* true initial position [m] */
+    double psi_rad;   /* true initial yaw */
+    double p_hat0[3]; /* initial estimate, shared estimation frame */
     double psi_hat0_rad;
-    double p_des[3];        /* desired formation (formation motions): position [m] */
-    double psi_des_rad;     /* ... and yaw; only the bearings they define matter */
+    double p_des[3];    /* desired formation (formation motions): position [m] */
+    double psi_des_rad; /* ... and yaw; only the bearings they define matter */
 } hs_agent_init_t;
 
 typedef struct {
-    int latency_ticks;      /* >= 1: sent at tick k, delivered at k + latency */
-    double loss;            /* probability a message is dropped, [0, 1) */
-    double duplicate;       /* probability a message is delivered twice, [0, 1) */
+    int latency_ticks; /* >= 1: sent at tick k, delivered at k + latency */
+    double loss;       /* probability a message is dropped, [0, 1) */
+    double duplicate;  /* probability a message is delivered twice, [0, 1) */
 } hs_link_t;
 
 typedef struct {
@@ -38,19 +38,19 @@ typedef struct {
     int n_agents;
     hs_agent_init_t agent[ADSE_MAX_AGENTS];
     int n_edges;
-    adse_edge_t edge[HS_MAX_EDGES];     /* directed sensing edges (i measures j) */
-    bool has_formation;                 /* agent[].p_des / psi_des_rad are set */
+    adse_edge_t edge[HS_MAX_EDGES]; /* directed sensing edges (i measures j) */
+    bool has_formation;             /* agent[].p_des / psi_des_rad are set */
     double duration_s;
     uint64_t seed;
-    int64_t tick_us;                    /* control/communication tick (2000) */
-    int64_t frame_us;                   /* camera period (20000) */
-    int log_every;                      /* timeseries row every N ticks */
-    double bearing_noise_rad;           /* std of angular bearing noise on the sphere */
-    double velocity_noise_mps;          /* std of velocity noise per axis */
-    double fov_half_angle_rad;          /* 0: omnidirectional */
-    double rtol, atol;                  /* CVODE tolerances */
+    int64_t tick_us;           /* control/communication tick (2000) */
+    int64_t frame_us;          /* camera period (20000) */
+    int log_every;             /* timeseries row every N ticks */
+    double bearing_noise_rad;  /* std of angular bearing noise on the sphere */
+    double velocity_noise_mps; /* std of velocity noise per axis */
+    double fov_half_angle_rad; /* 0: omnidirectional */
+    double rtol, atol;         /* CVODE tolerances */
     hs_link_t link;
-    adse_params_t params;               /* agent parameters (paper defaults + overrides) */
+    adse_params_t params; /* agent parameters (paper defaults + overrides) */
 } hs_scenario_t;
 
 /* Names of the built-in scenarios, NULL-terminated. */

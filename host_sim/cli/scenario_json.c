@@ -30,7 +30,8 @@ const char *hs_json_type_name(const json_t *v)
     case JSON_STRING: return "a string";
     case JSON_INTEGER: return "an integer";
     case JSON_REAL: return "a number";
-    case JSON_TRUE: case JSON_FALSE: return "a boolean";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
     case JSON_NULL: return "null";
     }
     return "?";
@@ -41,7 +42,8 @@ int hs_json_check_keys(hs_json_ctx_t *c, json_t *obj, const char *where, const c
 {
     const char *key;
     json_t *v;
-    json_object_foreach(obj, key, v) {
+    json_object_foreach(obj, key, v)
+    {
         int ok = 0, k;
         for (k = 0; allowed[k] != NULL; ++k) ok |= strcmp(key, allowed[k]) == 0;
         if (!ok) {
@@ -53,8 +55,8 @@ int hs_json_check_keys(hs_json_ctx_t *c, json_t *obj, const char *where, const c
     return 0;
 }
 
-int hs_json_get_num(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, double lo, double hi, double *out,
-                   bool required)
+int hs_json_get_num(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, double lo, double hi,
+                    double *out, bool required)
 {
     json_t *v = json_object_get(obj, key);
     double x;
@@ -62,15 +64,17 @@ int hs_json_get_num(hs_json_ctx_t *c, json_t *obj, const char *key, const char *
         if (required) return hs_json_fail(c, field, "missing (expected a number in [%g, %g])", lo, hi);
         return 0;
     }
-    if (!json_is_number(v)) return hs_json_fail(c, field, "is %s, expected a number in [%g, %g]", hs_json_type_name(v), lo, hi);
+    if (!json_is_number(v))
+        return hs_json_fail(c, field, "is %s, expected a number in [%g, %g]", hs_json_type_name(v), lo, hi);
     x = json_number_value(v);
-    if (!isfinite(x) || x < lo || x > hi) return hs_json_fail(c, field, "value %g is out of range, expected [%g, %g]", x, lo, hi);
+    if (!isfinite(x) || x < lo || x > hi)
+        return hs_json_fail(c, field, "value %g is out of range, expected [%g, %g]", x, lo, hi);
     *out = x;
     return 0;
 }
 
 int hs_json_get_int(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, long long lo, long long hi,
-                   long long *out, bool required)
+                    long long *out, bool required)
 {
     json_t *v = json_object_get(obj, key);
     long long x;
@@ -78,7 +82,8 @@ int hs_json_get_int(hs_json_ctx_t *c, json_t *obj, const char *key, const char *
         if (required) return hs_json_fail(c, field, "missing (expected an integer in [%lld, %lld])", lo, hi);
         return 0;
     }
-    if (!json_is_integer(v)) return hs_json_fail(c, field, "is %s, expected an integer in [%lld, %lld]", hs_json_type_name(v), lo, hi);
+    if (!json_is_integer(v))
+        return hs_json_fail(c, field, "is %s, expected an integer in [%lld, %lld]", hs_json_type_name(v), lo, hi);
     x = json_integer_value(v);
     if (x < lo || x > hi) return hs_json_fail(c, field, "value %lld is out of range, expected [%lld, %lld]", x, lo, hi);
     *out = x;
@@ -92,7 +97,7 @@ int hs_json_get_vec3(hs_json_ctx_t *c, json_t *obj, const char *key, const char 
     if (v == NULL) return hs_json_fail(c, field, "missing (expected an array of 3 numbers)");
     if (!json_is_array(v) || json_array_size(v) != 3) {
         return hs_json_fail(c, field, "is %s%s, expected an array of 3 numbers", hs_json_type_name(v),
-                    json_is_array(v) ? " of the wrong length" : "");
+                            json_is_array(v) ? " of the wrong length" : "");
     }
     for (k = 0; k < 3; ++k) {
         json_t *e = json_array_get(v, k);
@@ -112,4 +117,3 @@ int hs_json_get_bool(hs_json_ctx_t *c, json_t *obj, const char *key, const char 
     *out = json_is_true(v);
     return 0;
 }
-

@@ -15,8 +15,8 @@
 #define HS_DEG (3.14159265358979323846 / 180.0)
 
 typedef struct {
-    const char *source;     /* the file, or the built-in's name */
-    char *buf;              /* the message */
+    const char *source; /* the file, or the built-in's name */
+    char *buf;          /* the message */
     size_t len;
     int failed;
 } hs_json_ctx_t;
@@ -27,8 +27,8 @@ const char *hs_json_type_name(const json_t *v);
 /* Keys allowed in obj (NULL-terminated); anything else is a typo worth reporting. */
 int hs_json_check_keys(hs_json_ctx_t *c, json_t *obj, const char *where, const char *const *allowed);
 /* obj[key] into *out when present (or required): a number in [lo, hi]; field names it in messages. */
-int hs_json_get_num(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, double lo, double hi, double *out,
-                    bool required);
+int hs_json_get_num(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, double lo, double hi,
+                    double *out, bool required);
 int hs_json_get_int(hs_json_ctx_t *c, json_t *obj, const char *key, const char *field, long long lo, long long hi,
                     long long *out, bool required);
 /* obj[key]: required, 3 finite numbers within +-1e4 m. */

@@ -68,13 +68,15 @@ int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     json_t *v;
     if (o == NULL) return 0;
     if (!json_is_object(o)) return hs_json_fail(c, "params", "is %s, expected an object", hs_json_type_name(o));
-    json_object_foreach(o, key, v) {
+    json_object_foreach(o, key, v)
+    {
         const adse_param_id_t id = adse_param_find(key);
         if (id == ADSE_PARAM_COUNT) return unknown_key(c, key);
         if (hs_param_is_scenario_level(id)) {
             char field[160];
             snprintf(field, sizeof field, "params.%s", key);
-            return hs_json_fail(c, field, "is set by the scenario itself (its agents, motion and tick_us), not in params");
+            return hs_json_fail(c, field,
+                                "is set by the scenario itself (its agents, motion and tick_us), not in params");
         }
         if (set_row(c, &sc->params, id, v)) return -1;
     }

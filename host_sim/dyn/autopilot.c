@@ -71,9 +71,7 @@ static void velocity_loop(const hs_autopilot_params_t *ap, const hs_quad_params_
 
     /* thrust-vector limits: never push down, tilt at most tilt_max */
     const double fz_min = ap->thrust_z_min_frac * m * qp->g_m_s2;
-    if (F[2] < fz_min) {
-        F[2] = fz_min;
-    }
+    if (F[2] < fz_min) { F[2] = fz_min; }
     const double fh = sqrt(F[0] * F[0] + F[1] * F[1]);
     const double fh_max = F[2] * tan(ap->tilt_max_rad);
     if (fh > fh_max) {
@@ -90,8 +88,7 @@ static void attitude_loop(const hs_autopilot_params_t *ap, const double R[9], co
     const double fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
     const double bz[3] = {R[2], R[5], R[8]}; /* z_B in W */
     const double d[3] = {F[0] / fn, F[1] / fn, F[2] / fn};
-    const double e_w[3] = {bz[1] * d[2] - bz[2] * d[1], bz[2] * d[0] - bz[0] * d[2],
-                           bz[0] * d[1] - bz[1] * d[0]};
+    const double e_w[3] = {bz[1] * d[2] - bz[2] * d[1], bz[2] * d[0] - bz[0] * d[2], bz[0] * d[1] - bz[1] * d[0]};
     const double s_ang = sqrt(e_w[0] * e_w[0] + e_w[1] * e_w[1] + e_w[2] * e_w[2]);
     const double c_ang = bz[0] * d[0] + bz[1] * d[1] + bz[2] * d[2];
     /* angle/sin(angle) -> 1 as the angle -> 0 */
@@ -141,9 +138,7 @@ static void wrench_mixer(const hs_autopilot_params_t *ap, const hs_quad_params_t
     const double kt[4] = {ap->bw_thrust_rad_s * qp->tau_motor_s, ap->bw_torque_xy_rad_s * qp->tau_motor_s,
                           ap->bw_torque_xy_rad_s * qp->tau_motor_s, ap->bw_torque_z_rad_s * qp->tau_motor_s};
     double tgt[4];
-    for (int k = 0; k < 4; ++k) {
-        tgt[k] = w_now[k] + kt[k] * (w_sp[k] - w_now[k]);
-    }
+    for (int k = 0; k < 4; ++k) { tgt[k] = w_now[k] + kt[k] * (w_sp[k] - w_now[k]); }
     /* Saturation (like PX4's mixer without airmode): roll/pitch first (scaled only if even
      * their spread does not fit), then the collective, shifted into the room left, then as
      * much yaw as fits. A quadrotor that cannot hold its attitude cannot hold anything. */
@@ -159,18 +154,14 @@ static void wrench_mixer(const hs_autopilot_params_t *ap, const hs_quad_params_t
     }
     if (rp_max - rp_min > hi - lo) {
         const double s = (hi - lo) / (rp_max - rp_min);
-        for (int i = 0; i < 4; ++i) {
-            rp[i] *= s;
-        }
+        for (int i = 0; i < 4; ++i) { rp[i] *= s; }
         rp_min *= s;
         rp_max *= s;
     }
     double coll = tgt[0] / (4.0 * qp->k_f); /* the collective part is equal on all rotors */
     coll = coll < lo - rp_min ? lo - rp_min : coll;
     coll = coll > hi - rp_max ? hi - rp_max : coll;
-    for (int i = 0; i < 4; ++i) {
-        w2[i] = rp[i] + coll;
-    }
+    for (int i = 0; i < 4; ++i) { w2[i] = rp[i] + coll; }
     const double s_y = fit_scale(w2, yaw, lo, hi);
     for (int i = 0; i < 4; ++i) {
         const double w = x[HS_QUAD_ROTOR_W + i];
@@ -183,9 +174,8 @@ static void wrench_mixer(const hs_autopilot_params_t *ap, const hs_quad_params_t
     }
 }
 
-void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
-                            const double x[HS_QUAD_NX], const double u_sp_b[3], double w_sp_rad_s,
-                            double rotor_cmd[4])
+void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp, const double x[HS_QUAD_NX],
+                            const double u_sp_b[3], double w_sp_rad_s, double rotor_cmd[4])
 {
     double R[9], F[3], rxy2, om_sp[3], w_sp[4];
     hs_quat_to_rot(&x[HS_QUAD_Q], R);

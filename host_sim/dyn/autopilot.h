@@ -68,8 +68,7 @@ void hs_autopilot_params_default(hs_autopilot_params_t *ap);
  * setpoint (u_sp_b [m/s] in the yaw frame, w_sp [rad/s] yaw rate). Stateless, reentrant,
  * allocation-free, continuous in (x, setpoint) (so it may run inside an ODE right-hand side).
  */
-void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp,
-                            const double x[HS_QUAD_NX], const double u_sp_b[3], double w_sp_rad_s,
-                            double rotor_cmd[4]);
+void hs_autopilot_rotor_cmd(const hs_autopilot_params_t *ap, const hs_quad_params_t *qp, const double x[HS_QUAD_NX],
+                            const double u_sp_b[3], double w_sp_rad_s, double rotor_cmd[4]);
 
 #endif /* HS_AUTOPILOT_H */

@@ -76,9 +76,7 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
         x[0] = 2.0 * (double)i;
         x[2] = 2.0;
         x[HS_QUAD_Q] = 1.0;
-        for (int r = 0; r < 4; ++r) {
-            x[HS_QUAD_ROTOR_W + r] = w_h;
-        }
+        for (int r = 0; r < 4; ++r) { x[HS_QUAD_ROTOR_W + r] = w_h; }
     }
     char err[200];
     hs_fleet_t *f = hs_fleet_create_mode(N_VEH, &qp, &ap, x0, rtol, atol, mode, err, sizeof err);
@@ -114,9 +112,9 @@ static int run(hs_fleet_mode_t mode, double T_s, double rtol, double atol)
     printf("%s: %d vehicles, %.1f s simulated, rtol %.0e atol %.0e: wall %.3f s, RTF %.0f, "
            "%.2f ms wall per simulated s, %.2f RHS/tick, %.2f steps/tick, %ld err-test fails, "
            "%ld reinits (final u_b[0] of vehicle 0: %.3f m/s)\n",
-           mode == HS_FLEET_FOH ? "FOH (default)" : "ZOH          ", N_VEH, T_s, rtol, atol, wall,
-           T_s / wall, 1e3 * wall / T_s, (double)st.rhs_evals / ticks, (double)st.steps / ticks,
-           st.err_test_fails, st.reinits, u_b[0]);
+           mode == HS_FLEET_FOH ? "FOH (default)" : "ZOH          ", N_VEH, T_s, rtol, atol, wall, T_s / wall,
+           1e3 * wall / T_s, (double)st.rhs_evals / ticks, (double)st.steps / ticks, st.err_test_fails, st.reinits,
+           u_b[0]);
     hs_fleet_destroy(f);
     return 0;
 }
@@ -141,11 +139,7 @@ int main(int argc, char **argv)
     }
     const char *which = argc > 4 ? argv[4] : "both";
     int rc = 0;
-    if (strcmp(which, "zoh") != 0) {
-        rc |= run(HS_FLEET_FOH, T_s, rtol, atol);
-    }
-    if (strcmp(which, "foh") != 0) {
-        rc |= run(HS_FLEET_ZOH, T_s, rtol, atol);
-    }
+    if (strcmp(which, "zoh") != 0) { rc |= run(HS_FLEET_FOH, T_s, rtol, atol); }
+    if (strcmp(which, "foh") != 0) { rc |= run(HS_FLEET_ZOH, T_s, rtol, atol); }
     return rc;
 }

@@ -50,25 +50,24 @@ typedef enum { HS_FLEET_FOH = 0, HS_FLEET_ZOH = 1 } hs_fleet_mode_t;
 typedef struct hs_fleet hs_fleet_t;
 
 typedef struct {
-    long rhs_evals;      /* right-hand-side evaluations (each covers all N vehicles) */
-    long steps;          /* CVODE internal steps */
-    long err_test_fails; /* CVODE local error test failures */
-    long nls_fails;      /* fixed-point convergence failures */
-    long reinits;        /* CVodeReInit calls (ZOH: one per tick; FOH: projections only) */
-    long projections;    /* quaternion normalisations */
-    long advances;       /* successful hs_fleet_advance calls that moved time */
+    long rhs_evals;       /* right-hand-side evaluations (each covers all N vehicles) */
+    long steps;           /* CVODE internal steps */
+    long err_test_fails;  /* CVODE local error test failures */
+    long nls_fails;       /* fixed-point convergence failures */
+    long reinits;         /* CVodeReInit calls (ZOH: one per tick; FOH: projections only) */
+    long projections;     /* quaternion normalisations */
+    long advances;        /* successful hs_fleet_advance calls that moved time */
     double qnorm_dev_max; /* FOH: largest ||q| - 1| of the integrated (not the returned) q */
 } hs_fleet_stats_t;
 
 /* n in 1..HS_FLEET_MAX; qp, ap copied; x0 has 17 n doubles (quaternions need not be
  * normalised: they are normalised here). rtol, atol > 0 (scalar CVODE tolerances; rotor
  * speeds are ~700 rad/s so rtol governs them). Returns NULL and a message in err on failure. */
-hs_fleet_t *hs_fleet_create(int n, const hs_quad_params_t *qp, const hs_autopilot_params_t *ap,
-                            const double *x0, double rtol, double atol, char *err, size_t errlen);
+hs_fleet_t *hs_fleet_create(int n, const hs_quad_params_t *qp, const hs_autopilot_params_t *ap, const double *x0,
+                            double rtol, double atol, char *err, size_t errlen);
 /* Same with an explicit setpoint mode (hs_fleet_create uses HS_FLEET_FOH). */
-hs_fleet_t *hs_fleet_create_mode(int n, const hs_quad_params_t *qp, const hs_autopilot_params_t *ap,
-                                 const double *x0, double rtol, double atol, hs_fleet_mode_t mode,
-                                 char *err, size_t errlen);
+hs_fleet_t *hs_fleet_create_mode(int n, const hs_quad_params_t *qp, const hs_autopilot_params_t *ap, const double *x0,
+                                 double rtol, double atol, hs_fleet_mode_t mode, char *err, size_t errlen);
 void hs_fleet_destroy(hs_fleet_t *f); /* NULL is fine */
 
 /* Setpoint of vehicle i for the next advance: yaw-frame velocity u_b [m/s], yaw rate w

@@ -21,72 +21,54 @@ static void k_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_
 {
     const sunrealtype *xd = VD(x), *yd = VD(y);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = a * xd[i] + b * yd[i];
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = a * xd[i] + b * yd[i]; }
 }
 static void k_const(sunrealtype c, N_Vector z)
 {
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = c;
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = c; }
 }
 static void k_prod(N_Vector x, N_Vector y, N_Vector z)
 {
     const sunrealtype *xd = VD(x), *yd = VD(y);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = xd[i] * yd[i];
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = xd[i] * yd[i]; }
 }
 static void k_div(N_Vector x, N_Vector y, N_Vector z)
 {
     const sunrealtype *xd = VD(x), *yd = VD(y);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = xd[i] / yd[i];
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = xd[i] / yd[i]; }
 }
 static void k_scale(sunrealtype c, N_Vector x, N_Vector z)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = c * xd[i];
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = c * xd[i]; }
 }
 static void k_abs(N_Vector x, N_Vector z)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = fabs(xd[i]);
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = fabs(xd[i]); }
 }
 static void k_inv(N_Vector x, N_Vector z)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = 1.0 / xd[i];
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = 1.0 / xd[i]; }
 }
 static void k_addconst(N_Vector x, sunrealtype b, N_Vector z)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = xd[i] + b;
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = xd[i] + b; }
 }
 static sunrealtype k_maxnorm(N_Vector x)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype m = 0.0;
-    for (sunindextype i = 0, n = VN(x); i < n; ++i) {
-        m = fabs(xd[i]) > m ? fabs(xd[i]) : m;
-    }
+    for (sunindextype i = 0, n = VN(x); i < n; ++i) { m = fabs(xd[i]) > m ? fabs(xd[i]) : m; }
     return m;
 }
 static sunrealtype k_wsqrsum(N_Vector x, N_Vector w)
@@ -99,26 +81,19 @@ static sunrealtype k_wsqrsum(N_Vector x, N_Vector w)
     }
     return s;
 }
-static sunrealtype k_wrmsnorm(N_Vector x, N_Vector w)
-{
-    return sqrt(k_wsqrsum(x, w) / (sunrealtype)VN(x));
-}
+static sunrealtype k_wrmsnorm(N_Vector x, N_Vector w) { return sqrt(k_wsqrsum(x, w) / (sunrealtype)VN(x)); }
 static sunrealtype k_min(N_Vector x)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype m = xd[0];
-    for (sunindextype i = 1, n = VN(x); i < n; ++i) {
-        m = xd[i] < m ? xd[i] : m;
-    }
+    for (sunindextype i = 1, n = VN(x); i < n; ++i) { m = xd[i] < m ? xd[i] : m; }
     return m;
 }
 static void k_compare(sunrealtype c, N_Vector x, N_Vector z)
 {
     const sunrealtype *xd = VD(x);
     sunrealtype *zd = VD(z);
-    for (sunindextype i = 0, n = VN(z); i < n; ++i) {
-        zd[i] = fabs(xd[i]) >= c ? 1.0 : 0.0;
-    }
+    for (sunindextype i = 0, n = VN(z); i < n; ++i) { zd[i] = fabs(xd[i]) >= c ? 1.0 : 0.0; }
 }
 static booleantype k_invtest(N_Vector x, N_Vector z)
 {
@@ -140,15 +115,11 @@ static int k_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
     const sunindextype n = VN(z);
     /* z may be X[0] (SUNDIALS allows it): accumulate in place starting from X[0] */
     const sunrealtype *x0 = VD(X[0]);
-    for (sunindextype i = 0; i < n; ++i) {
-        zd[i] = c[0] * x0[i];
-    }
+    for (sunindextype i = 0; i < n; ++i) { zd[i] = c[0] * x0[i]; }
     for (int j = 1; j < nv; ++j) {
         const sunrealtype *xj = VD(X[j]);
         const sunrealtype cj = c[j];
-        for (sunindextype i = 0; i < n; ++i) {
-            zd[i] += cj * xj[i];
-        }
+        for (sunindextype i = 0; i < n; ++i) { zd[i] += cj * xj[i]; }
     }
     return 0;
 }
@@ -158,38 +129,28 @@ static int k_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Ve
     for (int j = 0; j < nv; ++j) {
         const sunrealtype *yd = VD(Y[j]);
         sunrealtype *zd = VD(Z[j]);
-        for (sunindextype i = 0, n = VN(x); i < n; ++i) {
-            zd[i] = a[j] * xd[i] + yd[i];
-        }
+        for (sunindextype i = 0, n = VN(x); i < n; ++i) { zd[i] = a[j] * xd[i] + yd[i]; }
     }
     return 0;
 }
 static int k_linearsumvectorarray(int nv, sunrealtype a, N_Vector *X, sunrealtype b, N_Vector *Y, N_Vector *Z)
 {
-    for (int j = 0; j < nv; ++j) {
-        k_linearsum(a, X[j], b, Y[j], Z[j]);
-    }
+    for (int j = 0; j < nv; ++j) { k_linearsum(a, X[j], b, Y[j], Z[j]); }
     return 0;
 }
 static int k_scalevectorarray(int nv, sunrealtype *c, N_Vector *X, N_Vector *Z)
 {
-    for (int j = 0; j < nv; ++j) {
-        k_scale(c[j], X[j], Z[j]);
-    }
+    for (int j = 0; j < nv; ++j) { k_scale(c[j], X[j], Z[j]); }
     return 0;
 }
 static int k_constvectorarray(int nv, sunrealtype c, N_Vector *Z)
 {
-    for (int j = 0; j < nv; ++j) {
-        k_const(c, Z[j]);
-    }
+    for (int j = 0; j < nv; ++j) { k_const(c, Z[j]); }
     return 0;
 }
 static int k_wrmsnormvectorarray(int nv, N_Vector *X, N_Vector *W, sunrealtype *nrm)
 {
-    for (int j = 0; j < nv; ++j) {
-        nrm[j] = k_wrmsnorm(X[j], W[j]);
-    }
+    for (int j = 0; j < nv; ++j) { nrm[j] = k_wrmsnorm(X[j], W[j]); }
     return 0;
 }
 
@@ -224,4 +185,3 @@ void hs_nvec_install_kernels(N_Vector v)
     o->nvscaleaddmultivectorarray = NULL;
     o->nvlinearcombinationvectorarray = NULL;
 }
-

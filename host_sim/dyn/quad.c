@@ -52,9 +52,7 @@ static void wrench_from_sq(const hs_quad_params_t *qp, const double w_sq[4], dou
 void hs_quad_wrench(const hs_quad_params_t *qp, const double w_rad_s[4], double wrench[4])
 {
     double w_sq[4];
-    for (int i = 0; i < 4; ++i) {
-        w_sq[i] = w_rad_s[i] * w_rad_s[i];
-    }
+    for (int i = 0; i < 4; ++i) { w_sq[i] = w_rad_s[i] * w_rad_s[i]; }
     wrench_from_sq(qp, w_sq, wrench);
 }
 
@@ -66,9 +64,7 @@ void hs_quad_mix(const hs_quad_params_t *qp, const double wrench[4], double w_sq
     const double n1 = wrench[1] / (qp->k_f * a);
     const double n2 = wrench[2] / (qp->k_f * a);
     const double n3 = wrench[3] / qp->k_m;
-    for (int i = 0; i < 4; ++i) {
-        w_sq[i] = 0.25 * (n0 + ROTOR_SY[i] * n1 - ROTOR_SX[i] * n2 - ROTOR_SPIN[i] * n3);
-    }
+    for (int i = 0; i < 4; ++i) { w_sq[i] = 0.25 * (n0 + ROTOR_SY[i] * n1 - ROTOR_SX[i] * n2 - ROTOR_SPIN[i] * n3); }
 }
 
 void hs_quat_to_rot(const double q[4], double R[9])

@@ -51,16 +51,16 @@
 #define HS_QUAD_QNORM_GAIN_1_S 1.0
 
 typedef struct {
-    double mass_kg;          /* m */
-    double J_kgm2[3];        /* diagonal inertia, body axes */
-    double arm_m;            /* rotor distance from the centre */
-    double k_f;              /* thrust coefficient [N/(rad/s)^2] */
-    double k_m;              /* drag-torque coefficient [N m/(rad/s)^2] */
-    double tau_motor_s;      /* rotor-speed first-order time constant */
-    double w_min_rad_s;      /* rotor speed limits (the command is clipped to them) */
+    double mass_kg;     /* m */
+    double J_kgm2[3];   /* diagonal inertia, body axes */
+    double arm_m;       /* rotor distance from the centre */
+    double k_f;         /* thrust coefficient [N/(rad/s)^2] */
+    double k_m;         /* drag-torque coefficient [N m/(rad/s)^2] */
+    double tau_motor_s; /* rotor-speed first-order time constant */
+    double w_min_rad_s; /* rotor speed limits (the command is clipped to them) */
     double w_max_rad_s;
-    double c_drag_Ns_m;      /* linear drag, force = -c_drag v_w */
-    double g_m_s2;           /* gravity */
+    double c_drag_Ns_m; /* linear drag, force = -c_drag v_w */
+    double g_m_s2;      /* gravity */
 } hs_quad_params_t;
 
 /*

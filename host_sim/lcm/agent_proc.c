@@ -59,7 +59,10 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
     (void)channel;
     if (r == 0 && adse_sim_ctrl_decode(rb->data, 0, (int)rb->data_size, &c) != (int)rb->data_size) r = HS_REJ_SIZE;
     if (r == 0 && !a->bound && c.cmd == ADSE_SIM_CTRL_HELLO && (!a->fixed_run || c.run_id == a->node.run_id)) {
-        if (c.n_agents != a->node.n_agents || c.n_ticks < 0) { a->node.rej[HS_REJ_CTRL]++; return; }
+        if (c.n_agents != a->node.n_agents || c.n_ticks < 0) {
+            a->node.rej[HS_REJ_CTRL]++;
+            return;
+        }
         a->bound = true;
         a->node.run_id = c.run_id;
         a->n_ticks = c.n_ticks;
@@ -72,7 +75,10 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
         }
     }
     if (r == 0 && (!a->bound || c.run_id != a->node.run_id)) r = HS_REJ_RUN;
-    if (r != 0) { a->node.rej[r]++; return; }
+    if (r != 0) {
+        a->node.rej[r]++;
+        return;
+    }
     if (c.cmd == ADSE_SIM_CTRL_HELLO) {
         publish_status(a, a->mismatch ? ADSE_AGENT_STATUS_MISMATCH : ADSE_AGENT_STATUS_READY);
     } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == -1) {
@@ -92,7 +98,10 @@ static void on_input(const lcm_recv_buf_t *rb, const char *channel, void *user)
     hs_node_result_t r;
     int n;
     (void)channel;
-    if (!a->bound || a->mismatch) { a->node.rej[HS_REJ_RUN]++; return; }
+    if (!a->bound || a->mismatch) {
+        a->node.rej[HS_REJ_RUN]++;
+        return;
+    }
     r = hs_node_input(&a->node, rb->data, rb->data_size, &a->reply);
     if (r == HS_NODE_IGNORED) return;
     if (r == HS_NODE_STEPPED) a->last_input_s = now_s();
@@ -120,14 +129,21 @@ static int run_loop(agent_t *a, const hs_agent_proc_opts_t *o)
     const double t0 = now_s();
     for (;;) {
         const double now = now_s();
-        if (lcm_handle_timeout(a->lcm, 100) < 0) { fprintf(stderr, "adse_agent %lld: LCM receive failed\n", id); return 1; }
+        if (lcm_handle_timeout(a->lcm, 100) < 0) {
+            fprintf(stderr, "adse_agent %lld: LCM receive failed\n", id);
+            return 1;
+        }
         if (a->mismatch) {
-            fprintf(stderr, "adse_agent %lld: the world runs another configuration (its digest for me %016llx, mine %016llx): "
-                    "give the world's --scenario and --seed\n", id, (unsigned long long)a->world_digest,
-                    (unsigned long long)a->node.digest);
+            fprintf(stderr,
+                    "adse_agent %lld: the world runs another configuration (its digest for me %016llx, mine %016llx): "
+                    "give the world's --scenario and --seed\n",
+                    id, (unsigned long long)a->world_digest, (unsigned long long)a->node.digest);
             return EXIT_USAGE;
         }
-        if (a->aborted) { fprintf(stderr, "adse_agent %lld: the world aborted the run\n", id); return 1; }
+        if (a->aborted) {
+            fprintf(stderr, "adse_agent %lld: the world aborted the run\n", id);
+            return 1;
+        }
         if (a->done && now - a->done_s > 0.2) return 0; /* lingers a little: answers a repeated STOP */
         if (!a->bound && now - t0 > o->wait_s) {
             fprintf(stderr, "adse_agent %lld: no world said HELLO on %s within %.0f s\n", id, o->url, o->wait_s);
@@ -138,7 +154,10 @@ static int run_loop(agent_t *a, const hs_agent_proc_opts_t *o)
                     (long long)a->node.next_tick - 1);
             return 1;
         }
-        if (a->lcm_fail) { fprintf(stderr, "adse_agent %lld: LCM publish failed on %s\n", id, o->url); return 1; }
+        if (a->lcm_fail) {
+            fprintf(stderr, "adse_agent %lld: LCM publish failed on %s\n", id, o->url);
+            return 1;
+        }
     }
 }
 
@@ -148,7 +167,10 @@ int hs_agent_proc_run(const hs_scenario_t *sc, const hs_agent_proc_opts_t *o)
     char err[1024], chan[32];
     const long long id = o->id;
     int rc;
-    if (a == NULL) { fprintf(stderr, "adse_agent: out of memory\n"); return 1; }
+    if (a == NULL) {
+        fprintf(stderr, "adse_agent: out of memory\n");
+        return 1;
+    }
     if (hs_node_init(&a->node, sc, o->id, o->run_id, err, sizeof err) != 0) {
         fprintf(stderr, "adse_agent: %s\n", err);
         free(a);
@@ -157,7 +179,10 @@ int hs_agent_proc_run(const hs_scenario_t *sc, const hs_agent_proc_opts_t *o)
     a->fixed_run = o->run_id >= 0;
     a->lcm = lcm_create(o->url);
     if (a->lcm == NULL) {
-        fprintf(stderr, "adse_agent %lld: --lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0)\n", id, o->url);
+        fprintf(
+            stderr,
+            "adse_agent %lld: --lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0)\n",
+            id, o->url);
         free(a);
         return EXIT_USAGE;
     }

@@ -49,7 +49,10 @@ void hs_evlog_received(hs_evlog_t *l, const lcm_recv_buf_t *rb, const char *chan
     unsigned k;
     if (l->log == NULL || l->failed) return;
     for (k = 0; k < HS_EVLOG_OWN_RING; ++k) {
-        if (l->own[k] == f && f != 0) { l->own[k] = 0; return; }
+        if (l->own[k] == f && f != 0) {
+            l->own[k] = 0;
+            return;
+        }
     }
     write_event(l, channel, rb->data, rb->data_size, rb->recv_utime);
 }

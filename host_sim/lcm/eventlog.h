@@ -13,11 +13,11 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#define HS_EVLOG_OWN_RING 64    /* fingerprints of its last publications (their loopback copies are not logged twice) */
+#define HS_EVLOG_OWN_RING 64 /* fingerprints of its last publications (their loopback copies are not logged twice) */
 
 typedef struct {
-    lcm_eventlog_t *log;        /* NULL: no log */
-    bool failed;                /* a write failed: nothing more is written */
+    lcm_eventlog_t *log; /* NULL: no log */
+    bool failed;         /* a write failed: nothing more is written */
     uint64_t own[HS_EVLOG_OWN_RING];
     unsigned n_own;
     unsigned long long n_events;

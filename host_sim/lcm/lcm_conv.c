@@ -13,27 +13,47 @@
 
 #include "adse_agent_msg.h"
 
-#define OUT_REALS(X)                                                                              \
-    X(u_cmd_x, u_cmd_b.x, u_cmd_b[0]) X(u_cmd_y, u_cmd_b.y, u_cmd_b[1]) X(u_cmd_z, u_cmd_b.z, u_cmd_b[2]) \
+/* clang-format off */
+#define OUT_REALS(X)                  \
+    X(u_cmd_x, u_cmd_b.x, u_cmd_b[0]) \
+    X(u_cmd_y, u_cmd_b.y, u_cmd_b[1]) \
+    X(u_cmd_z, u_cmd_b.z, u_cmd_b[2]) \
     X(w_cmd, w_cmd, w_cmd)
 
-#define TEL_REALS(X)                                                                              \
-    X(pose_x, pose.p.x, pose[0]) X(pose_y, pose.p.y, pose[1]) X(pose_z, pose.p.z, pose[2])          \
-    X(pose_psi, pose.psi, pose[3])                                                                \
-    X(p_dot_x, p_dot.x, p_dot[0]) X(p_dot_y, p_dot.y, p_dot[1]) X(p_dot_z, p_dot.z, p_dot[2])       \
-    X(psi_dot, psi_dot, psi_dot) X(lambda_bar, lambda_bar, lambda_bar) X(energy, energy, energy)  \
-    X(est_lambda_pow, est.lambda_pow, est_lambda_pow) X(est_bary_x, est.bary.x, est_bary[0])          \
-    X(est_bary_y, est.bary.y, est_bary[1]) X(est_bary_z, est.bary.z, est_bary[2])                   \
-    X(est_grad_w, est.grad_w, est_grad_w) X(est_energy, est.energy, est_energy)                     \
-    X(share_lambda_pow, share.lambda_pow, share_lambda_pow) X(share_bary_x, share.bary.x, share_bary[0]) \
-    X(share_bary_y, share.bary.y, share_bary[1]) X(share_bary_z, share.bary.z, share_bary[2])       \
-    X(share_grad_w, share.grad_w, share_grad_w) X(share_energy, share.energy, share_energy)         \
-    X(u_F_x, u_F_b.x, u_F_b[0]) X(u_F_y, u_F_b.y, u_F_b[1]) X(u_F_z, u_F_b.z, u_F_b[2])             \
-    X(w_F, w_F, w_F)                                                                              \
-    X(k_E, k_E, k_E) X(w_lambda, w_lambda, w_lambda)
+#define TEL_REALS(X)                                        \
+    X(pose_x, pose.p.x, pose[0])                            \
+    X(pose_y, pose.p.y, pose[1])                            \
+    X(pose_z, pose.p.z, pose[2])                            \
+    X(pose_psi, pose.psi, pose[3])                          \
+    X(p_dot_x, p_dot.x, p_dot[0])                           \
+    X(p_dot_y, p_dot.y, p_dot[1])                           \
+    X(p_dot_z, p_dot.z, p_dot[2])                           \
+    X(psi_dot, psi_dot, psi_dot)                            \
+    X(lambda_bar, lambda_bar, lambda_bar)                   \
+    X(energy, energy, energy)                               \
+    X(est_lambda_pow, est.lambda_pow, est_lambda_pow)       \
+    X(est_bary_x, est.bary.x, est_bary[0])                  \
+    X(est_bary_y, est.bary.y, est_bary[1])                  \
+    X(est_bary_z, est.bary.z, est_bary[2])                  \
+    X(est_grad_w, est.grad_w, est_grad_w)                   \
+    X(est_energy, est.energy, est_energy)                   \
+    X(share_lambda_pow, share.lambda_pow, share_lambda_pow) \
+    X(share_bary_x, share.bary.x, share_bary[0])            \
+    X(share_bary_y, share.bary.y, share_bary[1])            \
+    X(share_bary_z, share.bary.z, share_bary[2])            \
+    X(share_grad_w, share.grad_w, share_grad_w)             \
+    X(share_energy, share.energy, share_energy)             \
+    X(u_F_x, u_F_b.x, u_F_b[0])                             \
+    X(u_F_y, u_F_b.y, u_F_b[1])                             \
+    X(u_F_z, u_F_b.z, u_F_b[2])                             \
+    X(w_F, w_F, w_F)                                        \
+    X(k_E, k_E, k_E)                                        \
+    X(w_lambda, w_lambda, w_lambda)
+/* clang-format on */
 
 /* per neighbour slot (adse_nbr_telemetry_t <-> adse.nbr_telemetry) */
-#define NBR_REALS(X) X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
+#define NBR_REALS(X)                                                                                                   \
+    X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
 #define NBR_FLAGS(X) X(owned, owned, owned) X(sfm_active, sfm_active, sfm_active)
 
 #define COUNT(name, c, l) +1 /* NOLINT(bugprone-macro-parentheses): a term of a sum */
@@ -41,16 +61,22 @@
  * Size guards: a field added to the C structs and not to the lists above
  * stops the build here. (One uint8 count / id + flags pad to one real.)
  */
-typedef char check_tel_fields[(sizeof(adse_agent_telemetry_t) ==
-                               (0 TEL_REALS(COUNT) + 1) * sizeof(adse_real_t) +
-                                   ADSE_MAX_NEIGHBORS * sizeof(adse_nbr_telemetry_t)) ? 1 : -1];
-typedef char check_nbr_fields[(sizeof(adse_nbr_telemetry_t) == (0 NBR_REALS(COUNT) + 1) * sizeof(adse_real_t)) ? 1 : -1];
-typedef char check_out_fields[(offsetof(adse_agent_output_t, msg) == (0 OUT_REALS(COUNT)) * sizeof(adse_real_t) &&
-                               offsetof(adse_agent_output_t, tel) == offsetof(adse_agent_output_t, msg) + sizeof(adse_msg_t) &&
-                               sizeof(adse_agent_output_t) - (offsetof(adse_agent_output_t, tel) +
-                                                              sizeof(adse_agent_telemetry_t)) < 8) ? 1 : -1];
+typedef char check_tel_fields[(sizeof(adse_agent_telemetry_t) == (0 TEL_REALS(COUNT) + 1) * sizeof(adse_real_t) +
+                                                                     ADSE_MAX_NEIGHBORS * sizeof(adse_nbr_telemetry_t))
+                                  ? 1
+                                  : -1];
+typedef char
+    check_nbr_fields[(sizeof(adse_nbr_telemetry_t) == (0 NBR_REALS(COUNT) + 1) * sizeof(adse_real_t)) ? 1 : -1];
+typedef char check_out_fields
+    [(offsetof(adse_agent_output_t, msg) == (0 OUT_REALS(COUNT)) * sizeof(adse_real_t) &&
+      offsetof(adse_agent_output_t, tel) == offsetof(adse_agent_output_t, msg) + sizeof(adse_msg_t) &&
+      sizeof(adse_agent_output_t) - (offsetof(adse_agent_output_t, tel) + sizeof(adse_agent_telemetry_t)) < 8)
+         ? 1
+         : -1];
 /* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
-typedef char check_lcm_nbr[(sizeof(((adse_agent_telemetry *)0)->nbr) / sizeof(adse_nbr_telemetry) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+typedef char check_lcm_nbr[(sizeof(((adse_agent_telemetry *)0)->nbr) / sizeof(adse_nbr_telemetry) == ADSE_MAX_NEIGHBORS)
+                               ? 1
+                               : -1];
 typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_lcm_rx[(sizeof(((adse_tick_input *)0)->rx) == (size_t)HS_RX_MAX * ADSE_MSG_WIRE_SIZE) ? 1 : -1];
 
@@ -63,7 +89,9 @@ void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t t
     L->agent_id = (int8_t)agent_id;
     L->tick = tick;
     L->t_us = in->t_us;
-    L->u_b[0] = (double)in->u_b.x; L->u_b[1] = (double)in->u_b.y; L->u_b[2] = (double)in->u_b.z;
+    L->u_b[0] = (double)in->u_b.x;
+    L->u_b[1] = (double)in->u_b.y;
+    L->u_b[2] = (double)in->u_b.z;
     L->w = (double)in->w;
     L->has_frame = in->has_frame ? 1 : 0;
     L->frame_t_us = in->frame_t_us;
@@ -82,10 +110,19 @@ int hs_input_from_lcm(const adse_tick_input *L, int n_agents, adse_agent_input_t
 {
     adse_agent_input_t r = *in; /* keeps the message slots: hs_rx_filter fills them */
     int k;
-    if (L->n_bearings < 0 || L->n_bearings > ADSE_MAX_NEIGHBORS) { *why = "n_bearings out of [0, 6]"; return -1; }
-    if (L->n_rx < 0 || L->n_rx > HS_RX_MAX) { *why = "n_rx out of [0, 12]"; return -1; }
+    if (L->n_bearings < 0 || L->n_bearings > ADSE_MAX_NEIGHBORS) {
+        *why = "n_bearings out of [0, 6]";
+        return -1;
+    }
+    if (L->n_rx < 0 || L->n_rx > HS_RX_MAX) {
+        *why = "n_rx out of [0, 12]";
+        return -1;
+    }
     for (k = 0; k < L->n_bearings; ++k) {
-        if (L->bearing_id[k] < 0 || L->bearing_id[k] >= n_agents) { *why = "bearing_id out of range"; return -1; }
+        if (L->bearing_id[k] < 0 || L->bearing_id[k] >= n_agents) {
+            *why = "bearing_id out of range";
+            return -1;
+        }
     }
     r.t_us = L->t_us;
     r.u_b = adse_v3((adse_real_t)L->u_b[0], (adse_real_t)L->u_b[1], (adse_real_t)L->u_b[2]);
@@ -144,14 +181,17 @@ int hs_output_finite(const adse_agent_output_t *out, const char **why)
     const adse_agent_telemetry_t *t = &out->tel;
     int k;
     *why = NULL;
-#define FIN(name, c, l) if (*why == NULL && !isfinite(out->c)) *why = #name " is not finite";
+#define FIN(name, c, l)                                                                                                \
+    if (*why == NULL && !isfinite(out->c)) *why = #name " is not finite";
     OUT_REALS(FIN)
 #undef FIN
-#define FIN(name, c, l) if (*why == NULL && !isfinite(t->c)) *why = "tel." #name " is not finite";
+#define FIN(name, c, l)                                                                                                \
+    if (*why == NULL && !isfinite(t->c)) *why = "tel." #name " is not finite";
     TEL_REALS(FIN)
 #undef FIN
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-#define FIN(name, c, l) if (*why == NULL && !isfinite(t->nbr[k].c)) *why = "tel.nbr[]." #name " is not finite";
+#define FIN(name, c, l)                                                                                                \
+    if (*why == NULL && !isfinite(t->nbr[k].c)) *why = "tel.nbr[]." #name " is not finite";
         NBR_REALS(FIN)
 #undef FIN
     }
@@ -172,10 +212,16 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
 #define FROM(name, c, l) t->c = rd(L->tel.l, &bad, "tel." #name " is not finite");
     TEL_REALS(FROM)
 #undef FROM
-    if (L->tel.n_nbrs < 0 || L->tel.n_nbrs > ADSE_MAX_NEIGHBORS) { *why = "tel.n_nbrs out of [0, 6]"; return -1; }
+    if (L->tel.n_nbrs < 0 || L->tel.n_nbrs > ADSE_MAX_NEIGHBORS) {
+        *why = "tel.n_nbrs out of [0, 6]";
+        return -1;
+    }
     t->n_nbrs = (uint8_t)L->tel.n_nbrs;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        if (L->tel.nbr[k].id < 0 || L->tel.nbr[k].id >= n_agents) { *why = "tel.nbr[].id out of range"; return -1; }
+        if (L->tel.nbr[k].id < 0 || L->tel.nbr[k].id >= n_agents) {
+            *why = "tel.nbr[].id out of range";
+            return -1;
+        }
         t->nbr[k].id = (uint8_t)L->tel.nbr[k].id;
 #define FROM(name, c, l) t->nbr[k].c = rd(L->tel.nbr[k].l, &bad, "tel.nbr[]." #name " is not finite");
         NBR_REALS(FROM)
@@ -184,7 +230,10 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
         NBR_FLAGS(FROM)
 #undef FROM
     }
-    if (bad != NULL) { *why = bad; return -1; }
+    if (bad != NULL) {
+        *why = bad;
+        return -1;
+    }
     if (adse_agent_msg_encode(bytes, 0, ADSE_MSG_WIRE_SIZE, &L->msg) != ADSE_MSG_WIRE_SIZE ||
         adse_msg_decode(&r.msg, bytes, sizeof bytes) != ADSE_WIRE_OK) {
         *why = "msg does not decode (negative id or count)";

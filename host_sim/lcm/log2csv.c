@@ -19,7 +19,7 @@
 #include "adse_world_state.h"
 
 enum { F_EVENTS, F_INPUTS, F_OUTPUTS, F_WORLD, F_N };
-static const char *const fname[F_N] = { "events.csv", "inputs.csv", "outputs.csv", "world.csv" };
+static const char *const fname[F_N] = {"events.csv", "inputs.csv", "outputs.csv", "world.csv"};
 
 typedef struct {
     char tmp[F_N][4096], path[F_N][4096];
@@ -125,7 +125,10 @@ static int open_files(conv_t *c, const char *dir)
         snprintf(c->path[k], sizeof c->path[k], "%s/%s", dir, fname[k]);
         snprintf(c->tmp[k], sizeof c->tmp[k], "%s/.%s.tmp", dir, fname[k]);
         c->f[k] = fopen(c->tmp[k], "w");
-        if (c->f[k] == NULL) { fprintf(stderr, "adse_lcmlog2csv: cannot write %s (%s)\n", c->tmp[k], strerror(errno)); return 2; }
+        if (c->f[k] == NULL) {
+            fprintf(stderr, "adse_lcmlog2csv: cannot write %s (%s)\n", c->tmp[k], strerror(errno));
+            return 2;
+        }
     }
     return 0;
 }
@@ -134,8 +137,10 @@ static int open_files(conv_t *c, const char *dir)
 static int close_files(conv_t *c, const char *dir, int rc)
 {
     int k;
-    for (k = 0; k < F_N; ++k) if (c->f[k] != NULL && fclose(c->f[k]) != 0 && rc == 0) rc = 1;
-    for (k = 0; k < F_N && rc == 0; ++k) if (rename(c->tmp[k], c->path[k]) != 0) rc = 1;
+    for (k = 0; k < F_N; ++k)
+        if (c->f[k] != NULL && fclose(c->f[k]) != 0 && rc == 0) rc = 1;
+    for (k = 0; k < F_N && rc == 0; ++k)
+        if (rename(c->tmp[k], c->path[k]) != 0) rc = 1;
     if (rc == 0) return 0;
     for (k = 0; k < F_N; ++k) remove(c->tmp[k]);
     if (rc == 1) fprintf(stderr, "adse_lcmlog2csv: writing the CSV files in %s failed\n", dir);
@@ -148,7 +153,10 @@ int hs_log2csv(const char *log_path, const char *dir)
     lcm_eventlog_t *log;
     lcm_eventlog_event_t *ev;
     int rc;
-    if (c == NULL) { fprintf(stderr, "adse_lcmlog2csv: out of memory\n"); return 1; }
+    if (c == NULL) {
+        fprintf(stderr, "adse_lcmlog2csv: out of memory\n");
+        return 1;
+    }
     log = lcm_eventlog_create(log_path, "r");
     if (log == NULL) {
         fprintf(stderr, "adse_lcmlog2csv: %s: cannot read it as an LCM log\n", log_path);

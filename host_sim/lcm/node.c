@@ -14,9 +14,12 @@
 
 const char *hs_reject_name(int reason)
 {
-    static const char *const names[HS_NODE_N_REJECT] = {
-        "ok", "size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "bad-field",
-        "rejected-input", "non-finite", "bad-msg", "bad-ctrl", "r12", "r13", "r14", "r15" };
+    static const char *const names[HS_NODE_N_REJECT] = {"ok",          "size",      "fingerprint",
+                                                        "foreign-run", "wrong-id",  "stale-tick",
+                                                        "future-tick", "bad-field", "rejected-input",
+                                                        "non-finite",  "bad-msg",   "bad-ctrl",
+                                                        "r12",         "r13",       "r14",
+                                                        "r15"};
     return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
 }
 

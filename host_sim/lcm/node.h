@@ -46,7 +46,7 @@ uint64_t hs_print_rejects(FILE *f, const char *who, const uint64_t *rej);
 int hs_chan_index(const char *channel, const char *prefix, int n);
 
 /* Encoded size of a fixed-size LCM type (the same for every value). */
-#define HS_LCM_SIZE(type) type##_encoded_size(&(const type){ 0 })
+#define HS_LCM_SIZE(type) type##_encoded_size(&(const type){0})
 
 /* Check an LCM packet of a fixed-size type: 0, HS_REJ_SIZE or HS_REJ_FINGERPRINT. */
 int hs_lcm_check(const void *data, size_t len, int64_t hash, int size);
@@ -55,25 +55,25 @@ typedef struct {
     int id, n_agents;
     adse_params_t prm;
     adse_agent_t agent;
-    uint64_t digest;            /* hs_agent_digest of its params and config */
-    adse_agent_input_t in;      /* persists between ticks, as the world's does */
+    uint64_t digest;       /* hs_agent_digest of its params and config */
+    adse_agent_input_t in; /* persists between ticks, as the world's does */
     adse_agent_output_t out;
     int64_t run_id;
-    int64_t next_tick;          /* the tick it expects (0 first) */
+    int64_t next_tick; /* the tick it expects (0 first) */
     bool have_reply;
-    adse_tick_output reply;     /* the last reply, for a world that asks again */
+    adse_tick_output reply; /* the last reply, for a world that asks again */
     uint64_t rej[HS_NODE_N_REJECT];
-    uint64_t n_resent;          /* inputs of the last tick again: answered from the cached reply */
+    uint64_t n_resent; /* inputs of the last tick again: answered from the cached reply */
 } hs_node_t;
 
 /* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */
 int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, char *err, size_t errlen);
 
 typedef enum {
-    HS_NODE_IGNORED = 0,  /* rejected, counted; nothing to send */
-    HS_NODE_STEPPED = 1,  /* the next tick was stepped: *reply is new */
-    HS_NODE_RESENT = 2,   /* the last tick again: *reply is the cached one */
-    HS_NODE_REFUSED = 3   /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
+    HS_NODE_IGNORED = 0, /* rejected, counted; nothing to send */
+    HS_NODE_STEPPED = 1, /* the next tick was stepped: *reply is new */
+    HS_NODE_RESENT = 2,  /* the last tick again: *reply is the cached one */
+    HS_NODE_REFUSED = 3  /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
 } hs_node_result_t;
 
 /* One packet received on ADSE_IN_<id>. */

@@ -25,21 +25,29 @@ struct hs_replay {
     unsigned long long n_events;
 };
 
-
 hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen)
 {
     hs_replay_t *r = calloc(1, sizeof *r);
     lcm_eventlog_event_t *ev;
     int i;
-    if (r == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
+    if (r == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
     snprintf(r->path, sizeof r->path, "%s", path);
     r->log = lcm_eventlog_create(path, "r");
-    if (r->log == NULL) { snprintf(err, errlen, "--log '%s': cannot read it as an LCM log", path); free(r); return NULL; }
+    if (r->log == NULL) {
+        snprintf(err, errlen, "--log '%s': cannot read it as an LCM log", path);
+        free(r);
+        return NULL;
+    }
     while ((ev = lcm_eventlog_read_next_event(r->log)) != NULL) {
         adse_sim_ctrl c;
         const int ok = strcmp(ev->channel, "ADSE_CTRL") == 0 &&
-                       hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) == 0 &&
-                       adse_sim_ctrl_decode(ev->data, 0, ev->datalen, &c) == ev->datalen && c.cmd == ADSE_SIM_CTRL_HELLO;
+                       hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_sim_ctrl_get_hash(),
+                                    HS_LCM_SIZE(adse_sim_ctrl)) == 0 &&
+                       adse_sim_ctrl_decode(ev->data, 0, ev->datalen, &c) == ev->datalen &&
+                       c.cmd == ADSE_SIM_CTRL_HELLO;
         r->n_events++;
         lcm_eventlog_free_event(ev);
         if (!ok) continue;
@@ -49,8 +57,8 @@ hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err
             goto fail;
         }
         if (c.tick_us != sc->tick_us || c.n_ticks < 0) {
-            snprintf(err, errlen, "--log '%s': the run had tick_us %lld, scenario %s has %lld", path, (long long)c.tick_us,
-                     sc->name, (long long)sc->tick_us);
+            snprintf(err, errlen, "--log '%s': the run had tick_us %lld, scenario %s has %lld", path,
+                     (long long)c.tick_us, sc->name, (long long)sc->tick_us);
             goto fail;
         }
         r->n = sc->n_agents; /* == c.n_agents, checked above */
@@ -59,15 +67,17 @@ hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err
         for (i = 0; i < r->n; ++i) {
             if (hs_node_init(&r->node[i], sc, i, r->run_id, err, errlen) != 0) goto fail;
             if ((int64_t)r->node[i].digest != c.cfg_digest[i]) {
-                snprintf(err, errlen, "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
-                         "this scenario and seed give %016llx): give the run's --scenario and --seed", path, i,
-                         (unsigned long long)c.cfg_digest[i], (unsigned long long)r->node[i].digest);
+                snprintf(err, errlen,
+                         "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
+                         "this scenario and seed give %016llx): give the run's --scenario and --seed",
+                         path, i, (unsigned long long)c.cfg_digest[i], (unsigned long long)r->node[i].digest);
                 goto fail;
             }
         }
         return r;
     }
-    snprintf(err, errlen, "--log '%s': no run in it (no HELLO on ADSE_CTRL): not a log of host_sim --transport lcm", path);
+    snprintf(err, errlen, "--log '%s': no run in it (no HELLO on ADSE_CTRL): not a log of host_sim --transport lcm",
+             path);
 fail:
     lcm_eventlog_destroy(r->log);
     free(r);
@@ -87,13 +97,18 @@ static int next_event(hs_replay_t *r)
         (void)hs_node_input(&r->node[i], ev->data, (size_t)ev->datalen, &r->reply);
     } else if (strcmp(ev->channel, "ADSE_WORLD") == 0) {
         adse_world_state s;
-        int rej = hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state));
+        int rej = hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_world_state_get_hash(),
+                               HS_LCM_SIZE(adse_world_state));
         if (rej == 0 && adse_world_state_decode(ev->data, 0, ev->datalen, &s) != ev->datalen) rej = HS_REJ_SIZE;
         if (rej == 0 && s.run_id != r->run_id) rej = HS_REJ_RUN;
         if (rej == 0 && s.n_agents != r->n) rej = HS_REJ_FIELD;
         if (rej == 0 && r->have_state && s.tick <= r->state.tick) rej = HS_REJ_STALE;
-        if (rej != 0) r->rej_world[rej]++;
-        else { r->state = s; r->have_state = true; }
+        if (rej != 0)
+            r->rej_world[rej]++;
+        else {
+            r->state = s;
+            r->have_state = true;
+        }
     }
     lcm_eventlog_free_event(ev);
     return 0;
@@ -132,7 +147,8 @@ int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3
 {
     while (!(r->have_state && r->state.tick >= k)) {
         if (next_event(r) != 0) {
-            snprintf(err, errlen, "--log '%s' ends before the world state (ADSE_WORLD) of tick %lld", r->path, (long long)k);
+            snprintf(err, errlen, "--log '%s' ends before the world state (ADSE_WORLD) of tick %lld", r->path,
+                     (long long)k);
             return -1;
         }
     }
@@ -178,14 +194,16 @@ static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
 
 static int runner_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
 {
-    (void)ok; (void)err; (void)errlen;
+    (void)ok;
+    (void)err;
+    (void)errlen;
     hs_replay_close(self, report);
     return 0;
 }
 
 hs_runner_t hs_replay_runner(hs_replay_t *r)
 {
-    return (hs_runner_t){ r, hs_runner_nop_start, runner_step, hs_runner_nop_end_tick, runner_close };
+    return (hs_runner_t){r, hs_runner_nop_start, runner_step, hs_runner_nop_end_tick, runner_close};
 }
 
 /* The logged truth of tick k, after the agents' step (log order: inputs, replies, then ADSE_WORLD). */
@@ -203,5 +221,5 @@ static int truth_act(void *self, hs_tick_t *io, char *err, size_t errlen)
 hs_truth_src_t hs_replay_truth(hs_replay_t *r)
 {
     /* its close does nothing: the runner closes the log */
-    return (hs_truth_src_t){ r, r->n_ticks, hs_truth_nop_sense, truth_act, hs_runner_nop_end_tick, hs_truth_nop_close };
+    return (hs_truth_src_t){r, r->n_ticks, hs_truth_nop_sense, truth_act, hs_runner_nop_end_tick, hs_truth_nop_close};
 }

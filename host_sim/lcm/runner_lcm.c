@@ -36,5 +36,5 @@ static int runner_close(void *self, bool ok, FILE *report, char *err, size_t err
 
 hs_runner_t hs_lcm_runner(hs_lcm_world_t *t)
 {
-    return (hs_runner_t){ t, runner_start, runner_step, runner_end_tick, runner_close };
+    return (hs_runner_t){t, runner_start, runner_step, runner_end_tick, runner_close};
 }

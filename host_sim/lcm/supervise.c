@@ -28,7 +28,10 @@ int hs_procs_init(hs_procs_t *p, const char *agent_bin, const char *const *agent
         char self[PATH_MAX - 16];
         const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
         char *slash;
-        if (n <= 0) { snprintf(err, errlen, "cannot locate adse_agent (/proc/self/exe: %s)", strerror(errno)); return -1; }
+        if (n <= 0) {
+            snprintf(err, errlen, "cannot locate adse_agent (/proc/self/exe: %s)", strerror(errno));
+            return -1;
+        }
         self[n] = '\0';
         slash = strrchr(self, '/');
         if (slash) *slash = '\0';
@@ -68,19 +71,26 @@ int hs_procs_spawn(hs_procs_t *p, int i, const char *url, int64_t run_id, char *
     snprintf(id, sizeof id, "%d", i);
     snprintf(rid, sizeof rid, "%lld", (long long)run_id);
     argv[a++] = p->agent_bin;
-    argv[a++] = "--id"; argv[a++] = id;
-    argv[a++] = "--lcm-url"; argv[a++] = url;
-    argv[a++] = "--run-id"; argv[a++] = rid;
+    argv[a++] = "--id";
+    argv[a++] = id;
+    argv[a++] = "--lcm-url";
+    argv[a++] = url;
+    argv[a++] = "--run-id";
+    argv[a++] = rid;
     argv[a++] = "--parent";
     for (k = 0; p->agent_args && p->agent_args[k] && a < 38; ++k) argv[a++] = p->agent_args[k];
     argv[a] = NULL;
     if (access(p->agent_bin, X_OK) != 0) {
-        snprintf(err, errlen, "cannot run the agent program %s (%s); build it with make", p->agent_bin, strerror(errno));
+        snprintf(err, errlen, "cannot run the agent program %s (%s); build it with make", p->agent_bin,
+                 strerror(errno));
         return -1;
     }
     fflush(NULL);
     pid = fork();
-    if (pid < 0) { snprintf(err, errlen, "fork: %s", strerror(errno)); return -1; }
+    if (pid < 0) {
+        snprintf(err, errlen, "fork: %s", strerror(errno));
+        return -1;
+    }
     if (pid == 0) {
         execv(p->agent_bin, (char *const *)argv);
         fprintf(stderr, "host_sim: exec %s: %s\n", p->agent_bin, strerror(errno));
@@ -103,7 +113,8 @@ int hs_procs_exited(hs_procs_t *p, int i, int *status)
 bool hs_procs_gone(const hs_procs_t *p)
 {
     int i;
-    for (i = 0; i < p->n; ++i) if (p->pid[i] != 0) return false;
+    for (i = 0; i < p->n; ++i)
+        if (p->pid[i] != 0) return false;
     return true;
 }
 
@@ -113,17 +124,27 @@ void hs_procs_kill(hs_procs_t *p, double grace_s)
     for (sig = 0; sig < 2; ++sig) {
         const double t0 = now_s();
         bool any = false;
-        for (i = 0; i < p->n; ++i) if (p->pid[i] > 0) { kill(p->pid[i], sig == 0 ? SIGTERM : SIGKILL); any = true; }
+        for (i = 0; i < p->n; ++i)
+            if (p->pid[i] > 0) {
+                kill(p->pid[i], sig == 0 ? SIGTERM : SIGKILL);
+                any = true;
+            }
         while (any && now_s() - t0 < grace_s) {
             any = false;
             for (i = 0; i < p->n; ++i) {
                 if (p->pid[i] > 0) {
-                    if (waitpid(p->pid[i], &p->child_status[i], WNOHANG) == p->pid[i]) p->pid[i] = 0;
-                    else any = true;
+                    if (waitpid(p->pid[i], &p->child_status[i], WNOHANG) == p->pid[i])
+                        p->pid[i] = 0;
+                    else
+                        any = true;
                 }
             }
-            if (any) nanosleep(&(struct timespec){ 0, 10000000L }, NULL);
+            if (any) nanosleep(&(struct timespec){0, 10000000L}, NULL);
         }
     }
-    for (i = 0; i < p->n; ++i) if (p->pid[i] > 0) { (void)waitpid(p->pid[i], &p->child_status[i], 0); p->pid[i] = 0; }
+    for (i = 0; i < p->n; ++i)
+        if (p->pid[i] > 0) {
+            (void)waitpid(p->pid[i], &p->child_status[i], 0);
+            p->pid[i] = 0;
+        }
 }

@@ -15,10 +15,10 @@
 #include "adse/agent.h"
 
 typedef struct {
-    int n;                               /* agents 0..n-1 */
+    int n; /* agents 0..n-1 */
     char agent_bin[PATH_MAX];
-    const char *const *agent_args;       /* how the children select the scenario, NULL-terminated */
-    pid_t pid[ADSE_MAX_AGENTS];          /* children (0: none / reaped) */
+    const char *const *agent_args; /* how the children select the scenario, NULL-terminated */
+    pid_t pid[ADSE_MAX_AGENTS];    /* children (0: none / reaped) */
     int child_status[ADSE_MAX_AGENTS];
 } hs_procs_t;
 

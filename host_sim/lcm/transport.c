@@ -23,18 +23,19 @@
 #include "adse_tick_output.h"
 #include "adse_world_state.h"
 
-#define RESEND_MS 50            /* ask again for a reply missing after this long */
-#define HELLO_MS 100            /* HELLO / STOP repetition */
-#define CLOSE_S 5.0             /* how long STOP waits for the agents to report and exit */
+#define RESEND_MS 50 /* ask again for a reply missing after this long */
+#define HELLO_MS 100 /* HELLO / STOP repetition */
+#define CLOSE_S 5.0  /* how long STOP waits for the agents to report and exit */
 
 typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
-typedef char check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
+typedef char
+    check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
 
 struct hs_lcm_world {
     lcm_t *lcm;
     hs_evlog_t log;
     char url[256];
-    hs_procs_t procs;                    /* the children, when it spawns them */
+    hs_procs_t procs; /* the children, when it spawns them */
     bool wait_agents;
     double timeout_s;
     int64_t run_id;
@@ -51,7 +52,7 @@ struct hs_lcm_world {
     adse_agent_output_t *out;
     hs_rx_stats_t *st;
     adse_status_t *status;
-    int refused[ADSE_MAX_AGENTS];        /* last negative status for this tick, 0: none */
+    int refused[ADSE_MAX_AGENTS];         /* last negative status for this tick, 0: none */
     const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
     /* counts */
     uint64_t rej[HS_NODE_N_REJECT];
@@ -91,8 +92,12 @@ static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == 0 && s.run_id != t->run_id) r = HS_REJ_RUN;
     if (r == 0 && s.agent_id != i) r = HS_REJ_ID;
     if (r == 0 && s.state != ADSE_AGENT_STATUS_READY && s.state != ADSE_AGENT_STATUS_DONE &&
-        s.state != ADSE_AGENT_STATUS_MISMATCH) r = HS_REJ_FIELD;
-    if (r != 0) { t->rej[r]++; return; }
+        s.state != ADSE_AGENT_STATUS_MISMATCH)
+        r = HS_REJ_FIELD;
+    if (r != 0) {
+        t->rej[r]++;
+        return;
+    }
     t->their_digest[i] = (uint64_t)s.cfg_digest;
     if (s.state == ADSE_AGENT_STATUS_MISMATCH || (uint64_t)s.cfg_digest != t->digest[i]) {
         t->mismatch[i] = true;
@@ -126,7 +131,8 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
         if (!t->have[i]) t->refused[i] = Lp->status;
         return;
     }
-    if (r == 0 && (Lp->rx_delivered < 0 || Lp->rx_rejected < 0 || Lp->rx_delivered > HS_RX_MAX || Lp->rx_rejected > HS_RX_MAX))
+    if (r == 0 &&
+        (Lp->rx_delivered < 0 || Lp->rx_rejected < 0 || Lp->rx_delivered > HS_RX_MAX || Lp->rx_rejected > HS_RX_MAX))
         r = HS_REJ_FIELD;
     if (r == 0 && hs_output_from_lcm(Lp, t->n, &out, &why) != 0)
         r = strstr(why, "finite") != NULL ? HS_REJ_NONFINITE : HS_REJ_FIELD;
@@ -141,7 +147,10 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
         if (r == HS_REJ_NONFINITE || r == HS_REJ_MSG || r == HS_REJ_FIELD) t->invalid[i] = why;
         return;
     }
-    if (t->have[i]) { t->n_dup_replies++; return; } /* an answer to a repeated input */
+    if (t->have[i]) {
+        t->n_dup_replies++;
+        return;
+    } /* an answer to a repeated input */
     t->out[i] = out;
     t->st[i].n_delivered = (unsigned long long)Lp->rx_delivered;
     t->st[i].n_rejected = (unsigned long long)Lp->rx_rejected;
@@ -163,13 +172,21 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     hs_lcm_world_t *t = calloc(1, sizeof *t);
     uint64_t rid;
     FILE *ur;
-    if (t == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
+    if (t == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
     if (o->url != NULL) {
-        if (strlen(o->url) >= sizeof t->url) { snprintf(err, errlen, "--lcm-url: too long"); free(t); return NULL; }
+        if (strlen(o->url) >= sizeof t->url) {
+            snprintf(err, errlen, "--lcm-url: too long");
+            free(t);
+            return NULL;
+        }
         memcpy(t->url, o->url, strlen(o->url) + 1);
     } else {
         /* a port of its own per run; ttl=0: multicast never leaves this host */
-        snprintf(t->url, sizeof t->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304", 20000 + (int)(getpid() % 40000));
+        snprintf(t->url, sizeof t->url, "udpm://239.255.76.67:%d?ttl=0&recv_buf_size=4194304",
+                 20000 + (int)(getpid() % 40000));
     }
     if (!o->wait_agents && hs_procs_init(&t->procs, o->agent_bin, o->agent_args, err, errlen) != 0) {
         free(t);
@@ -189,8 +206,10 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     t->run_id = (int64_t)(rid & 0x7FFFFFFFFFFFFFFFull);
     t->lcm = lcm_create(t->url);
     if (t->lcm == NULL) {
-        snprintf(err, errlen, "--lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0; "
-                 "a multicast route is needed)", t->url);
+        snprintf(err, errlen,
+                 "--lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0; "
+                 "a multicast route is needed)",
+                 t->url);
         free(t);
         return NULL;
     }
@@ -248,7 +267,8 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
     t->n_ticks = n_ticks;
     if (!t->wait_agents) {
         t->procs.n = n;
-        for (i = 0; i < n; ++i) if (hs_procs_spawn(&t->procs, i, t->url, t->run_id, err, errlen) != 0) return -1;
+        for (i = 0; i < n; ++i)
+            if (hs_procs_spawn(&t->procs, i, t->url, t->run_id, err, errlen) != 0) return -1;
     }
     t0 = now_s();
     for (;;) {
@@ -256,9 +276,10 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
         const double now = now_s();
         for (i = 0; i < n; ++i) {
             if (t->mismatch[i]) {
-                snprintf(err, errlen, "agent %d runs another configuration (digest %016llx, this run's %016llx): "
-                         "start it with the same scenario and seed", i, (unsigned long long)t->their_digest[i],
-                         (unsigned long long)t->digest[i]);
+                snprintf(err, errlen,
+                         "agent %d runs another configuration (digest %016llx, this run's %016llx): "
+                         "start it with the same scenario and seed",
+                         i, (unsigned long long)t->their_digest[i], (unsigned long long)t->digest[i]);
                 return -1;
             }
             all &= t->ready[i];
@@ -269,11 +290,16 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
             char miss[64];
             list_missing(t, t->ready, miss, sizeof miss);
             snprintf(err, errlen, "no READY from agent(s) %s on %s within %.0f s%s", miss, t->url, t->timeout_s,
-                     t->wait_agents ? " (start them with: adse_agent --id I --lcm-url URL and this run's --scenario/--seed)" : "");
+                     t->wait_agents
+                         ? " (start them with: adse_agent --id I --lcm-url URL and this run's --scenario/--seed)"
+                         : "");
             return -1;
         }
         if (now >= next_hello) {
-            if (publish_ctrl(t, ADSE_SIM_CTRL_HELLO) != 0) { snprintf(err, errlen, "LCM publish failed on %s", t->url); return -1; }
+            if (publish_ctrl(t, ADSE_SIM_CTRL_HELLO) != 0) {
+                snprintf(err, errlen, "LCM publish failed on %s", t->url);
+                return -1;
+            }
             next_hello = now + HELLO_MS * 1e-3;
         }
         (void)lcm_handle_timeout(t->lcm, 20);
@@ -333,21 +359,28 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
                     len += (size_t)snprintf(err + len, errlen - len, "; agent %d rejected its input: %s", i,
                                             adse_status_str((adse_status_t)t->refused[i]));
                 if (!t->have[i] && t->invalid[i] != NULL && len < errlen)
-                    len += (size_t)snprintf(err + len, errlen - len, "; agent %d's reply was rejected: %s", i, t->invalid[i]);
+                    len += (size_t)snprintf(err + len, errlen - len, "; agent %d's reply was rejected: %s", i,
+                                            t->invalid[i]);
             }
             return -1;
         }
         if (now - last_send >= RESEND_MS * 1e-3) {
             /* a lost packet (or a reply lost): ask again; the agent answers from its cache */
             for (i = 0; i < t->n; ++i) {
-                if (!t->have[i]) { (void)publish_input(t, i, &in[i], rx[i], n_rx[i]); t->n_resent++; }
+                if (!t->have[i]) {
+                    (void)publish_input(t, i, &in[i], rx[i], n_rx[i]);
+                    t->n_resent++;
+                }
             }
             last_send = now;
         }
     }
     t->out = NULL;
     t->last_tick = tick;
-    if (t->log.failed) { snprintf(err, errlen, "writing the LCM log failed"); return -1; }
+    if (t->log.failed) {
+        snprintf(err, errlen, "writing the LCM log failed");
+        return -1;
+    }
     return 0;
 }
 
@@ -392,7 +425,10 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
                     rc = -1;
                     break;
                 }
-                if (now_s() >= next) { (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP); next = now_s() + HELLO_MS * 1e-3; }
+                if (now_s() >= next) {
+                    (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP);
+                    next = now_s() + HELLO_MS * 1e-3;
+                }
                 (void)lcm_handle_timeout(t->lcm, 10);
                 for (i = 0; i < t->n; ++i) {
                     int stt;
@@ -423,4 +459,3 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
     free(t);
     return rc;
 }
-

@@ -27,12 +27,13 @@
 #include "rx.h"
 
 typedef struct {
-    const char *url;           /* NULL: a fresh udpm URL on this host for this run (ttl=0) */
-    bool wait_agents;          /* false: start the N agents as child processes; true: wait for them */
-    const char *agent_bin;     /* NULL: adse_agent next to the running program */
-    const char *const *agent_args; /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
-    double timeout_s;          /* handshake and every tick */
-    const char *log_path;      /* LCM event log of every channel, NULL: none */
+    const char *url;       /* NULL: a fresh udpm URL on this host for this run (ttl=0) */
+    bool wait_agents;      /* false: start the N agents as child processes; true: wait for them */
+    const char *agent_bin; /* NULL: adse_agent next to the running program */
+    const char *const
+        *agent_args;      /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
+    double timeout_s;     /* handshake and every tick */
+    const char *log_path; /* LCM event log of every channel, NULL: none */
 } hs_lcm_opts_t;
 
 typedef struct hs_lcm_world hs_lcm_world_t;

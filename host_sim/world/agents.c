@@ -12,7 +12,7 @@ void hs_beta_des(const hs_scenario_t *sc, int e, double beta[3])
 {
     const double *pi = sc->agent[sc->edge[e].i].p_des, *pj = sc->agent[sc->edge[e].j].p_des;
     const double psi = sc->agent[sc->edge[e].i].psi_des_rad, c = cos(psi), s = sin(psi);
-    const double d[3] = { pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2] };
+    const double d[3] = {pj[0] - pi[0], pj[1] - pi[1], pj[2] - pi[2]};
     double n;
     int k;
     beta[0] = c * d[0] + s * d[1];
@@ -42,8 +42,10 @@ void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
             double b[3];
             if (!((sc->edge[e].i == i && sc->edge[e].j == j) || (sc->edge[e].i == j && sc->edge[e].j == i))) continue;
             hs_beta_des(sc, e, b);
-            if (sc->edge[e].i == i) cfg->nbr[cfg->n_nbrs].beta_des = to_v3(b);
-            else cfg->nbr[cfg->n_nbrs].beta_des_in = to_v3(b);
+            if (sc->edge[e].i == i)
+                cfg->nbr[cfg->n_nbrs].beta_des = to_v3(b);
+            else
+                cfg->nbr[cfg->n_nbrs].beta_des_in = to_v3(b);
         }
         cfg->n_nbrs++;
     }

@@ -34,7 +34,8 @@ int hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_S
             continue;
         }
         if (*n_rx >= HS_RX_MAX) {
-            snprintf(err, errlen, "bus: more than %d messages due to agent %d at t = %.3f s", HS_RX_MAX, i, (double)t_us * 1e-6);
+            snprintf(err, errlen, "bus: more than %d messages due to agent %d at t = %.3f s", HS_RX_MAX, i,
+                     (double)t_us * 1e-6);
             return -1;
         }
         memcpy(rx[(*n_rx)++], b->bytes, sizeof b->bytes);
@@ -62,8 +63,14 @@ int hs_bus_send(hs_bus_t *bus, int i, int64_t t_us, const adse_msg_t *msg, hs_li
          * and duplication settings do not shift each other's streams */
         {
             const double u_loss = rng_uniform(r), u_dup = rng_uniform(r);
-            if (u_loss < lk->loss) { cnt->lost++; continue; }
-            if (u_dup < lk->duplicate) { copies = 2; cnt->duplicated++; }
+            if (u_loss < lk->loss) {
+                cnt->lost++;
+                continue;
+            }
+            if (u_dup < lk->duplicate) {
+                copies = 2;
+                cnt->duplicated++;
+            }
         }
         for (c = 0; c < copies; ++c) {
             hs_bus_msg_t *slot;

@@ -17,7 +17,7 @@
 #include "runner.h"
 #include "scenario.h"
 
-#define HS_BUS_SLOTS 64            /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
+#define HS_BUS_SLOTS 64 /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
 
 typedef struct {
     int64_t deliver_us;
@@ -28,7 +28,7 @@ typedef struct {
 typedef struct {
     const hs_scenario_t *sc;
     int n;
-    uint32_t comm[ADSE_MAX_AGENTS];      /* bit j: i and j communicate */
+    uint32_t comm[ADSE_MAX_AGENTS]; /* bit j: i and j communicate */
     rng_t link_rng[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];
     struct {
         hs_bus_msg_t slot[HS_BUS_SLOTS];

@@ -8,7 +8,12 @@
 #include <math.h>
 #include "adse/agent.h"
 
-static inline void v3_sub(const double *a, const double *b, double *o) { o[0] = a[0] - b[0]; o[1] = a[1] - b[1]; o[2] = a[2] - b[2]; }
+static inline void v3_sub(const double *a, const double *b, double *o)
+{
+    o[0] = a[0] - b[0];
+    o[1] = a[1] - b[1];
+    o[2] = a[2] - b[2];
+}
 static inline double v3_dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static inline double v3_norm(const double *a) { return sqrt(v3_dot(a, a)); }
 /* o = R^T a (R row-major) */
@@ -31,6 +36,9 @@ static inline void rotz_t(double psi, const double *a, double *o)
     o[1] = -s * a[0] + c * a[1];
     o[2] = a[2];
 }
-static inline adse_vec3_t to_v3(const double *a) { return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]); }
+static inline adse_vec3_t to_v3(const double *a)
+{
+    return adse_v3((adse_real_t)a[0], (adse_real_t)a[1], (adse_real_t)a[2]);
+}
 
 #endif /* HS_DVEC_H */

@@ -52,7 +52,8 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
         adse_sensor_frame_t f;
         in->t_us = io->t_us;
         if (hs_sense_motion(w->sc, &io->truth, i, hs_fleet_state(w->fleet, i), io->t_us, &w->sensor_rng[i], &st, in)) {
-            snprintf(err, errlen, "t = %.3f s: agent %d: attitude beyond the sensor adapter's range (|pitch| >= %.0f deg)",
+            snprintf(err, errlen,
+                     "t = %.3f s: agent %d: attitude beyond the sensor adapter's range (|pitch| >= %.0f deg)",
                      (double)io->t_us * 1e-6, i, (double)ADSE_SENSOR_PITCH_MAX_RAD * 57.29577951308232);
             return -1;
         }
@@ -134,17 +135,30 @@ void *hs_live_open(const hs_scenario_t *sc, double duration_s, const char *recor
     live_t *w = calloc(1, sizeof *w);
     adse_agent_config_t cfg;
     int i;
-    if (w == NULL) { snprintf(err, errlen, "out of memory"); return NULL; }
+    if (w == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
     w->sc = sc;
     w->n = sc->n_agents;
     for (i = 0; i < w->n; ++i) w->sensor_rng[i] = rng_stream(sc->seed, 1, (uint64_t)i, 0);
     hs_bus_init(&w->bus, sc);
     hs_agent_config(sc, record_path != NULL ? record_agent : 0, &cfg);
-    if (hs_recorder_open(&w->rec, record_path, record_agent, &sc->params, &cfg, err, errlen) != 0) { free(w); return NULL; }
+    if (hs_recorder_open(&w->rec, record_path, record_agent, &sc->params, &cfg, err, errlen) != 0) {
+        free(w);
+        return NULL;
+    }
     w->fleet = create_fleet(sc, err, errlen);
-    if (w->fleet == NULL) { (void)live_close(w, false, err, errlen); return NULL; }
-    *src = (hs_truth_src_t){ w, (int64_t)llround((duration_s > 0.0 ? duration_s : sc->duration_s) * 1e6 /
-                                                 (double)sc->tick_us),
-                             live_sense, live_act, live_advance, live_close };
+    if (w->fleet == NULL) {
+        (void)live_close(w, false, err, errlen);
+        return NULL;
+    }
+    *src = (hs_truth_src_t){
+        w,
+        (int64_t)llround((duration_s > 0.0 ? duration_s : sc->duration_s) * 1e6 / (double)sc->tick_us),
+        live_sense,
+        live_act,
+        live_advance,
+        live_close};
     return w;
 }

@@ -13,8 +13,7 @@
 
 #define CHI_CONV_THRESHOLD 0.01 /* 1/m, Sect. V */
 
-int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_result_t *res, char *err,
-                    size_t errlen)
+int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_result_t *res, char *err, size_t errlen)
 {
     int i, e, s;
     memset(mt, 0, sizeof *mt);
@@ -37,9 +36,13 @@ int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_res
     }
     mt->rig_work_len = ADSE_RIGIDITY_WORK_LEN(ADSE_MAX_AGENTS, HS_MAX_EDGES);
     mt->rig_work = malloc(mt->rig_work_len * sizeof *mt->rig_work);
-    if (mt->rig_work == NULL) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (mt->rig_work == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     res->n_recip = mt->n_recip;
-    for (i = 0; i < mt->n_recip; ++i) snprintf(res->edge_name[i], sizeof res->edge_name[i], "%d-%d", mt->recip[i].i, mt->recip[i].j);
+    for (i = 0; i < mt->n_recip; ++i)
+        snprintf(res->edge_name[i], sizeof res->edge_name[i], "%d-%d", mt->recip[i].i, mt->recip[i].j);
     res->lambda6B_min = INFINITY;
     if (csv == NULL) return 0;
     fprintf(csv, "t_s");
@@ -50,8 +53,10 @@ int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_res
     fprintf(csv, ",lambda_bar,lambda_1,e_L,lambda6B,scale_err,e_F");
     fprintf(csv, ",lambda_bar_agents,E,bary_x,bary_y,bary_z,grad_w");
     for (i = 0; i < mt->n; ++i) {
-        fprintf(csv, ",lambda_bar_est_%d,E_est_%d,bary_x_est_%d,bary_y_est_%d,bary_z_est_%d,grad_w_est_%d,k_E_%d,"
-                "w_lambda_%d", i, i, i, i, i, i, i, i);
+        fprintf(csv,
+                ",lambda_bar_est_%d,E_est_%d,bary_x_est_%d,bary_y_est_%d,bary_z_est_%d,grad_w_est_%d,k_E_%d,"
+                "w_lambda_%d",
+                i, i, i, i, i, i, i, i);
     }
     for (i = 0; i < mt->n; ++i) fprintf(csv, ",speed_%d", i);
     fprintf(csv, "\n");
@@ -169,10 +174,10 @@ static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_
 
 /* A consensus quantity of the network: the true value, or one agent's estimate. */
 typedef struct {
-    double lambda_bar;        /* (sum of the agents' lambda^p shares)^(1/p) */
-    double E;                 /* sum of the E shares */
-    double bary[3];           /* mean of the estimated positions */
-    double grad_w;            /* the sum (14) */
+    double lambda_bar; /* (sum of the agents' lambda^p shares)^(1/p) */
+    double E;          /* sum of the E shares */
+    double bary[3];    /* mean of the estimated positions */
+    double grad_w;     /* the sum (14) */
 } cons_vals_t;
 
 /*

@@ -24,19 +24,18 @@ typedef struct {
     const hs_scenario_t *sc;
     int n;
     int n_recip;
-    adse_edge_t recip[HS_MAX_EDGES];     /* i < j */
-    int owner_slot[HS_MAX_EDGES];        /* slot of j in agent i's telemetry */
-    double beta_des[HS_MAX_EDGES][3];    /* desired bearing of each sensing edge, i's yaw frame */
+    adse_edge_t recip[HS_MAX_EDGES];  /* i < j */
+    int owner_slot[HS_MAX_EDGES];     /* slot of j in agent i's telemetry */
+    double beta_des[HS_MAX_EDGES][3]; /* desired bearing of each sensing edge, i's yaw frame */
     adse_real_t *rig_work;
     size_t rig_work_len;
-    hs_metrics_tick_t m;                 /* the latest values */
+    hs_metrics_tick_t m; /* the latest values */
     double last_bad_s, lam_sum, lmin_sum;
     bool ever_bad_at_end;
 } hs_metrics_t;
 
 /* For the team of sc; names the edges in res, writes the CSV header (csv NULL: none). -1: out of memory. */
-int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_result_t *res, char *err,
-                    size_t errlen);
+int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_result_t *res, char *err, size_t errlen);
 /* Tick io->k of ticks 0..n_ticks: its metrics and, when due, the timeseries row. */
 void hs_metrics_tick(hs_metrics_t *mt, const hs_tick_t *io, int64_t n_ticks, FILE *csv, hs_result_t *res);
 /* The summary after the last tick. */

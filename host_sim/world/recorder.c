@@ -5,7 +5,6 @@
 
 #include <stdio.h>
 
-
 int hs_recorder_open(hs_recorder_t *r, const char *path, int agent, const adse_params_t *prm,
                      const adse_agent_config_t *cfg, char *err, size_t errlen)
 {

@@ -16,10 +16,10 @@
 #include "runner.h"
 
 typedef struct {
-    int agent;                   /* the recorded agent, -1: none */
+    int agent; /* the recorded agent, -1: none */
     const char *path;
     adse_replay_writer_t writer;
-    adse_replay_in_t rec;        /* its record of the current tick */
+    adse_replay_in_t rec; /* its record of the current tick */
 } hs_recorder_t;
 
 /* Record agent `agent` (cfg: its configuration) to path; path NULL: record nothing. */

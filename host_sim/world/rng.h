@@ -8,7 +8,9 @@
 #include <math.h>
 #include <stdint.h>
 
-typedef struct { uint64_t s; } rng_t;
+typedef struct {
+    uint64_t s;
+} rng_t;
 
 static inline uint64_t rng_u64(rng_t *r)
 {

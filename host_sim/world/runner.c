@@ -6,30 +6,47 @@
 
 int hs_runner_nop_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
 {
-    (void)self; (void)team; (void)n_ticks; (void)err; (void)errlen;
+    (void)self;
+    (void)team;
+    (void)n_ticks;
+    (void)err;
+    (void)errlen;
     return 0;
 }
 
 int hs_runner_nop_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)
 {
-    (void)self; (void)io; (void)err; (void)errlen;
+    (void)self;
+    (void)io;
+    (void)err;
+    (void)errlen;
     return 0;
 }
 
 int hs_runner_nop_close(void *self, bool ok, FILE *report, char *err, size_t errlen)
 {
-    (void)self; (void)ok; (void)report; (void)err; (void)errlen;
+    (void)self;
+    (void)ok;
+    (void)report;
+    (void)err;
+    (void)errlen;
     return 0;
 }
 
 int hs_truth_nop_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
 {
-    (void)self; (void)io; (void)err; (void)errlen;
+    (void)self;
+    (void)io;
+    (void)err;
+    (void)errlen;
     return 0;
 }
 
 int hs_truth_nop_close(void *self, bool ok, char *err, size_t errlen)
 {
-    (void)self; (void)ok; (void)err; (void)errlen;
+    (void)self;
+    (void)ok;
+    (void)err;
+    (void)errlen;
     return 0;
 }

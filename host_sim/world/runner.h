@@ -40,7 +40,7 @@ typedef struct {
 typedef struct {
     int n;
     int64_t k, t_us;
-    bool frame;                          /* a camera frame is due at t_us */
+    bool frame; /* a camera frame is due at t_us */
     hs_truth_t truth;
     hs_link_counts_t link;
     adse_agent_input_t in[ADSE_MAX_AGENTS];
@@ -56,8 +56,8 @@ typedef struct {
 typedef struct {
     const hs_scenario_t *sc;
     int n;
-    adse_agent_t agent[ADSE_MAX_AGENTS];   /* initialised (adse_agent_init) */
-    uint64_t digest[ADSE_MAX_AGENTS];      /* hs_agent_digest per agent */
+    adse_agent_t agent[ADSE_MAX_AGENTS]; /* initialised (adse_agent_init) */
+    uint64_t digest[ADSE_MAX_AGENTS];    /* hs_agent_digest per agent */
 } hs_team_t;
 
 typedef struct {
@@ -75,7 +75,7 @@ typedef struct {
 
 typedef struct {
     void *self;
-    int64_t n_ticks;                       /* the run is ticks 0..n_ticks */
+    int64_t n_ticks; /* the run is ticks 0..n_ticks */
     /* before the step: io->truth, and (live) the sensor inputs and messages due at io->t_us */
     int (*sense)(void *self, hs_tick_t *io, char *err, size_t errlen);
     /* after the step: (live) the agents' messages onto the bus, their commands to the vehicles;

@@ -34,5 +34,5 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
 hs_runner_t hs_inproc_runner(hs_inproc_t *r)
 {
     memset(r, 0, sizeof *r);
-    return (hs_runner_t){ r, inproc_start, inproc_step, hs_runner_nop_end_tick, hs_runner_nop_close };
+    return (hs_runner_t){r, inproc_start, inproc_step, hs_runner_nop_end_tick, hs_runner_nop_close};
 }

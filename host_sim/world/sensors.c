@@ -14,17 +14,20 @@ static void perturb_bearing(double *b, double sigma, rng_t *r)
     double a[3], ax[3], n, ang, c, s, k;
     int i;
     if (sigma <= 0.0) return;
-    a[0] = rng_normal(r); a[1] = rng_normal(r); a[2] = rng_normal(r);
+    a[0] = rng_normal(r);
+    a[1] = rng_normal(r);
+    a[2] = rng_normal(r);
     k = v3_dot(a, b);
     for (i = 0; i < 3; ++i) ax[i] = a[i] - k * b[i];
     n = v3_norm(ax);
     if (n < 1e-12) return;
     for (i = 0; i < 3; ++i) ax[i] /= n;
     ang = sigma * rng_normal(r);
-    c = cos(ang); s = sin(ang);
+    c = cos(ang);
+    s = sin(ang);
     /* rotation of b about ax (ax orthogonal to b): b cos + (ax x b) sin */
     {
-        const double cr[3] = { ax[1] * b[2] - ax[2] * b[1], ax[2] * b[0] - ax[0] * b[2], ax[0] * b[1] - ax[1] * b[0] };
+        const double cr[3] = {ax[1] * b[2] - ax[2] * b[1], ax[2] * b[0] - ax[0] * b[2], ax[0] * b[1] - ax[1] * b[0]};
         for (i = 0; i < 3; ++i) b[i] = b[i] * c + cr[i] * s;
     }
 }

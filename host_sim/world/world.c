@@ -127,7 +127,10 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     world_t *w = calloc(1, sizeof *w);
     int rc = -1;
     memset(res, 0, sizeof *res);
-    if (w == NULL) { snprintf(err, errlen, "out of memory"); return -1; }
+    if (w == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     w->io.n = sc->n_agents;
     if (build_team(&w->team, sc, err, errlen) == 0 &&
         opt->runner->start(opt->runner->self, &w->team, opt->truth->n_ticks, err, errlen) == 0 &&

@@ -30,13 +30,13 @@
 #include "scenario.h"
 
 typedef struct {
-    double t_conv_s;          /* < 0: never converged */
+    double t_conv_s; /* < 0: never converged */
     double lambda_bar_mean;
     double lambda_min_mean;
     double e_L_final;
-    double e_F_final;         /* NaN without a desired formation */
-    double k_E_final_max;     /* largest k_E over agents at the end */
-    double w_lambda_final_max;/* largest |w_lambda| over agents at the end [rad/s] */
+    double e_F_final;          /* NaN without a desired formation */
+    double k_E_final_max;      /* largest k_E over agents at the end */
+    double w_lambda_final_max; /* largest |w_lambda| over agents at the end [rad/s] */
     /* at the end, the largest relative error over agents of each consensus
      * estimate against its true network value (design.md sect. 6) */
     double cons_err_lambda_bar, cons_err_E, cons_err_barycenter, cons_err_grad_w;
@@ -51,14 +51,14 @@ typedef struct {
     unsigned long long n_msgs_sent, n_msgs_lost, n_msgs_duplicated, n_msgs_rejected, n_frames;
     unsigned long long n_warn_ticks;
     unsigned long long n_msgs_delivered;
-    long long msg_age_min_us, msg_age_max_us;   /* age (receive tick - send tick) of delivered messages */
+    long long msg_age_min_us, msg_age_max_us; /* age (receive tick - send tick) of delivered messages */
     unsigned long long rhs_evals;
 } hs_result_t;
 
 typedef struct {
-    FILE *csv;                /* timeseries sink, NULL: none */
-    hs_runner_t *runner;      /* who steps the agents: runner_inproc.h, lcm/transport.h, lcm/replay.h */
-    hs_truth_src_t *truth;    /* where the true states come from: live.h (the fleet), lcm/replay.h (a log) */
+    FILE *csv;             /* timeseries sink, NULL: none */
+    hs_runner_t *runner;   /* who steps the agents: runner_inproc.h, lcm/transport.h, lcm/replay.h */
+    hs_truth_src_t *truth; /* where the true states come from: live.h (the fleet), lcm/replay.h (a log) */
 } hs_run_opts_t;
 
 /* Run the scenario (ticks 0..truth->n_ticks). 0 on success; -1 with a message in err on failure.

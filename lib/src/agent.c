@@ -63,7 +63,8 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
     self->motion.rng = cfg->seed ^ (0xA5E0000000000000ull | (uint64_t)cfg->id);
     for (k = 0; k < (int)cfg->n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
-        n->reciprocal = (cfg->nbr[k].flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == (ADSE_NBR_SENSES | ADSE_NBR_SENSED);
+        n->reciprocal = (cfg->nbr[k].flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) ==
+                        (ADSE_NBR_SENSES | ADSE_NBR_SENSED);
         /* footnote 2: the lower id runs the observer of a reciprocal edge */
         n->owner = n->reciprocal && cfg->id < cfg->nbr[k].id;
         (void)adse_energy_init(&n->energy, prm->energy_window_us);
@@ -91,8 +92,14 @@ static void localize(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *
     t->pose_now = self->pose;
     st = adse_loc_step(&self->pose, &rate, &prm->loc, t->u_i, t->w_i, t->loc_out, t->n_out, t->loc_in, t->n_in,
                        t->loc_dist, t->n_dist, t->mv.dt_s);
-    if (st == ADSE_W_CLAMPED) { self->counters.n_loc_substep_limited++; t->result = st; }
-    if (st == ADSE_W_DEGENERATE) { self->counters.n_loc_degenerate++; t->result = st; }
+    if (st == ADSE_W_CLAMPED) {
+        self->counters.n_loc_substep_limited++;
+        t->result = st;
+    }
+    if (st == ADSE_W_DEGENERATE) {
+        self->counters.n_loc_degenerate++;
+        t->result = st;
+    }
     if (st >= 0) {
         self->p_dot = rate.p_dot;
         self->psi_dot = rate.psi_dot;
@@ -113,7 +120,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     adse_status_t st;
 
     ADSE_ASSERT(self != NULL && prm != NULL && in != NULL && out != NULL);
-    st = adse_agent_validate_input(self, prm, in);                 /* 1. reject => nothing changed */
+    st = adse_agent_validate_input(self, prm, in); /* 1. reject => nothing changed */
     if (st != ADSE_OK) return st;
 
     /* the scratch's sums and counts start at zero; its arrays are written before they are read */
@@ -130,17 +137,17 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     t.u_i = in->u_b;
     t.w_i = in->w;
 
-    adse_agent_intake(self, in);                                   /* 2. messages */
-    adse_agent_take_bearings(self, prm, in, &t);                   /* 3. frame or (7) */
-    adse_agent_edges(self, prm, in->t_us, &t);                     /* 4. per neighbour: (7)-(11), terms of (6) */
-    adse_agent_global(self, prm, &t);                              /* 5. consensus [31], lambda-bar, (14) */
-    localize(self, prm, &t);                                       /* 6. (6) */
-    move(self, prm, &t);                                           /* 7. (12) / random / formation / (13)-(16) */
+    adse_agent_intake(self, in);                 /* 2. messages */
+    adse_agent_take_bearings(self, prm, in, &t); /* 3. frame or (7) */
+    adse_agent_edges(self, prm, in->t_us, &t);   /* 4. per neighbour: (7)-(11), terms of (6) */
+    adse_agent_global(self, prm, &t);            /* 5. consensus [31], lambda-bar, (14) */
+    localize(self, prm, &t);                     /* 6. (6) */
+    move(self, prm, &t);                         /* 7. (12) / random / formation / (13)-(16) */
 
     self->t_prev_us = in->t_us;
     self->started = true;
     self->seq++;
     self->counters.n_ticks++;
-    adse_agent_emit(self, prm, &t, in->t_us, out);                 /* 8. message, telemetry */
+    adse_agent_emit(self, prm, &t, in->t_us, out); /* 8. message, telemetry */
     return t.result;
 }

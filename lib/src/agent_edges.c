@@ -57,14 +57,14 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
 
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
-    bool fresh;                 /* a message not older than max_msg_age_us */
-    adse_real_t age_s;          /* its age [s] */
+    bool fresh;        /* a message not older than max_msg_age_us */
+    adse_real_t age_s; /* its age [s] */
     adse_pose_t pose;
     adse_vec3_t u_b;
     adse_real_t w;
-    bool has_beta_back;         /* the neighbour measures us */
-    adse_vec3_t beta_back;      /* beta_ji, its yaw frame */
-    adse_real_t chi_back;       /* chi_hat the neighbour estimates of our edge, 0 if none */
+    bool has_beta_back;    /* the neighbour measures us */
+    adse_vec3_t beta_back; /* beta_ji, its yaw frame */
+    adse_real_t chi_back;  /* chi_hat the neighbour estimates of our edge, 0 if none */
 } nbr_view_t;
 
 static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, const adse_params_t *prm)
@@ -145,8 +145,14 @@ static void observe_edge(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
         n->sfm_active = true;
     }
     st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
-    if (st == ADSE_W_DEGENERATE) { self->counters.n_sfm_degenerate++; t->result = st; }
-    if (st == ADSE_W_CLAMPED) { self->counters.n_chi_clamped++; t->result = st; }
+    if (st == ADSE_W_DEGENERATE) {
+        self->counters.n_sfm_degenerate++;
+        t->result = st;
+    }
+    if (st == ADSE_W_CLAMPED) {
+        self->counters.n_chi_clamped++;
+        t->result = st;
+    }
     adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
     t->energy_sum += adse_energy_value(&n->energy);
 }

@@ -41,8 +41,8 @@ static adse_vec3_t gradient(adse_agent_t *self, const adse_params_t *prm, const 
         const adse_nbr_state_t *n = &self->nbr[k];
         bool capped = false;
         if (!n->reciprocal || !n->psi_valid) continue;
-        grad = adse_v3_add(grad, adse_observ_grad_edge(n->beta, t->u_ij[k], t->mv.lambda_bar, prm->p, prm->lambda_floor,
-                                                       &capped));
+        grad = adse_v3_add(
+            grad, adse_observ_grad_edge(n->beta, t->u_ij[k], t->mv.lambda_bar, prm->p, prm->lambda_floor, &capped));
         if (capped) self->counters.n_grad_capped++;
     }
     return grad;

@@ -34,16 +34,16 @@ enum {
 
 /* The tick's scratch, filled phase by phase (one per step, on its stack). */
 typedef struct {
-    unsigned uses;                      /* the motion mode's ADSE_MOTION_USES_* */
+    unsigned uses; /* the motion mode's ADSE_MOTION_USES_* */
     int64_t dt_us;
-    adse_vec3_t u_i;                    /* measured own velocity (yaw frame) */
-    adse_real_t w_i;                    /* measured own yaw rate */
-    uint32_t fresh;                     /* bit k: neighbour slot k's message is fresh */
-    adse_status_t result;               /* ADSE_OK or the last ADSE_W_* of the tick */
+    adse_vec3_t u_i;      /* measured own velocity (yaw frame) */
+    adse_real_t w_i;      /* measured own yaw rate */
+    uint32_t fresh;       /* bit k: neighbour slot k's message is fresh */
+    adse_status_t result; /* ADSE_OK or the last ADSE_W_* of the tick */
     /* from the pass over neighbours */
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
-    adse_real_t lambda_pow_sum;         /* sum over owned edges of lambda^p */
-    adse_real_t energy_sum;             /* sum over owned edges of E_ij */
+    adse_real_t lambda_pow_sum; /* sum over owned edges of lambda^p */
+    adse_real_t energy_sum;     /* sum over owned edges of E_ij */
     int n_out, n_in, n_dist;
     adse_loc_bearing_t loc_out[ADSE_MAX_NEIGHBORS], loc_in[ADSE_MAX_NEIGHBORS];
     adse_loc_dist_t loc_dist[ADSE_MAX_NEIGHBORS];

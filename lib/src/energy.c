@@ -16,10 +16,7 @@ adse_status_t adse_energy_init(adse_energy_t *e, int64_t window_us)
 /* Microseconds to seconds. Every duration here is below 2^31 (init bounds the
  * window), so the conversion goes through int32: one VCVT on the M4F instead
  * of a software int64-to-float call. */
-static adse_real_t us_to_s(int64_t us)
-{
-    return (adse_real_t)(int32_t)us * ADSE_R(1e-6);
-}
+static adse_real_t us_to_s(int64_t us) { return (adse_real_t)(int32_t)us * ADSE_R(1e-6); }
 
 /* Move the open block into the ring (overwriting the oldest when full). */
 static void close_block(adse_energy_t *e)

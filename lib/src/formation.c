@@ -72,8 +72,14 @@ adse_real_t adse_wlambda_step(adse_real_t w_lambda, adse_real_t grad_w, adse_rea
         rate += prm->k_lambda * k_E * (prm->gamma / (prm->gamma + lambda_bar)) * grad_w;
     }
     w = w_lambda + dt_s * rate;
-    if (w > prm->w_max) { w = prm->w_max; c = true; }
-    if (w < -prm->w_max) { w = -prm->w_max; c = true; }
+    if (w > prm->w_max) {
+        w = prm->w_max;
+        c = true;
+    }
+    if (w < -prm->w_max) {
+        w = -prm->w_max;
+        c = true;
+    }
     if (clamped != NULL) *clamped = c;
     return w;
 }

@@ -58,10 +58,22 @@ void adse_sincosf(float x_rad, float *sin_out, float *cos_out)
     sn = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
     cs = ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z - 0.5f * z + 1.0f;
     switch (q) {
-    case 0: *sin_out = sn; *cos_out = cs; break;
-    case 1: *sin_out = cs; *cos_out = -sn; break;
-    case 2: *sin_out = -sn; *cos_out = -cs; break;
-    default: *sin_out = -cs; *cos_out = sn; break;
+    case 0:
+        *sin_out = sn;
+        *cos_out = cs;
+        break;
+    case 1:
+        *sin_out = cs;
+        *cos_out = -sn;
+        break;
+    case 2:
+        *sin_out = -sn;
+        *cos_out = -cs;
+        break;
+    default:
+        *sin_out = -cs;
+        *cos_out = sn;
+        break;
     }
 }
 

@@ -6,9 +6,9 @@
  * precomputed because the neighbours are held over the sub-steps. Returns the
  * number of edges skipped for coincident estimates. */
 static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho, const adse_loc_params_t *prm,
-                     adse_pose_t self, adse_vec3_t u_i, adse_real_t w_i,
-                     const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in,
-                     const adse_vec3_t *in_m_w, int n_in, const adse_loc_dist_t *dist, int n_dist, adse_real_t tick_s)
+                     adse_pose_t self, adse_vec3_t u_i, adse_real_t w_i, const adse_loc_bearing_t *out, int n_out,
+                     const adse_loc_bearing_t *in, const adse_vec3_t *in_m_w, int n_in, const adse_loc_dist_t *dist,
+                     int n_dist, adse_real_t tick_s)
 {
     const adse_real_t c = ADSE_COS(self.psi), s = ADSE_SIN(self.psi);
     const adse_real_t k_L = prm->k_L, k_d = prm->k_d;
@@ -25,7 +25,10 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
         const adse_vec3_t m_w = adse_v3_rotz_cs(c, s, out[e].beta_meas);
         const adse_vec3_t r = adse_v3_sub(out[e].nbr.p, self.p);
         adse_real_t n = adse_v3_norm(r), inv_d;
-        if (!(n > ADSE_LOC_COINCIDENT_M)) { ++skipped; continue; }
+        if (!(n > ADSE_LOC_COINCIDENT_M)) {
+            ++skipped;
+            continue;
+        }
         b = adse_v3_scale(r, ADSE_R(1.0) / n);
         inv_d = ADSE_R(1.0) / (n > prm->d_min ? n : prm->d_min);
         pd = adse_v3_axpy(pd, -k_L * inv_d, adse_v3_project(b, m_w));
@@ -38,7 +41,10 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
         adse_vec3_t b;
         const adse_vec3_t r = adse_v3_sub(self.p, in[e].nbr.p);
         adse_real_t n = adse_v3_norm(r), inv_d;
-        if (!(n > ADSE_LOC_COINCIDENT_M)) { ++skipped; continue; }
+        if (!(n > ADSE_LOC_COINCIDENT_M)) {
+            ++skipped;
+            continue;
+        }
         b = adse_v3_scale(r, ADSE_R(1.0) / n);
         inv_d = ADSE_R(1.0) / (n > prm->d_min ? n : prm->d_min);
         pd = adse_v3_axpy(pd, k_L * inv_d, adse_v3_project(b, in_m_w[e]));
@@ -77,7 +83,13 @@ static void check_counts(const adse_loc_params_t *prm, const adse_loc_bearing_t 
     ADSE_ASSERT(n_out >= 0 && n_out <= ADSE_MAX_NEIGHBORS && (n_out == 0 || out != NULL));
     ADSE_ASSERT(n_in >= 0 && n_in <= ADSE_MAX_NEIGHBORS && (n_in == 0 || in != NULL));
     ADSE_ASSERT(n_dist >= 0 && n_dist <= ADSE_MAX_NEIGHBORS && (n_dist == 0 || dist != NULL));
-    (void)prm; (void)out; (void)in; (void)dist; (void)n_out; (void)n_in; (void)n_dist;
+    (void)prm;
+    (void)out;
+    (void)in;
+    (void)dist;
+    (void)n_out;
+    (void)n_in;
+    (void)n_dist;
 }
 
 /* R_k beta_ki for the in edges; n_in <= ADSE_MAX_NEIGHBORS (asserted). */
@@ -99,9 +111,8 @@ adse_status_t adse_loc_params_check(const adse_loc_params_t *prm)
 }
 
 void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_params_t *prm, adse_pose_t self,
-                   adse_vec3_t u_i, adse_real_t w_i,
-                   const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in, int n_in,
-                   const adse_loc_dist_t *dist, int n_dist)
+                   adse_vec3_t u_i, adse_real_t w_i, const adse_loc_bearing_t *out, int n_out,
+                   const adse_loc_bearing_t *in, int n_in, const adse_loc_dist_t *dist, int n_dist)
 {
     adse_vec3_t in_m_w[ADSE_MAX_NEIGHBORS];
     adse_real_t rho;
@@ -110,14 +121,12 @@ void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_para
     check_counts(prm, out, n_out, in, n_in, dist, n_dist);
     if (n_in > ADSE_MAX_NEIGHBORS) n_in = ADSE_MAX_NEIGHBORS; /* only when assertions are off */
     in_world(in_m_w, in, n_in);
-    (void)rate_core(p_dot, psi_dot, &rho, prm, self, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist,
-                    ADSE_R(0.0));
+    (void)rate_core(p_dot, psi_dot, &rho, prm, self, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist, ADSE_R(0.0));
 }
 
-adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm,
-                            adse_vec3_t u_i, adse_real_t w_i,
-                            const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in, int n_in,
-                            const adse_loc_dist_t *dist, int n_dist, adse_real_t dt_s)
+adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm, adse_vec3_t u_i,
+                            adse_real_t w_i, const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in,
+                            int n_in, const adse_loc_dist_t *dist, int n_dist, adse_real_t dt_s)
 {
     adse_vec3_t in_m_w[ADSE_MAX_NEIGHBORS], p_dot;
     adse_real_t psi_dot, rho, steps, h;
@@ -158,8 +167,8 @@ adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse
      * which is all the information it has within one tick. */
     for (k = 0; k < n; ++k) {
         if (k > 0)
-            skipped += rate_core(&p_dot, &psi_dot, &rho, prm, q, u_i, w_i, out, n_out, in, in_m_w, n_in, dist,
-                                 n_dist, dt_s);
+            skipped += rate_core(&p_dot, &psi_dot, &rho, prm, q, u_i, w_i, out, n_out, in, in_m_w, n_in, dist, n_dist,
+                                 dt_s);
         q.p = adse_v3_axpy(q.p, h, p_dot);
         q.psi = adse_wrap_pi(q.psi + h * psi_dot);
     }

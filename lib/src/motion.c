@@ -39,8 +39,8 @@ void adse_motion_start(adse_motion_t m, adse_motion_state_t *st, const adse_para
     }
 }
 
-adse_status_t adse_motion_step(adse_motion_t m, adse_motion_state_t *st, const adse_params_t *prm,
-                               adse_motion_in_t *in, adse_motion_counters_t *cnt)
+adse_status_t adse_motion_step(adse_motion_t m, adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
+                               adse_motion_counters_t *cnt)
 {
     ADSE_ASSERT(is_mode(m) && st != NULL && prm != NULL && in != NULL && cnt != NULL);
     switch (m) {

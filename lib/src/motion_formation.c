@@ -23,14 +23,13 @@ static void bound_formation(const adse_params_t *prm, adse_motion_in_t *in, adse
 }
 
 adse_status_t adse_motion_formation_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
-                          adse_motion_counters_t *cnt)
+                                         adse_motion_counters_t *cnt)
 {
     bound_formation(prm, in, cnt);
     st->u_cmd_b = in->u_F;
     st->w_cmd = in->w_F;
     return ADSE_OK;
 }
-
 
 /* w_lambda(t0) = w0, the same in every agent. */
 void adse_motion_formation_active_start(adse_motion_state_t *st, const adse_params_t *prm, adse_vec3_t dir)
@@ -41,13 +40,13 @@ void adse_motion_formation_active_start(adse_motion_state_t *st, const adse_para
 
 /* (16) on the estimated E, (15) on the estimated sum (14), then (13). */
 adse_status_t adse_motion_formation_active_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
-                                 adse_motion_counters_t *cnt)
+                                                adse_motion_counters_t *cnt)
 {
     bool clamped = false;
     bound_formation(prm, in, cnt);
     st->k_E = adse_k_E(in->energy_sum, prm->E_lo, prm->E_hi);
-    st->w_lambda = adse_wlambda_step(st->w_lambda, in->grad_w_sum, in->lambda_bar, st->k_E, &prm->nullspace,
-                                     in->dt_s, &clamped);
+    st->w_lambda = adse_wlambda_step(st->w_lambda, in->grad_w_sum, in->lambda_bar, st->k_E, &prm->nullspace, in->dt_s,
+                                     &clamped);
     st->u_cmd_b = adse_v3_axpy(in->u_F, st->w_lambda, in->r_i);
     st->w_cmd = in->w_F + st->w_lambda;
     if (clamped) {

@@ -11,7 +11,7 @@ void adse_motion_hold_start(adse_motion_state_t *st, const adse_params_t *prm, a
 }
 
 adse_status_t adse_motion_hold_step(adse_motion_state_t *st, const adse_params_t *prm, adse_motion_in_t *in,
-                                      adse_motion_counters_t *cnt)
+                                    adse_motion_counters_t *cnt)
 {
     (void)prm;
     (void)in;

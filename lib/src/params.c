@@ -34,9 +34,9 @@ void adse_params_default(adse_params_t *prm)
 #define PT_INT ADSE_PT_INT
 #define PT_I64 ADSE_PT_I64
 #define PT_REAL ADSE_PT_REAL
-#define INFO_ROW(g, t, n, k, d, lo, hi, u, doc) \
-    { (uint16_t)offsetof(adse_params_t, ADSE_PARAM_PATH(g, n)), (uint8_t)PT_##t, (adse_real_t)(lo), (adse_real_t)(hi) },
-static const adse_param_info_t INFO[ADSE_PARAM_COUNT] = { ADSE_PARAMS_TABLE(INFO_ROW) };
+#define INFO_ROW(g, t, n, k, d, lo, hi, u, doc)                                                                        \
+    {(uint16_t)offsetof(adse_params_t, ADSE_PARAM_PATH(g, n)), (uint8_t)PT_##t, (adse_real_t)(lo), (adse_real_t)(hi)},
+static const adse_param_info_t INFO[ADSE_PARAM_COUNT] = {ADSE_PARAMS_TABLE(INFO_ROW)};
 
 const adse_param_info_t *adse_param_info(adse_param_id_t id)
 {
@@ -50,11 +50,11 @@ static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *
 {
     const void *at = (const unsigned char *)prm + r->offset;
     switch ((adse_param_type_t)r->type) {
-    case ADSE_PT_U8: return (adse_real_t)*(const uint8_t *)at;
+    case ADSE_PT_U8: return (adse_real_t) * (const uint8_t *)at;
     case ADSE_PT_BOOL: return *(const bool *)at ? ADSE_R(1.0) : ADSE_R(0.0);
     case ADSE_PT_MOTION: return (adse_real_t)(int)*(const adse_motion_t *)at;
-    case ADSE_PT_INT: return (adse_real_t)*(const int *)at;
-    case ADSE_PT_I64: return (adse_real_t)*(const int64_t *)at;
+    case ADSE_PT_INT: return (adse_real_t) * (const int *)at;
+    case ADSE_PT_I64: return (adse_real_t) * (const int64_t *)at;
     case ADSE_PT_REAL:
     default: return *(const adse_real_t *)at;
     }
@@ -106,12 +106,12 @@ adse_status_t adse_params_check(const adse_params_t *prm) { return adse_params_c
 
 /* ------------------------------------------------------------------ leaf defaults */
 
-#define PAPER(T, fn, member)        \
-    T fn(void)                      \
-    {                               \
-        adse_params_t prm;          \
-        adse_params_default(&prm);  \
-        return prm.member;          \
+#define PAPER(T, fn, member)                                                                                           \
+    T fn(void)                                                                                                         \
+    {                                                                                                                  \
+        adse_params_t prm;                                                                                             \
+        adse_params_default(&prm);                                                                                     \
+        return prm.member;                                                                                             \
     }
 PAPER(adse_loc_params_t, adse_loc_params_paper, loc)
 PAPER(adse_sfm_params_t, adse_sfm_params_paper, sfm)

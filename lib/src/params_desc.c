@@ -9,8 +9,8 @@
 
 #define STR_(x) #x
 #define STR(x) STR_(x)
-#define DESC_ROW(g, t, n, k, d, lo, hi, u, doc) { k, STR(ADSE_PARAM_PATH(g, n)), u, doc },
-static const adse_param_desc_t DESC[ADSE_PARAM_COUNT] = { ADSE_PARAMS_TABLE(DESC_ROW) };
+#define DESC_ROW(g, t, n, k, d, lo, hi, u, doc) {k, STR(ADSE_PARAM_PATH(g, n)), u, doc},
+static const adse_param_desc_t DESC[ADSE_PARAM_COUNT] = {ADSE_PARAMS_TABLE(DESC_ROW)};
 
 const adse_param_desc_t *adse_param_desc(adse_param_id_t id)
 {

@@ -57,7 +57,8 @@ adse_status_t adse_rigidity_world_block(adse_world_block_t *out, adse_vec3_t p_i
     ADSE_ASSERT(out != NULL);
     st = edge_geometry(&beta, &d, p_i_w, psi_i_rad, p_j_w);
     if (st != ADSE_OK) return st;
-    m = adse_m3_mul(adse_m3_scale(adse_m3_projector(beta), ADSE_R(1.0) / d), adse_m3_transpose(adse_m3_rotz(psi_i_rad)));
+    m = adse_m3_mul(adse_m3_scale(adse_m3_projector(beta), ADSE_R(1.0) / d),
+                    adse_m3_transpose(adse_m3_rotz(psi_i_rad)));
     out->beta = beta;
     out->d_p_i = adse_m3_scale(m, ADSE_R(-1.0));
     out->d_p_j = m;
@@ -144,8 +145,8 @@ adse_status_t adse_rigidity_matrix_body(adse_real_t *B, const adse_vec3_t *p_w, 
 #define RIGIDITY_MAX_SWEEPS 50
 
 adse_status_t adse_rigidity_analyze(adse_rigidity_info_t *info, const adse_vec3_t *p_w, const adse_real_t *psi_rad,
-                                    int n_agents, const adse_edge_t *edges, int n_edges,
-                                    adse_real_t tol_rel, adse_real_t *work, size_t work_len)
+                                    int n_agents, const adse_edge_t *edges, int n_edges, adse_real_t tol_rel,
+                                    adse_real_t *work, size_t work_len)
 {
     int n, rows, r, c, k, sweeps;
     adse_real_t *B, *BtB, *eig;

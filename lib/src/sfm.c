@@ -15,8 +15,14 @@ adse_status_t adse_sfm_params_check(const adse_sfm_params_t *prm)
 /* Bound chi to the physical range; true when the bound acted. */
 static bool clamp_chi(adse_real_t *chi, const adse_sfm_params_t *prm)
 {
-    if (*chi < prm->chi_min) { *chi = prm->chi_min; return true; }
-    if (*chi > prm->chi_max) { *chi = prm->chi_max; return true; }
+    if (*chi < prm->chi_min) {
+        *chi = prm->chi_min;
+        return true;
+    }
+    if (*chi > prm->chi_max) {
+        *chi = prm->chi_max;
+        return true;
+    }
     return false;
 }
 
@@ -61,7 +67,9 @@ adse_mat3_t adse_sfm_gain(const adse_sfm_params_t *prm, adse_vec3_t beta, adse_v
     int r, k;
     ADSE_ASSERT(prm != NULL);
     w = adse_v3_project(beta, u_ij);
-    wv[0] = w.x; wv[1] = w.y; wv[2] = w.z;
+    wv[0] = w.x;
+    wv[1] = w.y;
+    wv[2] = w.z;
     H = adse_m3_scale(adse_m3_identity(), prm->h);
     (void)gain_rank1(&c, prm, adse_v3_norm2(w));
     for (r = 0; r < 3; ++r)

@@ -13,12 +13,13 @@
 
 /* ------------------------------------------------------------------ layout */
 /* Prints one table's rows (the layout the header comment refers to). */
-#define PRINT_ROW(t, name, type, n, lv) \
+#define PRINT_ROW(t, name, type, n, lv)                                                                                \
     print_message("  %-22s %4d  %-7s x %d\n", #name, (int)t##_##name, #type, (int)(n));
-#define PRINT_TABLE(TABLE, t) do { \
-    print_message("%s (%d bytes):\n", #t, (int)t##_SIZE); \
-    TABLE(PRINT_ROW, t) \
-} while (0)
+#define PRINT_TABLE(TABLE, t)                                                                                          \
+    do {                                                                                                               \
+        print_message("%s (%d bytes):\n", #t, (int)t##_SIZE);                                                          \
+        TABLE(PRINT_ROW, t)                                                                                            \
+    } while (0)
 
 /* The sizes of version 3, counted by hand from the field lists (a change here is a new version). */
 static void test_layout_sizes_of_version_3(void **state)
@@ -173,7 +174,7 @@ static void test_header_round_trip(void **state)
     /* "ADRI", version 3 little-endian, the sizes */
     assert_memory_equal(buf, "ADRI\x03\x00", 6);
     assert_int_equal(buf[6] | (buf[7] << 8), ADSE_REPLAY_IN_HDR_SIZE);
-    assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params], 5);  /* n_agents: the first parameter */
+    assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params], 5); /* n_agents: the first parameter */
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_id], 3);
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_seed], 0xEF); /* u64 little-endian */
     assert_int_equal(adse_replay_get_in_header(&prm2, &cfg2, buf), ADSE_REPLAY_OK);
@@ -244,8 +245,9 @@ static void test_other_versions_and_sizes_are_refused(void **state)
     uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE], id = 77, n = 77;
     adse_params_t prm, out_prm;
     adse_agent_config_t cfg, out_cfg;
-    static const size_t patch[] = { ADSE_REPLAY_IN_HDR_magic, ADSE_REPLAY_IN_HDR_version, ADSE_REPLAY_IN_HDR_hdr_size,
-                                    ADSE_REPLAY_IN_HDR_rec_size, ADSE_REPLAY_IN_HDR_wire_size, ADSE_REPLAY_IN_HDR_fingerprint };
+    static const size_t patch[] = {ADSE_REPLAY_IN_HDR_magic,     ADSE_REPLAY_IN_HDR_version,
+                                   ADSE_REPLAY_IN_HDR_hdr_size,  ADSE_REPLAY_IN_HDR_rec_size,
+                                   ADSE_REPLAY_IN_HDR_wire_size, ADSE_REPLAY_IN_HDR_fingerprint};
     size_t i;
     (void)state;
     fixture_header(&prm, &cfg);
@@ -312,9 +314,9 @@ static void test_writer_writes_header_and_zeroed_records(void **state)
     fixture_header(&prm, &cfg);
     fixture_record(&r, &rng);
     assert_int_equal(adse_replay_writer_open(&w, path, &prm, &cfg), 0);
-    r.has_frame = false;                     /* a frame the loop will not see: recorded as zeros */
-    r.rx[1][r.rx_len[1]] = 0xFF;             /* a byte past a frame's length */
-    r.rx_len[5] = 17;                        /* a slot past n_rx */
+    r.has_frame = false;         /* a frame the loop will not see: recorded as zeros */
+    r.rx[1][r.rx_len[1]] = 0xFF; /* a byte past a frame's length */
+    r.rx_len[5] = 17;            /* a slot past n_rx */
     assert_int_equal(adse_replay_writer_tick(&w, &r), 0);
     r.n_rx = ADSE_REPLAY_MAX_RX + 1;
     assert_int_equal(adse_replay_writer_tick(&w, &r), -1); /* refused, and sticky */

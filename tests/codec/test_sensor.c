@@ -29,7 +29,7 @@ static void test_derotate_matches_the_reference_and_inverts(void **state)
     (void)state;
     for (i = 0; i < N_PROP; ++i) {
         const adse_vec3_t u = adse_test_rng_unit(&rng);
-        const float v_b[3] = { (float)u.x, (float)u.y, (float)u.z };
+        const float v_b[3] = {(float)u.x, (float)u.y, (float)u.z};
         const float roll = (float)adse_test_rng_range(&rng, -1.0, 1.0);
         const float pitch = (float)adse_test_rng_range(&rng, -1.3, 1.3);
         double vd[3], ref[3];
@@ -48,7 +48,7 @@ static void test_derotate_matches_the_reference_and_inverts(void **state)
 /* Known cases: a pitched body's x axis points down in Y; a rolled body's y axis points up. */
 static void test_derotate_known_axes(void **state)
 {
-    const float ex[3] = { 1.0f, 0.0f, 0.0f }, ey[3] = { 0.0f, 1.0f, 0.0f };
+    const float ex[3] = {1.0f, 0.0f, 0.0f}, ey[3] = {0.0f, 1.0f, 0.0f};
     const adse_vec3_t a = adse_sensor_derotate(ex, 0.0f, 0.5f);
     const adse_vec3_t b = adse_sensor_derotate(ey, 0.5f, 0.0f);
     (void)state;

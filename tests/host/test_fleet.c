@@ -25,9 +25,7 @@ static void hover_state(const hs_quad_params_t *qp, double x[HS_QUAD_NX], double
     x[2] = 1.0;
     x[HS_QUAD_Q] = 1.0;
     const double w_h = hs_quad_hover_rotor_speed(qp);
-    for (int r = 0; r < 4; ++r) {
-        x[HS_QUAD_ROTOR_W + r] = w_h;
-    }
+    for (int r = 0; r < 4; ++r) { x[HS_QUAD_ROTOR_W + r] = w_h; }
 }
 
 static void defaults(hs_quad_params_t *qp, hs_autopilot_params_t *ap)
@@ -116,8 +114,8 @@ static void free_fall(double c_drag, int mode)
     hs_fleet_stats(f, &st);
     /* |y| <= 60 (position 50 m, speed <= 30 m/s); see the header comment */
     const double bound = (double)st.steps * sqrt(17.0) * (rtol * 60.0 + atol);
-    printf("[ fall     ] c_drag %.1f %s: max |p - exact| %.2e m, |v - exact| %.2e m/s, %ld steps, bound %.2e\n",
-           c_drag, mode == HS_FLEET_FOH ? "FOH" : "ZOH", worst_p, worst_v, st.steps, bound);
+    printf("[ fall     ] c_drag %.1f %s: max |p - exact| %.2e m, |v - exact| %.2e m/s, %ld steps, bound %.2e\n", c_drag,
+           mode == HS_FLEET_FOH ? "FOH" : "ZOH", worst_p, worst_v, st.steps, bound);
     ADSE_ASSERT_NEAR(worst_p, 0.0, bound);
     ADSE_ASSERT_NEAR(worst_v, 0.0, bound);
     hs_fleet_destroy(f);
@@ -264,9 +262,7 @@ static void run_for_determinism(hs_fleet_mode_t mode, double out[3 * HS_QUAD_NX]
     hs_autopilot_params_t ap;
     defaults(&qp, &ap);
     double x0[3 * HS_QUAD_NX];
-    for (int i = 0; i < 3; ++i) {
-        hover_state(&qp, x0 + HS_QUAD_NX * i, 2.0 * (double)i);
-    }
+    for (int i = 0; i < 3; ++i) { hover_state(&qp, x0 + HS_QUAD_NX * i, 2.0 * (double)i); }
     char err[128];
     hs_fleet_t *f = hs_fleet_create_mode(3, &qp, &ap, x0, 1e-6, 1e-6, mode, err, sizeof err);
     assert_non_null(f);
@@ -279,9 +275,7 @@ static void run_for_determinism(hs_fleet_mode_t mode, double out[3 * HS_QUAD_NX]
         }
         assert_int_equal(hs_fleet_advance(f, t), 0);
     }
-    for (int i = 0; i < 3; ++i) {
-        memcpy(out + HS_QUAD_NX * i, hs_fleet_state(f, i), sizeof(double) * HS_QUAD_NX);
-    }
+    for (int i = 0; i < 3; ++i) { memcpy(out + HS_QUAD_NX * i, hs_fleet_state(f, i), sizeof(double) * HS_QUAD_NX); }
     hs_fleet_destroy(f);
 }
 
@@ -305,9 +299,7 @@ static void test_create_rejects_bad_arguments(void **state)
     hs_autopilot_params_t ap;
     defaults(&qp, &ap);
     double x0[(HS_FLEET_MAX + 1) * HS_QUAD_NX];
-    for (int i = 0; i <= HS_FLEET_MAX; ++i) {
-        hover_state(&qp, x0 + HS_QUAD_NX * i, (double)i);
-    }
+    for (int i = 0; i <= HS_FLEET_MAX; ++i) { hover_state(&qp, x0 + HS_QUAD_NX * i, (double)i); }
     char err[128];
     err[0] = '\0';
     assert_null(hs_fleet_create(0, &qp, &ap, x0, 1e-6, 1e-6, err, sizeof err));

@@ -74,33 +74,52 @@ static void test_packet_rejections(void **state)
     int len;
     (void)state;
     len = make_input(2);
-    expect_reject(len - 1, HS_NODE_IGNORED, HS_REJ_SIZE);                  /* truncated */
-    expect_reject(7, HS_NODE_IGNORED, HS_REJ_SIZE);                        /* shorter than a fingerprint */
+    expect_reject(len - 1, HS_NODE_IGNORED, HS_REJ_SIZE); /* truncated */
+    expect_reject(7, HS_NODE_IGNORED, HS_REJ_SIZE);       /* shorter than a fingerprint */
     memset(buf + len, 0, 16);
-    expect_reject(len + 16, HS_NODE_IGNORED, HS_REJ_SIZE);                 /* over-long */
+    expect_reject(len + 16, HS_NODE_IGNORED, HS_REJ_SIZE); /* over-long */
     buf[5] ^= 0x10;
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_FINGERPRINT);
-    make_input(2); L.run_id = RUN + 1; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.run_id = RUN + 1;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_RUN);
-    make_input(2); L.agent_id = 3; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.agent_id = 3;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_ID);
     len = make_input(0);
-    expect_reject(len, HS_NODE_IGNORED, HS_REJ_STALE);                     /* replay of tick 0 */
+    expect_reject(len, HS_NODE_IGNORED, HS_REJ_STALE); /* replay of tick 0 */
     len = make_input(7);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_FUTURE);
-    make_input(2); L.n_bearings = 7; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.n_bearings = 7;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_FIELD);
-    make_input(2); L.n_rx = 13; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.n_rx = 13;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_FIELD);
-    make_input(2); L.n_bearings = 1; L.bearing_id[0] = 9; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.n_bearings = 1;
+    L.bearing_id[0] = 9;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_IGNORED, HS_REJ_FIELD);
     /* the next tick with values adse_agent_step refuses: the world is told the status */
-    make_input(2); L.u_b[2] = NAN; len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
+    make_input(2);
+    L.u_b[2] = NAN;
+    len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_REFUSED, HS_REJ_INPUT);
     assert_int_equal(reply.status, ADSE_E_VEL_NONFINITE);
     assert_int_equal(reply.tick, 2);
-    make_input(2); L.has_frame = 1; L.frame_t_us = L.t_us; L.n_bearings = 1; L.bearing_id[0] = 1;
-    L.bearing[0][0] = 2.0; L.bearing[0][1] = 0.0; L.bearing[0][2] = 0.0;
+    make_input(2);
+    L.has_frame = 1;
+    L.frame_t_us = L.t_us;
+    L.n_bearings = 1;
+    L.bearing_id[0] = 1;
+    L.bearing[0][0] = 2.0;
+    L.bearing[0][1] = 0.0;
+    L.bearing[0][2] = 0.0;
     len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     expect_reject(len, HS_NODE_REFUSED, HS_REJ_INPUT);
     assert_int_equal(reply.status, ADSE_E_BEARING_NORM);

@@ -22,9 +22,7 @@ static void hover_state(const hs_quad_params_t *qp, double x[HS_QUAD_NX])
     x[2] = 1.0;
     x[HS_QUAD_Q] = 1.0;
     const double w_h = hs_quad_hover_rotor_speed(qp);
-    for (int r = 0; r < 4; ++r) {
-        x[HS_QUAD_ROTOR_W + r] = w_h;
-    }
+    for (int r = 0; r < 4; ++r) { x[HS_QUAD_ROTOR_W + r] = w_h; }
 }
 
 static void random_quat(adse_test_rng_t *rng, double q[4])
@@ -35,9 +33,7 @@ static void random_quat(adse_test_rng_t *rng, double q[4])
         n += q[k] * q[k];
     }
     n = sqrt(n);
-    for (int k = 0; k < 4; ++k) {
-        q[k] /= n;
-    }
+    for (int k = 0; k < 4; ++k) { q[k] /= n; }
 }
 
 /* ---- model and helpers ---- */
@@ -53,9 +49,7 @@ static void test_rotation_orthonormal_and_axes(void **state)
         for (int a = 0; a < 3; ++a) {
             for (int b = 0; b < 3; ++b) {
                 double d = 0.0;
-                for (int k = 0; k < 3; ++k) {
-                    d += R[3 * k + a] * R[3 * k + b];
-                }
+                for (int k = 0; k < 3; ++k) { d += R[3 * k + a] * R[3 * k + b]; }
                 ADSE_ASSERT_NEAR(d, a == b ? 1.0 : 0.0, 1e-14);
             }
         }
@@ -90,9 +84,7 @@ static void test_yaw_rate_matches_finite_difference(void **state)
         if (R[0] * R[0] + R[3] * R[3] < 0.05) {
             continue; /* near the pitch singularity the check is ill-conditioned */
         }
-        for (int k = 0; k < 3; ++k) {
-            x[HS_QUAD_OMEGA_B + k] = adse_test_rng_range(&rng, -2.0, 2.0);
-        }
+        for (int k = 0; k < 3; ++k) { x[HS_QUAD_OMEGA_B + k] = adse_test_rng_range(&rng, -2.0, 2.0); }
         hs_quad_rhs(&qp, x, cmd, xd);
         /* central difference of psi along q' (the radial term is zero at |q| = 1) */
         const double h = 1e-6;
@@ -137,9 +129,7 @@ static void test_mixer_inverts_wrench(void **state)
     adse_test_rng_t rng = adse_test_rng_seeded("mixer", 13);
     for (int trial = 0; trial < 100; ++trial) {
         double w[4], W[4], w_sq[4];
-        for (int r = 0; r < 4; ++r) {
-            w[r] = adse_test_rng_range(&rng, 0.0, qp.w_max_rad_s);
-        }
+        for (int r = 0; r < 4; ++r) { w[r] = adse_test_rng_range(&rng, 0.0, qp.w_max_rad_s); }
         hs_quad_wrench(&qp, w, W);
         hs_quad_mix(&qp, W, w_sq);
         for (int r = 0; r < 4; ++r) {
@@ -173,9 +163,7 @@ static void test_hover_is_equilibrium_of_rhs(void **state)
     hover_state(&qp, x);
     ADSE_ASSERT_NEAR(hs_quad_hover_rotor_speed(&qp), 700.357, 1e-3); /* sqrt(9.81 / 2e-5) */
     hs_quad_rhs(&qp, x, &x[HS_QUAD_ROTOR_W], xd);
-    for (int k = 0; k < HS_QUAD_NX; ++k) {
-        ADSE_ASSERT_NEAR(xd[k], 0.0, 1e-12); /* rounding of k_f w^2 - m g / 4 */
-    }
+    for (int k = 0; k < HS_QUAD_NX; ++k) { ADSE_ASSERT_NEAR(xd[k], 0.0, 1e-12); /* rounding of k_f w^2 - m g / 4 */ }
 }
 
 static void test_quaternion_rate_tangent_and_radial(void **state)
@@ -187,13 +175,9 @@ static void test_quaternion_rate_tangent_and_radial(void **state)
     for (int trial = 0; trial < 100; ++trial) {
         double x[HS_QUAD_NX] = {0}, xd[HS_QUAD_NX], cmd[4] = {0};
         random_quat(&rng, &x[HS_QUAD_Q]);
-        for (int k = 0; k < 3; ++k) {
-            x[HS_QUAD_OMEGA_B + k] = adse_test_rng_range(&rng, -10.0, 10.0);
-        }
+        for (int k = 0; k < 3; ++k) { x[HS_QUAD_OMEGA_B + k] = adse_test_rng_range(&rng, -10.0, 10.0); }
         const double scale = adse_test_rng_range(&rng, 0.9, 1.1);
-        for (int k = 0; k < 4; ++k) {
-            x[HS_QUAD_Q + k] *= scale;
-        }
+        for (int k = 0; k < 4; ++k) { x[HS_QUAD_Q + k] *= scale; }
         hs_quad_rhs(&qp, x, cmd, xd);
         double qq = 0.0, qqd = 0.0;
         for (int k = 0; k < 4; ++k) {
@@ -208,9 +192,9 @@ static void test_quaternion_rate_tangent_and_radial(void **state)
 /* ---- closed loop through the fleet ---- */
 
 typedef struct {
-    double t_settle_s;  /* last time outside the 2 % band */
-    double overshoot;   /* (max - target) / target */
-    double cross_max;   /* largest |velocity| in the other two yaw-frame axes */
+    double t_settle_s; /* last time outside the 2 % band */
+    double overshoot;  /* (max - target) / target */
+    double cross_max;  /* largest |velocity| in the other two yaw-frame axes */
 } step_result_t;
 
 static step_result_t fly_step(hs_fleet_mode_t mode, int axis, double target, double T_s)
@@ -234,13 +218,9 @@ static step_result_t fly_step(hs_fleet_mode_t mode, int axis, double target, dou
         double u[3];
         hs_quad_u_b(hs_fleet_state(f, 0), u);
         u_max = u[axis] > u_max ? u[axis] : u_max;
-        if (fabs(u[axis] - target) > 0.02 * target) {
-            r.t_settle_s = (double)t * 1e-6;
-        }
+        if (fabs(u[axis] - target) > 0.02 * target) { r.t_settle_s = (double)t * 1e-6; }
         for (int k = 0; k < 3; ++k) {
-            if (k != axis) {
-                r.cross_max = fabs(u[k]) > r.cross_max ? fabs(u[k]) : r.cross_max;
-            }
+            if (k != axis) { r.cross_max = fabs(u[k]) > r.cross_max ? fabs(u[k]) : r.cross_max; }
         }
     }
     r.overshoot = (u_max - target) / target;
@@ -296,12 +276,8 @@ static void test_yaw_rate_tracking(void **state)
         psi_unwrapped += atan2(sin(psi - psi_prev), cos(psi - psi_prev));
         psi_prev = psi;
         const double wr = hs_quad_yaw_rate(&x[HS_QUAD_Q], &x[HS_QUAD_OMEGA_B]);
-        if (fabs(wr - w_sp) > 0.02 * w_sp) {
-            t_settle = (double)t * 1e-6;
-        }
-        if (t == 1000000) {
-            psi_at_1s = psi_unwrapped;
-        }
+        if (fabs(wr - w_sp) > 0.02 * w_sp) { t_settle = (double)t * 1e-6; }
+        if (t == 1000000) { psi_at_1s = psi_unwrapped; }
         if (t > 2000000) {
             double u[3];
             hs_quad_u_b(x, u);

@@ -33,16 +33,50 @@
 #include "adse_tick_output.h"
 
 enum {
-    K_TRUNC, K_LONG, K_FP, K_RUN, K_ID, K_REPLAY, K_FUTURE, K_NAN_VEL, K_NONUNIT, K_COUNT, K_NAN_FRAME,
-    K_OUT_TRUNC, K_OUT_FP, K_OUT_ID, K_OUT_NAN, K_OUT_SENDER, K_OUT_IMPERSONATE, K_OUT_STALE, K_CTRL_RUN,
-    K_CTRL_TICK, K_STATUS_RUN, K_N
+    K_TRUNC,
+    K_LONG,
+    K_FP,
+    K_RUN,
+    K_ID,
+    K_REPLAY,
+    K_FUTURE,
+    K_NAN_VEL,
+    K_NONUNIT,
+    K_COUNT,
+    K_NAN_FRAME,
+    K_OUT_TRUNC,
+    K_OUT_FP,
+    K_OUT_ID,
+    K_OUT_NAN,
+    K_OUT_SENDER,
+    K_OUT_IMPERSONATE,
+    K_OUT_STALE,
+    K_CTRL_RUN,
+    K_CTRL_TICK,
+    K_STATUS_RUN,
+    K_N
 };
-static const char *const kname[K_N] = {
-    "in-truncated", "in-overlong", "in-fingerprint", "in-foreign-run", "in-other-agent", "in-replay-old-tick",
-    "in-future-tick", "in-next-tick-nan-velocity", "in-next-tick-nonunit-bearing", "in-bad-counts",
-    "in-next-tick-nan-bearing", "out-truncated", "out-fingerprint", "out-impersonating-agent", "out-nan-telemetry",
-    "out-msg-sender-out-of-range", "out-msg-sender-other-agent", "out-replay-old-tick", "ctrl-stop-foreign-run",
-    "ctrl-stop-wrong-tick", "status-foreign-run" };
+static const char *const kname[K_N] = {"in-truncated",
+                                       "in-overlong",
+                                       "in-fingerprint",
+                                       "in-foreign-run",
+                                       "in-other-agent",
+                                       "in-replay-old-tick",
+                                       "in-future-tick",
+                                       "in-next-tick-nan-velocity",
+                                       "in-next-tick-nonunit-bearing",
+                                       "in-bad-counts",
+                                       "in-next-tick-nan-bearing",
+                                       "out-truncated",
+                                       "out-fingerprint",
+                                       "out-impersonating-agent",
+                                       "out-nan-telemetry",
+                                       "out-msg-sender-out-of-range",
+                                       "out-msg-sender-other-agent",
+                                       "out-replay-old-tick",
+                                       "ctrl-stop-foreign-run",
+                                       "ctrl-stop-wrong-tick",
+                                       "status-foreign-run"};
 
 #define HIST 8
 #define MINE 256 /* fingerprints of the packets it sent itself, which it must not take for genuine ones */
@@ -55,7 +89,7 @@ typedef struct {
     int64_t n_ticks;
     int next_kind[ADSE_MAX_AGENTS]; /* per agent: every agent gets every kind in turn */
     unsigned long long sent[K_N];
-    adse_tick_input in_hist[ADSE_MAX_AGENTS][HIST];   /* captured inputs by tick % HIST */
+    adse_tick_input in_hist[ADSE_MAX_AGENTS][HIST]; /* captured inputs by tick % HIST */
     bool have_in[ADSE_MAX_AGENTS][HIST];
     adse_tick_output last_out[ADSE_MAX_AGENTS];
     bool have_out[ADSE_MAX_AGENTS];
@@ -68,7 +102,8 @@ static bool is_mine(const hostile_t *h, const void *data, size_t n)
 {
     const uint64_t f = hs_fnv1a(HS_FNV1A_START, data, n);
     int k;
-    for (k = 0; k < MINE; ++k) if (h->mine[k] == f) return true;
+    for (k = 0; k < MINE; ++k)
+        if (h->mine[k] == f) return true;
     return false;
 }
 
@@ -79,8 +114,14 @@ static void pub(hostile_t *h, const char *ch, const void *data, int len, int kin
     if (lcm_publish(h->lcm, ch, data, (unsigned)len) == 0) h->sent[kind]++;
 }
 
-static int enc_in(hostile_t *h, const adse_tick_input *L) { return adse_tick_input_encode(h->buf, 0, (int)sizeof h->buf, L); }
-static int enc_out(hostile_t *h, const adse_tick_output *L) { return adse_tick_output_encode(h->buf, 0, (int)sizeof h->buf, L); }
+static int enc_in(hostile_t *h, const adse_tick_input *L)
+{
+    return adse_tick_input_encode(h->buf, 0, (int)sizeof h->buf, L);
+}
+static int enc_out(hostile_t *h, const adse_tick_output *L)
+{
+    return adse_tick_output_encode(h->buf, 0, (int)sizeof h->buf, L);
+}
 
 static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
@@ -88,8 +129,14 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
     adse_sim_ctrl c;
     (void)channel;
     if (adse_sim_ctrl_decode(rb->data, 0, (int)rb->data_size, &c) != (int)rb->data_size) return;
-    if (c.cmd == ADSE_SIM_CTRL_HELLO && !h->bound) { h->bound = true; h->run_id = c.run_id; h->n = c.n_agents; h->n_ticks = c.n_ticks; }
-    if (c.cmd == ADSE_SIM_CTRL_STOP && h->bound && c.run_id == h->run_id && (c.last_tick == h->n_ticks || c.last_tick == -1))
+    if (c.cmd == ADSE_SIM_CTRL_HELLO && !h->bound) {
+        h->bound = true;
+        h->run_id = c.run_id;
+        h->n = c.n_agents;
+        h->n_ticks = c.n_ticks;
+    }
+    if (c.cmd == ADSE_SIM_CTRL_STOP && h->bound && c.run_id == h->run_id &&
+        (c.last_tick == h->n_ticks || c.last_tick == -1))
         h->stopped = true; /* the world's, not one of ours */
 }
 
@@ -117,27 +164,76 @@ static void attack(hostile_t *h, const adse_tick_input *G)
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
     snprintf(och, sizeof och, "ADSE_OUT_%d", i);
     switch (kind) {
-    case K_TRUNC: len = enc_in(h, &L); pub(h, ch, h->buf, len / 2, kind); break;
-    case K_LONG: len = enc_in(h, &L); memset(h->buf + len, 0xA5, 64); pub(h, ch, h->buf, len + 64, kind); break;
-    case K_FP: len = enc_in(h, &L); h->buf[3] ^= 0x40; pub(h, ch, h->buf, len, kind); break;
-    case K_RUN: L.run_id ^= 0x1234; L.tick++; L.u_b[0] += 1.0; pub(h, ch, h->buf, enc_in(h, &L), kind); break;
-    case K_ID: L.agent_id = (int8_t)j; L.tick++; pub(h, ch, h->buf, enc_in(h, &L), kind); break;
+    case K_TRUNC:
+        len = enc_in(h, &L);
+        pub(h, ch, h->buf, len / 2, kind);
+        break;
+    case K_LONG:
+        len = enc_in(h, &L);
+        memset(h->buf + len, 0xA5, 64);
+        pub(h, ch, h->buf, len + 64, kind);
+        break;
+    case K_FP:
+        len = enc_in(h, &L);
+        h->buf[3] ^= 0x40;
+        pub(h, ch, h->buf, len, kind);
+        break;
+    case K_RUN:
+        L.run_id ^= 0x1234;
+        L.tick++;
+        L.u_b[0] += 1.0;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break;
+    case K_ID:
+        L.agent_id = (int8_t)j;
+        L.tick++;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break;
     case K_REPLAY:
-        if (L.tick >= HIST && h->have_in[i][(L.tick - 5) % HIST] && h->in_hist[i][(L.tick - 5) % HIST].tick == L.tick - 5) {
+        if (L.tick >= HIST && h->have_in[i][(L.tick - 5) % HIST] &&
+            h->in_hist[i][(L.tick - 5) % HIST].tick == L.tick - 5) {
             pub(h, ch, h->buf, enc_in(h, &h->in_hist[i][(L.tick - 5) % HIST]), kind);
         }
         break;
-    case K_FUTURE: L.tick += 5; pub(h, ch, h->buf, enc_in(h, &L), kind); break; /* t_us left: never valid later */
-    case K_NAN_VEL: L.tick++; L.t_us += 2000; L.u_b[1] = NAN; L.n_rx = 0; pub(h, ch, h->buf, enc_in(h, &L), kind); break;
-    case K_NONUNIT:
-        L.tick++; L.t_us += 2000; L.has_frame = 1; L.frame_t_us = L.t_us; L.n_bearings = 1;
-        L.bearing_id[0] = (int8_t)j; L.bearing[0][0] = 3.0; L.bearing[0][1] = 0.0; L.bearing[0][2] = 0.0;
+    case K_FUTURE:
+        L.tick += 5;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break; /* t_us left: never valid later */
+    case K_NAN_VEL:
+        L.tick++;
+        L.t_us += 2000;
+        L.u_b[1] = NAN;
+        L.n_rx = 0;
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
-    case K_COUNT: L.tick++; L.t_us += 2000; L.n_rx = 100; L.n_bearings = -3; pub(h, ch, h->buf, enc_in(h, &L), kind); break;
+    case K_NONUNIT:
+        L.tick++;
+        L.t_us += 2000;
+        L.has_frame = 1;
+        L.frame_t_us = L.t_us;
+        L.n_bearings = 1;
+        L.bearing_id[0] = (int8_t)j;
+        L.bearing[0][0] = 3.0;
+        L.bearing[0][1] = 0.0;
+        L.bearing[0][2] = 0.0;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break;
+    case K_COUNT:
+        L.tick++;
+        L.t_us += 2000;
+        L.n_rx = 100;
+        L.n_bearings = -3;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break;
     case K_NAN_FRAME:
-        L.tick++; L.t_us += 2000; L.has_frame = 1; L.frame_t_us = L.t_us; L.n_bearings = 1;
-        L.bearing_id[0] = (int8_t)j; L.bearing[0][0] = INFINITY; pub(h, ch, h->buf, enc_in(h, &L), kind);
+        L.tick++;
+        L.t_us += 2000;
+        L.has_frame = 1;
+        L.frame_t_us = L.t_us;
+        L.n_bearings = 1;
+        L.bearing_id[0] = (int8_t)j;
+        L.bearing[0][0] = INFINITY;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
     default:
         if (kind >= K_OUT_TRUNC && kind <= K_OUT_STALE) {
@@ -147,13 +243,36 @@ static void attack(hostile_t *h, const adse_tick_input *G)
             O.t_us = G->t_us;
             O.msg.t_us = G->t_us;
             switch (kind) {
-            case K_OUT_TRUNC: len = enc_out(h, &O); pub(h, och, h->buf, len - 7, kind); break;
-            case K_OUT_FP: len = enc_out(h, &O); h->buf[0] ^= 0x01; pub(h, och, h->buf, len, kind); break;
-            case K_OUT_ID: O.agent_id = (int8_t)j; pub(h, och, h->buf, enc_out(h, &O), kind); break;
-            case K_OUT_NAN: O.tel.lambda_bar = NAN; O.u_cmd_b[0] = 1e300; pub(h, och, h->buf, enc_out(h, &O), kind); break;
-            case K_OUT_SENDER: O.msg.sender = 42; pub(h, och, h->buf, enc_out(h, &O), kind); break;
-            case K_OUT_IMPERSONATE: O.msg.sender = (int8_t)j; pub(h, och, h->buf, enc_out(h, &O), kind); break;
-            case K_OUT_STALE: O.tick = G->tick - 3; pub(h, och, h->buf, enc_out(h, &O), kind); break;
+            case K_OUT_TRUNC:
+                len = enc_out(h, &O);
+                pub(h, och, h->buf, len - 7, kind);
+                break;
+            case K_OUT_FP:
+                len = enc_out(h, &O);
+                h->buf[0] ^= 0x01;
+                pub(h, och, h->buf, len, kind);
+                break;
+            case K_OUT_ID:
+                O.agent_id = (int8_t)j;
+                pub(h, och, h->buf, enc_out(h, &O), kind);
+                break;
+            case K_OUT_NAN:
+                O.tel.lambda_bar = NAN;
+                O.u_cmd_b[0] = 1e300;
+                pub(h, och, h->buf, enc_out(h, &O), kind);
+                break;
+            case K_OUT_SENDER:
+                O.msg.sender = 42;
+                pub(h, och, h->buf, enc_out(h, &O), kind);
+                break;
+            case K_OUT_IMPERSONATE:
+                O.msg.sender = (int8_t)j;
+                pub(h, och, h->buf, enc_out(h, &O), kind);
+                break;
+            case K_OUT_STALE:
+                O.tick = G->tick - 3;
+                pub(h, och, h->buf, enc_out(h, &O), kind);
+                break;
             default: break;
             }
         } else if (kind == K_CTRL_RUN || kind == K_CTRL_TICK) {
@@ -186,7 +305,8 @@ static void on_in(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (is_mine(h, rb->data, rb->data_size)) return;
     if (adse_tick_input_decode(rb->data, 0, (int)rb->data_size, &L) != (int)rb->data_size) return;
     if (!h->bound || L.run_id != h->run_id || L.agent_id < 0 || L.agent_id >= h->n || L.tick < 0) return;
-    if (h->have_in[L.agent_id][L.tick % HIST] && h->in_hist[L.agent_id][L.tick % HIST].tick == L.tick) return; /* a repeat */
+    if (h->have_in[L.agent_id][L.tick % HIST] && h->in_hist[L.agent_id][L.tick % HIST].tick == L.tick)
+        return; /* a repeat */
     h->in_hist[L.agent_id][L.tick % HIST] = L;
     h->have_in[L.agent_id][L.tick % HIST] = true;
     attack(h, &L);
@@ -201,12 +321,20 @@ int main(int argc, char **argv)
     unsigned long long tot = 0;
     int k;
     for (k = 1; k + 1 < argc; k += 2) {
-        if (strcmp(argv[k], "--lcm-url") == 0) url = argv[k + 1];
-        else if (strcmp(argv[k], "--max") == 0) max_s = atof(argv[k + 1]);
+        if (strcmp(argv[k], "--lcm-url") == 0)
+            url = argv[k + 1];
+        else if (strcmp(argv[k], "--max") == 0)
+            max_s = atof(argv[k + 1]);
     }
-    if (url == NULL) { fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S]\n"); return 2; }
+    if (url == NULL) {
+        fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S]\n");
+        return 2;
+    }
     h.lcm = lcm_create(url);
-    if (h.lcm == NULL) { fprintf(stderr, "lcm_hostile: cannot open %s\n", url); return 2; }
+    if (h.lcm == NULL) {
+        fprintf(stderr, "lcm_hostile: cannot open %s\n", url);
+        return 2;
+    }
     lcm_subscribe(h.lcm, "ADSE_CTRL", on_ctrl, &h);
     lcm_subscribe(h.lcm, "ADSE_IN_[0-9]+", on_in, &h);
     lcm_subscribe(h.lcm, "ADSE_OUT_[0-9]+", on_out, &h);

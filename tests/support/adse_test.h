@@ -44,16 +44,21 @@ static inline void adse_assert_rel_impl(double a, double b, double rtol, const c
                  fabs(a - b) / scale, rtol);
     }
 }
-#define ADSE_ASSERT_NEAR(a, b, tol) \
+#define ADSE_ASSERT_NEAR(a, b, tol)                                                                                    \
     adse_assert_near_impl((double)(a), (double)(b), (double)(tol), #a, #b, __FILE__, __LINE__)
-#define ADSE_ASSERT_REL(a, b, rtol) \
+#define ADSE_ASSERT_REL(a, b, rtol)                                                                                    \
     adse_assert_rel_impl((double)(a), (double)(b), (double)(rtol), #a, #b, __FILE__, __LINE__)
-#define ADSE_ASSERT_V3_NEAR(a, b, tol) do { \
-    ADSE_ASSERT_NEAR((a).x, (b).x, tol); ADSE_ASSERT_NEAR((a).y, (b).y, tol); ADSE_ASSERT_NEAR((a).z, (b).z, tol); \
-} while (0)
+#define ADSE_ASSERT_V3_NEAR(a, b, tol)                                                                                 \
+    do {                                                                                                               \
+        ADSE_ASSERT_NEAR((a).x, (b).x, tol);                                                                           \
+        ADSE_ASSERT_NEAR((a).y, (b).y, tol);                                                                           \
+        ADSE_ASSERT_NEAR((a).z, (b).z, tol);                                                                           \
+    } while (0)
 
 /* ---- seeded RNG ---- */
-typedef struct { uint64_t s; } adse_test_rng_t;
+typedef struct {
+    uint64_t s;
+} adse_test_rng_t;
 
 static inline uint64_t adse_test_rng_u64(adse_test_rng_t *r)
 {
@@ -64,9 +69,13 @@ static inline uint64_t adse_test_rng_u64(adse_test_rng_t *r)
 }
 /* uniform in [0, 1) */
 static inline double adse_test_rng_uniform(adse_test_rng_t *r)
-{ return (double)(adse_test_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0); }
+{
+    return (double)(adse_test_rng_u64(r) >> 11) * (1.0 / 9007199254740992.0);
+}
 static inline double adse_test_rng_range(adse_test_rng_t *r, double lo, double hi)
-{ return lo + (hi - lo) * adse_test_rng_uniform(r); }
+{
+    return lo + (hi - lo) * adse_test_rng_uniform(r);
+}
 static inline double adse_test_rng_normal(adse_test_rng_t *r)
 {
     double u1 = adse_test_rng_uniform(r), u2 = adse_test_rng_uniform(r);

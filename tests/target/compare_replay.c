@@ -79,8 +79,8 @@ static void floats(const adse_replay_out_t *r, double *v)
     v[8] = r->lambda_bar;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) v[9 + k] = r->chi_hat[k];
 }
-static const char *const float_name[N_FLOATS] = {"u_x", "u_y", "u_z", "w", "p_x", "p_y", "p_z", "psi", "lambda_bar",
-                                                 "chi0", "chi1", "chi2", "chi3", "chi4", "chi5"};
+static const char *const float_name[N_FLOATS] = {"u_x",        "u_y",  "u_z",  "w",    "p_x",  "p_y",  "p_z", "psi",
+                                                 "lambda_bar", "chi0", "chi1", "chi2", "chi3", "chi4", "chi5"};
 
 /* The one tolerance rule of this test. */
 static int within_tol(double a, double b)
@@ -96,7 +96,8 @@ static long compare(const stream_t *a, const stream_t *b, int verbose, double *m
     long bad = 0;
     int k;
     double va[N_FLOATS], vb[N_FLOATS];
-    if (max_abs) for (k = 0; k < N_FLOATS; ++k) max_abs[k] = 0.0;
+    if (max_abs)
+        for (k = 0; k < N_FLOATS; ++k) max_abs[k] = 0.0;
     if (a->n != b->n || a->id != b->id || a->n_nbrs != b->n_nbrs) return 1;
     for (i = 0; i < a->n; ++i) {
         const adse_replay_out_t *x = &a->r[i], *y = &b->r[i];
@@ -114,8 +115,7 @@ static long compare(const stream_t *a, const stream_t *b, int verbose, double *m
         for (k = 0; k < N_FLOATS; ++k) {
             if (max_abs && fabs(va[k] - vb[k]) > max_abs[k]) max_abs[k] = fabs(va[k] - vb[k]);
             if (!within_tol(va[k], vb[k])) {
-                if (verbose && bad < 5)
-                    printf("  tick %zu: %s %.9g vs %.9g\n", i, float_name[k], va[k], vb[k]);
+                if (verbose && bad < 5) printf("  tick %zu: %s %.9g vs %.9g\n", i, float_name[k], va[k], vb[k]);
                 bad++;
             }
         }
@@ -193,9 +193,9 @@ static void test_stream_exercises_loop(void **st)
         n_rej += host.r[i].status < 0;
         n_chi += host.r[i].chi_hat[0] > 0.0f;
     }
-    assert_true(n_ok >= host.n - 2);  /* everything but the NaN and the no-estimate tick */
+    assert_true(n_ok >= host.n - 2); /* everything but the NaN and the no-estimate tick */
     assert_int_equal(n_rej, 2);
-    assert_true(n_chi > host.n / 2);  /* the owned edge's SfM ran */
+    assert_true(n_chi > host.n / 2); /* the owned edge's SfM ran */
     assert_true(last->cnt[1] >= 1 && last->cnt[2] >= 1 && last->cnt[3] >= 1 && last->cnt[4] >= 1);
     assert_int_equal(last->cnt[5], 1); /* one step rejected (the other tick was skipped) */
 }

@@ -34,9 +34,18 @@
 #define FRAME_EVERY 10
 #define FRAME_LAG_US 4000
 
-typedef struct { double x, y, z; } v3;
+typedef struct {
+    double x, y, z;
+} v3;
 
-static v3 mk(double x, double y, double z) { v3 r; r.x = x; r.y = y; r.z = z; return r; }
+static v3 mk(double x, double y, double z)
+{
+    v3 r;
+    r.x = x;
+    r.y = y;
+    r.z = z;
+    return r;
+}
 static v3 sub(v3 a, v3 b) { return mk(a.x - b.x, a.y - b.y, a.z - b.z); }
 static double nrm(v3 a) { return sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
 static v3 scl(v3 a, double s) { return mk(a.x * s, a.y * s, a.z * s); }
@@ -185,7 +194,8 @@ int main(int argc, char **argv)
             for (j = 1; j < N_AG; ++j) {
                 const v3 b = bearing_y(0, j, te);
                 r.frame.b[n].id = (uint8_t)j;
-                adse_sensor_rotate_to_body(r.frame.b[n].beta_b, adse_v3((adse_real_t)b.x, (adse_real_t)b.y, (adse_real_t)b.z),
+                adse_sensor_rotate_to_body(r.frame.b[n].beta_b,
+                                           adse_v3((adse_real_t)b.x, (adse_real_t)b.y, (adse_real_t)b.z),
                                            r.frame.roll_rad, r.frame.pitch_rad);
                 n++;
             }
@@ -228,8 +238,8 @@ int main(int argc, char **argv)
             message(&m, 2, t_us - 3 * TICK_US, (uint32_t)k - 2u);
             add_msg(&r, &m);
         }
-        if (k == 600) r.state.v_b[0] = nanf("");   /* rejected step: ADSE_E_VEL_NONFINITE */
-        if (k == 700) r.state_valid = false;      /* no estimate: step skipped */
+        if (k == 600) r.state.v_b[0] = nanf(""); /* rejected step: ADSE_E_VEL_NONFINITE */
+        if (k == 700) r.state_valid = false;     /* no estimate: step skipped */
         if (adse_replay_writer_tick(&w, &r) != 0) {
             fprintf(stderr, "make_stream: write failed\n");
             return 1;

@@ -33,12 +33,12 @@
  * bearing rigid at this configuration (checked in test_team_is_rigid).
  */
 static const double P_TRUE[N_AG][3] = {
-    { 0.0, 0.0, 1.0 }, { 2.0, 0.4, 1.3 }, { 1.4, 2.2, 0.7 }, { -0.9, 1.8, 1.6 }, { -1.6, -0.6, 0.9 }, { 0.6, -2.0, 1.5 },
+    {0.0, 0.0, 1.0}, {2.0, 0.4, 1.3}, {1.4, 2.2, 0.7}, {-0.9, 1.8, 1.6}, {-1.6, -0.6, 0.9}, {0.6, -2.0, 1.5},
 };
-static const double PSI_TRUE_DEG[N_AG] = { 0.0, 35.0, -60.0, 100.0, 170.0, -130.0 };
+static const double PSI_TRUE_DEG[N_AG] = {0.0, 35.0, -60.0, 100.0, 170.0, -130.0};
 static const adse_team_edge_t EDGES[] = {
-    { 0, 1 }, { 1, 0 }, { 1, 2 }, { 2, 1 }, { 2, 3 }, { 3, 2 }, { 3, 4 }, { 4, 3 }, { 4, 5 }, { 5, 4 },
-    { 5, 0 }, { 0, 5 }, { 0, 2 }, { 3, 0 }, { 1, 5 }, { 2, 4 }, { 5, 3 },
+    {0, 1}, {1, 0}, {1, 2}, {2, 1}, {2, 3}, {3, 2}, {3, 4}, {4, 3}, {4, 5},
+    {5, 4}, {5, 0}, {0, 5}, {0, 2}, {3, 0}, {1, 5}, {2, 4}, {5, 3},
 };
 #define N_EDGES ((int)(sizeof EDGES / sizeof EDGES[0]))
 #define N_RECIPROCAL 6
@@ -51,7 +51,7 @@ static const adse_team_edge_t EDGES[] = {
 static void team_setup(adse_team_t *f, adse_motion_t motion, uint64_t seed)
 {
     adse_params_t prm;
-    double psi[N_AG], p_hat[N_AG][3], psi_hat[N_AG], c[3] = { 0.0, 0.0, 0.0 };
+    double psi[N_AG], p_hat[N_AG][3], psi_hat[N_AG], c[3] = {0.0, 0.0, 0.0};
     adse_test_rng_t rng = adse_test_rng_seeded("team initial estimate", seed);
     int i, a;
     adse_params_default(&prm);
@@ -132,21 +132,21 @@ static void test_params_default_paper(void **state)
     adse_params_default(&p);
     assert_int_equal(adse_params_check(&p), ADSE_OK);
     assert_int_equal(p.motion, ADSE_MOTION_ACTIVE);
-    assert_int_equal(p.tick_us, 2000);                      /* 2 ms */
-    ADSE_ASSERT_NEAR(p.loc.k_L, ADSE_R(100.0), 0.0);       /* (6) */
+    assert_int_equal(p.tick_us, 2000);               /* 2 ms */
+    ADSE_ASSERT_NEAR(p.loc.k_L, ADSE_R(100.0), 0.0); /* (6) */
     ADSE_ASSERT_NEAR(p.loc.k_d, ADSE_R(1.0), 0.0);
-    ADSE_ASSERT_NEAR(p.sfm.alpha, ADSE_R(10.0), 0.0);      /* (8) */
-    ADSE_ASSERT_NEAR(p.sfm.h, ADSE_R(10.0), 0.0);          /* C = diag(., 10, 10) */
-    ADSE_ASSERT_NEAR(p.p, ADSE_R(-5.0), 0.0);              /* (11) */
-    ADSE_ASSERT_NEAR(p.active.k_nu, ADSE_R(10.0), 0.0);    /* (12) */
+    ADSE_ASSERT_NEAR(p.sfm.alpha, ADSE_R(10.0), 0.0);   /* (8) */
+    ADSE_ASSERT_NEAR(p.sfm.h, ADSE_R(10.0), 0.0);       /* C = diag(., 10, 10) */
+    ADSE_ASSERT_NEAR(p.p, ADSE_R(-5.0), 0.0);           /* (11) */
+    ADSE_ASSERT_NEAR(p.active.k_nu, ADSE_R(10.0), 0.0); /* (12) */
     ADSE_ASSERT_NEAR(p.active.nu_star, ADSE_R(0.25), 0.0);
     ADSE_ASSERT_NEAR(p.active.k_lambda, ADSE_R(15.0), 0.0);
-    ADSE_ASSERT_NEAR(p.nullspace.k_w, ADSE_R(1.0), 0.0);   /* (15) */
+    ADSE_ASSERT_NEAR(p.nullspace.k_w, ADSE_R(1.0), 0.0); /* (15) */
     ADSE_ASSERT_NEAR(p.nullspace.gamma, ADSE_R(0.05), 0.0);
     ADSE_ASSERT_NEAR(p.nullspace.k_lambda, ADSE_R(2.0), 0.0);
-    ADSE_ASSERT_NEAR(p.nullspace.w0, ADSE_R(0.0), 0.0);    /* w_lambda(t0): the paper's law as printed */
-    assert_int_equal(p.energy_window_us, 1000000);          /* T = 1 s, (10) */
-    ADSE_ASSERT_NEAR(p.E_lo, ADSE_R(1e-4), 0.0);           /* (16) */
+    ADSE_ASSERT_NEAR(p.nullspace.w0, ADSE_R(0.0), 0.0); /* w_lambda(t0): the paper's law as printed */
+    assert_int_equal(p.energy_window_us, 1000000);      /* T = 1 s, (10) */
+    ADSE_ASSERT_NEAR(p.E_lo, ADSE_R(1e-4), 0.0);        /* (16) */
     ADSE_ASSERT_NEAR(p.E_hi, ADSE_R(1e-3), 0.0);
 }
 
@@ -181,13 +181,27 @@ static void pm_E(adse_params_t *p) { p->E_hi = p->E_lo; }
 static void test_params_check_rejects(void **state)
 {
     static const param_case_t cases[] = {
-        { "n_agents 1", pm_n1 }, { "n_agents > max", pm_nmax }, { "w_lambda bound 0", pm_wmax },
-        { "unknown motion", pm_motion_bad }, { "tick_us 0", pm_tick0 }, { "max_dt < tick", pm_maxdt },
-        { "max_msg_age 0", pm_age0 }, { "bearing_norm_tol 0", pm_normtol }, { "bearing_zero NaN", pm_zero_nan },
-        { "p 0", pm_p0 }, { "p > 0", pm_ppos }, { "floor^p overflows", pm_floor_overflow },
-        { "window not a block multiple", pm_window }, { "k_L < 0", pm_kL }, { "alpha 0", pm_alpha },
-        { "chi_max == chi_min", pm_chi }, { "nu* 0", pm_nu }, { "consensus unstable at 2 ms", pm_cons },
-        { "random_turn < 0", pm_turn }, { "gamma Inf", pm_gamma }, { "E_hi == E_lo", pm_E },
+        {"n_agents 1", pm_n1},
+        {"n_agents > max", pm_nmax},
+        {"w_lambda bound 0", pm_wmax},
+        {"unknown motion", pm_motion_bad},
+        {"tick_us 0", pm_tick0},
+        {"max_dt < tick", pm_maxdt},
+        {"max_msg_age 0", pm_age0},
+        {"bearing_norm_tol 0", pm_normtol},
+        {"bearing_zero NaN", pm_zero_nan},
+        {"p 0", pm_p0},
+        {"p > 0", pm_ppos},
+        {"floor^p overflows", pm_floor_overflow},
+        {"window not a block multiple", pm_window},
+        {"k_L < 0", pm_kL},
+        {"alpha 0", pm_alpha},
+        {"chi_max == chi_min", pm_chi},
+        {"nu* 0", pm_nu},
+        {"consensus unstable at 2 ms", pm_cons},
+        {"random_turn < 0", pm_turn},
+        {"gamma Inf", pm_gamma},
+        {"E_hi == E_lo", pm_E},
     };
     size_t c;
     (void)state;
@@ -208,10 +222,14 @@ static adse_agent_config_t good_cfg(void)
     memset(&c, 0, sizeof c);
     c.id = 0u;
     c.n_nbrs = 4u;
-    c.nbr[0].id = 1u; c.nbr[0].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
-    c.nbr[1].id = 2u; c.nbr[1].flags = ADSE_NBR_SENSES;
-    c.nbr[2].id = 3u; c.nbr[2].flags = ADSE_NBR_SENSED;
-    c.nbr[3].id = 5u; c.nbr[3].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    c.nbr[0].id = 1u;
+    c.nbr[0].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    c.nbr[1].id = 2u;
+    c.nbr[1].flags = ADSE_NBR_SENSES;
+    c.nbr[2].id = 3u;
+    c.nbr[2].flags = ADSE_NBR_SENSED;
+    c.nbr[3].id = 5u;
+    c.nbr[3].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
     c.pose0.p = adse_v3(ADSE_R(0.1), ADSE_R(0.2), ADSE_R(1.0));
     c.pose0.psi = ADSE_R(0.3);
     c.seed = 42u;
@@ -237,10 +255,10 @@ static void cm_u0_nan(adse_agent_config_t *c) { c->u0_b.z = (adse_real_t)NAN; }
 static void test_init_rejects_bad_config(void **state)
 {
     static const cfg_case_t cases[] = {
-        { "self as neighbour", cm_self }, { "duplicate neighbour id", cm_dup }, { "neighbour id == n_agents", cm_id_n },
-        { "neighbour id 255", cm_id_255 }, { "no flags", cm_noflags }, { "too many neighbours", cm_toomany },
-        { "own id >= n_agents", cm_own_id }, { "NaN pose0.p", cm_pose_nan }, { "Inf pose0.psi", cm_psi_inf },
-        { "NaN u0_b", cm_u0_nan },
+        {"self as neighbour", cm_self},    {"duplicate neighbour id", cm_dup}, {"neighbour id == n_agents", cm_id_n},
+        {"neighbour id 255", cm_id_255},   {"no flags", cm_noflags},           {"too many neighbours", cm_toomany},
+        {"own id >= n_agents", cm_own_id}, {"NaN pose0.p", cm_pose_nan},       {"Inf pose0.psi", cm_psi_inf},
+        {"NaN u0_b", cm_u0_nan},
     };
     adse_params_t prm;
     adse_agent_config_t cfg;
@@ -284,7 +302,7 @@ static void test_init_rejects_bad_config(void **state)
  */
 typedef struct {
     adse_team_t *f;
-    adse_agent_t *a;          /* agent 0 (inside f) */
+    adse_agent_t *a; /* agent 0 (inside f) */
     adse_agent_t *before;
     adse_agent_t *copy;
     adse_agent_input_t base;
@@ -359,7 +377,8 @@ static void run_bad_cases(fixture_t *x, const adse_agent_input_t *base, const ba
             fail_msg("%s (%g): got %s, want %s", cases[c].name, cases[c].v, adse_status_str(st),
                      adse_status_str(cases[c].want));
         }
-        if (memcmp(x->a, x->before, sizeof *x->a) != 0) fail_msg("%s (%g): the state was written", cases[c].name, cases[c].v);
+        if (memcmp(x->a, x->before, sizeof *x->a) != 0)
+            fail_msg("%s (%g): the state was written", cases[c].name, cases[c].v);
     }
     printf("[ measure  ] %zu rejected inputs, state unchanged\n", n);
 }
@@ -378,25 +397,39 @@ static void run_good_cases(fixture_t *x, const adse_agent_input_t *base, const b
     }
 }
 
-#define NCASES(a) (sizeof (a) / sizeof (a)[0])
+#define NCASES(a) (sizeof(a) / sizeof(a)[0])
 
 /* ---- velocity ---- */
-static void mu_ux(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->u_b.x = (adse_real_t)v; }
-static void mu_uy(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->u_b.y = (adse_real_t)v; }
-static void mu_uz(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->u_b.z = (adse_real_t)v; }
-static void mu_w(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->w = (adse_real_t)v; }
+static void mu_ux(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->u_b.x = (adse_real_t)v;
+}
+static void mu_uy(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->u_b.y = (adse_real_t)v;
+}
+static void mu_uz(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->u_b.z = (adse_real_t)v;
+}
+static void mu_w(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->w = (adse_real_t)v;
+}
 
 static void test_reject_velocity(void **state)
 {
     const bad_case_t cases[] = {
-        { "u_b.x NaN", mu_ux, NAN, ADSE_E_VEL_NONFINITE }, { "u_b.x +Inf", mu_ux, INFINITY, ADSE_E_VEL_NONFINITE },
-        { "u_b.x -Inf", mu_ux, -INFINITY, ADSE_E_VEL_NONFINITE },
-        { "u_b.y NaN", mu_uy, NAN, ADSE_E_VEL_NONFINITE }, { "u_b.y +Inf", mu_uy, INFINITY, ADSE_E_VEL_NONFINITE },
-        { "u_b.y -Inf", mu_uy, -INFINITY, ADSE_E_VEL_NONFINITE },
-        { "u_b.z NaN", mu_uz, NAN, ADSE_E_VEL_NONFINITE }, { "u_b.z +Inf", mu_uz, INFINITY, ADSE_E_VEL_NONFINITE },
-        { "u_b.z -Inf", mu_uz, -INFINITY, ADSE_E_VEL_NONFINITE },
-        { "w NaN", mu_w, NAN, ADSE_E_VEL_NONFINITE }, { "w +Inf", mu_w, INFINITY, ADSE_E_VEL_NONFINITE },
-        { "w -Inf", mu_w, -INFINITY, ADSE_E_VEL_NONFINITE },
+        {"u_b.x NaN", mu_ux, NAN, ADSE_E_VEL_NONFINITE},        {"u_b.x +Inf", mu_ux, INFINITY, ADSE_E_VEL_NONFINITE},
+        {"u_b.x -Inf", mu_ux, -INFINITY, ADSE_E_VEL_NONFINITE}, {"u_b.y NaN", mu_uy, NAN, ADSE_E_VEL_NONFINITE},
+        {"u_b.y +Inf", mu_uy, INFINITY, ADSE_E_VEL_NONFINITE},  {"u_b.y -Inf", mu_uy, -INFINITY, ADSE_E_VEL_NONFINITE},
+        {"u_b.z NaN", mu_uz, NAN, ADSE_E_VEL_NONFINITE},        {"u_b.z +Inf", mu_uz, INFINITY, ADSE_E_VEL_NONFINITE},
+        {"u_b.z -Inf", mu_uz, -INFINITY, ADSE_E_VEL_NONFINITE}, {"w NaN", mu_w, NAN, ADSE_E_VEL_NONFINITE},
+        {"w +Inf", mu_w, INFINITY, ADSE_E_VEL_NONFINITE},       {"w -Inf", mu_w, -INFINITY, ADSE_E_VEL_NONFINITE},
     };
     fixture_t *x = fixture_new();
     (void)state;
@@ -406,9 +439,21 @@ static void test_reject_velocity(void **state)
 
 /* ---- camera bearings (the last bearing of the frame, that of agent 5) ---- */
 #define LASTB(in) ((in)->bearing[(in)->n_bearings - 1])
-static void mb_x(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTB(in).beta.x = (adse_real_t)v; }
-static void mb_y(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTB(in).beta.y = (adse_real_t)v; }
-static void mb_z(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTB(in).beta.z = (adse_real_t)v; }
+static void mb_x(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTB(in).beta.x = (adse_real_t)v;
+}
+static void mb_y(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTB(in).beta.y = (adse_real_t)v;
+}
+static void mb_z(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTB(in).beta.z = (adse_real_t)v;
+}
 static void mb_scale(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
     (void)a;
@@ -419,45 +464,56 @@ static void mb_scale_first(adse_agent_input_t *in, const adse_agent_t *a, double
     (void)a;
     in->bearing[0].beta = adse_v3_scale(in->bearing[0].beta, (adse_real_t)v);
 }
-static void mb_id(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTB(in).id = (uint8_t)v; }
+static void mb_id(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTB(in).id = (uint8_t)v;
+}
 static void mb_dup(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
     (void)a;
     (void)v;
     LASTB(in).id = in->bearing[0].id;
 }
-static void mb_count(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->n_bearings = (uint8_t)v; }
+static void mb_count(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->n_bearings = (uint8_t)v;
+}
 
 static void test_reject_bearing(void **state)
 {
     const double tol = 1e-3; /* bearing_norm_tol of the defaults */
     const bad_case_t cases[] = {
-        { "beta.x NaN", mb_x, NAN, ADSE_E_BEARING_NONFINITE }, { "beta.x +Inf", mb_x, INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "beta.x -Inf", mb_x, -INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "beta.y NaN", mb_y, NAN, ADSE_E_BEARING_NONFINITE }, { "beta.y +Inf", mb_y, INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "beta.y -Inf", mb_y, -INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "beta.z NaN", mb_z, NAN, ADSE_E_BEARING_NONFINITE }, { "beta.z +Inf", mb_z, INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "beta.z -Inf", mb_z, -INFINITY, ADSE_E_BEARING_NONFINITE },
-        { "zero bearing", mb_scale, 0.0, ADSE_E_BEARING_ZERO },
-        { "|beta| = bearing_zero / 2", mb_scale, 0.5e-3, ADSE_E_BEARING_ZERO },
-        { "|beta| = 1.01", mb_scale, 1.01, ADSE_E_BEARING_NORM },
-        { "|beta| = 0.99", mb_scale, 0.99, ADSE_E_BEARING_NORM },
-        { "|beta| = 1 + 2 tol", mb_scale, 1.0 + 2.0 * tol, ADSE_E_BEARING_NORM },
-        { "|beta| = 1 - 2 tol (first bearing)", mb_scale_first, 1.0 - 2.0 * tol, ADSE_E_BEARING_NORM },
-        { "|beta| = 0.5", mb_scale, 0.5, ADSE_E_BEARING_NORM },
-        { "id not configured (4)", mb_id, 4.0, ADSE_E_UNKNOWN_ID },
-        { "id >= n_agents (6)", mb_id, 6.0, ADSE_E_UNKNOWN_ID },
-        { "id 255", mb_id, 255.0, ADSE_E_UNKNOWN_ID },
-        { "id of self (0)", mb_id, 0.0, ADSE_E_UNKNOWN_ID },
-        { "id of a neighbour not sensed (3)", mb_id, 3.0, ADSE_E_UNKNOWN_ID },
-        { "same neighbour twice", mb_dup, 0.0, ADSE_E_DUPLICATE },
-        { "n_bearings = max + 1", mb_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT },
-        { "n_bearings = 255", mb_count, 255.0, ADSE_E_COUNT },
+        {"beta.x NaN", mb_x, NAN, ADSE_E_BEARING_NONFINITE},
+        {"beta.x +Inf", mb_x, INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"beta.x -Inf", mb_x, -INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"beta.y NaN", mb_y, NAN, ADSE_E_BEARING_NONFINITE},
+        {"beta.y +Inf", mb_y, INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"beta.y -Inf", mb_y, -INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"beta.z NaN", mb_z, NAN, ADSE_E_BEARING_NONFINITE},
+        {"beta.z +Inf", mb_z, INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"beta.z -Inf", mb_z, -INFINITY, ADSE_E_BEARING_NONFINITE},
+        {"zero bearing", mb_scale, 0.0, ADSE_E_BEARING_ZERO},
+        {"|beta| = bearing_zero / 2", mb_scale, 0.5e-3, ADSE_E_BEARING_ZERO},
+        {"|beta| = 1.01", mb_scale, 1.01, ADSE_E_BEARING_NORM},
+        {"|beta| = 0.99", mb_scale, 0.99, ADSE_E_BEARING_NORM},
+        {"|beta| = 1 + 2 tol", mb_scale, 1.0 + 2.0 * tol, ADSE_E_BEARING_NORM},
+        {"|beta| = 1 - 2 tol (first bearing)", mb_scale_first, 1.0 - 2.0 * tol, ADSE_E_BEARING_NORM},
+        {"|beta| = 0.5", mb_scale, 0.5, ADSE_E_BEARING_NORM},
+        {"id not configured (4)", mb_id, 4.0, ADSE_E_UNKNOWN_ID},
+        {"id >= n_agents (6)", mb_id, 6.0, ADSE_E_UNKNOWN_ID},
+        {"id 255", mb_id, 255.0, ADSE_E_UNKNOWN_ID},
+        {"id of self (0)", mb_id, 0.0, ADSE_E_UNKNOWN_ID},
+        {"id of a neighbour not sensed (3)", mb_id, 3.0, ADSE_E_UNKNOWN_ID},
+        {"same neighbour twice", mb_dup, 0.0, ADSE_E_DUPLICATE},
+        {"n_bearings = max + 1", mb_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT},
+        {"n_bearings = 255", mb_count, 255.0, ADSE_E_COUNT},
     };
     const bad_case_t good[] = {
-        { "|beta| = 1 + tol/2", mb_scale, 1.0 + 0.5 * tol, ADSE_OK },
-        { "|beta| = 1 - tol/2", mb_scale, 1.0 - 0.5 * tol, ADSE_OK },
-        { "no bearings in the frame", mb_count, 0.0, ADSE_OK },
+        {"|beta| = 1 + tol/2", mb_scale, 1.0 + 0.5 * tol, ADSE_OK},
+        {"|beta| = 1 - tol/2", mb_scale, 1.0 - 0.5 * tol, ADSE_OK},
+        {"no bearings in the frame", mb_count, 0.0, ADSE_OK},
     };
     fixture_t *x = fixture_new();
     (void)state;
@@ -481,15 +537,15 @@ static void mf_rel_last(adse_agent_input_t *in, const adse_agent_t *a, double v)
 static void test_reject_frame_time(void **state)
 {
     const bad_case_t cases[] = {
-        { "frame 1 us in the future", mf_rel_t, 1.0, ADSE_E_FRAME_TIME },
-        { "frame 1 s in the future", mf_rel_t, 1e6, ADSE_E_FRAME_TIME },
-        { "frame time == last frame", mf_rel_last, 0.0, ADSE_E_FRAME_TIME },
-        { "frame before the last frame", mf_rel_last, -1.0, ADSE_E_FRAME_TIME },
-        { "frame long before the last frame", mf_rel_last, -1e6, ADSE_E_FRAME_TIME },
+        {"frame 1 us in the future", mf_rel_t, 1.0, ADSE_E_FRAME_TIME},
+        {"frame 1 s in the future", mf_rel_t, 1e6, ADSE_E_FRAME_TIME},
+        {"frame time == last frame", mf_rel_last, 0.0, ADSE_E_FRAME_TIME},
+        {"frame before the last frame", mf_rel_last, -1.0, ADSE_E_FRAME_TIME},
+        {"frame long before the last frame", mf_rel_last, -1e6, ADSE_E_FRAME_TIME},
     };
     const bad_case_t good[] = {
-        { "frame 1 us after the last", mf_rel_last, 1.0, ADSE_OK },
-        { "frame at the tick", mf_rel_t, 0.0, ADSE_OK },
+        {"frame 1 us after the last", mf_rel_last, 1.0, ADSE_OK},
+        {"frame at the tick", mf_rel_t, 0.0, ADSE_OK},
     };
     fixture_t *x = fixture_new();
     (void)state;
@@ -502,7 +558,11 @@ static void test_reject_frame_time(void **state)
 
 /* ---- messages (msg[0] is from agent 1, msg[3], the last, from agent 5) ---- */
 #define LASTM(in) ((in)->msg[(in)->n_msgs - 1])
-static void mm_sender(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->msg[0].sender = (uint8_t)v; }
+static void mm_sender(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->msg[0].sender = (uint8_t)v;
+}
 static void mm_t_last(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
     /* relative to the last message accepted from that sender */
@@ -536,10 +596,26 @@ static void mm_dup_newer(adse_agent_input_t *in, const adse_agent_t *a, double v
     in->msg[in->n_msgs].t_us -= 1;
     in->n_msgs++;
 }
-static void mm_count(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; in->n_msgs = (uint8_t)v; }
-static void mm_last_sender(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).sender = (uint8_t)v; }
-static void mm_nb(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).n_bearings = (uint8_t)v; }
-static void mm_bid(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).bearing_id[1] = (uint8_t)v; }
+static void mm_count(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    in->n_msgs = (uint8_t)v;
+}
+static void mm_last_sender(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).sender = (uint8_t)v;
+}
+static void mm_nb(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).n_bearings = (uint8_t)v;
+}
+static void mm_bid(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).bearing_id[1] = (uint8_t)v;
+}
 static void mm_bid_self(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
     (void)a;
@@ -552,16 +628,56 @@ static void mm_bid_rep(adse_agent_input_t *in, const adse_agent_t *a, double v)
     (void)v;
     LASTM(in).bearing_id[2] = LASTM(in).bearing_id[0];
 }
-static void mm_pose_x(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).pose.p.x = (adse_real_t)v; }
-static void mm_psi(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).pose.psi = (adse_real_t)v; }
-static void mm_pdot(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).p_dot.y = (adse_real_t)v; }
-static void mm_psidot(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).psi_dot = (adse_real_t)v; }
-static void mm_ub(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).u_b.z = (adse_real_t)v; }
-static void mm_w(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).w = (adse_real_t)v; }
-static void mm_bx(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).bearing[1].x = (adse_real_t)v; }
-static void mm_brate(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).bearing_rate[2].z = (adse_real_t)v; }
-static void mm_chi(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).chi_hat[0] = (adse_real_t)v; }
-static void mm_cons_x(adse_agent_input_t *in, const adse_agent_t *a, double v) { (void)a; LASTM(in).cons[0].x = (adse_real_t)v; }
+static void mm_pose_x(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).pose.p.x = (adse_real_t)v;
+}
+static void mm_psi(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).pose.psi = (adse_real_t)v;
+}
+static void mm_pdot(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).p_dot.y = (adse_real_t)v;
+}
+static void mm_psidot(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).psi_dot = (adse_real_t)v;
+}
+static void mm_ub(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).u_b.z = (adse_real_t)v;
+}
+static void mm_w(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).w = (adse_real_t)v;
+}
+static void mm_bx(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).bearing[1].x = (adse_real_t)v;
+}
+static void mm_brate(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).bearing_rate[2].z = (adse_real_t)v;
+}
+static void mm_chi(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).chi_hat[0] = (adse_real_t)v;
+}
+static void mm_cons_x(adse_agent_input_t *in, const adse_agent_t *a, double v)
+{
+    (void)a;
+    LASTM(in).cons[0].x = (adse_real_t)v;
+}
 static void mm_cons_z(adse_agent_input_t *in, const adse_agent_t *a, double v)
 {
     (void)a;
@@ -577,42 +693,42 @@ static void test_reject_message(void **state)
 {
     const bad_case_t cases[] = {
         /* sender and time */
-        { "sender not a neighbour (4)", mm_sender, 4.0, ADSE_E_UNKNOWN_ID },
-        { "stale: t == last accepted", mm_t_last, 0.0, ADSE_E_MSG_STALE },
-        { "stale: t < last accepted", mm_t_last, -1.0, ADSE_E_MSG_STALE },
-        { "stale: t long before last accepted", mm_t_last, -1e6, ADSE_E_MSG_STALE },
-        { "stale: replay of the stored message", mm_replay, 0.0, ADSE_E_MSG_STALE },
-        { "from the future: t = now + 1 us", mm_t_now, 1.0, ADSE_E_MSG_STALE },
-        { "from the future: t = now + 1 s", mm_t_now, 1e6, ADSE_E_MSG_STALE },
-        { "duplicate sender in the batch", mm_dup, 0.0, ADSE_E_DUPLICATE },
-        { "duplicate sender, both copies newer than stored", mm_dup_newer, 0.0, ADSE_E_DUPLICATE },
-        { "n_msgs = max + 1", mm_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT },
-        { "n_msgs = 255", mm_count, 255.0, ADSE_E_COUNT },
+        {"sender not a neighbour (4)", mm_sender, 4.0, ADSE_E_UNKNOWN_ID},
+        {"stale: t == last accepted", mm_t_last, 0.0, ADSE_E_MSG_STALE},
+        {"stale: t < last accepted", mm_t_last, -1.0, ADSE_E_MSG_STALE},
+        {"stale: t long before last accepted", mm_t_last, -1e6, ADSE_E_MSG_STALE},
+        {"stale: replay of the stored message", mm_replay, 0.0, ADSE_E_MSG_STALE},
+        {"from the future: t = now + 1 us", mm_t_now, 1.0, ADSE_E_MSG_STALE},
+        {"from the future: t = now + 1 s", mm_t_now, 1e6, ADSE_E_MSG_STALE},
+        {"duplicate sender in the batch", mm_dup, 0.0, ADSE_E_DUPLICATE},
+        {"duplicate sender, both copies newer than stored", mm_dup_newer, 0.0, ADSE_E_DUPLICATE},
+        {"n_msgs = max + 1", mm_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT},
+        {"n_msgs = 255", mm_count, 255.0, ADSE_E_COUNT},
         /* adse_msg_validate failures */
-        { "sender >= n_agents", mm_last_sender, 6.0, ADSE_E_MSG_FIELD },
-        { "msg n_bearings > max", mm_nb, ADSE_MAX_NEIGHBORS + 1, ADSE_E_MSG_FIELD },
-        { "msg bearing id >= n_agents", mm_bid, 6.0, ADSE_E_MSG_FIELD },
-        { "msg bearing id == sender", mm_bid_self, 0.0, ADSE_E_MSG_FIELD },
-        { "msg bearing id repeated", mm_bid_rep, 0.0, ADSE_E_MSG_FIELD },
-        { "msg chi_hat < 0", mm_chi, -0.5, ADSE_E_MSG_FIELD },
-        { "msg pose.p.x NaN", mm_pose_x, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg pose.psi +Inf", mm_psi, INFINITY, ADSE_E_MSG_NONFINITE },
-        { "msg p_dot.y -Inf", mm_pdot, -INFINITY, ADSE_E_MSG_NONFINITE },
-        { "msg psi_dot NaN", mm_psidot, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg u_b.z +Inf", mm_ub, INFINITY, ADSE_E_MSG_NONFINITE },
-        { "msg w NaN", mm_w, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg bearing.x NaN", mm_bx, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg bearing_rate.z -Inf", mm_brate, -INFINITY, ADSE_E_MSG_NONFINITE },
-        { "msg chi_hat NaN", mm_chi, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg cons.x +Inf", mm_cons_x, INFINITY, ADSE_E_MSG_NONFINITE },
-        { "msg cons.z NaN", mm_cons_z, NAN, ADSE_E_MSG_NONFINITE },
-        { "msg |bearing| = 1.01", mm_bscale, 1.01, ADSE_E_MSG_BEARING },
-        { "msg |bearing| = 0.99", mm_bscale, 0.99, ADSE_E_MSG_BEARING },
+        {"sender >= n_agents", mm_last_sender, 6.0, ADSE_E_MSG_FIELD},
+        {"msg n_bearings > max", mm_nb, ADSE_MAX_NEIGHBORS + 1, ADSE_E_MSG_FIELD},
+        {"msg bearing id >= n_agents", mm_bid, 6.0, ADSE_E_MSG_FIELD},
+        {"msg bearing id == sender", mm_bid_self, 0.0, ADSE_E_MSG_FIELD},
+        {"msg bearing id repeated", mm_bid_rep, 0.0, ADSE_E_MSG_FIELD},
+        {"msg chi_hat < 0", mm_chi, -0.5, ADSE_E_MSG_FIELD},
+        {"msg pose.p.x NaN", mm_pose_x, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg pose.psi +Inf", mm_psi, INFINITY, ADSE_E_MSG_NONFINITE},
+        {"msg p_dot.y -Inf", mm_pdot, -INFINITY, ADSE_E_MSG_NONFINITE},
+        {"msg psi_dot NaN", mm_psidot, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg u_b.z +Inf", mm_ub, INFINITY, ADSE_E_MSG_NONFINITE},
+        {"msg w NaN", mm_w, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg bearing.x NaN", mm_bx, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg bearing_rate.z -Inf", mm_brate, -INFINITY, ADSE_E_MSG_NONFINITE},
+        {"msg chi_hat NaN", mm_chi, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg cons.x +Inf", mm_cons_x, INFINITY, ADSE_E_MSG_NONFINITE},
+        {"msg cons.z NaN", mm_cons_z, NAN, ADSE_E_MSG_NONFINITE},
+        {"msg |bearing| = 1.01", mm_bscale, 1.01, ADSE_E_MSG_BEARING},
+        {"msg |bearing| = 0.99", mm_bscale, 0.99, ADSE_E_MSG_BEARING},
     };
     const bad_case_t good[] = {
-        { "message at the tick time", mm_t_now, 0.0, ADSE_OK },
-        { "1 us newer than the stored one", mm_t_last, 1.0, ADSE_OK },
-        { "no messages", mm_count, 0.0, ADSE_OK },
+        {"message at the tick time", mm_t_now, 0.0, ADSE_OK},
+        {"1 us newer than the stored one", mm_t_last, 1.0, ADSE_OK},
+        {"no messages", mm_count, 0.0, ADSE_OK},
     };
     fixture_t *x = fixture_new();
     (void)state;
@@ -639,15 +755,13 @@ static void test_reject_dt(void **state)
     fixture_t *x = fixture_new();
     const double max_dt = (double)x->f->prm.max_dt_us;
     const bad_case_t cases[] = {
-        { "dt = 0 (same t_us)", md_t, 0.0, ADSE_E_DT },
-        { "dt = -1 us", md_t, -1.0, ADSE_E_DT },
-        { "dt = -1 s", md_t, -1e6, ADSE_E_DT },
-        { "dt = max_dt + 1 us", md_t, max_dt + 1.0, ADSE_E_DT },
-        { "dt = 1000 s", md_t, 1e9, ADSE_E_DT },
+        {"dt = 0 (same t_us)", md_t, 0.0, ADSE_E_DT}, {"dt = -1 us", md_t, -1.0, ADSE_E_DT},
+        {"dt = -1 s", md_t, -1e6, ADSE_E_DT},         {"dt = max_dt + 1 us", md_t, max_dt + 1.0, ADSE_E_DT},
+        {"dt = 1000 s", md_t, 1e9, ADSE_E_DT},
     };
     const bad_case_t good[] = {
-        { "dt = 1 us", md_t, 1.0, ADSE_OK },
-        { "dt = max_dt", md_t, max_dt, ADSE_OK },
+        {"dt = 1 us", md_t, 1.0, ADSE_OK},
+        {"dt = max_dt", md_t, max_dt, ADSE_OK},
     };
     adse_agent_input_t base = x->base;
     (void)state;
@@ -674,7 +788,10 @@ static void test_reject_uninitialised(void **state)
     for (pattern = 0; pattern < 3; ++pattern) {
         if (pattern == 0) memset(u, 0, sizeof *u);
         if (pattern == 1) memset(u, 0xA5, sizeof *u);
-        if (pattern == 2) { memcpy(u, x->a, sizeof *u); u->magic ^= 1u; } /* a corrupted live state */
+        if (pattern == 2) {
+            memcpy(u, x->a, sizeof *u);
+            u->magic ^= 1u;
+        } /* a corrupted live state */
         memcpy(x->before, u, sizeof *u);
         assert_int_equal(adse_agent_step(u, &x->f->prm, &first, &x->out), ADSE_E_STATE);
         assert_memory_equal(u, x->before, sizeof *u);
@@ -701,11 +818,11 @@ static void test_reject_uninitialised(void **state)
  */
 static void run_two(bool predict, double *err_max)
 {
-    static const double P2[2][3] = { { 0.0, 0.0, 1.0 }, { 2.0, 0.5, 1.3 } };
-    static const double PSI2[2] = { 0.2, -2.5 };
-    static const adse_team_edge_t E2[2] = { { 0, 1 }, { 1, 0 } };
-    static const double U2[2][3] = { { 0.4, 0.3, 0.1 }, { -0.3, 0.5, -0.05 } };
-    static const double W2[2] = { 0.2, -0.3 };
+    static const double P2[2][3] = {{0.0, 0.0, 1.0}, {2.0, 0.5, 1.3}};
+    static const double PSI2[2] = {0.2, -2.5};
+    static const adse_team_edge_t E2[2] = {{0, 1}, {1, 0}};
+    static const double U2[2][3] = {{0.4, 0.3, 0.1}, {-0.3, 0.5, -0.05}};
+    static const double W2[2] = {0.2, -0.3};
     adse_team_t *f = adse_team_new();
     adse_params_t prm;
     int i, k;
@@ -757,12 +874,12 @@ static void test_bearing_prediction_between_frames(void **state)
 #define RUN_TICKS 4000 /* 8 s */
 
 typedef struct {
-    double chi_err;      /* final max |chi-tilde| over the owned edges [1/m] */
-    double t_conv;       /* from when on every |chi-tilde| < 0.01 (-1: not at the end) [s] */
-    int n_active;        /* active SfM observers at the end */
-    double d_err0, d_err;/* max relative error of the 15 estimated distances, at start and end */
-    double lbar_mean;    /* time mean of the true lambda-bar [m^2/s^2] */
-    double speed_dev;    /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
+    double chi_err;       /* final max |chi-tilde| over the owned edges [1/m] */
+    double t_conv;        /* from when on every |chi-tilde| < 0.01 (-1: not at the end) [s] */
+    int n_active;         /* active SfM observers at the end */
+    double d_err0, d_err; /* max relative error of the 15 estimated distances, at start and end */
+    double lbar_mean;     /* time mean of the true lambda-bar [m^2/s^2] */
+    double speed_dev;     /* max | |u_cmd| / sqrt(2 nu*) - 1 | */
 } run_result_t;
 
 static double dist_err_max(const adse_team_t *f)

@@ -66,7 +66,7 @@ static void test_keeps_newest_per_sender(void **state)
     for (trial = 0; trial < 200; ++trial) {
         adse_agent_input_t in;
         adse_msg_t arrivals[8];
-        int64_t newest[N_AG] = { 0 };
+        int64_t newest[N_AG] = {0};
         int n = 2 + (int)(adse_test_rng_u64(&rng) % 7u), k, n_ok = 0, n_dup = 0, senders = 0;
         empty_input(&in);
         for (k = 0; k < n; ++k) {

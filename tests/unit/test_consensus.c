@@ -13,7 +13,7 @@
 #define N 6
 #define DT ADSE_R(0.002)
 
-static const adse_consensus_params_t PRM = { ADSE_R(1.0), ADSE_R(1.0), ADSE_R(2.0) }; /* gamma, k_p, k_i */
+static const adse_consensus_params_t PRM = {ADSE_R(1.0), ADSE_R(1.0), ADSE_R(2.0)}; /* gamma, k_p, k_i */
 
 /* One synchronous step of the ring; r[i] inputs. */
 static void ring_step(adse_consensus_t *c, const adse_consensus_params_t *prm, const adse_real_t *r, adse_real_t dt)
@@ -126,7 +126,7 @@ static void test_tracks_time_varying_average(void **state)
 {
     adse_test_rng_t rng = adse_test_rng_seeded("consensus_tracking", 37u);
     const double A = 1.0, w = 0.5, gamma = (double)PRM.gamma, k_p = (double)PRM.k_p, k_i = (double)PRM.k_i;
-    const double mus[3] = { 1.0, 3.0, 4.0 };
+    const double mus[3] = {1.0, 3.0, 4.0};
     double a[N], phi[N], cre[N], cim[N], mre = 0.0, mim = 0.0, perp = 0.0, gmax = 0.0, bound, err_max = 0.0;
     adse_consensus_t c[N];
     adse_real_t r[N];
@@ -191,9 +191,9 @@ static void test_params_check_matches_stability(void **state)
 {
     /* Integral-limited gains: condition (a) dt k_i^2 mu^2 < gamma + k_p mu at
      * mu = 4 gives dt < 3/1600 = 1.875 ms; (b) would allow 667 ms. */
-    const adse_consensus_params_t pi = { ADSE_R(1.0), ADSE_R(0.5), ADSE_R(10.0) };
+    const adse_consensus_params_t pi = {ADSE_R(1.0), ADSE_R(0.5), ADSE_R(10.0)};
     /* Proportional-limited: (b) dt (1 + 100 * 4) < 2 -> dt < 4.988 ms. */
-    const adse_consensus_params_t pp = { ADSE_R(1.0), ADSE_R(100.0), ADSE_R(0.0) };
+    const adse_consensus_params_t pp = {ADSE_R(1.0), ADSE_R(100.0), ADSE_R(0.0)};
     adse_consensus_params_t bad = PRM;
     double e_ok, e_bad;
     (void)state;

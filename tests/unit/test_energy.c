@@ -5,7 +5,7 @@
 
 #define T_US 1000000
 #define DT_US 2000
-#define WIN_PUSHES (T_US / DT_US)           /* 500 */
+#define WIN_PUSHES (T_US / DT_US)                      /* 500 */
 #define BLOCK_PUSHES (WIN_PUSHES / ADSE_ENERGY_BLOCKS) /* 10 */
 
 static void test_init(void **state)

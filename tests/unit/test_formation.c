@@ -15,10 +15,10 @@
 #include "adse/observ.h"
 
 #define NA 6
-static const int EDGES[][2] = { { 0, 1 }, { 1, 0 }, { 1, 2 }, { 2, 1 }, { 2, 3 }, { 3, 2 }, { 3, 4 }, { 4, 3 },
-                                { 4, 5 }, { 5, 4 }, { 0, 2 }, { 3, 0 }, { 5, 0 }, { 1, 5 }, { 2, 4 }, { 5, 3 } };
+static const int EDGES[][2] = {{0, 1}, {1, 0}, {1, 2}, {2, 1}, {2, 3}, {3, 2}, {3, 4}, {4, 3},
+                               {4, 5}, {5, 4}, {0, 2}, {3, 0}, {5, 0}, {1, 5}, {2, 4}, {5, 3}};
 #define NE ((int)(sizeof EDGES / sizeof EDGES[0]))
-static const int RECIP[][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 4 }, { 4, 5 } };
+static const int RECIP[][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}};
 #define NR ((int)(sizeof RECIP / sizeof RECIP[0]))
 #define P_PAPER (-5.0)
 
@@ -127,7 +127,7 @@ static void test_formation_is_gradient(void **state)
                 conf_t a = q, b = q;
                 if (c < 3) {
                     /* a displacement along axis c of i's yaw frame */
-                    double e3[3] = { 0.0, 0.0, 0.0 }, dw[3];
+                    double e3[3] = {0.0, 0.0, 0.0}, dw[3];
                     int k;
                     e3[c] = 1.0;
                     rotz(q.psi[i], e3, dw);
@@ -145,7 +145,8 @@ static void test_formation_is_gradient(void **state)
             ADSE_ASSERT_NEAR(u.y, fd[1], tol * fmax(1.0, fabs(fd[1])));
             ADSE_ASSERT_NEAR(u.z, fd[2], tol * fmax(1.0, fabs(fd[2])));
             ADSE_ASSERT_NEAR(w, fd[3], tol * fmax(1.0, fabs(fd[3])));
-            for (c = 0; c < 3; ++c) max_err = fmax(max_err, fabs((c == 0 ? (double)u.x : c == 1 ? (double)u.y : (double)u.z) - fd[c]));
+            for (c = 0; c < 3; ++c)
+                max_err = fmax(max_err, fabs((c == 0 ? (double)u.x : c == 1 ? (double)u.y : (double)u.z) - fd[c]));
             max_err = fmax(max_err, fabs((double)w - fd[3]));
         }
     }
@@ -195,14 +196,14 @@ static double max_bearing_change(const conf_t *a, const conf_t *b)
 /* Move every agent by h (R_i r_i, 1) [(13) with u^F = 0, w_lambda = 1]; yaw_only drops the translation. */
 static void apply_rotation(const conf_t *q, double h, bool yaw_only, conf_t *o)
 {
-    double bar[3] = { 0.0, 0.0, 0.0 };
+    double bar[3] = {0.0, 0.0, 0.0};
     int i, k;
     for (i = 0; i < NA; ++i)
         for (k = 0; k < 3; ++k) bar[k] += q->p[i][k] / NA;
     *o = *q;
     for (i = 0; i < NA; ++i) {
         const adse_vec3_t r = adse_nullspace_dir((adse_real_t)q->psi[i], v3r(q->p[i]), v3r(bar));
-        const double rb[3] = { (double)r.x, (double)r.y, (double)r.z };
+        const double rb[3] = {(double)r.x, (double)r.y, (double)r.z};
         double rw[3];
         rotz(q->psi[i], rb, rw);
         for (k = 0; k < 3 && !yaw_only; ++k) o->p[i][k] += h * rw[k];
@@ -282,15 +283,20 @@ static void test_grad_w_fd(void **state)
     (void)state;
     for (n = 0; n < 100; ++n) {
         lb_setup_t s;
-        double bar[3] = { 0.0, 0.0, 0.0 }, w, lb, fd, sum = 0.0;
+        double bar[3] = {0.0, 0.0, 0.0}, w, lb, fd, sum = 0.0;
         random_conf(&s.q, &rng);
         for (i = 0; i < NA; ++i)
             for (k = 0; k < 3; ++k) bar[k] += s.q.p[i][k] / NA;
         for (i = 0; i < NA; ++i) {
             const adse_vec3_t r = adse_nullspace_dir((adse_real_t)s.q.psi[i], v3r(s.q.p[i]), v3r(bar));
-            const adse_vec3_t uf = adse_v3_scale(adse_test_rng_unit(&rng), (adse_real_t)adse_test_rng_range(&rng, 0.0, 0.6));
-            s.r[i][0] = (double)r.x; s.r[i][1] = (double)r.y; s.r[i][2] = (double)r.z;
-            s.uF[i][0] = (double)uf.x; s.uF[i][1] = (double)uf.y; s.uF[i][2] = (double)uf.z;
+            const adse_vec3_t uf = adse_v3_scale(adse_test_rng_unit(&rng),
+                                                 (adse_real_t)adse_test_rng_range(&rng, 0.0, 0.6));
+            s.r[i][0] = (double)r.x;
+            s.r[i][1] = (double)r.y;
+            s.r[i][2] = (double)r.z;
+            s.uF[i][0] = (double)uf.x;
+            s.uF[i][1] = (double)uf.y;
+            s.uF[i][2] = (double)uf.z;
         }
         w = adse_test_rng_range(&rng, -0.6, 0.6);
         lb = lambda_bar_of(&s, w);
@@ -301,9 +307,12 @@ static void test_grad_w_fd(void **state)
             for (e = 0; e < NR; ++e) {
                 double b[3], uij[3];
                 int j;
-                if (RECIP[e][0] == i) j = RECIP[e][1];
-                else if (RECIP[e][1] == i) j = RECIP[e][0];
-                else continue;
+                if (RECIP[e][0] == i)
+                    j = RECIP[e][1];
+                else if (RECIP[e][1] == i)
+                    j = RECIP[e][0];
+                else
+                    continue;
                 (void)lambda_edge(&s, w, i, j, b, uij);
                 /* the cap min(1, .) acts at most by rounding here (a true
                  * lambda-bar is <= every lambda_ij) */
@@ -315,7 +324,8 @@ static void test_grad_w_fd(void **state)
         ADSE_ASSERT_NEAR(sum, fd, rtol * fmax(1.0, fabs(fd)));
         max_rel = fmax(max_rel, fabs(sum - fd) / fmax(1.0, fabs(fd)));
     }
-    print_message("(14) vs d lambda-bar / d w_lambda (central differences): max error %.2e (relative, >= 1)\n", max_rel);
+    print_message("(14) vs d lambda-bar / d w_lambda (central differences): max error %.2e (relative, >= 1)\n",
+                  max_rel);
 }
 
 /* (16): 0 / 1 outside, smooth, strictly monotone inside, symmetric about the middle. */
@@ -348,7 +358,8 @@ static void test_k_E(void **state)
             prev_slope = slope;
         }
         /* symmetry k(s) + k(1 - s) = 1 */
-        ADSE_ASSERT_NEAR(v + (double)adse_k_E(hi - (adse_real_t)s * (hi - lo), lo, hi), 1.0, ADSE_TEST_TOL(2e-6, 1e-12));
+        ADSE_ASSERT_NEAR(v + (double)adse_k_E(hi - (adse_real_t)s * (hi - lo), lo, hi), 1.0,
+                         ADSE_TEST_TOL(2e-6, 1e-12));
         prev = v;
     }
     /* strictly increasing where it is not yet saturated in the precision */
@@ -428,7 +439,7 @@ static void test_saturate(void **state)
     assert_true(adse_formation_saturate(&u, &w, ADSE_R(2.0)));
     ADSE_ASSERT_NEAR(adse_v3_norm(u), 2.0, ADSE_TEST_TOL(1e-6, 1e-14));
     ADSE_ASSERT_NEAR(u.x / u.y, 0.75, ADSE_TEST_TOL(1e-6, 1e-14)); /* same direction */
-    ADSE_ASSERT_NEAR(w, 0.4, ADSE_TEST_TOL(1e-6, 1e-14));         /* same factor */
+    ADSE_ASSERT_NEAR(w, 0.4, ADSE_TEST_TOL(1e-6, 1e-14));          /* same factor */
 }
 
 /* Formation modes need a unit desired bearing on every edge the agent is part of. */
@@ -453,7 +464,7 @@ static void test_agent_formation_config(void **state)
     assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_E_PARAM);
     cfg.nbr[0].beta_des = adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0));
     cfg.nbr[0].beta_des_in = adse_v3(ADSE_R(-1.0), ADSE_R(0.0), ADSE_R(0.0));
-    assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_E_PARAM); /* nbr 2: beta_des_in missing */
+    assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_E_PARAM);          /* nbr 2: beta_des_in missing */
     cfg.nbr[1].beta_des_in = adse_v3(ADSE_R(0.0), ADSE_R(0.6), ADSE_R(0.7)); /* not unit */
     assert_int_equal(adse_agent_init(a, &prm, &cfg), ADSE_E_PARAM);
     cfg.nbr[1].beta_des_in = adse_v3(ADSE_R(0.0), ADSE_R(0.6), ADSE_R(0.8));

@@ -65,15 +65,15 @@ static void sincosf_ulp_bounds(void **state)
     ADSE_ASSERT_NEAR(ms, 0.0, 1.7);
     ADSE_ASSERT_NEAR(mc, 0.0, 1.7);
     sincos_max_ulp(6.28318548f, ADSE_TRIG_ACCURATE_RAD, all ? 1u : 61u, &ms, &mc); /* ~1.3 M in [2 pi, 4096] */
-    print_message("adse_sincosf on [2 pi, %g]%s: max %.3f ulp (sin), %.3f ulp (cos)\n",
-                  (double)ADSE_TRIG_ACCURATE_RAD, all ? ", every float" : "", ms, mc);
+    print_message("adse_sincosf on [2 pi, %g]%s: max %.3f ulp (sin), %.3f ulp (cos)\n", (double)ADSE_TRIG_ACCURATE_RAD,
+                  all ? ", every float" : "", ms, mc);
     ADSE_ASSERT_NEAR(ms, 0.0, 2.5);
     ADSE_ASSERT_NEAR(mc, 0.0, 2.5);
 }
 
 static void sincosf_special_arguments(void **state)
 {
-    static const float big[] = { 4096.5f, -1e5f, 3e7f, -1.5e19f, 3.4028235e38f };
+    static const float big[] = {4096.5f, -1e5f, 3e7f, -1.5e19f, 3.4028235e38f};
     float s, c;
     size_t k;
     int q;
@@ -189,11 +189,12 @@ static void wrap_pi_range_and_offset(void **state)
 {
     adse_test_rng_t rng = adse_test_rng_seeded("wrap_pi", 13);
     const double pi = 3.14159265358979323846;
-    const adse_real_t fixed[] = { ADSE_R(0.0), ADSE_PI, -ADSE_PI, ADSE_R(3.0) * ADSE_PI, ADSE_R(-3.0) * ADSE_PI,
-                                  ADSE_R(2.0) * ADSE_PI, ADSE_R(100.0), ADSE_R(-100.0), ADSE_R(1e4) };
+    const adse_real_t fixed[] = {
+        ADSE_R(0.0),   ADSE_PI,        -ADSE_PI,   ADSE_R(3.0) * ADSE_PI, ADSE_R(-3.0) * ADSE_PI, ADSE_R(2.0) * ADSE_PI,
+        ADSE_R(100.0), ADSE_R(-100.0), ADSE_R(1e4)};
     size_t t;
     (void)state;
-    ADSE_ASSERT_NEAR(adse_wrap_pi(ADSE_R(1.0)), 1.0, 0.0); /* in range: unchanged, bit for bit */
+    ADSE_ASSERT_NEAR(adse_wrap_pi(ADSE_R(1.0)), 1.0, 0.0);  /* in range: unchanged, bit for bit */
     ADSE_ASSERT_NEAR(adse_wrap_pi(ADSE_PI), -ADSE_PI, 0.0); /* half-open: +pi maps to -pi */
     ADSE_ASSERT_NEAR(adse_wrap_pi(-ADSE_PI), -ADSE_PI, 0.0);
     ADSE_ASSERT_NEAR(adse_wrap_pi(ADSE_R(2.5) * ADSE_PI), 0.5 * pi, 8.0 * EPS * 2.5 * pi);
@@ -241,7 +242,10 @@ static void random_orthogonal(double *q, int n, adse_test_rng_t *rng)
         for (c = 0; c < n; ++c) q[r * n + c] = r == c ? 1.0 : 0.0;
     for (h = 0; h < n; ++h) {
         double nn = 0.0;
-        for (k = 0; k < n; ++k) { v[k] = adse_test_rng_normal(rng); nn += v[k] * v[k]; }
+        for (k = 0; k < n; ++k) {
+            v[k] = adse_test_rng_normal(rng);
+            nn += v[k] * v[k];
+        }
         for (k = 0; k < n; ++k) v[k] /= sqrt(nn);
         /* q <- q (I - 2 v v^T) */
         for (r = 0; r < n; ++r) {
@@ -276,7 +280,7 @@ static int cmp_double(const void *x, const void *y)
 static void eig_known_spectra(void **state)
 {
     adse_test_rng_t rng = adse_test_rng_seeded("eig_known_spectra", 21);
-    const int sizes[] = { 1, 2, 3, 5, 8, 12, 20, 24 };
+    const int sizes[] = {1, 2, 3, 5, 8, 12, 20, 24};
     size_t si;
     int trial, k;
     (void)state;
@@ -312,8 +316,8 @@ static void eig_known_spectra(void **state)
 
 static void eig_diagonal_and_2x2(void **state)
 {
-    adse_real_t d[9] = { ADSE_R(3.0), 0, 0, 0, ADSE_R(-1.0), 0, 0, 0, ADSE_R(2.0) };
-    adse_real_t m2[4] = { ADSE_R(2.0), ADSE_R(1.0), ADSE_R(1.0), ADSE_R(2.0) };
+    adse_real_t d[9] = {ADSE_R(3.0), 0, 0, 0, ADSE_R(-1.0), 0, 0, 0, ADSE_R(2.0)};
+    adse_real_t m2[4] = {ADSE_R(2.0), ADSE_R(1.0), ADSE_R(1.0), ADSE_R(2.0)};
     adse_real_t eig[3];
     (void)state;
     /* Already diagonal: one sweep with no rotation, exact values, sorted. */
@@ -334,7 +338,10 @@ static void eig_not_converged(void **state)
     double lam[12], tr = 0.0, s = 0.0;
     int k;
     (void)state;
-    for (k = 0; k < 12; ++k) { lam[k] = adse_test_rng_range(&rng, -3.0, 3.0); tr += lam[k]; }
+    for (k = 0; k < 12; ++k) {
+        lam[k] = adse_test_rng_range(&rng, -3.0, 3.0);
+        tr += lam[k];
+    }
     build_symmetric(a, lam, 12, &rng);
     /* One sweep cannot diagonalise a dense 12x12: -1, and eig is the sorted current diagonal. */
     assert_int_equal(adse_linalg_sym_eig(a, eig, 12, 1), -1);
@@ -350,14 +357,10 @@ static void eig_not_converged(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(sincosf_ulp_bounds),
-        cmocka_unit_test(sincosf_special_arguments),
-        cmocka_unit_test(rotz_orthonormal),
-        cmocka_unit_test(projector_idempotent_symmetric),
-        cmocka_unit_test(wrap_pi_range_and_offset),
-        cmocka_unit_test(normalize_status),
-        cmocka_unit_test(eig_known_spectra),
-        cmocka_unit_test(eig_diagonal_and_2x2),
+        cmocka_unit_test(sincosf_ulp_bounds),       cmocka_unit_test(sincosf_special_arguments),
+        cmocka_unit_test(rotz_orthonormal),         cmocka_unit_test(projector_idempotent_symmetric),
+        cmocka_unit_test(wrap_pi_range_and_offset), cmocka_unit_test(normalize_status),
+        cmocka_unit_test(eig_known_spectra),        cmocka_unit_test(eig_diagonal_and_2x2),
         cmocka_unit_test(eig_not_converged),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -18,21 +18,24 @@
 #define DT ADSE_R(0.002)
 
 /* ------------------------------------------------------------ the framework */
-typedef struct { int i, j; } edge_t;
+typedef struct {
+    int i, j;
+} edge_t;
 /* Directed edges; (0,1), (2,3), (4,5) reciprocal, every agent has out edges
  * (its yaw is observable) and 12 edges give 24 >= 4N - 5 = 19 constraints. */
 static const edge_t EDGES[NE] = {
-    { 0, 1 }, { 1, 0 }, { 2, 3 }, { 3, 2 }, { 4, 5 }, { 5, 4 },
-    { 1, 2 }, { 3, 4 }, { 5, 0 }, { 0, 2 }, { 2, 4 }, { 3, 5 },
+    {0, 1}, {1, 0}, {2, 3}, {3, 2}, {4, 5}, {5, 4}, {1, 2}, {3, 4}, {5, 0}, {0, 2}, {2, 4}, {3, 5},
 };
 /* Generic 3D positions [m] (pairwise distances 0.9 .. 2.9 m) and yaws [rad]. */
 static const double P0[NA][3] = {
-    { 0.0, 0.0, 0.0 }, { 1.6, 0.3, 0.4 }, { 0.9, 1.5, -0.3 },
-    { -0.7, 1.2, 0.6 }, { -1.1, -0.4, -0.2 }, { 0.4, -1.3, 0.5 },
+    {0.0, 0.0, 0.0}, {1.6, 0.3, 0.4}, {0.9, 1.5, -0.3}, {-0.7, 1.2, 0.6}, {-1.1, -0.4, -0.2}, {0.4, -1.3, 0.5},
 };
-static const double PSI0[NA] = { 0.3, -1.2, 2.0, 0.7, -2.6, 1.4 };
+static const double PSI0[NA] = {0.3, -1.2, 2.0, 0.7, -2.6, 1.4};
 
-typedef struct { double p[NA][3]; double psi[NA]; } truth_t;
+typedef struct {
+    double p[NA][3];
+    double psi[NA];
+} truth_t;
 
 static truth_t truth_scaled(double s)
 {
@@ -77,8 +80,12 @@ static double bearing_error(const adse_pose_t *q, const truth_t *t)
     for (e = 0; e < NE; ++e) {
         const int i = EDGES[e].i, j = EDGES[e].j;
         double pi[3], pj[3], bh[3], b[3];
-        pi[0] = (double)q[i].p.x; pi[1] = (double)q[i].p.y; pi[2] = (double)q[i].p.z;
-        pj[0] = (double)q[j].p.x; pj[1] = (double)q[j].p.y; pj[2] = (double)q[j].p.z;
+        pi[0] = (double)q[i].p.x;
+        pi[1] = (double)q[i].p.y;
+        pi[2] = (double)q[i].p.z;
+        pj[0] = (double)q[j].p.x;
+        pj[1] = (double)q[j].p.y;
+        pj[2] = (double)q[j].p.z;
         adse_team_bearing(bh, pi, (double)q[i].psi, pj);
         adse_team_bearing(b, t->p[i], t->psi[i], t->p[j]);
         for (k = 0; k < 3; ++k) s += (bh[k] - b[k]) * (bh[k] - b[k]);
@@ -146,8 +153,8 @@ static int team_step(adse_pose_t *q, const truth_t *t, const adse_vec3_t *u, con
                 ++n_in;
             }
         }
-        st = adse_loc_step(&q[i], &rate, prm, u ? u[i] : adse_v3_zero(), w ? w[i] : ADSE_R(0.0), out, n_out, in,
-                           n_in, dist, n_dist, dt);
+        st = adse_loc_step(&q[i], &rate, prm, u ? u[i] : adse_v3_zero(), w ? w[i] : ADSE_R(0.0), out, n_out, in, n_in,
+                           dist, n_dist, dt);
         assert_true(st == ADSE_OK || st == ADSE_W_CLAMPED);
         if (st == ADSE_W_CLAMPED) ++*n_clamped;
         if (rate.substeps > max_sub) max_sub = rate.substeps;
@@ -192,12 +199,16 @@ static double align_obj(const double x[4], const adse_loc_bearing_t *out, int n_
     double f = 0.0, b[3], pn[3];
     int e;
     for (e = 0; e < n_out; ++e) {
-        pn[0] = (double)out[e].nbr.p.x; pn[1] = (double)out[e].nbr.p.y; pn[2] = (double)out[e].nbr.p.z;
+        pn[0] = (double)out[e].nbr.p.x;
+        pn[1] = (double)out[e].nbr.p.y;
+        pn[2] = (double)out[e].nbr.p.z;
         adse_team_bearing(b, x, x[3], pn);
         f += b[0] * (double)out[e].beta_meas.x + b[1] * (double)out[e].beta_meas.y + b[2] * (double)out[e].beta_meas.z;
     }
     for (e = 0; e < n_in; ++e) {
-        pn[0] = (double)in[e].nbr.p.x; pn[1] = (double)in[e].nbr.p.y; pn[2] = (double)in[e].nbr.p.z;
+        pn[0] = (double)in[e].nbr.p.x;
+        pn[1] = (double)in[e].nbr.p.y;
+        pn[2] = (double)in[e].nbr.p.z;
         adse_team_bearing(b, pn, (double)in[e].nbr.psi, x);
         f += b[0] * (double)in[e].beta_meas.x + b[1] * (double)in[e].beta_meas.y + b[2] * (double)in[e].beta_meas.z;
     }
@@ -224,17 +235,22 @@ static void test_bearing_term_is_gradient(void **state)
         /* neighbours 0.5 .. 2.3 m away (above d_min), arbitrary measured bearings:
          * the gradient identity does not need consistent measurements. */
         for (e = 0; e < 3; ++e) {
-            out[e].nbr.p = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.3), adse_test_rng_unit(&rng));
+            out[e].nbr.p = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.3),
+                                        adse_test_rng_unit(&rng));
             out[e].nbr.psi = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
             out[e].beta_meas = adse_test_rng_unit(&rng);
         }
         for (e = 0; e < 2; ++e) {
-            in[e].nbr.p = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.3), adse_test_rng_unit(&rng));
+            in[e].nbr.p = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.3),
+                                       adse_test_rng_unit(&rng));
             in[e].nbr.psi = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
             in[e].beta_meas = adse_test_rng_unit(&rng);
         }
         adse_loc_rate(&p_dot, &psi_dot, &prm, self, adse_v3_zero(), ADSE_R(0.0), out, 3, in, 2, NULL, 0);
-        x[0] = (double)self.p.x; x[1] = (double)self.p.y; x[2] = (double)self.p.z; x[3] = (double)self.psi;
+        x[0] = (double)self.p.x;
+        x[1] = (double)self.p.y;
+        x[2] = (double)self.p.z;
+        x[3] = (double)self.psi;
         for (k = 0; k < 4; ++k) {
             double xp[4], xm[4];
             int m;
@@ -291,13 +307,16 @@ static void test_distance_term_descends(void **state)
                          (adse_real_t)adse_test_rng_range(&rng, -1, 1));
         self.psi = ADSE_R(0.4);
         for (e = 0; e < 3; ++e) {
-            dist[e].p_nbr = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.0), adse_test_rng_unit(&rng));
+            dist[e].p_nbr = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.0),
+                                         adse_test_rng_unit(&rng));
             /* virtual distances both shorter and longer than the estimate */
             dist[e].d = (adse_real_t)adse_test_rng_range(&rng, 0.3, 2.5);
             dist[e].age_s = ADSE_R(0.0);
         }
         adse_loc_rate(&p_dot, &psi_dot, &prm, self, adse_v3_zero(), ADSE_R(0.0), NULL, 0, NULL, 0, dist, 3);
-        x[0] = (double)self.p.x; x[1] = (double)self.p.y; x[2] = (double)self.p.z;
+        x[0] = (double)self.p.x;
+        x[1] = (double)self.p.y;
+        x[2] = (double)self.p.z;
         for (k = 0; k < 3; ++k) {
             double xp[3], xm[3];
             int m;
@@ -315,10 +334,12 @@ static void test_distance_term_descends(void **state)
         /* A small step descends V; the first-order decrease is dt |grad|^2 / k_d. */
         q = self;
         v0 = dist_obj(x, dist, 3);
-        assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), NULL, 0, NULL, 0, dist, 3,
-                                       ADSE_R(1e-3)),
-                         ADSE_OK);
-        x[0] = (double)q.p.x; x[1] = (double)q.p.y; x[2] = (double)q.p.z;
+        assert_int_equal(
+            adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), NULL, 0, NULL, 0, dist, 3, ADSE_R(1e-3)),
+            ADSE_OK);
+        x[0] = (double)q.p.x;
+        x[1] = (double)q.p.y;
+        x[2] = (double)q.p.z;
         v1 = dist_obj(x, dist, 3);
         assert_true(v1 < v0);
     }
@@ -327,7 +348,7 @@ static void test_distance_term_descends(void **state)
 /* ------------------------------------------------------------ the team */
 
 typedef struct {
-    double t_conv_s;     /* last time the thresholds were exceeded (-1: never met) */
+    double t_conv_s; /* last time the thresholds were exceeded (-1: never met) */
     double e_L, scale, yaw;
     int max_sub, clamped;
     double e_L0, e_L_max; /* e_L at the start, largest e_L seen */
@@ -371,7 +392,8 @@ static void test_static_team_converges(void **state)
     s0 = scale_error(q, &t);
     r = run_static(q, &t, &prm, 15000); /* 30 s */
     printf("[ info     ] static: e_L %.3g -> %.3g, scale err %.3g -> %.3g, yaw err %.3g, t_conv %.3f s, "
-           "max substeps %d\n", e0, r.e_L, s0, r.scale, r.yaw, r.t_conv_s, r.max_sub);
+           "max substeps %d\n",
+           e0, r.e_L, s0, r.scale, r.yaw, r.t_conv_s, r.max_sub);
     /* The start is really wrong (60% scale error). */
     assert_true(s0 > 0.3);
     /* The exact solution is a fixed point. Double: the slowest mode decays at
@@ -414,8 +436,8 @@ static void test_short_distances_need_substeps(void **state)
     for (i = 0; i < NA; ++i) q[i] = q0[i];
     sub = run_static(q, &t, &prm, 15000);
     printf("[ info     ] short, sub-stepped: e_L %.3g (max %.3g), scale err %.3g, yaw %.3g, t_conv %.3f s, "
-           "max substeps %d, clamped %d\n", sub.e_L, sub.e_L_max, sub.scale, sub.yaw, sub.t_conv_s, sub.max_sub,
-           sub.clamped);
+           "max substeps %d, clamped %d\n",
+           sub.e_L, sub.e_L_max, sub.scale, sub.yaw, sub.t_conv_s, sub.max_sub, sub.clamped);
 
     /* Plain Euler does not converge: measured e_L stuck at 0.52 (max 2.55) and
      * scale error 1.9 for the whole 30 s; the clamp is reported. 0.1 is far
@@ -465,7 +487,7 @@ static void test_moving_team_converges(void **state)
         /* estimate from the bearings at t_k, then the truth moves by (1) (Euler, same tick) */
         (void)team_step(q, &t, u, w, &prm, DT, &clamped);
         for (i = 0; i < NA; ++i) {
-            const double ud[3] = { (double)u[i].x, (double)u[i].y, (double)u[i].z };
+            const double ud[3] = {(double)u[i].x, (double)u[i].y, (double)u[i].z};
             adse_team_flow_euler(t.p[i], &t.psi[i], ud, (double)w[i], (double)DT);
         }
         if (!(bearing_error(q, &t) < 1e-3 && scale_error(q, &t) < 1e-3)) t_conv = (double)k * (double)DT;
@@ -507,23 +529,29 @@ static void test_hostile_inputs(void **state)
     dist[0].age_s = ADSE_R(0.0);
 
     assert_int_equal(adse_loc_params_check(&prm), ADSE_OK);
-    bad = prm; bad.k_L = ADSE_R(-1.0);
+    bad = prm;
+    bad.k_L = ADSE_R(-1.0);
     assert_int_equal(adse_loc_params_check(&bad), ADSE_E_PARAM);
-    bad = prm; bad.d_min = ADSE_R(0.0);
+    bad = prm;
+    bad.d_min = ADSE_R(0.0);
     assert_int_equal(adse_loc_params_check(&bad), ADSE_E_PARAM);
-    bad = prm; bad.k_d = (adse_real_t)NAN;
+    bad = prm;
+    bad.k_d = (adse_real_t)NAN;
     assert_int_equal(adse_loc_params_check(&bad), ADSE_E_PARAM);
-    bad = prm; bad.max_substeps = 0;
+    bad = prm;
+    bad.max_substeps = 0;
     assert_int_equal(adse_loc_params_check(&bad), ADSE_E_PARAM);
 
     /* Rejected input leaves self untouched (bit for bit). */
     q = self;
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, dist, 1, ADSE_R(0.0)),
                      ADSE_E_DT);
-    assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, dist, 1,
-                                   (adse_real_t)NAN), ADSE_E_DT);
+    assert_int_equal(
+        adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, dist, 1, (adse_real_t)NAN),
+        ADSE_E_DT);
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3(ADSE_R(0.0), (adse_real_t)INFINITY, ADSE_R(0.0)),
-                                   ADSE_R(0.0), out, 1, NULL, 0, dist, 1, DT), ADSE_E_VEL_NONFINITE);
+                                   ADSE_R(0.0), out, 1, NULL, 0, dist, 1, DT),
+                     ADSE_E_VEL_NONFINITE);
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), (adse_real_t)NAN, out, 1, NULL, 0, dist, 1, DT),
                      ADSE_E_VEL_NONFINITE);
     assert_int_equal(adse_loc_step(&q, &rate, &bad, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, dist, 1, DT),
@@ -532,8 +560,8 @@ static void test_hostile_inputs(void **state)
 
     /* psi is wrapped: 3.1 rad plus a yaw rate of 10 rad/s for 10 ms -> 3.2 - 2 pi. */
     q = self;
-    assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(10.0), NULL, 0, NULL, 0, NULL, 0,
-                                   ADSE_R(0.01)), ADSE_OK);
+    assert_int_equal(
+        adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(10.0), NULL, 0, NULL, 0, NULL, 0, ADSE_R(0.01)), ADSE_OK);
     ADSE_ASSERT_NEAR(q.psi, 3.2 - 2.0 * 3.14159265358979, ADSE_TEST_TOL(1e-5, 1e-12));
     ADSE_ASSERT_NEAR(rate.psi_dot, 10.0, 0.0);
     assert_int_equal(rate.substeps, 1);
@@ -542,7 +570,8 @@ static void test_hostile_inputs(void **state)
     q = self;
     q.psi = ADSE_R(0.5);
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(2.0)), ADSE_R(0.0), NULL,
-                                   0, NULL, 0, NULL, 0, ADSE_R(0.1)), ADSE_OK);
+                                   0, NULL, 0, NULL, 0, ADSE_R(0.1)),
+                     ADSE_OK);
     ADSE_ASSERT_NEAR(q.p.x, 0.1 + 0.1 * cos(0.5), ADSE_TEST_TOL(1e-6, 1e-14));
     ADSE_ASSERT_NEAR(q.p.y, 0.2 + 0.1 * sin(0.5), ADSE_TEST_TOL(1e-6, 1e-14));
     ADSE_ASSERT_NEAR(q.p.z, 0.3 + 0.2, ADSE_TEST_TOL(1e-6, 1e-14));
@@ -624,12 +653,9 @@ static void test_long_edge_exchange_stable(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bearing_term_is_gradient),
-        cmocka_unit_test(test_distance_term_descends),
-        cmocka_unit_test(test_static_team_converges),
-        cmocka_unit_test(test_short_distances_need_substeps),
-        cmocka_unit_test(test_moving_team_converges),
-        cmocka_unit_test(test_hostile_inputs),
+        cmocka_unit_test(test_bearing_term_is_gradient),  cmocka_unit_test(test_distance_term_descends),
+        cmocka_unit_test(test_static_team_converges),     cmocka_unit_test(test_short_distances_need_substeps),
+        cmocka_unit_test(test_moving_team_converges),     cmocka_unit_test(test_hostile_inputs),
         cmocka_unit_test(test_long_edge_exchange_stable),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

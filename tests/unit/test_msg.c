@@ -15,7 +15,7 @@
  */
 static adse_msg_t valid_msg(void)
 {
-    static const uint8_t ids[3] = { 0u, 1u, 4u };
+    static const uint8_t ids[3] = {0u, 1u, 4u};
     adse_test_rng_t rng;
     adse_msg_t m;
     int k, c;
@@ -97,16 +97,11 @@ static void mut_chi_neg_owned(adse_msg_t *m) { m->chi_hat[0] = -m->chi_hat[0]; }
 static void test_field_rejected(void **state)
 {
     static const field_case_t cases[] = {
-        { "sender == n_agents", mut_sender_eq_n },
-        { "sender 255", mut_sender_255 },
-        { "n_bearings > ADSE_MAX_NEIGHBORS", mut_nb_over },
-        { "n_bearings 255", mut_nb_255 },
-        { "bearing id == n_agents", mut_id_eq_n },
-        { "bearing id 255", mut_id_255 },
-        { "bearing id == sender", mut_id_sender },
-        { "bearing id repeated", mut_id_repeat },
-        { "chi_hat slightly negative", mut_chi_neg },
-        { "chi_hat negative (owned)", mut_chi_neg_owned },
+        {"sender == n_agents", mut_sender_eq_n},          {"sender 255", mut_sender_255},
+        {"n_bearings > ADSE_MAX_NEIGHBORS", mut_nb_over}, {"n_bearings 255", mut_nb_255},
+        {"bearing id == n_agents", mut_id_eq_n},          {"bearing id 255", mut_id_255},
+        {"bearing id == sender", mut_id_sender},          {"bearing id repeated", mut_id_repeat},
+        {"chi_hat slightly negative", mut_chi_neg},       {"chi_hat negative (owned)", mut_chi_neg_owned},
     };
     size_t c;
     (void)state;
@@ -125,29 +120,44 @@ static void test_field_rejected(void **state)
 static int float_fields(adse_msg_t *m, adse_real_t **ptr, const char **name, int max)
 {
     static const char *const BN[3][7] = {
-        { "bearing[0].x", "bearing[0].y", "bearing[0].z", "bearing_rate[0].x", "bearing_rate[0].y",
-          "bearing_rate[0].z", "chi_hat[0]" },
-        { "bearing[1].x", "bearing[1].y", "bearing[1].z", "bearing_rate[1].x", "bearing_rate[1].y",
-          "bearing_rate[1].z", "chi_hat[1]" },
-        { "bearing[2].x", "bearing[2].y", "bearing[2].z", "bearing_rate[2].x", "bearing_rate[2].y",
-          "bearing_rate[2].z", "chi_hat[2]" },
+        {"bearing[0].x", "bearing[0].y", "bearing[0].z", "bearing_rate[0].x", "bearing_rate[0].y", "bearing_rate[0].z",
+         "chi_hat[0]"},
+        {"bearing[1].x", "bearing[1].y", "bearing[1].z", "bearing_rate[1].x", "bearing_rate[1].y", "bearing_rate[1].z",
+         "chi_hat[1]"},
+        {"bearing[2].x", "bearing[2].y", "bearing[2].z", "bearing_rate[2].x", "bearing_rate[2].y", "bearing_rate[2].z",
+         "chi_hat[2]"},
     };
     static const char *const CN[ADSE_CONS_CHANNELS][2] = {
-        { "cons[0].x", "cons[0].z" }, { "cons[1].x", "cons[1].z" }, { "cons[2].x", "cons[2].z" },
-        { "cons[3].x", "cons[3].z" }, { "cons[4].x", "cons[4].z" }, { "cons[5].x", "cons[5].z" },
+        {"cons[0].x", "cons[0].z"}, {"cons[1].x", "cons[1].z"}, {"cons[2].x", "cons[2].z"},
+        {"cons[3].x", "cons[3].z"}, {"cons[4].x", "cons[4].z"}, {"cons[5].x", "cons[5].z"},
     };
     int n = 0, k, c;
-#define ADD(p, s) do { assert_true(n < max); ptr[n] = (p); name[n] = (s); ++n; } while (0)
-    ADD(&m->pose.p.x, "pose.p.x"); ADD(&m->pose.p.y, "pose.p.y"); ADD(&m->pose.p.z, "pose.p.z");
+#define ADD(p, s)                                                                                                      \
+    do {                                                                                                               \
+        assert_true(n < max);                                                                                          \
+        ptr[n] = (p);                                                                                                  \
+        name[n] = (s);                                                                                                 \
+        ++n;                                                                                                           \
+    } while (0)
+    ADD(&m->pose.p.x, "pose.p.x");
+    ADD(&m->pose.p.y, "pose.p.y");
+    ADD(&m->pose.p.z, "pose.p.z");
     ADD(&m->pose.psi, "pose.psi");
-    ADD(&m->p_dot.x, "p_dot.x"); ADD(&m->p_dot.y, "p_dot.y"); ADD(&m->p_dot.z, "p_dot.z");
+    ADD(&m->p_dot.x, "p_dot.x");
+    ADD(&m->p_dot.y, "p_dot.y");
+    ADD(&m->p_dot.z, "p_dot.z");
     ADD(&m->psi_dot, "psi_dot");
-    ADD(&m->u_b.x, "u_b.x"); ADD(&m->u_b.y, "u_b.y"); ADD(&m->u_b.z, "u_b.z");
+    ADD(&m->u_b.x, "u_b.x");
+    ADD(&m->u_b.y, "u_b.y");
+    ADD(&m->u_b.z, "u_b.z");
     ADD(&m->w, "w");
     assert_int_equal(m->n_bearings, 3);
     for (k = 0; k < 3; ++k) {
-        ADD(&m->bearing[k].x, BN[k][0]); ADD(&m->bearing[k].y, BN[k][1]); ADD(&m->bearing[k].z, BN[k][2]);
-        ADD(&m->bearing_rate[k].x, BN[k][3]); ADD(&m->bearing_rate[k].y, BN[k][4]);
+        ADD(&m->bearing[k].x, BN[k][0]);
+        ADD(&m->bearing[k].y, BN[k][1]);
+        ADD(&m->bearing[k].z, BN[k][2]);
+        ADD(&m->bearing_rate[k].x, BN[k][3]);
+        ADD(&m->bearing_rate[k].y, BN[k][4]);
         ADD(&m->bearing_rate[k].z, BN[k][5]);
         ADD(&m->chi_hat[k], BN[k][6]);
     }
@@ -161,8 +171,8 @@ static int float_fields(adse_msg_t *m, adse_real_t **ptr, const char **name, int
 
 static void test_nonfinite_rejected(void **state)
 {
-    const adse_real_t bad[3] = { (adse_real_t)NAN, (adse_real_t)INFINITY, -(adse_real_t)INFINITY };
-    static const char *const bad_name[3] = { "NaN", "+Inf", "-Inf" };
+    const adse_real_t bad[3] = {(adse_real_t)NAN, (adse_real_t)INFINITY, -(adse_real_t)INFINITY};
+    static const char *const bad_name[3] = {"NaN", "+Inf", "-Inf"};
     adse_real_t *ptr[64];
     const char *name[64];
     int n_fields, f, v, n_checked = 0;
@@ -195,8 +205,8 @@ static void test_nonfinite_rejected(void **state)
 static void test_nonunit_bearing_rejected(void **state)
 {
     /* 2 tol off unit either way, far off, and zero; each bearing slot */
-    const adse_real_t scale[5] = { ADSE_R(1.0) + ADSE_R(2.0) * NORM_TOL, ADSE_R(1.0) - ADSE_R(2.0) * NORM_TOL,
-                                   ADSE_R(1.01), ADSE_R(0.99), ADSE_R(0.0) };
+    const adse_real_t scale[5] = {ADSE_R(1.0) + ADSE_R(2.0) * NORM_TOL, ADSE_R(1.0) - ADSE_R(2.0) * NORM_TOL,
+                                  ADSE_R(1.01), ADSE_R(0.99), ADSE_R(0.0)};
     int k, s;
     (void)state;
     for (k = 0; k < 3; ++k) {
@@ -216,9 +226,9 @@ static void test_nonunit_bearing_rejected(void **state)
 /* The norm test is |b|^2 against (1 -+ tol)^2 (no sqrt): the boundary is still 1 +- tol. */
 static void test_bearing_norm_boundary(void **state)
 {
-    const adse_real_t in[4] = { ADSE_R(1.0) + ADSE_R(0.98) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.98) * NORM_TOL,
-                                ADSE_R(1.0) + ADSE_R(0.9) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.9) * NORM_TOL };
-    const adse_real_t out[2] = { ADSE_R(1.0) + ADSE_R(1.02) * NORM_TOL, ADSE_R(1.0) - ADSE_R(1.02) * NORM_TOL };
+    const adse_real_t in[4] = {ADSE_R(1.0) + ADSE_R(0.98) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.98) * NORM_TOL,
+                               ADSE_R(1.0) + ADSE_R(0.9) * NORM_TOL, ADSE_R(1.0) - ADSE_R(0.9) * NORM_TOL};
+    const adse_real_t out[2] = {ADSE_R(1.0) + ADSE_R(1.02) * NORM_TOL, ADSE_R(1.0) - ADSE_R(1.02) * NORM_TOL};
     adse_msg_t m;
     int s;
     (void)state;
@@ -290,12 +300,9 @@ static void test_large_finite_and_defect_order(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_valid_passes),
-        cmocka_unit_test(test_field_rejected),
-        cmocka_unit_test(test_nonfinite_rejected),
-        cmocka_unit_test(test_nonunit_bearing_rejected),
-        cmocka_unit_test(test_bearing_norm_boundary),
-        cmocka_unit_test(test_large_finite_and_defect_order),
+        cmocka_unit_test(test_valid_passes),          cmocka_unit_test(test_field_rejected),
+        cmocka_unit_test(test_nonfinite_rejected),    cmocka_unit_test(test_nonunit_bearing_rejected),
+        cmocka_unit_test(test_bearing_norm_boundary), cmocka_unit_test(test_large_finite_and_defect_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -26,8 +26,8 @@ static void test_lambda(void **state)
 
 static void test_pow_and_floor(void **state)
 {
-    const double xs[] = { 1e-3, 0.07, 0.5, 1.0, 3.3, 40.0 };
-    const double ps[] = { -5.0, -6.0, -1.0, 3.0, -2.5, -16.0, -17.0 };
+    const double xs[] = {1e-3, 0.07, 0.5, 1.0, 3.3, 40.0};
+    const double ps[] = {-5.0, -6.0, -1.0, 3.0, -2.5, -16.0, -17.0};
     bool fl = true;
     size_t i, j;
     (void)state;
@@ -38,10 +38,13 @@ static void test_pow_and_floor(void **state)
             ADSE_ASSERT_REL(v, pow((double)(adse_real_t)xs[i], ps[j]), ADSE_TEST_TOL(2e-6, 1e-14));
             assert_false(fl);
         }
-    ADSE_ASSERT_REL(adse_observ_pow(ADSE_R(0.0), P_PAPER, FLOOR, &fl), pow((double)FLOOR, -5.0), ADSE_TEST_TOL(2e-6, 1e-14));
+    ADSE_ASSERT_REL(adse_observ_pow(ADSE_R(0.0), P_PAPER, FLOOR, &fl), pow((double)FLOOR, -5.0),
+                    ADSE_TEST_TOL(2e-6, 1e-14));
     assert_true(fl);
-    ADSE_ASSERT_REL(adse_observ_pow(ADSE_R(-3.0), P_PAPER, FLOOR, NULL), pow((double)FLOOR, -5.0), ADSE_TEST_TOL(2e-6, 1e-14));
-    ADSE_ASSERT_REL(adse_observ_pow((adse_real_t)NAN, P_PAPER, FLOOR, &fl), pow((double)FLOOR, -5.0), ADSE_TEST_TOL(2e-6, 1e-14));
+    ADSE_ASSERT_REL(adse_observ_pow(ADSE_R(-3.0), P_PAPER, FLOOR, NULL), pow((double)FLOOR, -5.0),
+                    ADSE_TEST_TOL(2e-6, 1e-14));
+    ADSE_ASSERT_REL(adse_observ_pow((adse_real_t)NAN, P_PAPER, FLOOR, &fl), pow((double)FLOOR, -5.0),
+                    ADSE_TEST_TOL(2e-6, 1e-14));
     assert_true(fl);
 }
 
@@ -52,7 +55,8 @@ static void test_lambda_bar(void **state)
     (void)state;
     s = adse_observ_pow(ADSE_R(1.0), p, FLOOR, NULL) + adse_observ_pow(ADSE_R(2.0), p, FLOOR, NULL) +
         adse_observ_pow(ADSE_R(3.0), p, FLOOR, NULL);
-    ADSE_ASSERT_REL(adse_observ_lambda_bar(s, p), pow(1.0 + pow(2.0, -5.0) + pow(3.0, -5.0), -0.2), ADSE_TEST_TOL(2e-6, 1e-14));
+    ADSE_ASSERT_REL(adse_observ_lambda_bar(s, p), pow(1.0 + pow(2.0, -5.0) + pow(3.0, -5.0), -0.2),
+                    ADSE_TEST_TOL(2e-6, 1e-14));
     /* lambda_1 << lambda_2: ~ lambda_1; m equal smallest: m^(1/p) lambda_1 (Sect. IV-A) */
     s = adse_observ_pow(ADSE_R(0.01), p, FLOOR, NULL) + adse_observ_pow(ADSE_R(1.0), p, FLOOR, NULL);
     ADSE_ASSERT_REL(adse_observ_lambda_bar(s, p), 0.01, 1e-9 + ADSE_TEST_TOL(2e-6, 1e-14));
@@ -77,7 +81,8 @@ static adse_real_t fd_lambda_bar(const fd_setup_t *f, adse_vec3_t u_i)
 {
     adse_real_t s = f->other_pow;
     int j;
-    for (j = 0; j < FD_NB; ++j) s += adse_observ_pow(adse_observ_lambda(f->beta[j], adse_v3_sub(f->uj[j], u_i)), P_PAPER, FLOOR, NULL);
+    for (j = 0; j < FD_NB; ++j)
+        s += adse_observ_pow(adse_observ_lambda(f->beta[j], adse_v3_sub(f->uj[j], u_i)), P_PAPER, FLOOR, NULL);
     return adse_observ_lambda_bar(s, P_PAPER);
 }
 
@@ -180,12 +185,24 @@ static void test_active_params(void **state)
     adse_active_params_t a;
     (void)state;
     assert_int_equal(adse_active_params_check(&good), ADSE_OK);
-    a = good; a.k_nu = ADSE_R(0.0); assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
-    a = good; a.nu_star = ADSE_R(-0.1); assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
-    a = good; a.nu_star = (adse_real_t)NAN; assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
-    a = good; a.k_lambda = ADSE_R(-1.0); assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
-    a = good; a.k_lambda = (adse_real_t)INFINITY; assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
-    a = good; a.k_lambda = ADSE_R(0.0); assert_int_equal(adse_active_params_check(&a), ADSE_OK);
+    a = good;
+    a.k_nu = ADSE_R(0.0);
+    assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
+    a = good;
+    a.nu_star = ADSE_R(-0.1);
+    assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
+    a = good;
+    a.nu_star = (adse_real_t)NAN;
+    assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
+    a = good;
+    a.k_lambda = ADSE_R(-1.0);
+    assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
+    a = good;
+    a.k_lambda = (adse_real_t)INFINITY;
+    assert_int_equal(adse_active_params_check(&a), ADSE_E_PARAM);
+    a = good;
+    a.k_lambda = ADSE_R(0.0);
+    assert_int_equal(adse_active_params_check(&a), ADSE_OK);
 }
 
 /*
@@ -200,8 +217,8 @@ static void test_active_norm(void **state)
 {
     const adse_active_params_t a = paper_active();
     const double u_star = sqrt(2.0 * (double)a.nu_star);
-    const double u0s[] = { 0.05, 0.3, 2.0, 3.0 };
-    const double dts[] = { 0.002, 0.05, 1.0 };
+    const double u0s[] = {0.05, 0.3, 2.0, 3.0};
+    const double dts[] = {0.002, 0.05, 1.0};
     adse_test_rng_t rng = adse_test_rng_seeded("active_norm", 23u);
     double max_dev = 0.0;
     size_t i, m;
@@ -275,9 +292,9 @@ typedef struct {
     adse_vec3_t u[NA];
 } team_t;
 
-static const int edges[NE][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 4 }, { 4, 5 }, { 5, 0 } };
-static const adse_real_t yaw_rate[NA] = { ADSE_R(0.05), ADSE_R(-0.03), ADSE_R(0.02),
-                                          ADSE_R(0.0),  ADSE_R(0.04),  ADSE_R(-0.06) };
+static const int edges[NE][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 0}};
+static const adse_real_t yaw_rate[NA] = {ADSE_R(0.05), ADSE_R(-0.03), ADSE_R(0.02),
+                                         ADSE_R(0.0),  ADSE_R(0.04),  ADSE_R(-0.06)};
 
 /* beta_ij and u_ij of an edge in i's yaw frame, from the true state. */
 static void edge_in_i(adse_vec3_t *beta, adse_vec3_t *u_ij, const team_t *t, int i, int j)
@@ -306,9 +323,12 @@ static adse_real_t team_lambda_bar(const team_t *t, adse_real_t *lambda_min, ads
 static team_t initial_team(adse_test_rng_t *rng, adse_real_t u_star)
 {
     /* fixed, generic 3D configuration (not planar, no three collinear) */
-    static const adse_real_t p0[NA][3] = { { ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.0) },  { ADSE_R(2.1), ADSE_R(0.3), ADSE_R(0.2) },   { ADSE_R(1.0), ADSE_R(1.9), ADSE_R(-0.3) },
-                                           { ADSE_R(-1.2), ADSE_R(1.4), ADSE_R(0.5) }, { ADSE_R(-0.8), ADSE_R(-1.5), ADSE_R(0.1) }, { ADSE_R(1.6), ADSE_R(-1.3), ADSE_R(0.6) } };
-    static const adse_real_t psi0[NA] = { ADSE_R(0.1), ADSE_R(-0.7), ADSE_R(1.2), ADSE_R(2.5), ADSE_R(-2.0), ADSE_R(0.4) };
+    static const adse_real_t p0[NA][3] = {
+        {ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.0)},   {ADSE_R(2.1), ADSE_R(0.3), ADSE_R(0.2)},
+        {ADSE_R(1.0), ADSE_R(1.9), ADSE_R(-0.3)},  {ADSE_R(-1.2), ADSE_R(1.4), ADSE_R(0.5)},
+        {ADSE_R(-0.8), ADSE_R(-1.5), ADSE_R(0.1)}, {ADSE_R(1.6), ADSE_R(-1.3), ADSE_R(0.6)}};
+    static const adse_real_t psi0[NA] = {ADSE_R(0.1), ADSE_R(-0.7), ADSE_R(1.2),
+                                         ADSE_R(2.5), ADSE_R(-2.0), ADSE_R(0.4)};
     team_t t;
     int i;
     for (i = 0; i < NA; ++i) {
@@ -333,7 +353,7 @@ static void test_six_agents_active_vs_random(void **state)
     const int steps = 5000; /* 10 s */
     adse_test_rng_t rng = adse_test_rng_seeded("six_agents", 42u);
     const team_t start = initial_team(&rng, u_star);
-    double mean[2] = { 0.0, 0.0 }, mean_min[2] = { 0.0, 0.0 }, dmin[2], max_dev = 0.0;
+    double mean[2] = {0.0, 0.0}, mean_min[2] = {0.0, 0.0}, dmin[2], max_dev = 0.0;
     int mode, k, i, j, e;
     (void)state;
     for (mode = 0; mode < 2; ++mode) { /* 0: active (12), 1: random */
@@ -350,9 +370,12 @@ static void test_six_agents_active_vs_random(void **state)
                     adse_vec3_t g = adse_v3_zero();
                     for (e = 0; e < NE; ++e) {
                         adse_vec3_t b, u;
-                        if (edges[e][0] == i) j = edges[e][1];
-                        else if (edges[e][1] == i) j = edges[e][0];
-                        else continue;
+                        if (edges[e][0] == i)
+                            j = edges[e][1];
+                        else if (edges[e][1] == i)
+                            j = edges[e][0];
+                        else
+                            continue;
                         edge_in_i(&b, &u, &t, i, j); /* the edge seen from i, in i's frame */
                         g = adse_v3_add(g, adse_observ_grad_edge(b, u, lb, P_PAPER, FLOOR, NULL));
                     }

@@ -150,11 +150,11 @@ static size_t covered(const char *prefix, size_t base, size_t size)
 }
 
 /* Every member of a leaf struct has a row: the rows cover the struct up to its tail padding. */
-#define ASSERT_COVERED(prefix, member, T)                                                             \
-    do {                                                                                              \
-        const size_t c = covered(prefix, offsetof(adse_params_t, member), sizeof(T));                 \
-        if (!(c <= sizeof(T) && sizeof(T) - c < sizeof(adse_real_t)))                                 \
-            fail_msg("%s: rows cover %zu of %zu bytes (a member without a row?)", prefix, c, sizeof(T)); \
+#define ASSERT_COVERED(prefix, member, T)                                                                              \
+    do {                                                                                                               \
+        const size_t c = covered(prefix, offsetof(adse_params_t, member), sizeof(T));                                  \
+        if (!(c <= sizeof(T) && sizeof(T) - c < sizeof(adse_real_t)))                                                  \
+            fail_msg("%s: rows cover %zu of %zu bytes (a member without a row?)", prefix, c, sizeof(T));               \
     } while (0)
 
 static void test_leaf_structs_covered(void **state)
@@ -253,9 +253,9 @@ static void test_check_implies_leaf_checks(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_defaults_in_range),       cmocka_unit_test(test_each_row_range_checked),
-        cmocka_unit_test(test_cross_field_named),       cmocka_unit_test(test_leaf_structs_covered),
-        cmocka_unit_test(test_keys_unique_find_get_set), cmocka_unit_test(test_leaf_defaults_from_table),
+        cmocka_unit_test(test_defaults_in_range),         cmocka_unit_test(test_each_row_range_checked),
+        cmocka_unit_test(test_cross_field_named),         cmocka_unit_test(test_leaf_structs_covered),
+        cmocka_unit_test(test_keys_unique_find_get_set),  cmocka_unit_test(test_leaf_defaults_from_table),
         cmocka_unit_test(test_check_implies_leaf_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -62,12 +62,12 @@ static void wrap_around(void **state)
     const adse_vec3_t p_j = adse_v3(ADSE_R(2.5), ADSE_R(1.1), ADSE_R(0.4));
     /* psi_i, psi_j and the expected psi_ij wrapped to [-pi, pi). */
     const double cases[][3] = {
-        { 3.1, -3.1, -6.2 + 2.0 * 3.14159265358979323846 }, /* difference beyond -pi */
-        { -3.1, 3.1, 6.2 - 2.0 * 3.14159265358979323846 },  /* beyond +pi */
-        { 0.0, 3.14, 3.14 },                                  /* just below +pi */
-        { 0.0, -3.14, -3.14 },                                /* just above -pi */
-        { 1.0, 1.0, 0.0 },
-        { -2.0, 1.5, 3.5 - 2.0 * 3.14159265358979323846 },
+        {3.1, -3.1, -6.2 + 2.0 * 3.14159265358979323846}, /* difference beyond -pi */
+        {-3.1, 3.1, 6.2 - 2.0 * 3.14159265358979323846},  /* beyond +pi */
+        {0.0, 3.14, 3.14},                                /* just below +pi */
+        {0.0, -3.14, -3.14},                              /* just above -pi */
+        {1.0, 1.0, 0.0},
+        {-2.0, 1.5, 3.5 - 2.0 * 3.14159265358979323846},
     };
     size_t k;
     (void)state;
@@ -90,7 +90,8 @@ static void wrap_around(void **state)
     {
         adse_real_t psi = ADSE_R(99.0);
         assert_int_equal(adse_relyaw(&psi, adse_v3(ADSE_R(0.0), ADSE_R(3.0), ADSE_R(0.1)),
-                                     adse_v3(ADSE_R(-0.5), ADSE_R(0.0), ADSE_R(0.2)), MIN_XY), ADSE_OK);
+                                     adse_v3(ADSE_R(-0.5), ADSE_R(0.0), ADSE_R(0.2)), MIN_XY),
+                         ADSE_OK);
         ADSE_ASSERT_NEAR(psi, 0.5 * 3.14159265358979323846, YAW_TOL);
     }
 }
@@ -99,7 +100,7 @@ static void degenerate_near_z(void **state)
 {
     const adse_vec3_t p_i = adse_v3(ADSE_R(1.0), ADSE_R(2.0), ADSE_R(0.0));
     const adse_real_t psi_i = ADSE_R(0.4), psi_j = ADSE_R(-1.3);
-    const adse_real_t offsets[] = { ADSE_R(0.0), ADSE_R(0.01), ADSE_R(-0.04) };
+    const adse_real_t offsets[] = {ADSE_R(0.0), ADSE_R(0.01), ADSE_R(-0.04)};
     size_t k;
     (void)state;
     for (k = 0; k < sizeof offsets / sizeof offsets[0]; ++k) {
@@ -118,13 +119,16 @@ static void degenerate_near_z(void **state)
     {
         adse_real_t psi = ADSE_R(99.0);
         assert_int_equal(adse_relyaw(&psi, adse_v3(ADSE_R(0.6), ADSE_R(0.0), ADSE_R(0.8)),
-                                     adse_v3(ADSE_R(0.0), ADSE_R(0.01), ADSE_R(-1.0)), MIN_XY), ADSE_W_DEGENERATE);
+                                     adse_v3(ADSE_R(0.0), ADSE_R(0.01), ADSE_R(-1.0)), MIN_XY),
+                         ADSE_W_DEGENERATE);
         assert_int_equal(adse_relyaw(&psi, adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0)),
-                                     adse_v3(ADSE_R(0.6), ADSE_R(0.0), ADSE_R(0.8)), MIN_XY), ADSE_W_DEGENERATE);
+                                     adse_v3(ADSE_R(0.6), ADSE_R(0.0), ADSE_R(0.8)), MIN_XY),
+                         ADSE_W_DEGENERATE);
         ADSE_ASSERT_NEAR(psi, 99.0, 0.0);
         /* Just above the bound it is defined. */
         assert_int_equal(adse_relyaw(&psi, adse_v3(ADSE_R(0.06), ADSE_R(0.0), ADSE_R(0.998)),
-                                     adse_v3(ADSE_R(0.0), ADSE_R(0.06), ADSE_R(-0.998)), MIN_XY), ADSE_OK);
+                                     adse_v3(ADSE_R(0.0), ADSE_R(0.06), ADSE_R(-0.998)), MIN_XY),
+                         ADSE_OK);
         ADSE_ASSERT_NEAR(psi, 0.5 * 3.14159265358979323846, YAW_TOL);
     }
 }
@@ -132,7 +136,7 @@ static void degenerate_near_z(void **state)
 static void nonfinite_and_param(void **state)
 {
     const adse_vec3_t good = adse_v3(ADSE_R(0.6), ADSE_R(0.0), ADSE_R(0.8));
-    const adse_real_t bad[] = { (adse_real_t)NAN, (adse_real_t)INFINITY, (adse_real_t)-INFINITY };
+    const adse_real_t bad[] = {(adse_real_t)NAN, (adse_real_t)INFINITY, (adse_real_t)-INFINITY};
     adse_real_t psi = ADSE_R(99.0);
     size_t k;
     int c;

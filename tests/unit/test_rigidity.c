@@ -85,13 +85,17 @@ static void bearing_values_and_status(void **state)
 
     b = sentinel;
     assert_int_equal(adse_bearing(&b, adse_v3(ADSE_R(1.0), ADSE_R(2.0), ADSE_R(3.0)), ADSE_R(0.3),
-                                  adse_v3(ADSE_R(1.0), ADSE_R(2.0), ADSE_R(3.0))), ADSE_W_DEGENERATE);
+                                  adse_v3(ADSE_R(1.0), ADSE_R(2.0), ADSE_R(3.0))),
+                     ADSE_W_DEGENERATE);
     assert_int_equal(adse_bearing(&b, adse_v3((adse_real_t)NAN, ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.0),
-                                  adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0))), ADSE_E_PARAM);
-    assert_int_equal(adse_bearing(&b, adse_v3_zero(), (adse_real_t)INFINITY,
-                                  adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0))), ADSE_E_PARAM);
-    assert_int_equal(adse_bearing(&b, adse_v3_zero(), ADSE_R(0.0),
-                                  adse_v3(ADSE_R(1.0), (adse_real_t)-INFINITY, ADSE_R(0.0))), ADSE_E_PARAM);
+                                  adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0))),
+                     ADSE_E_PARAM);
+    assert_int_equal(
+        adse_bearing(&b, adse_v3_zero(), (adse_real_t)INFINITY, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0))),
+        ADSE_E_PARAM);
+    assert_int_equal(
+        adse_bearing(&b, adse_v3_zero(), ADSE_R(0.0), adse_v3(ADSE_R(1.0), (adse_real_t)-INFINITY, ADSE_R(0.0))),
+        ADSE_E_PARAM);
     ADSE_ASSERT_V3_NEAR(b, sentinel, 0.0);
 }
 
@@ -123,7 +127,10 @@ static void body_block_vs_model_fd(void **state)
             adse_vec3_t u_i = adse_v3_zero(), u_j = adse_v3_zero(), fd, an;
             adse_real_t w_i = ADSE_R(0.0);
             adse_real_t *e = k < 3 ? &u_i.x : &u_j.x;
-            if (k < 6) e[k % 3] = ADSE_R(1.0); else w_i = ADSE_R(1.0);
+            if (k < 6)
+                e[k % 3] = ADSE_R(1.0);
+            else
+                w_i = ADSE_R(1.0);
             {
                 const adse_vec3_t vi = adse_v3_rotz(psi[0], u_i), vj = adse_v3_rotz(psi[1], u_j);
                 fd = central_diff(bearing_ok(adse_v3_axpy(p[0], h, vi), psi[0] + h * w_i, adse_v3_axpy(p[1], h, vj)),
@@ -163,10 +170,12 @@ static void world_block_vs_bearing_fd(void **state)
             (&e.x)[c] = ADSE_R(1.0);
             ADSE_ASSERT_V3_NEAR(col(blk.d_p_i, c),
                                 central_diff(bearing_ok(adse_v3_axpy(p[0], h, e), psi[0], p[1]),
-                                             bearing_ok(adse_v3_axpy(p[0], -h, e), psi[0], p[1]), h), FD_TOL);
+                                             bearing_ok(adse_v3_axpy(p[0], -h, e), psi[0], p[1]), h),
+                                FD_TOL);
             ADSE_ASSERT_V3_NEAR(col(blk.d_p_j, c),
                                 central_diff(bearing_ok(p[0], psi[0], adse_v3_axpy(p[1], h, e)),
-                                             bearing_ok(p[0], psi[0], adse_v3_axpy(p[1], -h, e)), h), FD_TOL);
+                                             bearing_ok(p[0], psi[0], adse_v3_axpy(p[1], -h, e)), h),
+                                FD_TOL);
         }
         ADSE_ASSERT_V3_NEAR(blk.d_psi_i,
                             central_diff(bearing_ok(p[0], psi[0] + h, p[1]), bearing_ok(p[0], psi[0] - h, p[1]), h),
@@ -186,7 +195,7 @@ static void world_block_vs_bearing_fd(void **state)
 
 /* ------------------------------------------------------------ full matrices */
 
-static const adse_edge_t layout_edges[] = { { 0, 1 }, { 2, 0 }, { 3, 2 }, { 1, 3 }, { 1, 0 } };
+static const adse_edge_t layout_edges[] = {{0, 1}, {2, 0}, {3, 2}, {1, 3}, {1, 0}};
 #define LAYOUT_NE 5
 #define LAYOUT_NA 4
 
@@ -215,9 +224,18 @@ static void full_matrix_row_layout(void **state)
             const adse_real_t *rw = Bw + (3 * k + r) * nc, *rb = Bb + (3 * k + r) * nc;
             for (c = 0; c < nc; ++c) {
                 double ew = 0.0, eb = 0.0;
-                if (c / 3 == i && c < 3 * LAYOUT_NA) { ew = (double)wb.d_p_i.m[r][c % 3]; eb = (double)bb.d_u_i.m[r][c % 3]; }
-                if (c / 3 == j && c < 3 * LAYOUT_NA) { ew = (double)wb.d_p_j.m[r][c % 3]; eb = (double)bb.d_u_j.m[r][c % 3]; }
-                if (c == 3 * LAYOUT_NA + i) { ew = (double)(&wb.d_psi_i.x)[r]; eb = (double)(&bb.d_w_i.x)[r]; }
+                if (c / 3 == i && c < 3 * LAYOUT_NA) {
+                    ew = (double)wb.d_p_i.m[r][c % 3];
+                    eb = (double)bb.d_u_i.m[r][c % 3];
+                }
+                if (c / 3 == j && c < 3 * LAYOUT_NA) {
+                    ew = (double)wb.d_p_j.m[r][c % 3];
+                    eb = (double)bb.d_u_j.m[r][c % 3];
+                }
+                if (c == 3 * LAYOUT_NA + i) {
+                    ew = (double)(&wb.d_psi_i.x)[r];
+                    eb = (double)(&bb.d_w_i.x)[r];
+                }
                 /* Exactly the block entries (same arithmetic), exact zeros elsewhere. */
                 ADSE_ASSERT_NEAR(rw[c], ew, 0.0);
                 ADSE_ASSERT_NEAR(rb[c], eb, 1e-30 + 32.0 * EPS);
@@ -280,16 +298,16 @@ static void full_matrix_rejects(void **state)
 
 /* Ring in both directions plus chords: 16 directed edges, 7 reciprocal pairs. */
 static const adse_edge_t ibr_edges[] = {
-    { 0, 1 }, { 1, 0 }, { 1, 2 }, { 2, 1 }, { 2, 3 }, { 3, 2 }, { 3, 4 }, { 4, 5 },
-    { 5, 0 }, { 0, 5 }, { 0, 3 }, { 3, 0 }, { 1, 4 }, { 2, 5 }, { 5, 2 }, { 4, 1 },
+    {0, 1}, {1, 0}, {1, 2}, {2, 1}, {2, 3}, {3, 2}, {3, 4}, {4, 5},
+    {5, 0}, {0, 5}, {0, 3}, {3, 0}, {1, 4}, {2, 5}, {5, 2}, {4, 1},
 };
 #define IBR_NE ((int)(sizeof ibr_edges / sizeof ibr_edges[0]))
 
 /* Generic positions (metres): no three collinear, not coplanar. */
 static const double ibr_p[NA][3] = {
-    { 0.0, 0.0, 0.0 }, { 2.1, 0.3, 0.4 }, { 2.9, 2.2, -0.3 }, { 1.2, 3.4, 0.8 }, { -0.9, 2.5, -0.5 }, { -1.3, 0.9, 1.1 },
+    {0.0, 0.0, 0.0}, {2.1, 0.3, 0.4}, {2.9, 2.2, -0.3}, {1.2, 3.4, 0.8}, {-0.9, 2.5, -0.5}, {-1.3, 0.9, 1.1},
 };
-static const double ibr_psi[NA] = { 0.1, -1.2, 2.5, 3.0, -2.9, 0.7 };
+static const double ibr_psi[NA] = {0.1, -1.2, 2.5, 3.0, -2.9, 0.7};
 
 static void load_ibr(adse_vec3_t *p, adse_real_t *psi)
 {
@@ -320,8 +338,9 @@ static void ibr_framework(void **state)
     double tr;
     (void)state;
     load_ibr(p, psi);
-    assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work,
-                                           ADSE_RIGIDITY_WORK_LEN(NA, IBR_NE)), ADSE_OK);
+    assert_int_equal(
+        adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, ADSE_RIGIDITY_WORK_LEN(NA, IBR_NE)),
+        ADSE_OK);
     tr = trace_btb(p, psi, NA, ibr_edges, IBR_NE);
     print_message("IBR framework: rank %d, lambda6 %.6g, trace(B^T B) %.6g\n", info.rank, (double)info.lambda6, tr);
     assert_int_equal(info.rank, 4 * NA - 5);
@@ -341,7 +360,8 @@ static void ibr_framework(void **state)
             psi2[i] = psi[i] + a;
         }
         assert_int_equal(adse_rigidity_analyze(&info2, p2, psi2, NA, ibr_edges, IBR_NE, RANK_TOL, work,
-                                               sizeof work / sizeof work[0]), ADSE_OK);
+                                               sizeof work / sizeof work[0]),
+                         ADSE_OK);
         assert_int_equal(info2.rank, info.rank);
         /* Positions rounded at |p| ~ 10 m: the spectrum moves by ~ eps |p| / d relative; Jacobi adds n eps. */
         ADSE_ASSERT_REL(info2.lambda6, info.lambda6, ADSE_TEST_TOL(1e-4, 1e-11));
@@ -354,20 +374,22 @@ static void ibr_null_space_eq5(void **state)
     adse_vec3_t p[NA];
     adse_real_t psi[NA];
     adse_real_t B[3 * IBR_NE * NC];
-    double n[5][NC], bar[3] = { 0.0, 0.0, 0.0 };
+    double n[5][NC], bar[3] = {0.0, 0.0, 0.0};
     int i, v, r, c;
     (void)state;
     load_ibr(p, psi);
     assert_int_equal(adse_rigidity_matrix_world(B, p, psi, NA, ibr_edges, IBR_NE), ADSE_OK);
     for (i = 0; i < NA; ++i) {
-        bar[0] += (double)p[i].x / NA; bar[1] += (double)p[i].y / NA; bar[2] += (double)p[i].z / NA;
+        bar[0] += (double)p[i].x / NA;
+        bar[1] += (double)p[i].y / NA;
+        bar[2] += (double)p[i].z / NA;
     }
     memset(n, 0, sizeof n);
     for (i = 0; i < NA; ++i) {
-        const double q[3] = { (double)p[i].x - bar[0], (double)p[i].y - bar[1], (double)p[i].z - bar[2] };
-        for (c = 0; c < 3; ++c) n[c][3 * i + c] = 1.0;            /* n1 */
-        for (c = 0; c < 3; ++c) n[3][3 * i + c] = q[c];           /* n2 */
-        n[4][3 * i + 0] = -q[1];                                   /* n3 = (I (x) S)(p - pbar), 1 */
+        const double q[3] = {(double)p[i].x - bar[0], (double)p[i].y - bar[1], (double)p[i].z - bar[2]};
+        for (c = 0; c < 3; ++c) n[c][3 * i + c] = 1.0;  /* n1 */
+        for (c = 0; c < 3; ++c) n[3][3 * i + c] = q[c]; /* n2 */
+        n[4][3 * i + 0] = -q[1];                        /* n3 = (I (x) S)(p - pbar), 1 */
         n[4][3 * i + 1] = q[0];
         n[4][3 * NA + i] = 1.0;
     }
@@ -406,9 +428,9 @@ static void non_rigid_detected(void **state)
 
     /* (a) A directed chain: 5 edges, each of rank 2, so rank <= 10 < 19. */
     {
-        static const adse_edge_t chain[] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 4 }, { 4, 5 } };
-        assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, chain, 5, RANK_TOL, work, sizeof work / sizeof work[0]),
-                         ADSE_OK);
+        static const adse_edge_t chain[] = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}};
+        assert_int_equal(
+            adse_rigidity_analyze(&info, p, psi, NA, chain, 5, RANK_TOL, work, sizeof work / sizeof work[0]), ADSE_OK);
         assert_int_equal(info.rank, 10);
         assert_false(info.ibr);
         ADSE_ASSERT_NEAR(info.lambda6, 0.0, (double)RANK_TOL * trace_btb(p, psi, NA, chain, 5));
@@ -418,7 +440,11 @@ static void non_rigid_detected(void **state)
         const adse_real_t s = (adse_real_t)(i * i) * ADSE_R(0.3) + (adse_real_t)i; /* uneven spacing */
         p[i] = adse_v3(ADSE_R(0.5) + ADSE_R(0.6) * s, ADSE_R(-1.0) + ADSE_R(0.48) * s, ADSE_R(0.2) + ADSE_R(0.64) * s);
         for (j = 0; j < NA; ++j)
-            if (i != j) { all[ne].i = (uint8_t)i; all[ne].j = (uint8_t)j; ++ne; }
+            if (i != j) {
+                all[ne].i = (uint8_t)i;
+                all[ne].j = (uint8_t)j;
+                ++ne;
+            }
     }
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, all, ne, RANK_TOL, work, sizeof work / sizeof work[0]),
                      ADSE_OK);
@@ -462,7 +488,8 @@ static void analyze_rejects(void **state)
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, ADSE_R(1.0), work, len), ADSE_E_PARAM);
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, (adse_real_t)NAN, work, len),
                      ADSE_E_PARAM);
-    assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, len - 1), ADSE_E_PARAM);
+    assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, len - 1),
+                     ADSE_E_PARAM);
     p[4] = p[3];
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, len),
                      ADSE_W_DEGENERATE);
@@ -472,14 +499,10 @@ static void analyze_rejects(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(bearing_values_and_status),
-        cmocka_unit_test(body_block_vs_model_fd),
-        cmocka_unit_test(world_block_vs_bearing_fd),
-        cmocka_unit_test(full_matrix_row_layout),
-        cmocka_unit_test(full_matrix_rejects),
-        cmocka_unit_test(ibr_framework),
-        cmocka_unit_test(ibr_null_space_eq5),
-        cmocka_unit_test(non_rigid_detected),
+        cmocka_unit_test(bearing_values_and_status), cmocka_unit_test(body_block_vs_model_fd),
+        cmocka_unit_test(world_block_vs_bearing_fd), cmocka_unit_test(full_matrix_row_layout),
+        cmocka_unit_test(full_matrix_rejects),       cmocka_unit_test(ibr_framework),
+        cmocka_unit_test(ibr_null_space_eq5),        cmocka_unit_test(non_rigid_detected),
         cmocka_unit_test(analyze_rejects),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -37,15 +37,19 @@ static void test_bearing_kinematics_fd(void **state)
     int n;
     (void)state;
     for (n = 0; n < 200; ++n) {
-        const adse_vec3_t p_i = adse_v3((adse_real_t)adse_test_rng_range(&rng, -2, 2), (adse_real_t)adse_test_rng_range(&rng, -2, 2),
+        const adse_vec3_t p_i = adse_v3((adse_real_t)adse_test_rng_range(&rng, -2, 2),
+                                        (adse_real_t)adse_test_rng_range(&rng, -2, 2),
                                         (adse_real_t)adse_test_rng_range(&rng, -1, 1));
-        const adse_vec3_t p_j = adse_v3_axpy(p_i, (adse_real_t)adse_test_rng_range(&rng, 1.0, 4.0), adse_test_rng_unit(&rng));
+        const adse_vec3_t p_j = adse_v3_axpy(p_i, (adse_real_t)adse_test_rng_range(&rng, 1.0, 4.0),
+                                             adse_test_rng_unit(&rng));
         const adse_real_t psi_i = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
         const adse_real_t psi_j = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
         const adse_real_t w_i = (adse_real_t)adse_test_rng_range(&rng, -1.0, 1.0);
         const adse_real_t w_j = (adse_real_t)adse_test_rng_range(&rng, -1.0, 1.0);
-        const adse_vec3_t u_i = adse_v3_scale(adse_test_rng_unit(&rng), (adse_real_t)adse_test_rng_range(&rng, 0.1, 1.0));
-        const adse_vec3_t u_j = adse_v3_scale(adse_test_rng_unit(&rng), (adse_real_t)adse_test_rng_range(&rng, 0.1, 1.0));
+        const adse_vec3_t u_i = adse_v3_scale(adse_test_rng_unit(&rng),
+                                              (adse_real_t)adse_test_rng_range(&rng, 0.1, 1.0));
+        const adse_vec3_t u_j = adse_v3_scale(adse_test_rng_unit(&rng),
+                                              (adse_real_t)adse_test_rng_range(&rng, 0.1, 1.0));
         adse_vec3_t pi_p, pi_m, pj_p, pj_m, b_p, b_m, fd, model, beta, u_ij;
         adse_real_t yi_p, yi_m, yj_p, yj_m, chi;
         pi_p = pi_m = p_i;
@@ -81,7 +85,8 @@ static void test_gain_eigenstructure(void **state)
     (void)state;
     for (n = 0; n < 100; ++n) {
         const adse_vec3_t beta = adse_test_rng_unit(&rng);
-        const adse_vec3_t u = adse_v3_scale(adse_test_rng_unit(&rng), (adse_real_t)adse_test_rng_range(&rng, 0.05, 2.0));
+        const adse_vec3_t u = adse_v3_scale(adse_test_rng_unit(&rng),
+                                            (adse_real_t)adse_test_rng_range(&rng, 0.05, 2.0));
         const adse_mat3_t H = adse_sfm_gain(&prm, beta, u);
         const adse_real_t lambda = adse_observ_lambda(beta, u);
         const adse_real_t c1 = ADSE_R(2.0) * ADSE_SQRT(prm.alpha * lambda);
@@ -130,8 +135,8 @@ static void test_step_matches_8(void **state)
     const adse_real_t w = ADSE_R(0.7), dt = ADSE_R(0.002), chi0 = ADSE_R(0.8);
     const adse_mat3_t H = adse_sfm_gain(&prm, beta, u);
     const adse_vec3_t xi = adse_v3_sub(beta_hat, beta), Pu = adse_v3_project(beta, u);
-    const adse_vec3_t bdot =
-        adse_v3_sub(adse_v3_axpy(adse_v3_scale(adse_v3_skew_e3(beta), -w), chi0, Pu), adse_m3_mulv(H, xi));
+    const adse_vec3_t bdot = adse_v3_sub(adse_v3_axpy(adse_v3_scale(adse_v3_skew_e3(beta), -w), chi0, Pu),
+                                         adse_m3_mulv(H, xi));
     const adse_real_t cdot = -chi0 * chi0 * adse_v3_dot(u, beta) - prm.alpha * adse_v3_dot(Pu, xi);
     adse_sfm_t s;
     (void)state;
@@ -153,15 +158,33 @@ static void test_params_and_dt(void **state)
     adse_sfm_t s, before;
     (void)state;
     assert_int_equal(adse_sfm_params_check(&good), ADSE_OK);
-    p = good; p.alpha = ADSE_R(0.0); assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.alpha = (adse_real_t)NAN; assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.h = ADSE_R(-1.0); assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.h = (adse_real_t)INFINITY; assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.chi_min = ADSE_R(0.0); assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.chi_max = p.chi_min; assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.chi_max = (adse_real_t)INFINITY; assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.lambda_floor = ADSE_R(0.0); assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
-    p = good; p.lambda_floor = (adse_real_t)NAN; assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.alpha = ADSE_R(0.0);
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.alpha = (adse_real_t)NAN;
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.h = ADSE_R(-1.0);
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.h = (adse_real_t)INFINITY;
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.chi_min = ADSE_R(0.0);
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.chi_max = p.chi_min;
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.chi_max = (adse_real_t)INFINITY;
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.lambda_floor = ADSE_R(0.0);
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
+    p = good;
+    p.lambda_floor = (adse_real_t)NAN;
+    assert_int_equal(adse_sfm_params_check(&p), ADSE_E_PARAM);
 
     adse_sfm_init(&s, &good, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.5));
     before = s;
@@ -203,14 +226,14 @@ static void test_degenerate_and_clamp_counted(void **state)
 
     /* Excited, receding fast near chi_min: lower bound, not degenerate. */
     adse_sfm_init(&s, &prm, beta, ADSE_R(0.0201));
-    assert_int_equal(adse_sfm_step(&s, &prm, beta, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.0),
-                                   ADSE_R(0.002)),
-                     ADSE_OK);
+    assert_int_equal(
+        adse_sfm_step(&s, &prm, beta, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.0), ADSE_R(0.002)),
+        ADSE_OK);
     s.beta_hat = adse_v3_axpy(beta, ADSE_R(0.05), adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)));
     /* xi along +x, Omega = (1,0,0): chi' = -alpha * 0.05 -> -1 1/(m s): 0.002 s takes it below chi_min */
-    assert_int_equal(adse_sfm_step(&s, &prm, beta, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.0),
-                                   ADSE_R(0.002)),
-                     ADSE_W_CLAMPED);
+    assert_int_equal(
+        adse_sfm_step(&s, &prm, beta, adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0)), ADSE_R(0.0), ADSE_R(0.002)),
+        ADSE_W_CLAMPED);
     ADSE_ASSERT_NEAR(s.chi_hat, prm.chi_min, 0.0);
     assert_int_equal((int)s.n_clamped, 1);
     assert_int_equal((int)s.n_degenerate, 0);
@@ -261,7 +284,10 @@ static double t_critical(double alpha, double lambda, double c0, double c1)
     int k;
     for (k = 0; k < 100; ++k) {
         const double x = 0.5 * (lo + hi);
-        if ((1.0 + x) * exp(-x) > c1 / c0) lo = x; else hi = x;
+        if ((1.0 + x) * exp(-x) > c1 / c0)
+            lo = x;
+        else
+            hi = x;
     }
     return 0.5 * (lo + hi) / sqrt(alpha * lambda);
 }
@@ -323,8 +349,16 @@ static void run_exciting(double chi_offset)
     assert_true(E_end < 1e-7);
 }
 
-static void test_converges_when_exciting_high(void **state) { (void)state; run_exciting(+0.15); }
-static void test_converges_when_exciting_low(void **state) { (void)state; run_exciting(-0.15); }
+static void test_converges_when_exciting_high(void **state)
+{
+    (void)state;
+    run_exciting(+0.15);
+}
+static void test_converges_when_exciting_low(void **state)
+{
+    (void)state;
+    run_exciting(-0.15);
+}
 
 /*
  * No excitation 1: both agents translate with the same world velocity and
@@ -335,7 +369,8 @@ static void test_converges_when_exciting_low(void **state) { (void)state; run_ex
 static void test_no_convergence_common_translation(void **state)
 {
     const adse_sfm_params_t prm = paper_params();
-    const adse_vec3_t v = adse_v3(ADSE_R(0.4), ADSE_R(-0.3), ADSE_R(0.1)), p0 = adse_v3(ADSE_R(1.5), ADSE_R(1.0), ADSE_R(0.5));
+    const adse_vec3_t v = adse_v3(ADSE_R(0.4), ADSE_R(-0.3), ADSE_R(0.1)),
+                      p0 = adse_v3(ADSE_R(1.5), ADSE_R(1.0), ADSE_R(0.5));
     const adse_real_t chi = ADSE_R(1.0) / adse_v3_norm(p0), off = ADSE_R(0.15);
     adse_sfm_t s;
     adse_energy_t en;
@@ -347,9 +382,10 @@ static void test_no_convergence_common_translation(void **state)
         const adse_real_t t = (adse_real_t)k * DT_S;
         const adse_real_t psi_i = ADSE_R(0.3) * t, psi_j = ADSE_R(-0.2) * t;
         const adse_vec3_t p_i = adse_v3_scale(v, t), p_j = adse_v3_add(p0, p_i);
-        const adse_vec3_t u_ij =
-            adse_v3_sub(adse_v3_rotz(psi_j - psi_i, adse_v3_rotz(-psi_j, v)), adse_v3_rotz(-psi_i, v));
-        assert_int_equal(adse_sfm_step(&s, &prm, adse_team_bearing_r(p_i, psi_i, p_j), u_ij, ADSE_R(0.3), DT_S), ADSE_W_DEGENERATE);
+        const adse_vec3_t u_ij = adse_v3_sub(adse_v3_rotz(psi_j - psi_i, adse_v3_rotz(-psi_j, v)),
+                                             adse_v3_rotz(-psi_i, v));
+        assert_int_equal(adse_sfm_step(&s, &prm, adse_team_bearing_r(p_i, psi_i, p_j), u_ij, ADSE_R(0.3), DT_S),
+                         ADSE_W_DEGENERATE);
         adse_energy_push(&en, adse_v3_norm2(s.xi), DT_US);
     }
     assert_int_equal((int)s.n_degenerate, 2500);

@@ -11,7 +11,7 @@
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018u) /* current value (counts down) */
 #define SYST_CSR_ENABLE 1u
 #define SYST_CSR_TICKINT 2u
-#define SYST_CSR_CLKSOURCE 4u                        /* 1: processor clock */
+#define SYST_CSR_CLKSOURCE 4u /* 1: processor clock */
 
 void Reset_Handler(void);
 void Default_Handler(void);

@@ -23,7 +23,7 @@
 #error "ADSE_BOARD_NUM_IRQ must be 32 or 96"
 #endif
 
-extern uint32_t __stack_top[];  /* initial MSP */
+extern uint32_t __stack_top[]; /* initial MSP */
 extern uint32_t __data_load[], __data_start[], __data_end[];
 extern uint32_t __bss_start[], __bss_end[];
 
@@ -50,7 +50,10 @@ __attribute__((section(".isr_vector"), used)) const vector_t adse_vectors[16 + A
     MemManage_Handler,
     BusFault_Handler,
     UsageFault_Handler,
-    0, 0, 0, 0,
+    0,
+    0,
+    0,
+    0,
     SVC_Handler,
     DebugMon_Handler,
     0,

@@ -96,6 +96,5 @@ void sh_exit(int code)
     a[0] = ADP_Stopped_ApplicationExit;
     a[1] = (uintptr_t)code;
     (void)sh_call(SYS_EXIT_EXTENDED, a);
-    for (;;) {
-    }
+    for (;;) {}
 }

@@ -9,8 +9,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define SH_MODE_RB 1  /* fopen "rb" */
-#define SH_MODE_WB 5  /* fopen "wb" */
+#define SH_MODE_RB 1 /* fopen "rb" */
+#define SH_MODE_WB 5 /* fopen "wb" */
 
 /* Handle (>= 0) or -1. */
 int sh_open(const char *path, int mode);
@@ -20,7 +20,7 @@ size_t sh_read(int fd, void *buf, size_t n);
 size_t sh_write(int fd, const void *buf, size_t n);
 /* The command line given to QEMU (-append), NUL-terminated; 0 or -1. */
 int sh_cmdline(char *buf, size_t cap);
-void sh_puts(const char *s);      /* console, no newline added */
+void sh_puts(const char *s); /* console, no newline added */
 void sh_put_u64(uint64_t v);
 void sh_put_i64(int64_t v);
 void sh_exit(int code) __attribute__((noreturn));

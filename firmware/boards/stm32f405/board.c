@@ -108,9 +108,7 @@ int main(void)
     for (;;) {
         /* Sleep until the tick; PRIMASK closes the check-then-sleep race (WFI still wakes). */
         __asm volatile("cpsid i" ::: "memory");
-        while (tick_pending == 0u) {
-            __asm volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory");
-        }
+        while (tick_pending == 0u) { __asm volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory"); }
         tick_pending = 0u;
         __asm volatile("cpsie i" ::: "memory");
         (void)adse_loop_tick();

@@ -55,97 +55,97 @@
 #include "adse/motion.h"
 
 /* Neighbour relation flags. */
-#define ADSE_NBR_SENSES 1u   /* this agent measures the neighbour's bearing */
-#define ADSE_NBR_SENSED 2u   /* the neighbour measures this agent's bearing */
+#define ADSE_NBR_SENSES 1u /* this agent measures the neighbour's bearing */
+#define ADSE_NBR_SENSED 2u /* the neighbour measures this agent's bearing */
 
 typedef struct {
     uint8_t id;
-    uint8_t flags;                    /* ADSE_NBR_* (at least one) */
-    adse_vec3_t beta_des;             /* desired beta^d_ij, own yaw frame (formation modes, SENSES edges) */
-    adse_vec3_t beta_des_in;          /* desired beta^d_ji, the neighbour's frame (formation modes, SENSED edges) */
+    uint8_t flags;           /* ADSE_NBR_* (at least one) */
+    adse_vec3_t beta_des;    /* desired beta^d_ij, own yaw frame (formation modes, SENSES edges) */
+    adse_vec3_t beta_des_in; /* desired beta^d_ji, the neighbour's frame (formation modes, SENSED edges) */
 } adse_nbr_config_t;
 
 /* One agent's configuration. */
 typedef struct {
-    uint8_t id;                       /* < n_agents */
-    uint8_t n_nbrs;                   /* <= ADSE_MAX_NEIGHBORS */
+    uint8_t id;     /* < n_agents */
+    uint8_t n_nbrs; /* <= ADSE_MAX_NEIGHBORS */
     adse_nbr_config_t nbr[ADSE_MAX_NEIGHBORS];
-    adse_pose_t pose0;                /* initial estimate q_hat_i(0) */
-    adse_vec3_t u0_b;                 /* initial velocity command (ACTIVE/RANDOM); zero: drawn from seed */
-    uint64_t seed;                    /* agent's own random stream (RANDOM motion, u0) */
+    adse_pose_t pose0; /* initial estimate q_hat_i(0) */
+    adse_vec3_t u0_b;  /* initial velocity command (ACTIVE/RANDOM); zero: drawn from seed */
+    uint64_t seed;     /* agent's own random stream (RANDOM motion, u0) */
 } adse_agent_config_t;
 
 /* One bearing of a camera frame. */
 typedef struct {
-    uint8_t id;                       /* the neighbour seen */
-    adse_vec3_t beta;                 /* unit bearing in this agent's yaw frame */
+    uint8_t id;       /* the neighbour seen */
+    adse_vec3_t beta; /* unit bearing in this agent's yaw frame */
 } adse_bearing_meas_t;
 
 typedef struct {
-    int64_t t_us;                     /* tick time, strictly increasing, in [0, 2^62] us */
-    adse_vec3_t u_b;                  /* measured own yaw-frame velocity [m/s] */
-    adse_real_t w;                    /* measured own yaw rate [rad/s] */
-    bool has_frame;                   /* a camera frame arrived since the last tick */
-    int64_t frame_t_us;               /* exposure instant, not after t_us */
+    int64_t t_us;       /* tick time, strictly increasing, in [0, 2^62] us */
+    adse_vec3_t u_b;    /* measured own yaw-frame velocity [m/s] */
+    adse_real_t w;      /* measured own yaw rate [rad/s] */
+    bool has_frame;     /* a camera frame arrived since the last tick */
+    int64_t frame_t_us; /* exposure instant, not after t_us */
     uint8_t n_bearings;
     adse_bearing_meas_t bearing[ADSE_MAX_NEIGHBORS];
-    uint8_t n_msgs;                   /* messages received since the last tick */
+    uint8_t n_msgs; /* messages received since the last tick */
     adse_msg_t msg[ADSE_MAX_NEIGHBORS];
 } adse_agent_input_t;
 
 /* Per-neighbour telemetry. */
 typedef struct {
     uint8_t id;
-    bool owned;                       /* this agent runs the SfM observer of the edge */
+    bool owned; /* this agent runs the SfM observer of the edge */
     bool sfm_active;
-    adse_real_t chi_hat;              /* [1/m], 0 if not owned/active */
-    adse_real_t lambda;               /* lambda_ij (reciprocal edges) */
-    adse_real_t energy;               /* E_ij (owned edges) */
-    adse_real_t psi_ij;               /* relative yaw (reciprocal edges) */
+    adse_real_t chi_hat; /* [1/m], 0 if not owned/active */
+    adse_real_t lambda;  /* lambda_ij (reciprocal edges) */
+    adse_real_t energy;  /* E_ij (owned edges) */
+    adse_real_t psi_ij;  /* relative yaw (reciprocal edges) */
 } adse_nbr_telemetry_t;
 
 typedef struct {
     uint64_t n_ticks;
     uint64_t n_frames;
     uint64_t n_msgs;
-    uint64_t n_msgs_ignored;          /* too old (max_msg_age_us) */
+    uint64_t n_msgs_ignored; /* too old (max_msg_age_us) */
     uint64_t n_relyaw_degenerate;
     uint64_t n_sfm_degenerate;
     uint64_t n_chi_clamped;
     uint64_t n_grad_capped;
     uint64_t n_loc_substep_limited;
     uint64_t n_loc_degenerate;
-    adse_motion_counters_t motion;    /* the motion mode's fallbacks */
+    adse_motion_counters_t motion; /* the motion mode's fallbacks */
 } adse_agent_counters_t;
 
 /* The global quantities the team estimates by consensus (Fig. 1). */
 typedef struct {
-    adse_real_t lambda_pow;           /* sum over owned edges of lambda_ij^p (11) */
-    adse_vec3_t bary;                 /* position estimate (its average is the barycenter, (13)) [m] */
-    adse_real_t grad_w;               /* (delta lambda-bar)_i of (14) (FORMATION_ACTIVE, else 0) */
-    adse_real_t energy;               /* sum over owned edges of E_ij (10) */
+    adse_real_t lambda_pow; /* sum over owned edges of lambda_ij^p (11) */
+    adse_vec3_t bary;       /* position estimate (its average is the barycenter, (13)) [m] */
+    adse_real_t grad_w;     /* (delta lambda-bar)_i of (14) (FORMATION_ACTIVE, else 0) */
+    adse_real_t energy;     /* sum over owned edges of E_ij (10) */
 } adse_agent_globals_t;
 
 typedef struct {
-    adse_pose_t pose;                 /* q_hat_i */
+    adse_pose_t pose; /* q_hat_i */
     adse_vec3_t p_dot;
     adse_real_t psi_dot;
-    adse_real_t lambda_bar;           /* consensus estimate of lambda-bar */
-    adse_real_t energy;               /* consensus estimate of E (sum over edges) */
-    adse_agent_globals_t est;         /* consensus estimates of the network averages of `share` */
-    adse_agent_globals_t share;       /* this agent's inputs (their mean over agents is the true average) */
-    adse_vec3_t u_F_b;                /* formation term u^F (formation modes) */
-    adse_real_t w_F;                  /* formation term w^F */
-    adse_real_t k_E;                  /* (16) (FORMATION_ACTIVE) */
-    adse_real_t w_lambda;             /* this agent's copy of (15) */
+    adse_real_t lambda_bar;     /* consensus estimate of lambda-bar */
+    adse_real_t energy;         /* consensus estimate of E (sum over edges) */
+    adse_agent_globals_t est;   /* consensus estimates of the network averages of `share` */
+    adse_agent_globals_t share; /* this agent's inputs (their mean over agents is the true average) */
+    adse_vec3_t u_F_b;          /* formation term u^F (formation modes) */
+    adse_real_t w_F;            /* formation term w^F */
+    adse_real_t k_E;            /* (16) (FORMATION_ACTIVE) */
+    adse_real_t w_lambda;       /* this agent's copy of (15) */
     uint8_t n_nbrs;
     adse_nbr_telemetry_t nbr[ADSE_MAX_NEIGHBORS];
 } adse_agent_telemetry_t;
 
 typedef struct {
-    adse_vec3_t u_cmd_b;              /* velocity command, own yaw frame [m/s] */
-    adse_real_t w_cmd;                /* yaw-rate command [rad/s] */
-    adse_msg_t msg;                   /* to broadcast this tick */
+    adse_vec3_t u_cmd_b; /* velocity command, own yaw frame [m/s] */
+    adse_real_t w_cmd;   /* yaw-rate command [rad/s] */
+    adse_msg_t msg;      /* to broadcast this tick */
     adse_agent_telemetry_t tel;
 } adse_agent_output_t;
 
@@ -158,10 +158,10 @@ typedef struct {
     adse_real_t psi_dot;
     adse_vec3_t u_b;
     adse_real_t w;
-    bool has_back;                    /* it carries a bearing of us */
-    adse_vec3_t beta_back;            /* that bearing beta_ji, its yaw frame */
-    adse_vec3_t beta_back_rate;       /* and its rate by (7) */
-    adse_real_t chi_back;             /* its chi_hat of our edge, 0 if none */
+    bool has_back;              /* it carries a bearing of us */
+    adse_vec3_t beta_back;      /* that bearing beta_ji, its yaw frame */
+    adse_vec3_t beta_back_rate; /* and its rate by (7) */
+    adse_real_t chi_back;       /* its chi_hat of our edge, 0 if none */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
 } adse_nbr_msg_t;
 
@@ -170,10 +170,10 @@ typedef struct {
 typedef struct {
     bool reciprocal, owner;
     bool have_msg;
-    adse_nbr_msg_t msg;               /* latest accepted message */
+    adse_nbr_msg_t msg; /* latest accepted message */
     bool have_bearing;
-    adse_vec3_t beta;                 /* held/predicted bearing of this neighbour */
-    adse_vec3_t beta_rate;            /* its rate by (7) */
+    adse_vec3_t beta;      /* held/predicted bearing of this neighbour */
+    adse_vec3_t beta_rate; /* its rate by (7) */
     int64_t frame_t_us;
     bool psi_valid;
     adse_real_t psi_ij;
@@ -184,7 +184,7 @@ typedef struct {
 } adse_nbr_state_t;
 
 typedef struct {
-    uint32_t magic;                   /* set by init */
+    uint32_t magic; /* set by init */
     adse_agent_config_t cfg;
     int64_t t_prev_us;
     bool started;
@@ -192,7 +192,7 @@ typedef struct {
     adse_pose_t pose;
     adse_vec3_t p_dot;
     adse_real_t psi_dot;
-    adse_motion_state_t motion;       /* the motion mode's state (adse/motion.h) */
+    adse_motion_state_t motion; /* the motion mode's state (adse/motion.h) */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
     adse_nbr_state_t nbr[ADSE_MAX_NEIGHBORS];
     int64_t last_frame_t_us;

@@ -31,12 +31,14 @@
 #include "adse/status.h"
 
 typedef struct {
-    adse_real_t gamma;  /* input tracking gain [1/s] */
-    adse_real_t k_p;    /* proportional coupling [1/s] */
-    adse_real_t k_i;    /* integral coupling [1/s] */
+    adse_real_t gamma; /* input tracking gain [1/s] */
+    adse_real_t k_p;   /* proportional coupling [1/s] */
+    adse_real_t k_i;   /* integral coupling [1/s] */
 } adse_consensus_params_t;
 
-typedef struct { adse_real_t x, z; } adse_consensus_t;
+typedef struct {
+    adse_real_t x, z;
+} adse_consensus_t;
 
 /*
  * ADSE_OK when the gains are valid (gamma > 0, k_p >= 0, k_i >= 0, finite)

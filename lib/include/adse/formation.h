@@ -91,11 +91,11 @@ adse_vec3_t adse_nullspace_dir(adse_real_t psi_i, adse_vec3_t p_i, adse_vec3_t p
 adse_real_t adse_k_E(adse_real_t E, adse_real_t E_lo, adse_real_t E_hi);
 
 typedef struct {
-    adse_real_t k_w;        /* damping of (15) (paper: 1) [1/s] */
-    adse_real_t gamma;      /* (15) (paper: 0.05) [m^2/s^2] */
-    adse_real_t k_lambda;   /* k'_lambda of (15) (paper: 2) */
-    adse_real_t w_max;      /* |w_lambda| bound (a vehicle's yaw-rate limit) [rad/s] */
-    adse_real_t w0;         /* w_lambda(t0), the same in every agent, |w0| <= w_max [rad/s] */
+    adse_real_t k_w;      /* damping of (15) (paper: 1) [1/s] */
+    adse_real_t gamma;    /* (15) (paper: 0.05) [m^2/s^2] */
+    adse_real_t k_lambda; /* k'_lambda of (15) (paper: 2) */
+    adse_real_t w_max;    /* |w_lambda| bound (a vehicle's yaw-rate limit) [rad/s] */
+    adse_real_t w0;       /* w_lambda(t0), the same in every agent, |w0| <= w_max [rad/s] */
 } adse_nullspace_params_t;
 
 /* ADSE_E_PARAM unless k_w, gamma, k_lambda, w_max are finite and > 0 and |w0| <= w_max. */

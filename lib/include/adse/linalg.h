@@ -15,22 +15,37 @@
 #include <math.h>
 #include "adse/config.h"
 
-typedef struct { adse_real_t x, y, z; } adse_vec3_t;
+typedef struct {
+    adse_real_t x, y, z;
+} adse_vec3_t;
 /* Row-major: m[r][c]. */
-typedef struct { adse_real_t m[3][3]; } adse_mat3_t;
+typedef struct {
+    adse_real_t m[3][3];
+} adse_mat3_t;
 
 static inline adse_vec3_t adse_v3(adse_real_t x, adse_real_t y, adse_real_t z)
-{ adse_vec3_t v; v.x = x; v.y = y; v.z = z; return v; }
+{
+    adse_vec3_t v;
+    v.x = x;
+    v.y = y;
+    v.z = z;
+    return v;
+}
 static inline adse_vec3_t adse_v3_zero(void) { return adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.0)); }
 static inline adse_vec3_t adse_v3_add(adse_vec3_t a, adse_vec3_t b) { return adse_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
 static inline adse_vec3_t adse_v3_sub(adse_vec3_t a, adse_vec3_t b) { return adse_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
 static inline adse_vec3_t adse_v3_scale(adse_vec3_t a, adse_real_t s) { return adse_v3(a.x * s, a.y * s, a.z * s); }
 /* a + s b */
-static inline adse_vec3_t adse_v3_axpy(adse_vec3_t a, adse_real_t s, adse_vec3_t b) { return adse_v3(a.x + s * b.x, a.y + s * b.y, a.z + s * b.z); }
+static inline adse_vec3_t adse_v3_axpy(adse_vec3_t a, adse_real_t s, adse_vec3_t b)
+{
+    return adse_v3(a.x + s * b.x, a.y + s * b.y, a.z + s * b.z);
+}
 static inline adse_vec3_t adse_v3_neg(adse_vec3_t a) { return adse_v3(-a.x, -a.y, -a.z); }
 static inline adse_real_t adse_v3_dot(adse_vec3_t a, adse_vec3_t b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 static inline adse_vec3_t adse_v3_cross(adse_vec3_t a, adse_vec3_t b)
-{ return adse_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x); }
+{
+    return adse_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
 static inline adse_real_t adse_v3_norm2(adse_vec3_t a) { return adse_v3_dot(a, a); }
 static inline adse_real_t adse_v3_norm(adse_vec3_t a) { return ADSE_SQRT(adse_v3_dot(a, a)); }
 static inline bool adse_v3_isfinite(adse_vec3_t a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
@@ -54,7 +69,9 @@ static inline adse_vec3_t adse_v3_skew_e3(adse_vec3_t a) { return adse_v3(-a.y, 
 
 /* P_b a = (I - b b^T) a, b unit. */
 static inline adse_vec3_t adse_v3_project(adse_vec3_t b, adse_vec3_t a)
-{ return adse_v3_axpy(a, -adse_v3_dot(b, a), b); }
+{
+    return adse_v3_axpy(a, -adse_v3_dot(b, a), b);
+}
 
 /*
  * sin and cos in binary32, for the angles adse works with (wrapped yaw, roll,
@@ -82,8 +99,18 @@ static inline adse_vec3_t adse_v3_project(adse_vec3_t b, adse_vec3_t a)
  */
 #define ADSE_TRIG_ACCURATE_RAD 4096.0f
 void adse_sincosf(float x_rad, float *sin_out, float *cos_out);
-static inline float adse_sinf(float x_rad) { float s, c; adse_sincosf(x_rad, &s, &c); return s; }
-static inline float adse_cosf(float x_rad) { float s, c; adse_sincosf(x_rad, &s, &c); return c; }
+static inline float adse_sinf(float x_rad)
+{
+    float s, c;
+    adse_sincosf(x_rad, &s, &c);
+    return s;
+}
+static inline float adse_cosf(float x_rad)
+{
+    float s, c;
+    adse_sincosf(x_rad, &s, &c);
+    return c;
+}
 
 /* Both sin and cos of x in adse_real_t (one argument reduction in the float build). */
 static inline void adse_sincos(adse_real_t x_rad, adse_real_t *s, adse_real_t *c)
@@ -105,37 +132,57 @@ static inline adse_vec3_t adse_v3_rotz(adse_real_t psi_rad, adse_vec3_t a)
 }
 /* Rz(psi) a with precomputed cos/sin. */
 static inline adse_vec3_t adse_v3_rotz_cs(adse_real_t c, adse_real_t s, adse_vec3_t a)
-{ return adse_v3(c * a.x - s * a.y, s * a.x + c * a.y, a.z); }
+{
+    return adse_v3(c * a.x - s * a.y, s * a.x + c * a.y, a.z);
+}
 
 static inline adse_mat3_t adse_m3_zero(void)
-{ adse_mat3_t r; int i, j; for (i = 0; i < 3; ++i) for (j = 0; j < 3; ++j) r.m[i][j] = ADSE_R(0.0); return r; }
+{
+    adse_mat3_t r;
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j) r.m[i][j] = ADSE_R(0.0);
+    return r;
+}
 static inline adse_mat3_t adse_m3_identity(void)
-{ adse_mat3_t r = adse_m3_zero(); r.m[0][0] = r.m[1][1] = r.m[2][2] = ADSE_R(1.0); return r; }
+{
+    adse_mat3_t r = adse_m3_zero();
+    r.m[0][0] = r.m[1][1] = r.m[2][2] = ADSE_R(1.0);
+    return r;
+}
 static inline adse_mat3_t adse_m3_rotz(adse_real_t psi_rad)
 {
     adse_mat3_t r = adse_m3_identity();
     adse_real_t c, s;
     adse_sincos(psi_rad, &s, &c);
-    r.m[0][0] = c; r.m[0][1] = -s; r.m[1][0] = s; r.m[1][1] = c;
+    r.m[0][0] = c;
+    r.m[0][1] = -s;
+    r.m[1][0] = s;
+    r.m[1][1] = c;
     return r;
 }
 /* The skew matrix S of e3. */
 static inline adse_mat3_t adse_m3_skew_e3(void)
-{ adse_mat3_t r = adse_m3_zero(); r.m[0][1] = ADSE_R(-1.0); r.m[1][0] = ADSE_R(1.0); return r; }
+{
+    adse_mat3_t r = adse_m3_zero();
+    r.m[0][1] = ADSE_R(-1.0);
+    r.m[1][0] = ADSE_R(1.0);
+    return r;
+}
 /* P = I - b b^T */
 static inline adse_mat3_t adse_m3_projector(adse_vec3_t b)
 {
     adse_mat3_t r;
-    const adse_real_t v[3] = { b.x, b.y, b.z };
+    const adse_real_t v[3] = {b.x, b.y, b.z};
     int i, j;
     for (i = 0; i < 3; ++i)
-        for (j = 0; j < 3; ++j)
-            r.m[i][j] = (i == j ? ADSE_R(1.0) : ADSE_R(0.0)) - v[i] * v[j];
+        for (j = 0; j < 3; ++j) r.m[i][j] = (i == j ? ADSE_R(1.0) : ADSE_R(0.0)) - v[i] * v[j];
     return r;
 }
 static inline adse_mat3_t adse_m3_mul(adse_mat3_t a, adse_mat3_t b)
 {
-    adse_mat3_t r; int i, j, k;
+    adse_mat3_t r;
+    int i, j, k;
     for (i = 0; i < 3; ++i)
         for (j = 0; j < 3; ++j) {
             adse_real_t s = ADSE_R(0.0);
@@ -145,9 +192,20 @@ static inline adse_mat3_t adse_m3_mul(adse_mat3_t a, adse_mat3_t b)
     return r;
 }
 static inline adse_mat3_t adse_m3_transpose(adse_mat3_t a)
-{ adse_mat3_t r; int i, j; for (i = 0; i < 3; ++i) for (j = 0; j < 3; ++j) r.m[i][j] = a.m[j][i]; return r; }
+{
+    adse_mat3_t r;
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j) r.m[i][j] = a.m[j][i];
+    return r;
+}
 static inline adse_mat3_t adse_m3_scale(adse_mat3_t a, adse_real_t s)
-{ int i, j; for (i = 0; i < 3; ++i) for (j = 0; j < 3; ++j) a.m[i][j] *= s; return a; }
+{
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        for (j = 0; j < 3; ++j) a.m[i][j] *= s;
+    return a;
+}
 static inline adse_vec3_t adse_m3_mulv(adse_mat3_t a, adse_vec3_t v)
 {
     return adse_v3(a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z,

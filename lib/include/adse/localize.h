@@ -65,34 +65,34 @@
 #define ADSE_LOC_COINCIDENT_M ADSE_R(1e-6)
 
 typedef struct {
-    adse_vec3_t p;        /* position estimate [m], shared estimation frame */
-    adse_real_t psi;      /* yaw estimate [rad] */
+    adse_vec3_t p;   /* position estimate [m], shared estimation frame */
+    adse_real_t psi; /* yaw estimate [rad] */
 } adse_pose_t;
 
 /* An edge term of the gradient: the neighbour's estimate and the measured bearing. */
 typedef struct {
-    adse_pose_t nbr;          /* neighbour's estimated pose (extrapolated to now by the caller) */
-    adse_vec3_t beta_meas;    /* out edge: beta_ij measured by i; in edge: beta_ki measured by k */
+    adse_pose_t nbr;       /* neighbour's estimated pose (extrapolated to now by the caller) */
+    adse_vec3_t beta_meas; /* out edge: beta_ij measured by i; in edge: beta_ki measured by k */
 } adse_loc_bearing_t;
 
 /* A virtual distance on a reciprocal edge. */
 typedef struct {
-    adse_vec3_t p_nbr;        /* neighbour's estimated position */
-    adse_real_t d;            /* virtual distance 1/chi_hat [m], > 0 */
-    adse_real_t age_s;        /* age of the neighbour's data (message latency) [s], >= 0 */
+    adse_vec3_t p_nbr; /* neighbour's estimated position */
+    adse_real_t d;     /* virtual distance 1/chi_hat [m], > 0 */
+    adse_real_t age_s; /* age of the neighbour's data (message latency) [s], >= 0 */
 } adse_loc_dist_t;
 
 typedef struct {
-    adse_real_t k_L;          /* bearing gain (paper: 100) */
-    adse_real_t k_d;          /* distance gain (paper: 1) [1/(m^2 s)] */
-    adse_real_t d_min;        /* estimated distances are floored here in 1/d [m] */
-    int max_substeps;         /* upper bound on automatic sub-steps (>= 1) */
+    adse_real_t k_L;   /* bearing gain (paper: 100) */
+    adse_real_t k_d;   /* distance gain (paper: 1) [1/(m^2 s)] */
+    adse_real_t d_min; /* estimated distances are floored here in 1/d [m] */
+    int max_substeps;  /* upper bound on automatic sub-steps (>= 1) */
 } adse_loc_params_t;
 
 typedef struct {
-    adse_vec3_t p_dot;        /* last total rate of p_hat_i [m/s] */
-    adse_real_t psi_dot;      /* last total rate of psi_hat_i [rad/s] */
-    int substeps;             /* sub-steps used by the last call */
+    adse_vec3_t p_dot;   /* last total rate of p_hat_i [m/s] */
+    adse_real_t psi_dot; /* last total rate of psi_hat_i [rad/s] */
+    int substeps;        /* sub-steps used by the last call */
 } adse_loc_rate_t;
 
 /* ADSE_OK when k_L >= 0, k_d >= 0 (finite), d_min > 0 (finite), max_substeps >= 1; else ADSE_E_PARAM. */
@@ -107,9 +107,8 @@ adse_status_t adse_loc_params_check(const adse_loc_params_t *prm);
  * the distance part is -k_d times the gradient of sum (|p_hat_ij|^2 - d^2)^2/4.
  */
 void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_params_t *prm, adse_pose_t self,
-                   adse_vec3_t u_i, adse_real_t w_i,
-                   const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in, int n_in,
-                   const adse_loc_dist_t *dist, int n_dist);
+                   adse_vec3_t u_i, adse_real_t w_i, const adse_loc_bearing_t *out, int n_out,
+                   const adse_loc_bearing_t *in, int n_in, const adse_loc_dist_t *dist, int n_dist);
 
 /*
  * Integrate agent i's estimate over dt_s (sub-stepping as needed); psi
@@ -122,9 +121,8 @@ void adse_loc_rate(adse_vec3_t *p_dot, adse_real_t *psi_dot, const adse_loc_para
  * finite and > 0, ADSE_E_VEL_NONFINITE for non-finite u_i / w_i, ADSE_E_PARAM
  * for invalid params: nothing changed.
  */
-adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm,
-                            adse_vec3_t u_i, adse_real_t w_i,
-                            const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in, int n_in,
-                            const adse_loc_dist_t *dist, int n_dist, adse_real_t dt_s);
+adse_status_t adse_loc_step(adse_pose_t *self, adse_loc_rate_t *rate, const adse_loc_params_t *prm, adse_vec3_t u_i,
+                            adse_real_t w_i, const adse_loc_bearing_t *out, int n_out, const adse_loc_bearing_t *in,
+                            int n_in, const adse_loc_dist_t *dist, int n_dist, adse_real_t dt_s);
 
 #endif /* ADSE_LOCALIZE_H */

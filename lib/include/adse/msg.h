@@ -19,21 +19,21 @@
 #include "adse/consensus.h"
 
 typedef struct {
-    uint8_t sender;                                  /* sender id, < n_agents */
-    uint32_t seq;                                    /* per-sender sequence number */
-    int64_t t_us;                                    /* sender's tick time */
-    adse_pose_t pose;                                /* sender's estimate q_hat (shared estimation frame) */
-    adse_vec3_t p_dot;                               /* its rate [m/s] */
-    adse_real_t psi_dot;                             /* [rad/s] */
-    adse_vec3_t u_b;                                 /* sender's measured yaw-frame velocity [m/s] */
-    adse_real_t w;                                   /* sender's measured yaw rate [rad/s] */
-    uint8_t n_bearings;                              /* <= ADSE_MAX_NEIGHBORS */
-    uint8_t bearing_id[ADSE_MAX_NEIGHBORS];          /* the agent each bearing points to */
-    adse_vec3_t bearing[ADSE_MAX_NEIGHBORS];         /* sender's (predicted) bearing, unit, its yaw frame */
-    adse_vec3_t bearing_rate[ADSE_MAX_NEIGHBORS];    /* d bearing/dt by (7) [1/s] */
-    adse_real_t chi_hat[ADSE_MAX_NEIGHBORS];         /* inverse distance estimated by the sender (the
+    uint8_t sender;                               /* sender id, < n_agents */
+    uint32_t seq;                                 /* per-sender sequence number */
+    int64_t t_us;                                 /* sender's tick time */
+    adse_pose_t pose;                             /* sender's estimate q_hat (shared estimation frame) */
+    adse_vec3_t p_dot;                            /* its rate [m/s] */
+    adse_real_t psi_dot;                          /* [rad/s] */
+    adse_vec3_t u_b;                              /* sender's measured yaw-frame velocity [m/s] */
+    adse_real_t w;                                /* sender's measured yaw rate [rad/s] */
+    uint8_t n_bearings;                           /* <= ADSE_MAX_NEIGHBORS */
+    uint8_t bearing_id[ADSE_MAX_NEIGHBORS];       /* the agent each bearing points to */
+    adse_vec3_t bearing[ADSE_MAX_NEIGHBORS];      /* sender's (predicted) bearing, unit, its yaw frame */
+    adse_vec3_t bearing_rate[ADSE_MAX_NEIGHBORS]; /* d bearing/dt by (7) [1/s] */
+    adse_real_t chi_hat[ADSE_MAX_NEIGHBORS];      /* inverse distance estimated by the sender (the
                                                         edge's owner), 0 when it does not estimate it [1/m] */
-    adse_consensus_t cons[ADSE_CONS_CHANNELS];       /* sender's consensus states */
+    adse_consensus_t cons[ADSE_CONS_CHANNELS];    /* sender's consensus states */
 } adse_msg_t;
 
 /*

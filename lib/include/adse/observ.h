@@ -39,9 +39,9 @@ adse_vec3_t adse_observ_grad_edge(adse_vec3_t beta_ij, adse_vec3_t u_ij, adse_re
                                   adse_real_t lambda_floor, bool *capped);
 
 typedef struct {
-    adse_real_t k_nu;       /* speed-norm gain of (12) (paper: 10) [1/s] */
-    adse_real_t nu_star;    /* desired nu = |u|^2/2 (paper: 0.25) [m^2/s^2] */
-    adse_real_t k_lambda;   /* gradient gain of (12) (paper: 15), >= 0 (0: constant direction) */
+    adse_real_t k_nu;     /* speed-norm gain of (12) (paper: 10) [1/s] */
+    adse_real_t nu_star;  /* desired nu = |u|^2/2 (paper: 0.25) [m^2/s^2] */
+    adse_real_t k_lambda; /* gradient gain of (12) (paper: 15), >= 0 (0: constant direction) */
 } adse_active_params_t;
 
 /* ADSE_E_PARAM unless k_nu > 0, nu_star > 0, k_lambda >= 0, all finite. */

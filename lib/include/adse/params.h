@@ -135,26 +135,19 @@ typedef struct {
 typedef enum { ADSE_PARAMS_TABLE(ADSE_PARAM_ID) ADSE_PARAM_COUNT } adse_param_id_t;
 #undef ADSE_PARAM_ID
 
-typedef enum {
-    ADSE_PT_U8,
-    ADSE_PT_BOOL,
-    ADSE_PT_MOTION,
-    ADSE_PT_INT,
-    ADSE_PT_I64,
-    ADSE_PT_REAL
-} adse_param_type_t;
+typedef enum { ADSE_PT_U8, ADSE_PT_BOOL, ADSE_PT_MOTION, ADSE_PT_INT, ADSE_PT_I64, ADSE_PT_REAL } adse_param_type_t;
 
 /* What the step needs of a row: where it is and its range (no strings: firmware). */
 typedef struct {
-    uint16_t offset;        /* offsetof(adse_params_t, <path>) */
-    uint8_t type;           /* adse_param_type_t */
-    adse_real_t min, max;   /* accepted range, both included */
+    uint16_t offset;      /* offsetof(adse_params_t, <path>) */
+    uint8_t type;         /* adse_param_type_t */
+    adse_real_t min, max; /* accepted range, both included */
 } adse_param_info_t;
 
 /* The strings of a row (host tools; not linked into firmware that does not call it). */
 typedef struct {
-    const char *key;        /* scenario JSON key / replay field name */
-    const char *path;       /* member path, e.g. "loc.k_L" */
+    const char *key;  /* scenario JSON key / replay field name */
+    const char *path; /* member path, e.g. "loc.k_L" */
     const char *unit;
     const char *doc;
 } adse_param_desc_t;

@@ -14,7 +14,9 @@
 #include "adse/status.h"
 
 /* A directed sensing edge: agent i measures the bearing of agent j. */
-typedef struct { uint8_t i, j; } adse_edge_t;
+typedef struct {
+    uint8_t i, j;
+} adse_edge_t;
 
 /*
  * Bearing (2): beta_ij = R_i^T (p_j - p_i)/|p_j - p_i| (yaw frame of i).
@@ -26,9 +28,9 @@ adse_status_t adse_bearing(adse_vec3_t *beta_ij, adse_vec3_t p_i_w, adse_real_t 
 
 /* The three non-zero blocks of one row block of the body-frame matrix (4). */
 typedef struct {
-    adse_mat3_t d_u_i;   /* -(1/d_ij) P_ij            */
-    adse_mat3_t d_u_j;   /*  (1/d_ij) P_ij Rz(psi_ij) */
-    adse_vec3_t d_w_i;   /* -S beta_ij                */
+    adse_mat3_t d_u_i; /* -(1/d_ij) P_ij            */
+    adse_mat3_t d_u_j; /*  (1/d_ij) P_ij Rz(psi_ij) */
+    adse_vec3_t d_w_i; /* -S beta_ij                */
 } adse_body_block_t;
 
 /* Block (4) from the bearing, the distance (> 0, asserted) and psi_ij = psi_j - psi_i. */
@@ -36,14 +38,15 @@ void adse_rigidity_body_block(adse_body_block_t *out, adse_vec3_t beta_ij, adse_
 
 /* The three non-zero blocks of one row block of the world-frame matrix B^W. */
 typedef struct {
-    adse_vec3_t beta;     /* beta_ij at this configuration          */
-    adse_mat3_t d_p_i;    /* -(1/d_ij) P_ij R_i^T                   */
-    adse_mat3_t d_p_j;    /*  (1/d_ij) P_ij R_i^T                   */
-    adse_vec3_t d_psi_i;  /* -S beta_ij                             */
+    adse_vec3_t beta;    /* beta_ij at this configuration          */
+    adse_mat3_t d_p_i;   /* -(1/d_ij) P_ij R_i^T                   */
+    adse_mat3_t d_p_j;   /*  (1/d_ij) P_ij R_i^T                   */
+    adse_vec3_t d_psi_i; /* -S beta_ij                             */
 } adse_world_block_t;
 
 /* World block at (p_i, psi_i, p_j). ADSE_W_DEGENERATE if p_i == p_j (out untouched). */
-adse_status_t adse_rigidity_world_block(adse_world_block_t *out, adse_vec3_t p_i_w, adse_real_t psi_i_rad, adse_vec3_t p_j_w);
+adse_status_t adse_rigidity_world_block(adse_world_block_t *out, adse_vec3_t p_i_w, adse_real_t psi_i_rad,
+                                        adse_vec3_t p_j_w);
 
 /*
  * Full world-frame matrix B^W (3*n_edges x 4*n_agents, row-major, zeroed
@@ -62,9 +65,9 @@ adse_status_t adse_rigidity_matrix_body(adse_real_t *B, const adse_vec3_t *p_w, 
 
 /* Result of the rigidity analysis of a framework. */
 typedef struct {
-    int rank;              /* numerical rank of B (eigenvalues of B^T B above tol) */
-    bool ibr;              /* infinitesimally bearing rigid: rank == 4N - 5 */
-    adse_real_t lambda6;   /* lambda_6^B: 6th smallest eigenvalue of B^T B (the smallest
+    int rank;            /* numerical rank of B (eigenvalues of B^T B above tol) */
+    bool ibr;            /* infinitesimally bearing rigid: rank == 4N - 5 */
+    adse_real_t lambda6; /* lambda_6^B: 6th smallest eigenvalue of B^T B (the smallest
                               non-zero one when the framework is IBR) */
 } adse_rigidity_info_t;
 
@@ -72,8 +75,9 @@ typedef struct {
  * Workspace (in adse_real_t elements) that adse_rigidity_analyze needs:
  * B^W (3E x 4N), then B^T B (4N x 4N), then its 4N eigenvalues.
  */
-#define ADSE_RIGIDITY_WORK_LEN(n_agents, n_edges) \
-    ((size_t)3 * (size_t)(n_edges) * 4u * (size_t)(n_agents) + 16u * (size_t)(n_agents) * (size_t)(n_agents) + 4u * (size_t)(n_agents))
+#define ADSE_RIGIDITY_WORK_LEN(n_agents, n_edges)                                                                      \
+    ((size_t)3 * (size_t)(n_edges)*4u * (size_t)(n_agents) + 16u * (size_t)(n_agents) * (size_t)(n_agents) +           \
+     4u * (size_t)(n_agents))
 
 /*
  * Rank, IBR test and lambda_6^B of the world-frame matrix at (p_w, psi_rad),
@@ -89,7 +93,7 @@ typedef struct {
  * observed; 50 sweeps).
  */
 adse_status_t adse_rigidity_analyze(adse_rigidity_info_t *info, const adse_vec3_t *p_w, const adse_real_t *psi_rad,
-                                    int n_agents, const adse_edge_t *edges, int n_edges,
-                                    adse_real_t tol_rel, adse_real_t *work, size_t work_len);
+                                    int n_agents, const adse_edge_t *edges, int n_edges, adse_real_t tol_rel,
+                                    adse_real_t *work, size_t work_len);
 
 #endif /* ADSE_RIGIDITY_H */

@@ -21,20 +21,20 @@
 #include "adse/status.h"
 
 typedef struct {
-    adse_real_t alpha;         /* gain alpha of (8), > 0 (paper: 10) */
-    adse_real_t h;             /* the two free eigenvalues of H, > 0 (paper: 10) [1/s] */
-    adse_real_t chi_min;       /* lower bound of chi_hat, > 0 [1/m] */
-    adse_real_t chi_max;       /* upper bound of chi_hat, > chi_min [1/m] */
-    adse_real_t lambda_floor;  /* lambda <= this: H = h I, > 0 (e.g. 1e-6) [m^2/s^2] */
+    adse_real_t alpha;        /* gain alpha of (8), > 0 (paper: 10) */
+    adse_real_t h;            /* the two free eigenvalues of H, > 0 (paper: 10) [1/s] */
+    adse_real_t chi_min;      /* lower bound of chi_hat, > 0 [1/m] */
+    adse_real_t chi_max;      /* upper bound of chi_hat, > chi_min [1/m] */
+    adse_real_t lambda_floor; /* lambda <= this: H = h I, > 0 (e.g. 1e-6) [m^2/s^2] */
 } adse_sfm_params_t;
 
 typedef struct {
-    adse_vec3_t beta_hat;      /* estimated bearing (not renormalised) */
-    adse_real_t chi_hat;       /* estimated inverse distance [1/m] */
-    adse_vec3_t xi;            /* last innovation beta_hat - beta */
-    adse_real_t lambda;        /* last lambda_ij = u^T P u */
-    uint32_t n_degenerate;     /* calls with lambda <= lambda_floor */
-    uint32_t n_clamped;        /* calls where chi_hat hit a bound */
+    adse_vec3_t beta_hat;  /* estimated bearing (not renormalised) */
+    adse_real_t chi_hat;   /* estimated inverse distance [1/m] */
+    adse_vec3_t xi;        /* last innovation beta_hat - beta */
+    adse_real_t lambda;    /* last lambda_ij = u^T P u */
+    uint32_t n_degenerate; /* calls with lambda <= lambda_floor */
+    uint32_t n_clamped;    /* calls where chi_hat hit a bound */
 } adse_sfm_t;
 
 /* ADSE_E_PARAM unless alpha > 0, h > 0, 0 < chi_min < chi_max, lambda_floor > 0, all finite. */
