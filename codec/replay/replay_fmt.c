@@ -110,7 +110,9 @@ static float get_f32(const uint8_t *b, size_t o)
 #define GET_ROW(t, name, type, n, lv)                                                                                  \
     for (k = 0; k < (size_t)(n); ++k) GET_##type(b, ELEM_AT(t, name, type), lv);
 
-/* put_<fn>/get_<fn> of an embedded table over *r of type ctype. */
+/* put_<fn>/get_<fn> of an embedded table over *r of type ctype (a type name: it cannot be
+ * parenthesized, hence the NOLINT). */
+/* NOLINTBEGIN(bugprone-macro-parentheses) */
 #define TABLE_CODEC(fn, TABLE, t, ctype)                                                                               \
     static void put_##fn(uint8_t *b, size_t o, const ctype *r)                                                         \
     {                                                                                                                  \
@@ -122,6 +124,7 @@ static float get_f32(const uint8_t *b, size_t o)
         size_t k;                                                                                                      \
         TABLE(GET_ROW, t)                                                                                              \
     }
+/* NOLINTEND(bugprone-macro-parentheses) */
 
 /*
  * The parameter block: one loop over lib's parameter descriptors, table order

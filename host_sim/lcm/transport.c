@@ -1,5 +1,6 @@
 /*
- * transport_lcm.c - the world's side of the LCM transport (see transport.h).
+ * transport.c - the world's side of the LCM transport (see transport.h): open, the
+ * handshake, the ticks, the world state; the end of a run is in transport_end.c.
  */
 #include "transport.h"
 
@@ -23,55 +24,7 @@
 #include "adse_tick_output.h"
 #include "adse_world_state.h"
 
-#define RESEND_MS 50 /* ask again for a reply missing after this long */
-#define HELLO_MS 100 /* HELLO / STOP repetition */
-#define CLOSE_S 5.0  /* how long STOP waits for the agents to report and exit */
-
-typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
-typedef char
-    check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
-
-struct hs_lcm_world {
-    lcm_t *lcm;
-    hs_evlog_t log;
-    char url[256];
-    hs_procs_t procs; /* the children, when it spawns them */
-    bool wait_agents;
-    double timeout_s;
-    int64_t run_id;
-    int n;
-    double norm_tol;
-    uint64_t digest[ADSE_MAX_AGENTS];
-    /* handshake / end */
-    bool ready[ADSE_MAX_AGENTS], done[ADSE_MAX_AGENTS], mismatch[ADSE_MAX_AGENTS];
-    uint64_t their_digest[ADSE_MAX_AGENTS];
-    uint64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
-    /* the tick in flight */
-    int64_t tick, t_us;
-    bool have[ADSE_MAX_AGENTS];
-    adse_agent_output_t *out;
-    hs_rx_stats_t *st;
-    adse_status_t *status;
-    int refused[ADSE_MAX_AGENTS];         /* last negative status for this tick, 0: none */
-    const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
-    /* counts */
-    uint64_t rej[HS_NODE_N_REJECT];
-    unsigned long long n_dup_replies, n_resent;
-    int64_t last_tick;
-    int64_t tick_us, n_ticks;
-    /* packet scratch (too big for the stack of an LCM callback) */
-    adse_tick_input in_pkt;
-    adse_tick_output out_pkt;
-    adse_world_state state_pkt;
-    uint8_t buf[4096];
-};
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "transport_int.h"
 
 /* Every packet that arrives, for the log (eventlog.h). */
 static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -160,7 +113,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     t->have[i] = true;
 }
 
-static int publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
+int hs_lcm_publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
 {
     if (len <= 0) return -1;
     hs_evlog_own(&t->log, ch, buf, (uint32_t)len);
@@ -229,7 +182,7 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
 
 const char *hs_lcm_world_url(const hs_lcm_world_t *t) { return t->url; }
 
-static int publish_ctrl(hs_lcm_world_t *t, int8_t cmd)
+int hs_lcm_publish_ctrl(hs_lcm_world_t *t, int8_t cmd)
 {
     adse_sim_ctrl c;
     uint8_t buf[256];
@@ -242,10 +195,10 @@ static int publish_ctrl(hs_lcm_world_t *t, int8_t cmd)
     c.n_ticks = t->n_ticks;
     c.last_tick = t->last_tick;
     for (i = 0; i < t->n; ++i) c.cfg_digest[i] = (int64_t)t->digest[i];
-    return publish(t, "ADSE_CTRL", buf, adse_sim_ctrl_encode(buf, 0, (int)sizeof buf, &c));
+    return hs_lcm_publish(t, "ADSE_CTRL", buf, adse_sim_ctrl_encode(buf, 0, (int)sizeof buf, &c));
 }
 
-static void list_missing(const hs_lcm_world_t *t, const bool *have, char *s, size_t n)
+void hs_lcm_list_missing(const hs_lcm_world_t *t, const bool *have, char *s, size_t n)
 {
     int i;
     size_t len = 0;
@@ -288,7 +241,7 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
         if (hs_procs_check(&t->procs, err, errlen) != 0) return -1;
         if (now - t0 > t->timeout_s) {
             char miss[64];
-            list_missing(t, t->ready, miss, sizeof miss);
+            hs_lcm_list_missing(t, t->ready, miss, sizeof miss);
             snprintf(err, errlen, "no READY from agent(s) %s on %s within %.0f s%s", miss, t->url, t->timeout_s,
                      t->wait_agents
                          ? " (start them with: adse_agent --id I --lcm-url URL and this run's --scenario/--seed)"
@@ -296,7 +249,7 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
             return -1;
         }
         if (now >= next_hello) {
-            if (publish_ctrl(t, ADSE_SIM_CTRL_HELLO) != 0) {
+            if (hs_lcm_publish_ctrl(t, ADSE_SIM_CTRL_HELLO) != 0) {
                 snprintf(err, errlen, "LCM publish failed on %s", t->url);
                 return -1;
             }
@@ -314,7 +267,7 @@ static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
     char ch[32];
     hs_input_to_lcm(&t->in_pkt, t->run_id, i, t->tick, in, rx, n_rx);
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
-    return publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
+    return hs_lcm_publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
 }
 
 int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t *in,
@@ -351,7 +304,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
         if (now - t0 > t->timeout_s) {
             char miss[64];
             size_t len;
-            list_missing(t, t->have, miss, sizeof miss);
+            hs_lcm_list_missing(t, t->have, miss, sizeof miss);
             len = (size_t)snprintf(err, errlen, "t = %.3f s (tick %lld): no reply from agent(s) %s within %.1f s",
                                    (double)t->t_us * 1e-6, (long long)tick, miss, t->timeout_s);
             for (i = 0; i < t->n && len < errlen; ++i) {
@@ -401,61 +354,5 @@ int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, con
     sp->msgs_sent = (int64_t)sent;
     sp->msgs_lost = (int64_t)lost;
     sp->msgs_duplicated = (int64_t)dup;
-    return publish(t, "ADSE_WORLD", t->buf, adse_world_state_encode(t->buf, 0, (int)sizeof t->buf, sp));
-}
-
-int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size_t errlen)
-{
-    int i, rc = 0;
-    if (t == NULL) return 0;
-    if (t->n > 0) {
-        if (!ok) t->last_tick = -1;
-        if (ok) {
-            const double t0 = now_s();
-            double next = 0.0;
-            for (;;) {
-                bool all = true, gone = true;
-                for (i = 0; i < t->n; ++i) all &= t->done[i];
-                gone = hs_procs_gone(&t->procs);
-                if (all && (t->wait_agents || gone)) break;
-                if (now_s() - t0 > CLOSE_S) {
-                    char miss[64];
-                    list_missing(t, t->done, miss, sizeof miss);
-                    snprintf(err, errlen, "after STOP: no DONE from agent(s) %s within %.0f s", miss, CLOSE_S);
-                    rc = -1;
-                    break;
-                }
-                if (now_s() >= next) {
-                    (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP);
-                    next = now_s() + HELLO_MS * 1e-3;
-                }
-                (void)lcm_handle_timeout(t->lcm, 10);
-                for (i = 0; i < t->n; ++i) {
-                    int stt;
-                    if (hs_procs_exited(&t->procs, i, &stt) && !(WIFEXITED(stt) && WEXITSTATUS(stt) == 0) && rc == 0) {
-                        snprintf(err, errlen, "agent %d did not exit cleanly after STOP (status %d)", i, stt);
-                        rc = -1;
-                    }
-                }
-            }
-        } else {
-            (void)publish_ctrl(t, ADSE_SIM_CTRL_STOP);
-        }
-        hs_procs_kill(&t->procs, ok ? 1.0 : 0.5);
-        if (report != NULL) {
-            (void)hs_print_rejects(report, "lcm: world", t->rej);
-            fprintf(report, "\nlcm: world: %llu duplicate replies, %llu inputs sent again, %llu events logged\n",
-                    t->n_dup_replies, t->n_resent, t->log.n_events);
-            for (i = 0; i < t->n && ok; ++i) {
-                char who[32];
-                snprintf(who, sizeof who, "lcm: agent %d", i);
-                (void)hs_print_rejects(report, who, t->agent_rej[i]);
-                fprintf(report, "\n");
-            }
-        }
-    }
-    hs_evlog_close(&t->log);
-    lcm_destroy(t->lcm);
-    free(t);
-    return rc;
+    return hs_lcm_publish(t, "ADSE_WORLD", t->buf, adse_world_state_encode(t->buf, 0, (int)sizeof t->buf, sp));
 }

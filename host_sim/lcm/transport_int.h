@@ -1,0 +1,80 @@
+/*
+ * transport_int.h - internal to host_sim/lcm: the world's side of the LCM
+ * transport, shared by transport.c and transport_end.c (transport.h is its
+ * interface).
+ */
+#ifndef HS_TRANSPORT_INT_H
+#define HS_TRANSPORT_INT_H
+
+#include <lcm/lcm.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <time.h>
+
+#include "eventlog.h"
+#include "node.h"
+#include "supervise.h"
+#include "transport.h"
+#include "adse_agent_status.h"
+#include "adse_tick_input.h"
+#include "adse_tick_output.h"
+#include "adse_world_state.h"
+
+#define RESEND_MS 50 /* ask again for a reply missing after this long */
+#define HELLO_MS 100 /* HELLO / STOP repetition */
+#define CLOSE_S 5.0  /* how long STOP waits for the agents to report and exit */
+
+typedef char check_lcm_agents[(sizeof(((adse_world_state *)0)->psi) / sizeof(double) == ADSE_MAX_AGENTS) ? 1 : -1];
+typedef char
+    check_lcm_reject[(sizeof(((adse_agent_status *)0)->rejected) / sizeof(int64_t) == HS_NODE_N_REJECT) ? 1 : -1];
+
+struct hs_lcm_world {
+    lcm_t *lcm;
+    hs_evlog_t log;
+    char url[256];
+    hs_procs_t procs; /* the children, when it spawns them */
+    bool wait_agents;
+    double timeout_s;
+    int64_t run_id;
+    int n;
+    double norm_tol;
+    uint64_t digest[ADSE_MAX_AGENTS];
+    /* handshake / end */
+    bool ready[ADSE_MAX_AGENTS], done[ADSE_MAX_AGENTS], mismatch[ADSE_MAX_AGENTS];
+    uint64_t their_digest[ADSE_MAX_AGENTS];
+    uint64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
+    /* the tick in flight */
+    int64_t tick, t_us;
+    bool have[ADSE_MAX_AGENTS];
+    adse_agent_output_t *out;
+    hs_rx_stats_t *st;
+    adse_status_t *status;
+    int refused[ADSE_MAX_AGENTS];         /* last negative status for this tick, 0: none */
+    const char *invalid[ADSE_MAX_AGENTS]; /* why the last reply of this tick on its channel was rejected, NULL: none */
+    /* counts */
+    uint64_t rej[HS_NODE_N_REJECT];
+    unsigned long long n_dup_replies, n_resent;
+    int64_t last_tick;
+    int64_t tick_us, n_ticks;
+    /* packet scratch (too big for the stack of an LCM callback) */
+    adse_tick_input in_pkt;
+    adse_tick_output out_pkt;
+    adse_world_state state_pkt;
+    uint8_t buf[4096];
+};
+
+static inline double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Publish len bytes of buf on ch (and log them); -1 on failure. */
+int hs_lcm_publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len);
+/* One ADSE_CTRL command (HELLO, STOP) with the run's parameters. */
+int hs_lcm_publish_ctrl(hs_lcm_world_t *t, int8_t cmd);
+/* "0, 3" : the agents i < t->n with !have[i], into s[0..n). */
+void hs_lcm_list_missing(const hs_lcm_world_t *t, const bool *have, char *s, size_t n);
+
+#endif /* HS_TRANSPORT_INT_H */
