@@ -27,11 +27,13 @@
  * deterministic (same inputs, same bits).
  *
  * Cost on the Cortex-M4F (arm-none-eabi-gcc -Os, `make firmware-report`, the
- * recorded paper-1 stream of agent 0, 4 neighbours): about 15.5k instructions
- * per tick with message decode (the step itself about 11k), worst-case stack of
- * the tick about 1.3 KiB, of which adse_agent_step's own frame is about 0.7 KiB
- * (the scratch adse_tick_t of lib/src/agent_tick.h); both scale with
- * ADSE_MAX_NEIGHBORS. firmware/README.md keeps the measured table.
+ * recorded paper-1 stream of agent 0, 4 neighbours, 2001 ticks), measured for
+ * the whole loop tick (decode of the 4 messages, adse_agent_offer_msg, this
+ * step, the message encode): 15.6k instructions per tick mean, 16.4k max. Stack:
+ * adse_agent_step's own frame 768 B (the scratch adse_tick_t of
+ * lib/src/agent_tick.h, about 0.7 KiB, most of it), worst case of the tick
+ * 1272 B (step -> adse_loc_step -> sincos). Both scale with ADSE_MAX_NEIGHBORS;
+ * `make firmware-report` measures them (firmware/README.md: how).
  *
  * Errors: a negative status means the input was rejected and *self is
  * byte-for-byte unchanged (its counters too: the caller counts rejections by
