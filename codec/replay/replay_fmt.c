@@ -50,26 +50,24 @@ static uint64_t get_u64(const uint8_t *b, size_t o)
     for (k = 7; k >= 0; --k) v = (v << 8) | b[o + (size_t)k];
     return v;
 }
+/* the signed and float fields: the bits of the unsigned field of their width */
 static int32_t get_i32(const uint8_t *b, size_t o)
 {
     const uint32_t u = get_u32(b, o);
     int32_t v;
-    memcpy(&v, &u, sizeof v);
-    return v;
+    return *(int32_t *)memcpy(&v, &u, sizeof v);
 }
 static int64_t get_i64(const uint8_t *b, size_t o)
 {
     const uint64_t u = get_u64(b, o);
     int64_t v;
-    memcpy(&v, &u, sizeof v);
-    return v;
+    return *(int64_t *)memcpy(&v, &u, sizeof v);
 }
 static float get_f32(const uint8_t *b, size_t o)
 {
     const uint32_t u = get_u32(b, o);
     float v;
-    memcpy(&v, &u, sizeof v);
-    return v;
+    return *(float *)memcpy(&v, &u, sizeof v);
 }
 
 /* ------------------------------------------------------------------ one element per wire type */

@@ -2,6 +2,17 @@
 #include <math.h>
 #include "adse/localize.h"
 
+/* Unit direction *b of r and its floored inverse length *inv_d (d_min); false when
+ * the two estimates coincide (|r| <= ADSE_LOC_COINCIDENT_M: no direction). */
+static bool edge_dir(adse_vec3_t r, adse_real_t d_min, adse_vec3_t *b, adse_real_t *inv_d)
+{
+    const adse_real_t n = adse_v3_norm(r);
+    if (!(n > ADSE_LOC_COINCIDENT_M)) return false;
+    *b = adse_v3_scale(r, ADSE_R(1.0) / n);
+    *inv_d = ADSE_R(1.0) / (n > d_min ? n : d_min);
+    return true;
+}
+
 /* Rate and stiffness of agent i at pose self. in_m_w[k] = R_k beta_ki_meas,
  * precomputed because the neighbours are held over the sub-steps. Returns the
  * number of edges skipped for coincident estimates. */
@@ -22,15 +33,12 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
      * and (S beta_hat)^T m = (S b)^T m_w, since Rz commutes with S. */
     for (e = 0; e < n_out; ++e) {
         adse_vec3_t b;
+        adse_real_t inv_d;
         const adse_vec3_t m_w = adse_v3_rotz_cs(c, s, out[e].beta_meas);
-        const adse_vec3_t r = adse_v3_sub(out[e].nbr.p, self.p);
-        adse_real_t n = adse_v3_norm(r), inv_d;
-        if (!(n > ADSE_LOC_COINCIDENT_M)) {
+        if (!edge_dir(adse_v3_sub(out[e].nbr.p, self.p), prm->d_min, &b, &inv_d)) {
             ++skipped;
             continue;
         }
-        b = adse_v3_scale(r, ADSE_R(1.0) / n);
-        inv_d = ADSE_R(1.0) / (n > prm->d_min ? n : prm->d_min);
         pd = adse_v3_axpy(pd, -k_L * inv_d, adse_v3_project(b, m_w));
         yd += k_L * (b.y * m_w.x - b.x * m_w.y);
         stiff += k_L * (inv_d * inv_d + b.x * b.x + b.y * b.y);
@@ -39,14 +47,11 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
      * d(beta_hat_ki . m)/dp_i = +(1/d) R_k P_ki m. */
     for (e = 0; e < n_in; ++e) {
         adse_vec3_t b;
-        const adse_vec3_t r = adse_v3_sub(self.p, in[e].nbr.p);
-        adse_real_t n = adse_v3_norm(r), inv_d;
-        if (!(n > ADSE_LOC_COINCIDENT_M)) {
+        adse_real_t inv_d;
+        if (!edge_dir(adse_v3_sub(self.p, in[e].nbr.p), prm->d_min, &b, &inv_d)) {
             ++skipped;
             continue;
         }
-        b = adse_v3_scale(r, ADSE_R(1.0) / n);
-        inv_d = ADSE_R(1.0) / (n > prm->d_min ? n : prm->d_min);
         pd = adse_v3_axpy(pd, k_L * inv_d, adse_v3_project(b, in_m_w[e]));
         stiff += k_L * inv_d * inv_d;
     }
