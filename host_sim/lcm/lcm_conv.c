@@ -20,6 +20,15 @@
     X(u_cmd_z, u_cmd_b.z, u_cmd_b[2]) \
     X(w_cmd, w_cmd, w_cmd)
 
+/* an adse_agent_globals_t g of the telemetry (est, share) */
+#define GLOBALS_REALS(X, g)                          \
+    X(g##_lambda_pow, g.lambda_pow, g##_lambda_pow) \
+    X(g##_bary_x, g.bary.x, g##_bary[0])            \
+    X(g##_bary_y, g.bary.y, g##_bary[1])            \
+    X(g##_bary_z, g.bary.z, g##_bary[2])            \
+    X(g##_grad_w, g.grad_w, g##_grad_w)             \
+    X(g##_energy, g.energy, g##_energy)
+
 #define TEL_REALS(X)                                        \
     X(pose_x, pose.p.x, pose[0])                            \
     X(pose_y, pose.p.y, pose[1])                            \
@@ -31,18 +40,8 @@
     X(psi_dot, psi_dot, psi_dot)                            \
     X(lambda_bar, lambda_bar, lambda_bar)                   \
     X(energy, energy, energy)                               \
-    X(est_lambda_pow, est.lambda_pow, est_lambda_pow)       \
-    X(est_bary_x, est.bary.x, est_bary[0])                  \
-    X(est_bary_y, est.bary.y, est_bary[1])                  \
-    X(est_bary_z, est.bary.z, est_bary[2])                  \
-    X(est_grad_w, est.grad_w, est_grad_w)                   \
-    X(est_energy, est.energy, est_energy)                   \
-    X(share_lambda_pow, share.lambda_pow, share_lambda_pow) \
-    X(share_bary_x, share.bary.x, share_bary[0])            \
-    X(share_bary_y, share.bary.y, share_bary[1])            \
-    X(share_bary_z, share.bary.z, share_bary[2])            \
-    X(share_grad_w, share.grad_w, share_grad_w)             \
-    X(share_energy, share.energy, share_energy)             \
+    GLOBALS_REALS(X, est)                                   \
+    GLOBALS_REALS(X, share)                                 \
     X(u_F_x, u_F_b.x, u_F_b[0])                             \
     X(u_F_y, u_F_b.y, u_F_b[1])                             \
     X(u_F_z, u_F_b.z, u_F_b[2])                             \

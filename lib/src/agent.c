@@ -92,14 +92,8 @@ static void localize(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *
     t->pose_now = self->pose;
     st = adse_loc_step(&self->pose, &rate, &prm->loc, t->u_i, t->w_i, t->loc_out, t->n_out, t->loc_in, t->n_in,
                        t->loc_dist, t->n_dist, t->mv.dt_s);
-    if (st == ADSE_W_CLAMPED) {
-        self->counters.n_loc_substep_limited++;
-        t->result = st;
-    }
-    if (st == ADSE_W_DEGENERATE) {
-        self->counters.n_loc_degenerate++;
-        t->result = st;
-    }
+    adse_tick_note(t, st, ADSE_W_CLAMPED, &self->counters.n_loc_substep_limited);
+    adse_tick_note(t, st, ADSE_W_DEGENERATE, &self->counters.n_loc_degenerate);
     if (st >= 0) {
         self->p_dot = rate.p_dot;
         self->psi_dot = rate.psi_dot;

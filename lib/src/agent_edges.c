@@ -145,14 +145,8 @@ static void observe_edge(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
         n->sfm_active = true;
     }
     st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
-    if (st == ADSE_W_DEGENERATE) {
-        self->counters.n_sfm_degenerate++;
-        t->result = st;
-    }
-    if (st == ADSE_W_CLAMPED) {
-        self->counters.n_chi_clamped++;
-        t->result = st;
-    }
+    adse_tick_note(t, st, ADSE_W_DEGENERATE, &self->counters.n_sfm_degenerate);
+    adse_tick_note(t, st, ADSE_W_CLAMPED, &self->counters.n_chi_clamped);
     adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
     t->energy_sum += adse_energy_value(&n->energy);
 }

@@ -56,6 +56,15 @@ typedef struct {
     adse_pose_t pose_now;
 } adse_tick_t;
 
+/* A module's fallback status st: when it is `kind`, counted in *counter and made the tick's result. */
+static inline void adse_tick_note(adse_tick_t *t, adse_status_t st, adse_status_t kind, uint64_t *counter)
+{
+    if (st == kind) {
+        (*counter)++;
+        t->result = st;
+    }
+}
+
 /* agent_rx.c */
 adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_params_t *prm,
                                         const adse_agent_input_t *in);
