@@ -20,7 +20,9 @@
     X(u_cmd_z, u_cmd_b.z, u_cmd_b[2]) \
     X(w_cmd, w_cmd, w_cmd)
 
-/* an adse_agent_globals_t g of the telemetry (est, share) */
+/* an adse_agent_globals_t g of the telemetry (est, share); g is a member name, which
+ * cannot be parenthesized */
+/* NOLINTBEGIN(bugprone-macro-parentheses) */
 #define GLOBALS_REALS(X, g)                          \
     X(g##_lambda_pow, g.lambda_pow, g##_lambda_pow) \
     X(g##_bary_x, g.bary.x, g##_bary[0])            \
@@ -28,6 +30,7 @@
     X(g##_bary_z, g.bary.z, g##_bary[2])            \
     X(g##_grad_w, g.grad_w, g##_grad_w)             \
     X(g##_energy, g.energy, g##_energy)
+/* NOLINTEND(bugprone-macro-parentheses) */
 
 #define TEL_REALS(X)                                        \
     X(pose_x, pose.p.x, pose[0])                            \
