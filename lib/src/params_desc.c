@@ -62,17 +62,20 @@ double adse_param_get(const adse_params_t *prm, adse_param_id_t id)
     }
 }
 
+/* v within [lo, hi] (NaN: lo): the conversions below are then defined. */
+static double within(double v, double lo, double hi) { return v >= lo ? (v <= hi ? v : hi) : lo; }
+
 void adse_param_set(adse_params_t *prm, adse_param_id_t id, double v)
 {
     const adse_param_info_t *r = adse_param_info(id);
     unsigned char *at = (unsigned char *)prm + r->offset;
     ADSE_ASSERT(prm != NULL);
     switch ((adse_param_type_t)r->type) {
-    case ADSE_PT_U8: *(uint8_t *)(void *)at = (uint8_t)v; break;
+    case ADSE_PT_U8: *(uint8_t *)(void *)at = (uint8_t)within(v, 0.0, 255.0); break;
     case ADSE_PT_BOOL: *(bool *)(void *)at = v != 0.0; break;
-    case ADSE_PT_MOTION: *(adse_motion_t *)(void *)at = (adse_motion_t)(int)v; break;
-    case ADSE_PT_INT: *(int *)(void *)at = (int)v; break;
-    case ADSE_PT_I64: *(int64_t *)(void *)at = (int64_t)v; break;
+    case ADSE_PT_MOTION: *(adse_motion_t *)(void *)at = (adse_motion_t)(int)within(v, 0.0, 255.0); break;
+    case ADSE_PT_INT: *(int *)(void *)at = (int)within(v, -2147483647.0, 2147483647.0); break;
+    case ADSE_PT_I64: *(int64_t *)(void *)at = (int64_t)within(v, -9.2e18, 9.2e18); break;
     case ADSE_PT_REAL:
     default: *(adse_real_t *)(void *)at = (adse_real_t)v; break;
     }

@@ -173,8 +173,9 @@ const char *adse_params_relation(adse_param_id_t id);
 /* The row whose key is key, or ADSE_PARAM_COUNT. */
 adse_param_id_t adse_param_find(const char *key);
 
-/* A row's value as a double / set from a double (truncated toward zero for integer
- * types; no range check: adse_params_check does that). Host-side helpers. */
+/* A row's value as a double / set from a double: integer rows truncate toward zero
+ * and saturate at their C type's limits (NaN: the lower limit), so any v is defined;
+ * no range check (adse_params_check does that). Host-side helpers. */
 double adse_param_get(const adse_params_t *prm, adse_param_id_t id);
 void adse_param_set(adse_params_t *prm, adse_param_id_t id, double v);
 
