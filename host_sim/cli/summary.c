@@ -16,6 +16,7 @@ int hs_write_summary(const char *path, const hs_scenario_t *sc, uint64_t seed, c
     json_object_set_new(o, "seed", json_integer((json_int_t)seed));
     json_object_set_new(o, "duration_s", json_real(r->sim_s));
     json_object_set_new(o, "t_conv_s", r->t_conv_s >= 0.0 ? json_real(r->t_conv_s) : json_null());
+    json_object_set_new(o, "t_scale_1pct_s", r->t_scale_1pct_s >= 0.0 ? json_real(r->t_scale_1pct_s) : json_null());
     json_object_set_new(o, "lambda_bar_mean", num_or_null(r->lambda_bar_mean));
     json_object_set_new(o, "lambda_min_mean", num_or_null(r->lambda_min_mean));
     json_object_set_new(o, "e_L_final", num_or_null(r->e_L_final));

@@ -53,6 +53,11 @@
     X(w_lambda, w_lambda, w_lambda)
 /* clang-format on */
 
+/* the telemetry's counters (uint32_t <-> int64_t) */
+#define TEL_COUNTS(X)                                                                                                  \
+    X(n_bearings_gated, n_bearings_gated, n_bearings_gated)                                                            \
+    X(n_bearings_unknown, n_bearings_unknown, n_bearings_unknown)
+
 /* per neighbour slot (adse_nbr_telemetry_t <-> adse.nbr_telemetry) */
 #define NBR_REALS(X)                                                                                                   \
     X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
@@ -64,6 +69,7 @@
  * stops the build here. (One uint8 count / id + flags pad to one real.)
  */
 typedef char check_tel_fields[(sizeof(adse_agent_telemetry_t) == (0 TEL_REALS(COUNT) + 1) * sizeof(adse_real_t) +
+                                                                     (0 TEL_COUNTS(COUNT)) * sizeof(uint32_t) +
                                                                      ADSE_MAX_NEIGHBORS * sizeof(adse_nbr_telemetry_t))
                                   ? 1
                                   : -1];
@@ -155,6 +161,9 @@ void hs_output_to_lcm(adse_tick_output *L, const adse_agent_output_t *out)
 #define TO(name, c, l) L->tel.l = (double)t->c;
     TEL_REALS(TO)
 #undef TO
+#define TO(name, c, l) L->tel.l = (int64_t)t->c;
+    TEL_COUNTS(TO)
+#undef TO
     L->tel.n_nbrs = (int8_t)t->n_nbrs;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
         L->tel.nbr[k].id = (int8_t)t->nbr[k].id;
@@ -214,6 +223,14 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
 #define FROM(name, c, l) t->c = rd(L->tel.l, &bad, "tel." #name " is not finite");
     TEL_REALS(FROM)
 #undef FROM
+#define FROM(name, c, l)                                                                                               \
+    if (L->tel.l < 0 || L->tel.l > (int64_t)UINT32_MAX) {                                                              \
+        *why = "tel." #name " out of [0, 2^32)";                                                                       \
+        return -1;                                                                                                     \
+    }                                                                                                                  \
+    t->c = (uint32_t)L->tel.l;
+    TEL_COUNTS(FROM)
+#undef FROM
     if (L->tel.n_nbrs < 0 || L->tel.n_nbrs > ADSE_MAX_NEIGHBORS) {
         *why = "tel.n_nbrs out of [0, 6]";
         return -1;
@@ -251,6 +268,7 @@ void hs_output_csv_header(FILE *f)
 #define HDR(name, c, l) fprintf(f, "," #name);
     OUT_REALS(HDR)
     TEL_REALS(HDR)
+    TEL_COUNTS(HDR)
 #undef HDR
     fprintf(f, ",n_nbrs");
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
@@ -271,6 +289,9 @@ void hs_output_csv_row(FILE *f, const adse_agent_output_t *out)
 #undef VAL
 #define VAL(name, c, l) fprintf(f, ",%.9g", (double)t->c);
     TEL_REALS(VAL)
+#undef VAL
+#define VAL(name, c, l) fprintf(f, ",%lu", (unsigned long)t->c);
+    TEL_COUNTS(VAL)
 #undef VAL
     fprintf(f, ",%d", (int)t->n_nbrs);
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {

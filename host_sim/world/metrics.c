@@ -11,7 +11,8 @@
 #include "agents.h"
 #include "dvec.h"
 
-#define CHI_CONV_THRESHOLD 0.01 /* 1/m, Sect. V */
+#define CHI_CONV_THRESHOLD 0.01   /* 1/m, Sect. V */
+#define SCALE_CONV_THRESHOLD 0.01 /* t_scale_1pct_s: relative, every pair (issue 11) */
 
 int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_result_t *res, char *err, size_t errlen)
 {
@@ -138,16 +139,12 @@ static void metrics_bearings(const hs_metrics_t *w, const hs_tick_t *io, hs_metr
     m->e_F = sc->has_formation ? sqrt(f2) : (double)NAN;
 }
 
-static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_tick_t *m)
+/* The largest relative error of the estimated inter-agent distances, over all pairs. */
+static double scale_error(const hs_metrics_t *w, const hs_tick_t *io)
 {
-    const hs_scenario_t *sc = w->sc;
     const hs_truth_t *tr = &io->truth;
     double serr = 0.0;
     int i, j;
-    adse_vec3_t pv[ADSE_MAX_AGENTS];
-    adse_real_t psv[ADSE_MAX_AGENTS];
-    adse_rigidity_info_t info;
-    metrics_bearings(w, io, m);
     for (i = 0; i < w->n; ++i) {
         for (j = i + 1; j < w->n; ++j) {
             double dh[3], d[3], r;
@@ -157,7 +154,18 @@ static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_
             if (r > serr) serr = r;
         }
     }
-    m->scale_err = serr;
+    return serr;
+}
+
+static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_tick_t *m)
+{
+    const hs_scenario_t *sc = w->sc;
+    const hs_truth_t *tr = &io->truth;
+    int i;
+    adse_vec3_t pv[ADSE_MAX_AGENTS];
+    adse_real_t psv[ADSE_MAX_AGENTS];
+    adse_rigidity_info_t info;
+    metrics_bearings(w, io, m);
     for (i = 0; i < w->n; ++i) {
         pv[i] = to_v3(tr->p_w[i]);
         psv[i] = (adse_real_t)tr->psi[i];
@@ -262,6 +270,9 @@ void hs_metrics_tick(hs_metrics_t *mt, const hs_tick_t *io, int64_t n_ticks, FIL
     for (e = 0; e < mt->n_recip; ++e) bad |= fabs(m->chi_hat[e] - m->chi[e]) >= CHI_CONV_THRESHOLD;
     if (bad) mt->last_bad_s = (double)io->t_us * 1e-6 + (double)tick_us * 1e-6;
     mt->ever_bad_at_end = bad;
+    m->scale_err = scale_error(mt, io);
+    mt->scale_bad_at_end = !(m->scale_err < SCALE_CONV_THRESHOLD);
+    if (mt->scale_bad_at_end) mt->scale_last_bad_s = (double)io->t_us * 1e-6 + (double)tick_us * 1e-6;
     if (io->k % mt->sc->log_every == 0 || io->k == n_ticks) {
         metrics_slow(mt, io, m);
         if (m->lambda6B < res->lambda6B_min) res->lambda6B_min = m->lambda6B;
@@ -295,6 +306,7 @@ void hs_metrics_finish(hs_metrics_t *mt, const hs_tick_t *io, int64_t n_ticks, h
     const hs_metrics_tick_t *m = &mt->m;
     int i;
     res->t_conv_s = mt->ever_bad_at_end ? -1.0 : mt->last_bad_s;
+    res->t_scale_1pct_s = mt->scale_bad_at_end ? -1.0 : mt->scale_last_bad_s;
     res->lambda_bar_mean = mt->lam_sum / (double)(n_ticks + 1);
     res->lambda_min_mean = mt->lmin_sum / (double)(n_ticks + 1);
     res->e_L_final = m->e_L;

@@ -32,6 +32,8 @@ typedef struct {
     hs_metrics_tick_t m; /* the latest values */
     double last_bad_s, lam_sum, lmin_sum;
     bool ever_bad_at_end;
+    double scale_last_bad_s; /* the scale error was >= 1% until here */
+    bool scale_bad_at_end;
 } hs_metrics_t;
 
 /* For the team of sc; names the edges in res, writes the CSV header (csv NULL: none). -1: out of memory. */

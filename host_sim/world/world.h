@@ -30,7 +30,9 @@
 #include "scenario.h"
 
 typedef struct {
-    double t_conv_s; /* < 0: never converged */
+    double t_conv_s;       /* < 0: never converged */
+    double t_scale_1pct_s; /* first time after which the largest relative pairwise-distance error stays below 1%;
+                              < 0: never */
     double lambda_bar_mean;
     double lambda_min_mean;
     double e_L_final;

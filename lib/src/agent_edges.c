@@ -11,42 +11,70 @@
 
 /* ------------------------------------------------------------------ bearings */
 
+/*
+ * Outlier gate (not in the paper, which assumes clean detections): a detection
+ * b more than bearing_gate_rad from the held bearing predicted to now with (7)
+ * is not used, unless the last bearing_reacquire detections of that neighbour
+ * were all refused (then the prediction is what is lost: after an occlusion,
+ * say). Why 0.1 rad: between two 50 Hz frames the prediction errs by
+ * |u_ij| |chi-tilde| 20 ms, under 0.01 rad even with the start-up chi-tilde
+ * of 0.3 1/m at 1.4 m/s; bearing noise of 1 deg (1 sigma) is 0.017 rad; and a
+ * detection in a random direction falls within 0.1 rad of the prediction with
+ * probability (1 - cos 0.1)/2 = 0.25%, so 99.75% of such outliers are gated.
+ */
+static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, adse_vec3_t b, adse_real_t dt_s)
+{
+    adse_vec3_t pred;
+    if (!(prm->bearing_gate_rad > ADSE_R(0.0)) || !n->have_bearing) return false;
+    if (!adse_v3_normalize(&pred, adse_v3_axpy(n->beta, dt_s, n->beta_rate), ADSE_R(0.5))) return false;
+    if (adse_v3_dot(pred, b) >= ADSE_COS(prm->bearing_gate_rad) || n->gated_run >= prm->bearing_reacquire) {
+        n->gated_run = 0u;
+        return false;
+    }
+    n->gated_run++;
+    self->counters.n_bearings_gated++;
+    return true;
+}
+
 /* The frame's bearings: a late frame (exposure before this tick) is advanced
- * by its lateness with the held bearing's rate (7). */
-static void take_frame(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in)
+ * by its lateness with the held bearing's rate (7). Detections of robots that
+ * are not sensed neighbours are dropped and counted; outliers are gated. */
+static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in, adse_real_t dt_s)
 {
     const adse_real_t late_s = (adse_real_t)(in->t_us - in->frame_t_us) * ADSE_R(1e-6);
+    uint32_t taken = 0u; /* bit s: slot s's bearing came from this frame */
     int k;
     for (k = 0; k < (int)in->n_bearings; ++k) {
-        adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->bearing[k].id)];
+        const int s = adse_agent_slot(self, in->bearing[k].id);
+        adse_nbr_state_t *n;
         adse_vec3_t b = in->bearing[k].beta;
+        if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) {
+            self->counters.n_bearings_unknown++;
+            continue;
+        }
+        n = &self->nbr[s];
         if (prm->predict_bearings && n->have_bearing) b = adse_v3_axpy(b, late_s, n->beta_rate);
+        if (gated(self, prm, n, in->bearing[k].beta, dt_s)) continue;
         if (!adse_v3_normalize(&n->beta, b, ADSE_R(0.5))) n->beta = in->bearing[k].beta;
         n->have_bearing = true;
         n->frame_t_us = in->frame_t_us;
+        taken |= 1u << s;
     }
     self->last_frame_t_us = in->frame_t_us;
     self->counters.n_frames++;
-}
-
-static bool in_frame(const adse_agent_input_t *in, uint8_t id)
-{
-    bool seen = false;
-    int b;
-    for (b = 0; in->has_frame && b < (int)in->n_bearings; ++b) seen |= in->bearing[b].id == id;
-    return seen;
+    return taken;
 }
 
 void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
                               const adse_tick_t *t)
 {
+    const uint32_t taken = in->has_frame ? take_frame(self, prm, in, t->mv.dt_s) : 0u;
     int k;
-    if (in->has_frame) take_frame(self, prm, in);
-    /* between frames: the held bearing propagated with (7) */
+    /* the others: the held bearing propagated with (7) */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
-        if (!n->have_bearing || !prm->predict_bearings) continue;
-        if (!in_frame(in, self->cfg.nbr[k].id)) {
+        if (!n->have_bearing || !prm->predict_bearings || (taken & (1u << k)) != 0u) continue;
+        {
             const adse_vec3_t p = adse_v3_axpy(n->beta, t->mv.dt_s, n->beta_rate);
             (void)adse_v3_normalize(&n->beta, p, ADSE_R(0.5));
         }

@@ -15,6 +15,8 @@ static void globals_of(adse_agent_globals_t *g, const adse_real_t v[ADSE_CONS_CH
     g->energy = v[CH_ENERGY];
 }
 
+static uint32_t sat_u32(uint64_t v) { return v > 0xFFFFFFFFull ? 0xFFFFFFFFu : (uint32_t)v; }
+
 static void emit_nbr(const adse_agent_t *self, int k, adse_msg_t *m, adse_nbr_telemetry_t *nt)
 {
     const adse_nbr_state_t *n = &self->nbr[k];
@@ -44,6 +46,8 @@ static void emit_telemetry(const adse_agent_t *self, const adse_params_t *prm, c
     globals_of(&tel->share, t->cons_in);
     tel->u_F_b = t->mv.u_F;
     tel->w_F = t->mv.w_F;
+    tel->n_bearings_gated = sat_u32(self->counters.n_bearings_gated);
+    tel->n_bearings_unknown = sat_u32(self->counters.n_bearings_unknown);
     tel->n_nbrs = self->cfg.n_nbrs;
     tel->pose = t->pose_now;
     tel->p_dot = self->p_dot;

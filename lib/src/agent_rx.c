@@ -84,7 +84,8 @@ static adse_status_t validate_frame(const adse_agent_t *self, const adse_params_
         const adse_bearing_meas_t *b = &in->bearing[k];
         const int s = adse_agent_slot(self, b->id);
         adse_status_t st;
-        if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) return ADSE_E_UNKNOWN_ID;
+        /* a robot that is not a sensed neighbour: dropped (and counted) by the step */
+        if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) continue;
         if ((seen & (1u << b->id)) != 0u) return ADSE_E_DUPLICATE;
         seen |= 1u << b->id;
         st = adse_agent_check_bearing(b->beta, prm);

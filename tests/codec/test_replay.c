@@ -21,14 +21,16 @@
         TABLE(PRINT_ROW, t)                                                                                            \
     } while (0)
 
-/* The sizes of version 3, counted by hand from the field lists (a change here is a new version). */
-static void test_layout_sizes_of_version_3(void **state)
+/* The sizes of version 4, counted by hand from the field lists (a change here is a new version).
+ * Version 4: the parameters bearing_gate_rad and bearing_reacquire (the outlier gate). */
+static void test_layout_sizes_of_version_4(void **state)
 {
     (void)state;
-    assert_int_equal(ADSE_REPLAY_VERSION, 3);
-    /* lib's 40 parameters today: n_agents, motion, predict_bearings 1 byte; 4 i64, 1 int, 32 real */
-    assert_int_equal(ADSE_PARAM_COUNT, 40);
-    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 3 + 4 * 8 + 4 + 32 * 4);
+    assert_int_equal(ADSE_REPLAY_VERSION, 4);
+    /* lib's 42 parameters today: n_agents, motion, bearing_reacquire, predict_bearings 1 byte; 4 i64, 1 int,
+     * 33 real */
+    assert_int_equal(ADSE_PARAM_COUNT, 42);
+    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 4 * 8 + 4 + 33 * 4);
     assert_int_equal(ADSE_REPLAY_NBR_SIZE, 1 + 1 + 12 + 12);
     assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 2 + 6 * 26 + 16 + 12 + 8);
     assert_int_equal(ADSE_REPLAY_STATE_SIZE, 8 + 3 * 4 + 3 * 4 + 3 * 4);
@@ -171,8 +173,8 @@ static void test_header_round_trip(void **state)
     (void)state;
     fixture_header(&prm, &cfg);
     adse_replay_put_in_header(buf, &prm, &cfg);
-    /* "ADRI", version 3 little-endian, the sizes */
-    assert_memory_equal(buf, "ADRI\x03\x00", 6);
+    /* "ADRI", version 4 little-endian, the sizes */
+    assert_memory_equal(buf, "ADRI\x04\x00", 6);
     assert_int_equal(buf[6] | (buf[7] << 8), ADSE_REPLAY_IN_HDR_SIZE);
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params], 5); /* n_agents: the first parameter */
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_id], 3);
@@ -255,14 +257,14 @@ static void test_other_versions_and_sizes_are_refused(void **state)
     memset(&out_prm, 0xA5, sizeof out_prm);
     for (i = 0; i < sizeof patch / sizeof patch[0]; ++i) {
         memcpy(bad, buf, sizeof buf);
-        bad[patch[i]] ^= 0x01u; /* version 3 -> 2, one bit of a size, the magic, the fingerprint */
+        bad[patch[i]] ^= 0x01u; /* version 4 -> 5, one bit of a size, the magic, the fingerprint */
         assert_int_equal(adse_replay_get_in_header(&out_prm, &out_cfg, bad), ADSE_REPLAY_E_FORMAT);
         assert_int_equal(((uint8_t *)&out_prm)[0], 0xA5); /* untouched */
     }
     memcpy(bad, buf, sizeof buf);
     bad[ADSE_REPLAY_IN_HDR_version] = 2;
     assert_int_equal(adse_replay_version(bad), 2);
-    bad[ADSE_REPLAY_IN_HDR_version] = 3;
+    bad[ADSE_REPLAY_IN_HDR_version] = (uint8_t)ADSE_REPLAY_VERSION;
     bad[ADSE_REPLAY_IN_HDR_n_nbrs] = ADSE_MAX_NEIGHBORS + 1;
     assert_int_equal(adse_replay_get_in_header(&out_prm, &out_cfg, bad), ADSE_REPLAY_E_FIELD);
     /* the output stream: same rule */
@@ -342,7 +344,7 @@ static void test_writer_writes_header_and_zeroed_records(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_layout_sizes_of_version_3),
+        cmocka_unit_test(test_layout_sizes_of_version_4),
         cmocka_unit_test(test_put_writes_every_byte),
         cmocka_unit_test(test_params_block_follows_the_descriptors),
         cmocka_unit_test(test_header_round_trip),

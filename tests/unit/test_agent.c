@@ -501,11 +501,6 @@ static void test_reject_bearing(void **state)
         {"|beta| = 1 + 2 tol", mb_scale, 1.0 + 2.0 * tol, ADSE_E_BEARING_NORM},
         {"|beta| = 1 - 2 tol (first bearing)", mb_scale_first, 1.0 - 2.0 * tol, ADSE_E_BEARING_NORM},
         {"|beta| = 0.5", mb_scale, 0.5, ADSE_E_BEARING_NORM},
-        {"id not configured (4)", mb_id, 4.0, ADSE_E_UNKNOWN_ID},
-        {"id >= n_agents (6)", mb_id, 6.0, ADSE_E_UNKNOWN_ID},
-        {"id 255", mb_id, 255.0, ADSE_E_UNKNOWN_ID},
-        {"id of self (0)", mb_id, 0.0, ADSE_E_UNKNOWN_ID},
-        {"id of a neighbour not sensed (3)", mb_id, 3.0, ADSE_E_UNKNOWN_ID},
         {"same neighbour twice", mb_dup, 0.0, ADSE_E_DUPLICATE},
         {"n_bearings = max + 1", mb_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT},
         {"n_bearings = 255", mb_count, 255.0, ADSE_E_COUNT},
@@ -514,6 +509,12 @@ static void test_reject_bearing(void **state)
         {"|beta| = 1 + tol/2", mb_scale, 1.0 + 0.5 * tol, ADSE_OK},
         {"|beta| = 1 - tol/2", mb_scale, 1.0 - 0.5 * tol, ADSE_OK},
         {"no bearings in the frame", mb_count, 0.0, ADSE_OK},
+        /* detections of robots that are not sensed neighbours: dropped, not a rejected tick (test_agent_camera) */
+        {"id not configured (4)", mb_id, 4.0, ADSE_OK},
+        {"id >= n_agents (6)", mb_id, 6.0, ADSE_OK},
+        {"id 255", mb_id, 255.0, ADSE_OK},
+        {"id of self (0)", mb_id, 0.0, ADSE_OK},
+        {"id of a neighbour not sensed (3)", mb_id, 3.0, ADSE_OK},
     };
     fixture_t *x = fixture_new();
     (void)state;

@@ -109,6 +109,8 @@ typedef struct {
 typedef struct {
     uint64_t n_ticks;
     uint64_t n_frames;
+    uint64_t n_bearings_unknown; /* detections of ids that are not a sensed neighbour: dropped */
+    uint64_t n_bearings_gated;   /* detections inconsistent with the predicted bearing (7): not used */
     uint64_t n_msgs;
     uint64_t n_msgs_ignored; /* too old (max_msg_age_us) */
     uint64_t n_relyaw_degenerate;
@@ -132,14 +134,16 @@ typedef struct {
     adse_pose_t pose; /* q_hat_i */
     adse_vec3_t p_dot;
     adse_real_t psi_dot;
-    adse_real_t lambda_bar;     /* consensus estimate of lambda-bar */
-    adse_real_t energy;         /* consensus estimate of E (sum over edges) */
-    adse_agent_globals_t est;   /* consensus estimates of the network averages of `share` */
-    adse_agent_globals_t share; /* this agent's inputs (their mean over agents is the true average) */
-    adse_vec3_t u_F_b;          /* formation term u^F (formation modes) */
-    adse_real_t w_F;            /* formation term w^F */
-    adse_real_t k_E;            /* (16) (FORMATION_ACTIVE) */
-    adse_real_t w_lambda;       /* this agent's copy of (15) */
+    adse_real_t lambda_bar;      /* consensus estimate of lambda-bar */
+    adse_real_t energy;          /* consensus estimate of E (sum over edges) */
+    adse_agent_globals_t est;    /* consensus estimates of the network averages of `share` */
+    adse_agent_globals_t share;  /* this agent's inputs (their mean over agents is the true average) */
+    adse_vec3_t u_F_b;           /* formation term u^F (formation modes) */
+    adse_real_t w_F;             /* formation term w^F */
+    adse_real_t k_E;             /* (16) (FORMATION_ACTIVE) */
+    adse_real_t w_lambda;        /* this agent's copy of (15) */
+    uint32_t n_bearings_gated;   /* counters.n_bearings_gated (saturating) */
+    uint32_t n_bearings_unknown; /* counters.n_bearings_unknown (saturating) */
     uint8_t n_nbrs;
     adse_nbr_telemetry_t nbr[ADSE_MAX_NEIGHBORS];
 } adse_agent_telemetry_t;
@@ -174,6 +178,7 @@ typedef struct {
     bool have_msg;
     adse_nbr_msg_t msg; /* latest accepted message */
     bool have_bearing;
+    uint8_t gated_run;     /* consecutive detections the outlier gate refused */
     adse_vec3_t beta;      /* held/predicted bearing of this neighbour */
     adse_vec3_t beta_rate; /* its rate by (7) */
     int64_t frame_t_us;

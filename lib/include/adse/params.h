@@ -58,6 +58,8 @@ typedef enum {
     X(top, REAL,   bearing_norm_tol, "bearing_norm_tol", 1e-3,   1e-7,  0.25,  "-",         "| |beta| - 1 | accepted on input bearings") \
     X(top, REAL,   bearing_zero,     "bearing_zero",     1e-3,   1e-7,  0.25,  "-",         "|beta| below this is a zero bearing") \
     X(top, REAL,   relyaw_min_xy,    "relyaw_min_xy",    0.05,   1e-4,  0.99,  "-",         "least horizontal norm of a bearing for the relative yaw (Sect. III-C)") \
+    X(top, REAL,   bearing_gate_rad, "bearing_gate_rad", 0.1,    0,     3.2,   "rad",       "outlier gate: a detection farther than this from the predicted bearing (7) is not used (0: off)") \
+    X(top, U8,     bearing_reacquire, "bearing_reacquire", 5,    1,     200,   "frames",    "after this many gated detections in a row the next one is taken (the prediction is lost)") \
     X(top, BOOL,   predict_bearings, "predict_bearings", 1,      0,     1,     "-",         "propagate held bearings with (7) between camera frames (else hold them)") \
     X(top, REAL,   p,                "p",                -5.0,     -50,   -0.1,  "-",         "exponent of the p-norm (11)") \
     X(top, REAL,   lambda_floor,     "lambda_floor",     1e-2,   1e-12, 1,     "m^2/s^2",   "floor of lambda_ij before the negative power of (11)") \

@@ -1,0 +1,179 @@
+/*
+ * test_agent_camera.c - the step under a real camera's detections:
+ *  - a detection of a robot that is not a sensed neighbour (unknown id, self,
+ *    a neighbour we do not sense) is dropped and counted; the tick is not
+ *    rejected and the other detections of the frame are used;
+ *  - the outlier gate: a detection farther than bearing_gate_rad from the
+ *    predicted bearing is not used (counted), one within it is; after
+ *    bearing_reacquire refused detections in a row the next one is taken;
+ *    bearing_gate_rad = 0 turns the gate off;
+ *  - seeded random-direction outliers: the gated fraction matches the
+ *    analysis in agent_edges.c ((1 - cos gate)/2 pass).
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "adse/agent.h"
+#include "adse_test.h"
+
+#define N_AG 5
+#define TICK 2000
+
+/* Agent 0 senses 1 and 2 (reciprocal), is sensed by 3. */
+static void setup(adse_agent_t *a, adse_params_t *prm)
+{
+    adse_agent_config_t cfg;
+    adse_params_default(prm);
+    prm->n_agents = N_AG;
+    prm->motion = ADSE_MOTION_HOLD;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.n_nbrs = 3u;
+    cfg.nbr[0].id = 1u;
+    cfg.nbr[0].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    cfg.nbr[1].id = 2u;
+    cfg.nbr[1].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
+    cfg.nbr[2].id = 3u;
+    cfg.nbr[2].flags = ADSE_NBR_SENSED;
+    cfg.pose0.p = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
+    assert_int_equal(adse_agent_init(a, prm, &cfg), ADSE_OK);
+}
+
+/* A frame at tick k with the given detections (id, direction in the x-y plane at angle ang). */
+static void frame(adse_agent_input_t *in, int64_t k, const uint8_t *ids, const double *ang, int n)
+{
+    int b;
+    memset(in, 0, sizeof *in);
+    in->t_us = k * TICK;
+    in->has_frame = true;
+    in->frame_t_us = in->t_us;
+    in->n_bearings = (uint8_t)n;
+    for (b = 0; b < n; ++b) {
+        in->bearing[b].id = ids[b];
+        in->bearing[b].beta = adse_v3((adse_real_t)cos(ang[b]), (adse_real_t)sin(ang[b]), ADSE_R(0.0));
+    }
+}
+
+static double angle_of(adse_vec3_t v) { return atan2((double)v.y, (double)v.x); }
+
+static void test_unknown_ids_dropped_and_counted(void **state)
+{
+    static const uint8_t ids[4] = {1u, 4u, 3u, 0u}; /* neighbour; not a neighbour; not sensed; self */
+    static const double ang[4] = {0.3, 1.0, 2.0, 3.0};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    (void)state;
+    setup(&a, &prm);
+    frame(&in, 1, ids, ang, 4);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    assert_int_equal(a.counters.n_bearings_unknown, 3);
+    assert_true(a.nbr[0].have_bearing);
+    ADSE_ASSERT_NEAR(angle_of(a.nbr[0].beta), 0.3, ADSE_TEST_TOL(1e-6, 1e-12));
+    assert_false(a.nbr[1].have_bearing);
+    assert_int_equal(out.tel.n_bearings_unknown, 3);
+}
+
+static void test_outlier_gate(void **state)
+{
+    static const uint8_t id1[1] = {1u};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    double ang;
+    int64_t k = 1;
+    int r;
+    (void)state;
+    setup(&a, &prm);
+    ang = 0.3;
+    frame(&in, k++, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    /* the neighbour does not move (hold, no message): the prediction stays at 0.3 rad */
+    ang = 0.3 + 1.5 * (double)prm.bearing_gate_rad;
+    frame(&in, k++, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    assert_int_equal(a.counters.n_bearings_gated, 1);
+    ADSE_ASSERT_NEAR(angle_of(a.nbr[0].beta), 0.3, ADSE_TEST_TOL(1e-6, 1e-12));
+    ang = 0.3 + 0.5 * (double)prm.bearing_gate_rad; /* inside the gate: used */
+    frame(&in, k++, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    assert_int_equal(a.counters.n_bearings_gated, 1);
+    ADSE_ASSERT_NEAR(angle_of(a.nbr[0].beta), ang, ADSE_TEST_TOL(1e-6, 1e-12));
+    /* the neighbour "jumps" (occlusion, reacquired elsewhere): bearing_reacquire refusals, then taken */
+    ang = 1.5;
+    for (r = 0; r < (int)prm.bearing_reacquire; ++r) {
+        frame(&in, k++, id1, &ang, 1);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    }
+    assert_int_equal(a.counters.n_bearings_gated, 1 + prm.bearing_reacquire);
+    frame(&in, k++, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    ADSE_ASSERT_NEAR(angle_of(a.nbr[0].beta), 1.5, ADSE_TEST_TOL(1e-6, 1e-12));
+    assert_int_equal(out.tel.n_bearings_gated, 1 + prm.bearing_reacquire);
+}
+
+static void test_gate_off(void **state)
+{
+    static const uint8_t id1[1] = {1u};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    double ang = 0.3;
+    (void)state;
+    setup(&a, &prm);
+    prm.bearing_gate_rad = ADSE_R(0.0);
+    frame(&in, 1, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    ang = 2.0;
+    frame(&in, 2, id1, &ang, 1);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    assert_int_equal(a.counters.n_bearings_gated, 0);
+    ADSE_ASSERT_NEAR(angle_of(a.nbr[0].beta), 2.0, ADSE_TEST_TOL(1e-6, 1e-12));
+}
+
+/* Random-direction detections between good ones: the fraction that passes the gate is the
+ * solid-angle fraction of the cone, (1 - cos gate)/2 = 0.25% at 0.1 rad. With n = 4000 the
+ * binomial standard deviation of the count is sqrt(4000 * 0.0025) = 3.2: passing <= 10 + 5 sigma. */
+static void test_random_outliers_gated(void **state)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("test_agent_camera", 0xCA3E4Aull);
+    static const uint8_t id1[1] = {1u};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    const int n = 4000;
+    int i, passed = 0;
+    double ang = 0.3;
+    (void)state;
+    for (i = 0; i < n; ++i) {
+        /* each trial: a held bearing from one good frame, then one detection in a random direction */
+        setup(&a, &prm);
+        frame(&in, 1, id1, &ang, 1);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        frame(&in, 2, id1, &ang, 1);
+        in.bearing[0].beta = adse_test_rng_unit(&rng);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        passed += a.counters.n_bearings_gated == 0 ? 1 : 0;
+    }
+    printf("[ measure  ] %d of %d random-direction detections passed the %.2f rad gate (expected %.1f)\n", passed, n,
+           (double)prm.bearing_gate_rad, n * 0.5 * (1.0 - cos((double)prm.bearing_gate_rad)));
+    assert_true(passed <= 26);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unknown_ids_dropped_and_counted),
+        cmocka_unit_test(test_outlier_gate),
+        cmocka_unit_test(test_gate_off),
+        cmocka_unit_test(test_random_outliers_gated),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
