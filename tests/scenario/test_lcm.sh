@@ -164,7 +164,9 @@ grep -q "killed by signal 9" "$T/err" && ok "the error says how it died" || ko "
 [ -z "$(ls -A "$T/dead" 2>/dev/null)" ] && [ ! -e "$T/dead.lcmlog.tmp" ] && [ ! -e "$T/dead.lcmlog" ] && ok "dead agent: nothing half-written" || ko "dead agent left files"
 sleep 0.2; no_agents_left "$U" "dead agent"
 nu
-expect 1 "agent 0 (pid" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
+# every agent fails at once: which one the world notices first is not determined (no assertion on order)
+expect 1 "exited with status 1" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
+grep -qE "agent [0-5] \(pid [0-9]+\) exited with status 1" "$T/err" && ok "the error names an agent and its pid" || ko "error: $(cat "$T/err")"
 
 # an agent hangs (stopped): the tick times out, the children are killed and reaped
 cat > "$T/hanging_agent" <<AGENT_EOF
