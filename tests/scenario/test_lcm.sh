@@ -54,7 +54,15 @@ nu
 same "$T/ref/timeseries.csv" "$T/lcm/timeseries.csv" "paper-1 (20 s): --transport lcm timeseries.csv byte-identical to in-process"
 same_summary "$T/ref/summary.json" "$T/lcm/summary.json" "paper-1: summary.json identical but for wall_s/rtf"
 grep -h wall_s "$T/lcm/summary.json" | sed "s/^/     (over LCM) /"
-grep -q "^lcm: world rejected 0 packet" "$T/lcm.err" && ok "clean run: the world rejected nothing" || ko "clean run rejections: $(grep '^lcm:' "$T/lcm.err")"
+# A clean run rejects nothing, except this: on a loaded machine the world may send a tick's input
+# again (no reply within RESEND_MS), and the agent's second reply then arrives after the tick moved
+# on: a stale-tick rejection, one per input sent again at most. Anything else is a defect.
+rej=$(sed -n 's/^lcm: world rejected \([0-9]*\) packet(s)\(.*\)$/\1 \2/p' "$T/lcm.err" | head -1)
+resent=$(sed -n 's/^lcm: world: [0-9]* duplicate replies, \([0-9]*\) inputs sent again.*/\1/p' "$T/lcm.err" | head -1)
+n_rej=${rej%% *}; kinds=$(echo "${rej#* }" | sed 's/ *stale-tick=[0-9]*//')
+if [ "${n_rej:-x}" = 0 ] || { [ -n "$n_rej" ] && [ -z "$(echo "$kinds" | tr -d ' ')" ] && [ "$n_rej" -le "${resent:-0}" ]; }; then
+    ok "clean run: the world rejected nothing but late duplicates of inputs sent again ($n_rej of $resent)"
+else ko "clean run rejections: $(grep '^lcm:' "$T/lcm.err")"; fi
 no_agents_left "$U" "paper-1 over LCM"
 
 # ---------------------------------------------------------------- log, replay, CSV, lcm-logplayer
@@ -80,10 +88,17 @@ head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries 
 nu
 "$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
 nu
+n_small=$("$L2C" "$T/small.lcmlog" "$T/c1" > /dev/null 2>&1; wc -l < "$T/c1/events.csv")
 lcm-logger -q -f --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
-sleep 0.5
+# wait for the logger (its file appears when it runs), not for a guessed time
+w=0; while [ ! -e "$T/relog.lcmlog" ] && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
+sleep 0.2 # the file is opened before the subscription: a margin, at half speed below
 lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
-sleep 0.5; kill -INT "$LG"; wait "$LG" 2>/dev/null
+# then until every event is in the logger's file (up to 10 s)
+w=0; while [ $w -lt 200 ]; do
+    "$L2C" "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && [ "$(wc -l < "$T/c2/events.csv")" -ge "$n_small" ] && break
+    sleep 0.05; w=$((w + 1)); done
+kill -INT "$LG"; wait "$LG" 2>/dev/null
 "$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" "$T/relog.lcmlog" "$T/c2"
 cut -d, -f3- "$T/c1/events.csv" > "$T/e1"; cut -d, -f3- "$T/c2/events.csv" > "$T/e2"
 same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $(($(wc -l < "$T/e1") - 1)) events"
