@@ -258,7 +258,9 @@ static json_t *section(hs_json_ctx_t *c, json_t *root, const char *name, const c
 /* sensors, link, integrator (with their defaults) */
 static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const sensor_keys[] = {"bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", NULL};
+    static const char *const sensor_keys[] = {
+        "bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", "outlier_fraction",
+        "detect_all",        "frame_dropout",      "occlusions",         NULL};
     static const char *const link_keys[] = {"latency_ticks", "loss", "duplicate", NULL};
     static const char *const integ_keys[] = {"rtol", "atol", NULL};
     json_t *v;
@@ -275,8 +277,10 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         d = 0.0;
         if (hs_json_get_num(c, v, "fov_half_angle_deg", "sensors.fov_half_angle_deg", 0.0, 180.0, &d, false)) return -1;
         sc->fov_half_angle_rad = d * HS_DEG;
+        if (hs_scenario_parse_camera(c, sc, v)) return -1;
     }
     if (bad) return -1;
+    if (hs_scenario_parse_randomize(c, sc, root)) return -1;
     sc->link.latency_ticks = 1;
     if ((v = section(c, root, "link", link_keys, &bad)) != NULL) {
         ll = 1;
@@ -299,7 +303,7 @@ static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
     static const char *const keys[] = {"name",     "description", "motion", "duration_s", "seed",      "tick_us",
                                        "frame_us", "log_every",   "agents", "edges",      "formation", "sensors",
-                                       "link",     "integrator",  "params", NULL};
+                                       "link",     "integrator",  "params", "randomize",  NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
     if (hs_json_check_keys(c, root, "", keys)) return -1;
     memset(sc, 0, sizeof *sc);

@@ -32,6 +32,8 @@ typedef struct {
     double duplicate;  /* probability a message is delivered twice, [0, 1) */
 } hs_link_t;
 
+#define HS_MAX_OCCLUSIONS 16
+
 typedef struct {
     char name[64];
     char description[256];
@@ -48,6 +50,20 @@ typedef struct {
     double bearing_noise_rad;  /* std of angular bearing noise on the sphere */
     double velocity_noise_mps; /* std of velocity noise per axis */
     double fov_half_angle_rad; /* 0: omnidirectional */
+    /* a real camera (issue 11): each detection replaced by a random direction with probability
+     * outlier_fraction; every robot in view detected (detect_all: also those that are not sensing
+     * neighbours, with their ids); whole frames lost with probability frame_dropout; occlusions */
+    double outlier_fraction;
+    bool detect_all;
+    double frame_dropout;
+    int n_occlusions;
+    struct {
+        int agent, target;         /* target is out of agent's view */
+        int64_t from_us, until_us; /* during [from, until) */
+    } occlusion[HS_MAX_OCCLUSIONS];
+    /* seeded randomisation of the initial estimate (per agent, from the run's seed) */
+    double p_hat0_sigma_m;     /* N(0, sigma^2) on each component of p_hat0 */
+    double psi_hat0_sigma_rad; /* N(0, sigma^2) on psi_hat0 */
     double rtol, atol;         /* CVODE tolerances */
     hs_link_t link;
     adse_params_t params; /* agent parameters (paper defaults + overrides) */

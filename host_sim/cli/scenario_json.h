@@ -40,6 +40,10 @@ int hs_json_get_bool(hs_json_ctx_t *c, json_t *obj, const char *key, const char 
 int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
 /* adse_params_check over the finished sc->params; the message names the row to blame. */
 int hs_scenario_check_params(hs_json_ctx_t *c, const hs_scenario_t *sc);
+/* The real-camera fields of "sensors" (outliers, detect_all, dropout, occlusions), and
+ * root's "randomize" object (scenario_camera.c). */
+int hs_scenario_parse_camera(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *sensors);
+int hs_scenario_parse_randomize(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
 /* Rows a scenario sets through its own fields (n_agents, motion, tick_us), not in "params". */
 bool hs_param_is_scenario_level(adse_param_id_t id);
 

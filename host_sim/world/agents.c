@@ -49,8 +49,18 @@ void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
         }
         cfg->n_nbrs++;
     }
-    cfg->pose0.p = to_v3(sc->agent[i].p_hat0);
-    cfg->pose0.psi = (adse_real_t)sc->agent[i].psi_hat0_rad;
+    {
+        /* the seeded randomisation of the initial estimate (scenario "randomize"): stream 3 */
+        rng_t g = rng_stream(sc->seed, 3, (uint64_t)i, 0);
+        double p0[3], psi0 = sc->agent[i].psi_hat0_rad;
+        int k;
+        for (k = 0; k < 3; ++k) p0[k] = sc->agent[i].p_hat0[k];
+        if (sc->p_hat0_sigma_m > 0.0)
+            for (k = 0; k < 3; ++k) p0[k] += sc->p_hat0_sigma_m * rng_normal(&g);
+        if (sc->psi_hat0_sigma_rad > 0.0) psi0 += sc->psi_hat0_sigma_rad * rng_normal(&g);
+        cfg->pose0.p = to_v3(p0);
+        cfg->pose0.psi = (adse_real_t)psi0;
+    }
     r.s = sc->seed ^ ((uint64_t)0x5EED << 32) ^ (uint64_t)i;
     cfg->seed = rng_u64(&r);
 }

@@ -45,6 +45,7 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
     live_t *w = self;
     int i;
     read_truth(w, &io->truth);
+    io->n_outliers = 0;
     hs_recorder_begin(&w->rec, io->t_us);
     for (i = 0; i < w->n; ++i) {
         adse_agent_input_t *in = &io->in[i];
@@ -59,8 +60,11 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
         }
         in->has_frame = false;
         in->n_bearings = 0;
-        if (io->frame) hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
-        hs_recorder_sensed(&w->rec, i, &st, io->frame ? &f : NULL);
+        {
+            const bool frame = io->frame && !hs_sense_frame_lost(w->sc, &w->sensor_rng[i]);
+            if (frame) io->n_outliers += hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
+            hs_recorder_sensed(&w->rec, i, &st, frame ? &f : NULL);
+        }
         if (hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], err, errlen) != 0) return -1;
         hs_recorder_rx(&w->rec, i, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->n_rx[i]);
     }

@@ -307,6 +307,11 @@ void hs_metrics_finish(hs_metrics_t *mt, const hs_tick_t *io, int64_t n_ticks, h
     int i;
     res->t_conv_s = mt->ever_bad_at_end ? -1.0 : mt->last_bad_s;
     res->t_scale_1pct_s = mt->scale_bad_at_end ? -1.0 : mt->scale_last_bad_s;
+    res->n_bearings_gated = res->n_bearings_unknown = 0;
+    for (i = 0; i < mt->n; ++i) {
+        res->n_bearings_gated += io->out[i].tel.n_bearings_gated;
+        res->n_bearings_unknown += io->out[i].tel.n_bearings_unknown;
+    }
     res->lambda_bar_mean = mt->lam_sum / (double)(n_ticks + 1);
     res->lambda_min_mean = mt->lmin_sum / (double)(n_ticks + 1);
     res->e_L_final = m->e_L;

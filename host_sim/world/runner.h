@@ -40,7 +40,8 @@ typedef struct {
 typedef struct {
     int n;
     int64_t k, t_us;
-    bool frame; /* a camera frame is due at t_us */
+    bool frame;     /* a camera frame is due at t_us */
+    int n_outliers; /* detections the simulated camera replaced by random directions this tick (live only) */
     hs_truth_t truth;
     hs_link_counts_t link;
     adse_agent_input_t in[ADSE_MAX_AGENTS];

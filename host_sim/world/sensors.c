@@ -56,27 +56,75 @@ int hs_sense_motion(const hs_scenario_t *sc, const hs_truth_t *tr, int i, const 
     return adse_sensor_state_to_input(in, st) == ADSE_SENSOR_OK ? 0 : -1;
 }
 
-void hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
-                     adse_sensor_frame_t *f, adse_agent_input_t *in)
+/* Is j occluded from i at t_us (scenario "sensors.occlusions")? */
+static bool occluded(const hs_scenario_t *sc, int i, int j, int64_t t_us)
+{
+    int k;
+    for (k = 0; k < sc->n_occlusions; ++k) {
+        if (sc->occlusion[k].agent == i && sc->occlusion[k].target == j && t_us >= sc->occlusion[k].from_us &&
+            t_us < sc->occlusion[k].until_us)
+            return true;
+    }
+    return false;
+}
+
+/* Does i sense j (a sensing edge of the scenario)? */
+static bool senses(const hs_scenario_t *sc, int i, int j)
 {
     int e;
+    for (e = 0; e < sc->n_edges; ++e)
+        if (sc->edge[e].i == i && sc->edge[e].j == j) return true;
+    return false;
+}
+
+/* Agent j as i's camera sees it at t_us, appended to f: body-frame bearing, field of
+ * view, occlusion, noise, and (with probability outlier_fraction) replaced by a random
+ * direction. The draws are made only for the features the scenario turns on, so a
+ * scenario without them draws exactly what it always did. */
+static int detect(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int j, int64_t t_us, rng_t *rng,
+                  adse_sensor_frame_t *f)
+{
+    int outlier = 0;
+    double d[3], b_body[3], n;
+    int k;
+    if (f->n >= ADSE_MAX_NEIGHBORS) return 0; /* the frame's capacity */
+    v3_sub(tr->p_w[j], tr->p_w[i], d);
+    n = v3_norm(d);
+    for (k = 0; k < 3; ++k) d[k] /= n;
+    mat_tmul(tr->R_w_b[i], d, b_body);
+    /* optional field of view: a cone about the body x axis */
+    if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) return 0;
+    if (sc->n_occlusions > 0 && occluded(sc, i, j, t_us)) return 0;
+    perturb_bearing(b_body, sc->bearing_noise_rad, rng);
+    if (sc->outlier_fraction > 0.0 && rng_uniform(rng) < sc->outlier_fraction) {
+        /* an outlier: a direction uniform on the sphere */
+        double u[3] = {rng_normal(rng), rng_normal(rng), rng_normal(rng)}, un = v3_norm(u);
+        for (k = 0; k < 3; ++k) b_body[k] = un > 1e-12 ? u[k] / un : (k == 0 ? 1.0 : 0.0);
+        outlier = 1;
+    }
+    f->b[f->n].id = (uint8_t)j;
+    for (k = 0; k < 3; ++k) f->b[f->n].beta_b[k] = (float)b_body[k];
+    f->n++;
+    return outlier;
+}
+
+int hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
+                    adse_sensor_frame_t *f, adse_agent_input_t *in)
+{
+    int e, j, n_out = 0;
     f->t_us = t_us;
     attitude(tr->R_w_b[i], &f->roll_rad, &f->pitch_rad);
     f->n = 0;
-    for (e = 0; e < sc->n_edges; ++e) {
-        double d[3], b_body[3], n;
-        int k;
-        if (sc->edge[e].i != i) continue;
-        v3_sub(tr->p_w[sc->edge[e].j], tr->p_w[i], d);
-        n = v3_norm(d);
-        for (k = 0; k < 3; ++k) d[k] /= n;
-        mat_tmul(tr->R_w_b[i], d, b_body);
-        /* optional field of view: a cone about the body x axis */
-        if (sc->fov_half_angle_rad > 0.0 && acos(fmax(-1.0, fmin(1.0, b_body[0]))) > sc->fov_half_angle_rad) continue;
-        perturb_bearing(b_body, sc->bearing_noise_rad, rng);
-        f->b[f->n].id = sc->edge[e].j;
-        for (k = 0; k < 3; ++k) f->b[f->n].beta_b[k] = (float)b_body[k];
-        f->n++;
-    }
+    for (e = 0; e < sc->n_edges; ++e)
+        if (sc->edge[e].i == i) n_out += detect(sc, tr, i, sc->edge[e].j, t_us, rng, f);
+    /* every other robot in view too, after the neighbours (the frame holds ADSE_MAX_NEIGHBORS) */
+    for (j = 0; j < sc->n_agents && sc->detect_all; ++j)
+        if (j != i && !senses(sc, i, j)) (void)detect(sc, tr, i, j, t_us, rng, f); /* dropped by id anyway */
     (void)adse_sensor_frame_to_input(in, f); /* refused (attitude): no frame, as on the vehicle */
+    return n_out;
+}
+
+bool hs_sense_frame_lost(const hs_scenario_t *sc, rng_t *rng)
+{
+    return sc->frame_dropout > 0.0 && rng_uniform(rng) < sc->frame_dropout;
 }

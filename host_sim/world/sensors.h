@@ -23,8 +23,13 @@
 int hs_sense_motion(const hs_scenario_t *sc, const hs_truth_t *tr, int i, const double *x, int64_t t_us, rng_t *rng,
                     adse_sensor_state_t *st, adse_agent_input_t *in);
 
-/* Agent i's camera frame at t_us into *f (body frame) and in's frame fields. */
-void hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
-                     adse_sensor_frame_t *f, adse_agent_input_t *in);
+/* Agent i's camera frame at t_us into *f (body frame) and in's frame fields; returns the
+ * number of its detections of sensed neighbours replaced by outliers (outliers among the
+ * other robots' detections are not counted: the agent drops those by id). */
+int hs_sense_camera(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int64_t t_us, rng_t *rng,
+                    adse_sensor_frame_t *f, adse_agent_input_t *in);
+
+/* Is this frame lost (scenario "sensors.frame_dropout"; a draw only when it is on)? */
+bool hs_sense_frame_lost(const hs_scenario_t *sc, rng_t *rng);
 
 #endif /* HS_SENSORS_H */

@@ -88,6 +88,7 @@ static int run_tick(world_t *w, const hs_run_opts_t *opt, int64_t k, hs_result_t
     io->frame = io->t_us % w->team.sc->frame_us == 0;
     if (tr->sense(tr->self, io, err, errlen) != 0) return -1;
     if (io->frame) res->n_frames++;
+    res->n_outliers_injected += (unsigned long long)io->n_outliers;
     if (rn->step(rn->self, io, err, errlen) != 0 || check_steps(io, res, err, errlen) != 0) return -1;
     if (tr->act(tr->self, io, err, errlen) != 0 || rn->end_tick(rn->self, io, err, errlen) != 0) return -1;
     hs_metrics_tick(&w->metrics, io, tr->n_ticks, opt->csv, res);

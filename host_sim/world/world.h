@@ -30,7 +30,10 @@
 #include "scenario.h"
 
 typedef struct {
-    double t_conv_s;       /* < 0: never converged */
+    double t_conv_s;                        /* < 0: never converged */
+    unsigned long long n_outliers_injected; /* outliers among the detections of sensed neighbours, by the simulated
+                                               camera (0 in adse_replay: the log does not say) */
+    unsigned long long n_bearings_gated, n_bearings_unknown; /* the agents' counters at the end, summed */
     double t_scale_1pct_s; /* first time after which the largest relative pairwise-distance error stays below 1%;
                               < 0: never */
     double lambda_bar_mean;

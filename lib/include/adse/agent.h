@@ -9,8 +9,10 @@
  * The tick, phase by phase (agent.c; lib/src/agent_tick.h names the files):
  *   1. validate the whole input (reject => nothing changed)
  *   2. intake: store the received messages (one per sender, the newest)
- *   3. bearings: take the camera frame if one arrived, else propagate the
- *      held bearings with (7)
+ *   3. bearings: take the camera frame if one arrived (detections of robots
+ *      that are not sensed neighbours dropped and counted; outliers against
+ *      the prediction (7) gated and counted: agent_edges.c), else propagate
+ *      the held bearings with (7)
  *   4. one pass over the neighbours: relative yaw on reciprocal edges; SfM
  *      observer (8) and innovation energy (10) on the edges this agent owns
  *      (reciprocal, lower id); observability (11); the rate (7) of the held
