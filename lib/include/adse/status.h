@@ -20,15 +20,15 @@ typedef enum {
     ADSE_E_BEARING_NONFINITE = -4, /* a camera bearing has a NaN or +-Inf component */
     ADSE_E_BEARING_ZERO = -5,      /* a camera bearing is (close to) the zero vector */
     ADSE_E_BEARING_NORM = -6,      /* a camera bearing is not unit (beyond tolerance) */
-    ADSE_E_UNKNOWN_ID = -7,        /* a bearing or message names an id that is not a neighbour */
-    ADSE_E_FRAME_TIME = -8,        /* camera frame time is in the future or older than the last frame */
-    ADSE_E_COUNT = -9,             /* a count field exceeds its compile-time maximum */
-    ADSE_E_DUPLICATE = -10,        /* the same neighbour twice in one frame or message batch */
-    ADSE_E_MSG_NONFINITE = -11,    /* a received message has a non-finite field */
-    ADSE_E_MSG_BEARING = -12,      /* a received message carries a non-unit bearing */
-    ADSE_E_MSG_STALE = -13, /* a received message is older than the last one from that sender, or from the future */
-    ADSE_E_MSG_FIELD = -14, /* a received message field is out of range (ids, counts, flags) */
-    ADSE_E_STATE = -15,     /* the agent was not initialised */
+    ADSE_E_UNKNOWN_ID = -7, /* a message names an id that is not a neighbour (a camera detection of one is dropped) */
+    ADSE_E_FRAME_TIME = -8, /* camera frame time is in the future or older than the last frame */
+    ADSE_E_COUNT = -9,      /* a count field exceeds its compile-time maximum */
+    ADSE_E_DUPLICATE = -10, /* the same neighbour twice in one frame or message batch */
+    ADSE_E_MSG_NONFINITE = -11, /* a received message has a non-finite field */
+    ADSE_E_MSG_BEARING = -12,   /* a received message carries a non-unit bearing */
+    ADSE_E_MSG_STALE = -13,     /* a received message is older than the last one from that sender, or from the future */
+    ADSE_E_MSG_FIELD = -14,     /* a received message field is out of range (ids, counts, flags) */
+    ADSE_E_STATE = -15,         /* the agent was not initialised */
 
     /* --- completed with a documented fallback; see the per-instance counters --- */
     ADSE_W_DEGENERATE = 1, /* a quantity was undefined (bearing along +-z, lambda ~ 0) */
