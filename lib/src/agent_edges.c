@@ -22,12 +22,13 @@
  * detection in a random direction falls within 0.1 rad of the prediction with
  * probability (1 - cos 0.1)/2 = 0.25%, so 99.75% of such outliers are gated.
  */
-static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, adse_vec3_t b, adse_real_t dt_s)
+static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, adse_vec3_t b, adse_real_t dt_s,
+                  adse_real_t cos_gate)
 {
     adse_vec3_t pred;
     if (!(prm->bearing_gate_rad > ADSE_R(0.0)) || !n->have_bearing) return false;
     if (!adse_v3_normalize(&pred, adse_v3_axpy(n->beta, dt_s, n->beta_rate), ADSE_R(0.5))) return false;
-    if (adse_v3_dot(pred, b) >= ADSE_COS(prm->bearing_gate_rad) || n->gated_run >= prm->bearing_reacquire) {
+    if (adse_v3_dot(pred, b) >= cos_gate || n->gated_run >= prm->bearing_reacquire) {
         n->gated_run = 0u;
         return false;
     }
@@ -42,6 +43,7 @@ static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t
 static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in, adse_real_t dt_s)
 {
     const adse_real_t late_s = (adse_real_t)(in->t_us - in->frame_t_us) * ADSE_R(1e-6);
+    const adse_real_t cos_gate = prm->bearing_gate_rad > ADSE_R(0.0) ? ADSE_COS(prm->bearing_gate_rad) : ADSE_R(1.0);
     uint32_t taken = 0u; /* bit s: slot s's bearing came from this frame */
     int k;
     for (k = 0; k < (int)in->n_bearings; ++k) {
@@ -54,7 +56,7 @@ static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const a
         }
         n = &self->nbr[s];
         if (prm->predict_bearings && n->have_bearing) b = adse_v3_axpy(b, late_s, n->beta_rate);
-        if (gated(self, prm, n, in->bearing[k].beta, dt_s)) continue;
+        if (gated(self, prm, n, in->bearing[k].beta, dt_s, cos_gate)) continue;
         if (!adse_v3_normalize(&n->beta, b, ADSE_R(0.5))) n->beta = in->bearing[k].beta;
         n->have_bearing = true;
         n->frame_t_us = in->frame_t_us;
