@@ -9,7 +9,7 @@ HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scena
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
 HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c summary.c) \
               $(addprefix host_sim/world/,world.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
-              $(addprefix host_sim/lcm/,transport.c transport_end.c runner_lcm.c supervise.c eventlog.c replay.c)
+              $(addprefix host_sim/lcm/,transport.c transport_end.c runner_lcm.c supervise.c eventlog.c lcmlog.c replay.c)
 HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
 HS_HDR := $(wildcard host_sim/*/*.h)
 HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC)

@@ -34,7 +34,7 @@ $(eval $(call tp_rules,test-asan,$(SAN)))
 # adse_agent, adse_replay, adse_lcmlog2csv: a main in host_sim/cli and what it needs
 HS_AGENT_SRC := host_sim/cli/agent_main.c host_sim/lcm/agent_proc.c $(HS_CORE_SRC)
 HS_REPLAY_SRC := host_sim/cli/replay_main.c $(HS_RUN_SRC) $(HS_CORE_SRC)
-HS_L2C_SRC := host_sim/cli/lcmlog2csv_main.c host_sim/lcm/log2csv.c $(HS_CORE_SRC)
+HS_L2C_SRC := host_sim/cli/lcmlog2csv_main.c host_sim/lcm/log2csv.c host_sim/lcm/lcmlog.c $(HS_CORE_SRC)
 AGENT_OBJ := $(call hs_obj,host,$(HS_AGENT_SRC))
 # host_sim's objects include the generated headers
 $(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)): $(TP_STAMP)
@@ -81,7 +81,14 @@ $(B)/san/bin/adse_agent: $(call hs_obj,san,$(HS_AGENT_SRC)) $(SAN_LIBS)
 $(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(call hs_obj,san,$(HS_CORE_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+$(B)/san/bin/adse_replay: $(call hs_obj,san,$(HS_REPLAY_SRC)) $(B)/host/libhostdyn.a $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
+$(B)/san/bin/adse_lcmlog2csv: $(call hs_obj,san,$(HS_L2C_SRC)) $(SAN_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
 SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
+SAN_LOG_BINS := $(B)/san/bin/adse_replay $(B)/san/bin/adse_lcmlog2csv
 
 # ---------------------------------------------------------------- tests and checks
 test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
@@ -89,6 +96,12 @@ test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
 	@sh scripts/run-tests.sh cmd lcm-netns -- sh tests/scenario/test_netns.sh $(B)/bin
 .PHONY: test-lcm
 TEST_EXTRA += test-lcm
+
+# corrupt, cut, foreign and forged logs: exit 2 with the reason, nothing written (plain and ASan+UBSan)
+test-logs: $(LCM_BINS) $(B)/bin/host_sim $(SAN_LOG_BINS)
+	@sh scripts/run-tests.sh cmd logs -- sh tests/scenario/test_logs.sh $(B)/bin $(B)/san/bin
+.PHONY: test-logs
+TEST_EXTRA += test-logs
 
 check-lcm-types:
 	@sh scripts/check-lcm-types.sh --self-test

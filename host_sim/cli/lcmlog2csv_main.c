@@ -1,10 +1,11 @@
 /*
  * lcmlog2csv_main.c - adse_lcmlog2csv: an LCM log of an adse run as CSV files (lcm/log2csv.h).
  *
- *   adse_lcmlog2csv LOG DIR
+ *   adse_lcmlog2csv [--unverified] LOG DIR
  *
- * Exit: 0 ok, 1 failed, 2 bad usage.
+ * Exit: 0 ok, 1 failed, 2 bad usage or a corrupt log.
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -13,11 +14,14 @@
 
 int main(int argc, char **argv)
 {
+    bool unverified = false;
     static const char USAGE[] =
-        "usage: adse_lcmlog2csv LOG DIR   (an LCM log of host_sim run --transport lcm --lcm-log LOG)\n";
+        "usage: adse_lcmlog2csv [--unverified] LOG DIR   (an LCM log of host_sim run --transport lcm --lcm-log LOG)\n";
     const hs_opt_t o[] = {
         {"--help", HS_OPT_HELP, NULL, NULL, NULL, "this text (DIR gets events.csv, inputs.csv, outputs.csv, world.csv)",
          NULL, 0, 0, NULL},
+        {"--unverified", HS_OPT_FLAG, &unverified, NULL, NULL,
+         "accept a log without the integrity record of host_sim --lcm-log (one of lcm-logger)", NULL, 0, 0, NULL},
     };
     const char *pos[2];
     hs_opts_t t;
@@ -27,7 +31,7 @@ int main(int argc, char **argv)
     t.unknown = t.incomplete = "unknown option '%s' (see --help)";
     t.usage = USAGE;
     t.opt = o;
-    t.n_opt = 1;
+    t.n_opt = (int)(sizeof o / sizeof o[0]);
     t.pos = pos;
     t.max_pos = 2;
     rc = hs_opts_parse(&t, argc - 1, argv + 1, &n_pos);
@@ -36,5 +40,5 @@ int main(int argc, char **argv)
         fputs(USAGE, stderr);
         return HS_EXIT_USAGE;
     }
-    return hs_log2csv(pos[0], pos[1]);
+    return hs_log2csv(pos[0], pos[1], unverified);
 }

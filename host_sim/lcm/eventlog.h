@@ -3,21 +3,24 @@
  * what the world publishes is written when it publishes it (so the log has
  * it even if the loopback copy is dropped, in publication order); everything
  * else that arrives is written when it arrives, hostile traffic included. The
- * loopback copies of its own packets are recognised and skipped.
+ * loopback copies of its own packets are recognised and skipped. The file
+ * (lcmlog.h) ends with an integrity record, written at close.
  */
 #ifndef HS_EVENTLOG_H
 #define HS_EVENTLOG_H
 
-#include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "lcmlog.h"
+
 #define HS_EVLOG_OWN_RING 64 /* fingerprints of its last publications (their loopback copies are not logged twice) */
 
 typedef struct {
-    lcm_eventlog_t *log; /* NULL: no log */
-    bool failed;         /* a write failed: nothing more is written */
+    hs_lcmlog_writer_t w;
+    bool on;     /* false: no log */
+    bool failed; /* a write failed: nothing more is written */
     uint64_t own[HS_EVLOG_OWN_RING];
     unsigned n_own;
     unsigned long long n_events;
@@ -29,7 +32,8 @@ int hs_evlog_open(hs_evlog_t *l, const char *path);
 void hs_evlog_own(hs_evlog_t *l, const char *channel, const void *data, uint32_t len);
 /* A packet that arrived (subscribe every channel to this). */
 void hs_evlog_received(hs_evlog_t *l, const lcm_recv_buf_t *rb, const char *channel);
-void hs_evlog_close(hs_evlog_t *l);
+/* Write the integrity record and close: 0, or -1 when any write failed. */
+int hs_evlog_close(hs_evlog_t *l);
 
 /* Wall-clock time [us since the epoch], as LCM stamps events. */
 int64_t hs_utime_now(void);

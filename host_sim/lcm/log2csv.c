@@ -4,13 +4,14 @@
 #include "log2csv.h"
 
 #include <errno.h>
-#include <lcm/eventlog.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "lcm_conv.h"
+#include "lcmlog.h"
 #include "node.h"
 #include "adse_agent_status.h"
 #include "adse_sim_ctrl.h"
@@ -27,11 +28,12 @@ typedef struct {
     adse_tick_input in;
     adse_tick_output out;
     adse_world_state ws;
+    bool made_dir;
 } conv_t;
 
-static const char *classify(const lcm_eventlog_event_t *ev, int64_t hash, int size, const char *name)
+static const char *classify(const hs_lcmlog_event_t *ev, int64_t hash, int size, const char *name)
 {
-    const int r = hs_lcm_check(ev->data, (size_t)ev->datalen, hash, size);
+    const int r = hs_lcm_check(ev->data, ev->datalen, hash, size);
     return r == 0 ? name : r == HS_REJ_FINGERPRINT ? "bad-fingerprint" : "bad-size";
 }
 
@@ -50,12 +52,13 @@ static void headers(conv_t *c)
     fprintf(c->f[F_WORLD], "\n");
 }
 
-static const char *input_row(conv_t *c, const lcm_eventlog_event_t *ev)
+static const char *input_row(conv_t *c, const hs_lcmlog_event_t *ev)
 {
     const char *what = classify(ev, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input), "adse.tick_input");
     const adse_tick_input *in = &c->in;
     int k;
-    if (what[0] != 'a' || adse_tick_input_decode(ev->data, 0, ev->datalen, &c->in) != ev->datalen) return what;
+    if (what[0] != 'a' || adse_tick_input_decode(ev->data, 0, (int)ev->datalen, &c->in) != (int)ev->datalen)
+        return what;
     fprintf(c->f[F_INPUTS], "%lld,%lld,%lld,%d,%.17g,%.17g,%.17g,%.17g,%d,%lld,%d", (long long)in->run_id,
             (long long)in->tick, (long long)in->t_us, in->agent_id, in->u_b[0], in->u_b[1], in->u_b[2], in->w,
             in->has_frame ? 1 : 0, (long long)in->frame_t_us, in->n_bearings);
@@ -66,13 +69,14 @@ static const char *input_row(conv_t *c, const lcm_eventlog_event_t *ev)
     return what;
 }
 
-static const char *output_row(conv_t *c, const lcm_eventlog_event_t *ev)
+static const char *output_row(conv_t *c, const hs_lcmlog_event_t *ev)
 {
     const char *what = classify(ev, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output), "adse.tick_output");
     const adse_tick_output *out = &c->out;
     adse_agent_output_t o;
     const char *why = "";
-    if (what[0] != 'a' || adse_tick_output_decode(ev->data, 0, ev->datalen, &c->out) != ev->datalen) return what;
+    if (what[0] != 'a' || adse_tick_output_decode(ev->data, 0, (int)ev->datalen, &c->out) != (int)ev->datalen)
+        return what;
     if (out->status < 0 || hs_output_from_lcm(out, ADSE_MAX_AGENTS, &o, &why) != 0)
         return out->status < 0 ? "adse.tick_output(refused input)" : "adse.tick_output(invalid)";
     fprintf(c->f[F_OUTPUTS], "%lld,%lld,%lld,%d,%d,%d,%d,%d", (long long)out->run_id, (long long)out->tick,
@@ -82,12 +86,13 @@ static const char *output_row(conv_t *c, const lcm_eventlog_event_t *ev)
     return what;
 }
 
-static const char *world_row(conv_t *c, const lcm_eventlog_event_t *ev)
+static const char *world_row(conv_t *c, const hs_lcmlog_event_t *ev)
 {
     const char *what = classify(ev, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state), "adse.world_state");
     const adse_world_state *ws = &c->ws;
     int k;
-    if (what[0] != 'a' || adse_world_state_decode(ev->data, 0, ev->datalen, &c->ws) != ev->datalen) return what;
+    if (what[0] != 'a' || adse_world_state_decode(ev->data, 0, (int)ev->datalen, &c->ws) != (int)ev->datalen)
+        return what;
     fprintf(c->f[F_WORLD], "%lld,%lld,%lld,%lld,%lld,%lld", (long long)ws->run_id, (long long)ws->tick,
             (long long)ws->t_us, (long long)ws->msgs_sent, (long long)ws->msgs_lost, (long long)ws->msgs_duplicated);
     for (k = 0; k < ADSE_MAX_AGENTS; ++k)
@@ -96,8 +101,23 @@ static const char *world_row(conv_t *c, const lcm_eventlog_event_t *ev)
     return what;
 }
 
+/* s as one CSV field (RFC 4180): as is, or quoted, quotes doubled, when it holds a comma, quote, CR or LF. */
+static void csv_field(FILE *f, const char *s)
+{
+    if (strpbrk(s, ",\"\r\n") == NULL) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s != '\0'; ++s) {
+        if (*s == '"') fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
 /* One event: its row in events.csv, and in the file of its type when it decodes. */
-static void convert(conv_t *c, const lcm_eventlog_event_t *ev)
+static void convert(conv_t *c, const hs_lcmlog_event_t *ev)
 {
     const char *what = "other";
     if (strcmp(ev->channel, "ADSE_CTRL") == 0)
@@ -110,14 +130,17 @@ static void convert(conv_t *c, const lcm_eventlog_event_t *ev)
         what = output_row(c, ev);
     else if (strcmp(ev->channel, "ADSE_WORLD") == 0)
         what = world_row(c, ev);
-    fprintf(c->f[F_EVENTS], "%lld,%lld,%s,%d,%s\n", (long long)ev->eventnum, (long long)ev->timestamp, ev->channel,
-            ev->datalen, what);
+    fprintf(c->f[F_EVENTS], "%lld,%lld,", (long long)ev->eventnum, (long long)ev->timestamp);
+    csv_field(c->f[F_EVENTS], ev->channel);
+    fprintf(c->f[F_EVENTS], ",%lu,%s\n", (unsigned long)ev->datalen, what);
 }
 
 static int open_files(conv_t *c, const char *dir)
 {
     int k;
-    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+    if (mkdir(dir, 0777) == 0)
+        c->made_dir = true;
+    else if (errno != EEXIST) {
         fprintf(stderr, "adse_lcmlog2csv: %s: cannot create this folder (%s)\n", dir, strerror(errno));
         return 2;
     }
@@ -133,7 +156,7 @@ static int open_files(conv_t *c, const char *dir)
     return 0;
 }
 
-/* Close the files and rename them into place (rc 0), or remove them. */
+/* Close the files and rename them into place (rc 0), or remove them (and the folder, if this run made it). */
 static int close_files(conv_t *c, const char *dir, int rc)
 {
     int k;
@@ -143,35 +166,50 @@ static int close_files(conv_t *c, const char *dir, int rc)
         if (rename(c->tmp[k], c->path[k]) != 0) rc = 1;
     if (rc == 0) return 0;
     for (k = 0; k < F_N; ++k) remove(c->tmp[k]);
+    if (c->made_dir) (void)rmdir(dir);
     if (rc == 1) fprintf(stderr, "adse_lcmlog2csv: writing the CSV files in %s failed\n", dir);
     return rc;
 }
 
-int hs_log2csv(const char *log_path, const char *dir)
+/* Every event of the log after ev (already read) into the files: 0, or 2 on a corrupt log (message printed). */
+static int convert_all(conv_t *c, hs_lcmlog_reader_t *log, hs_lcmlog_event_t *ev)
+{
+    char err[HS_LCMLOG_ERR];
+    int got = 1;
+    headers(c);
+    for (; got == 1; got = hs_lcmlog_next(log, ev, err, sizeof err)) convert(c, ev);
+    if (got == 0) return 0;
+    fprintf(stderr, "adse_lcmlog2csv: %s\n", err);
+    return 2;
+}
+
+int hs_log2csv(const char *log_path, const char *dir, bool unverified)
 {
     conv_t *c = calloc(1, sizeof *c);
-    lcm_eventlog_t *log;
-    lcm_eventlog_event_t *ev;
-    int rc;
+    hs_lcmlog_reader_t log;
+    hs_lcmlog_event_t ev;
+    char err[HS_LCMLOG_ERR];
+    int rc = 2;
     if (c == NULL) {
         fprintf(stderr, "adse_lcmlog2csv: out of memory\n");
         return 1;
     }
-    log = lcm_eventlog_create(log_path, "r");
-    if (log == NULL) {
-        fprintf(stderr, "adse_lcmlog2csv: %s: cannot read it as an LCM log\n", log_path);
+    /* the first event is read before anything is created: a file that is no log writes nothing */
+    if (hs_lcmlog_open(&log, log_path, !unverified, err, sizeof err) != 0) {
+        fprintf(stderr, "adse_lcmlog2csv: %s\n", err);
         free(c);
         return 2;
     }
-    rc = open_files(c, dir);
-    if (rc == 0) {
-        headers(c);
-        while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
-            convert(c, ev);
-            lcm_eventlog_free_event(ev);
-        }
+    switch (hs_lcmlog_next(&log, &ev, err, sizeof err)) {
+    case 1: rc = open_files(c, dir); break;
+    case 0: fprintf(stderr, "adse_lcmlog2csv: %s: no events in it\n", log_path); break;
+    default: fprintf(stderr, "adse_lcmlog2csv: %s\n", err); break;
     }
-    lcm_eventlog_destroy(log);
+    if (rc == 0) rc = convert_all(c, &log, &ev);
+    if (rc == 0 && !log.verified)
+        fprintf(stderr, "adse_lcmlog2csv: %s: no integrity record (%s): not verified\n", log_path,
+                HS_LCMLOG_DIGEST_CHANNEL);
+    hs_lcmlog_close(&log);
     rc = close_files(c, dir, rc);
     free(c);
     return rc;

@@ -8,13 +8,22 @@
  * DIR/outputs.csv  ADSE_OUT_<i>: tick, agent, status, message counts, command and the
  *                  whole telemetry (columns from lcm/lcm_conv.c)
  * DIR/world.csv    ADSE_WORLD: tick, true positions and yaws, link counters
- * Packets that do not decode are listed in events.csv only. Files are written
- * to temporaries and renamed when complete.
+ * Packets that do not decode are listed in events.csv only; a channel name
+ * with a comma, quote or line break is quoted (RFC 4180). The log is read by
+ * lcmlog.h's bounded reader: a corrupt or cut log, or one without its
+ * integrity record (unless unverified), is an error (exit 2) and writes
+ * nothing. Files are written to temporaries and renamed when complete.
  */
 #ifndef HS_LOG2CSV_H
 #define HS_LOG2CSV_H
 
-/* Returns the exit code: 0 ok, 1 writing failed, 2 bad input (log unreadable, folder not creatable). */
-int hs_log2csv(const char *log_path, const char *dir);
+#include <stdbool.h>
+
+/*
+ * Returns the exit code: 0 ok, 1 writing failed, 2 bad input (log unreadable
+ * or corrupt, folder not creatable). unverified: accept a log that has no
+ * integrity record (one of lcm-logger); a record that is there is checked.
+ */
+int hs_log2csv(const char *log_path, const char *dir, bool unverified);
 
 #endif /* HS_LOG2CSV_H */

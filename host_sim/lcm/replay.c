@@ -3,18 +3,20 @@
  */
 #include "replay.h"
 
-#include <lcm/eventlog.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "agents.h"
+#include "lcmlog.h"
 #include "node.h"
 #include "adse_sim_ctrl.h"
 #include "adse_world_state.h"
 
 struct hs_replay {
-    lcm_eventlog_t *log;
+    hs_lcmlog_reader_t log;
+    hs_lcmlog_event_t ev;
     char path[512];
+    char read_err[HS_LCMLOG_ERR]; /* why the log stopped (a corrupt event), or "" */
     int n;
     int64_t run_id, n_ticks;
     hs_node_t node[ADSE_MAX_AGENTS];
@@ -25,81 +27,87 @@ struct hs_replay {
     unsigned long long n_events;
 };
 
+/* The run's HELLO: 1 ev is one, 0 it is not, -1 it does not fit sc (message in err). */
+static int hello(hs_replay_t *r, const hs_lcmlog_event_t *ev, const hs_scenario_t *sc, char *err, size_t errlen)
+{
+    adse_sim_ctrl c;
+    const int len = (int)ev->datalen;
+    int i;
+    if (strcmp(ev->channel, "ADSE_CTRL") != 0 ||
+        hs_lcm_check(ev->data, ev->datalen, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) != 0 ||
+        adse_sim_ctrl_decode(ev->data, 0, len, &c) != len || c.cmd != ADSE_SIM_CTRL_HELLO)
+        return 0;
+    if (c.n_agents != sc->n_agents) {
+        snprintf(err, errlen, "--log '%s': the run had %d agents, scenario %s has %d", r->path, c.n_agents, sc->name,
+                 sc->n_agents);
+        return -1;
+    }
+    if (c.tick_us != sc->tick_us || c.n_ticks < 0) {
+        snprintf(err, errlen, "--log '%s': the run had tick_us %lld, scenario %s has %lld", r->path,
+                 (long long)c.tick_us, sc->name, (long long)sc->tick_us);
+        return -1;
+    }
+    r->n = sc->n_agents; /* == c.n_agents, checked above */
+    r->run_id = c.run_id;
+    r->n_ticks = c.n_ticks;
+    for (i = 0; i < r->n; ++i) {
+        if (hs_node_init(&r->node[i], sc, i, r->run_id, err, errlen) != 0) return -1;
+        if ((int64_t)r->node[i].digest != c.cfg_digest[i]) {
+            snprintf(err, errlen,
+                     "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
+                     "this scenario and seed give %016llx): give the run's --scenario and --seed",
+                     r->path, i, (unsigned long long)c.cfg_digest[i], (unsigned long long)r->node[i].digest);
+            return -1;
+        }
+    }
+    return 1;
+}
+
 hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen)
 {
     hs_replay_t *r = calloc(1, sizeof *r);
-    lcm_eventlog_event_t *ev;
-    int i;
+    char m[HS_LCMLOG_ERR];
+    int rc = 0;
     if (r == NULL) {
         snprintf(err, errlen, "out of memory");
         return NULL;
     }
     snprintf(r->path, sizeof r->path, "%s", path);
-    r->log = lcm_eventlog_create(path, "r");
-    if (r->log == NULL) {
-        snprintf(err, errlen, "--log '%s': cannot read it as an LCM log", path);
+    /* the whole log is checked (lengths, integrity record) before a tick is replayed */
+    if (hs_lcmlog_check_file(path, true, m, sizeof m) != 0 || hs_lcmlog_open(&r->log, path, true, m, sizeof m) != 0) {
+        snprintf(err, errlen, "--log: %s", m);
         free(r);
         return NULL;
     }
-    while ((ev = lcm_eventlog_read_next_event(r->log)) != NULL) {
-        adse_sim_ctrl c;
-        const int ok = strcmp(ev->channel, "ADSE_CTRL") == 0 &&
-                       hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_sim_ctrl_get_hash(),
-                                    HS_LCM_SIZE(adse_sim_ctrl)) == 0 &&
-                       adse_sim_ctrl_decode(ev->data, 0, ev->datalen, &c) == ev->datalen &&
-                       c.cmd == ADSE_SIM_CTRL_HELLO;
+    while (rc == 0 && hs_lcmlog_next(&r->log, &r->ev, m, sizeof m) == 1) {
         r->n_events++;
-        lcm_eventlog_free_event(ev);
-        if (!ok) continue;
-        if (c.n_agents != sc->n_agents) {
-            snprintf(err, errlen, "--log '%s': the run had %d agents, scenario %s has %d", path, c.n_agents, sc->name,
-                     sc->n_agents);
-            goto fail;
-        }
-        if (c.tick_us != sc->tick_us || c.n_ticks < 0) {
-            snprintf(err, errlen, "--log '%s': the run had tick_us %lld, scenario %s has %lld", path,
-                     (long long)c.tick_us, sc->name, (long long)sc->tick_us);
-            goto fail;
-        }
-        r->n = sc->n_agents; /* == c.n_agents, checked above */
-        r->run_id = c.run_id;
-        r->n_ticks = c.n_ticks;
-        for (i = 0; i < r->n; ++i) {
-            if (hs_node_init(&r->node[i], sc, i, r->run_id, err, errlen) != 0) goto fail;
-            if ((int64_t)r->node[i].digest != c.cfg_digest[i]) {
-                snprintf(err, errlen,
-                         "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
-                         "this scenario and seed give %016llx): give the run's --scenario and --seed",
-                         path, i, (unsigned long long)c.cfg_digest[i], (unsigned long long)r->node[i].digest);
-                goto fail;
-            }
-        }
-        return r;
+        rc = hello(r, &r->ev, sc, err, errlen);
     }
-    snprintf(err, errlen, "--log '%s': no run in it (no HELLO on ADSE_CTRL): not a log of host_sim --transport lcm",
-             path);
-fail:
-    lcm_eventlog_destroy(r->log);
+    if (rc == 1) return r;
+    if (rc == 0)
+        snprintf(err, errlen, "--log '%s': no run in it (no HELLO on ADSE_CTRL): not a log of host_sim --transport lcm",
+                 path);
+    hs_lcmlog_close(&r->log);
     free(r);
     return NULL;
 }
 
 int64_t hs_replay_n_ticks(const hs_replay_t *r) { return r->n_ticks; }
 
-/* One event of the log. 0 ok, 1 end of the log. */
+/* One event of the log. 0 ok, 1 end of the log (or a corrupt event: r->read_err). */
 static int next_event(hs_replay_t *r)
 {
-    lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(r->log);
-    int i;
-    if (ev == NULL) return 1;
+    const hs_lcmlog_event_t *ev = &r->ev;
+    int i, len;
+    if (hs_lcmlog_next(&r->log, &r->ev, r->read_err, sizeof r->read_err) != 1) return 1;
+    len = (int)ev->datalen;
     r->n_events++;
     if ((i = hs_chan_index(ev->channel, "ADSE_IN_", r->n)) >= 0) {
-        (void)hs_node_input(&r->node[i], ev->data, (size_t)ev->datalen, &r->reply);
+        (void)hs_node_input(&r->node[i], ev->data, ev->datalen, &r->reply);
     } else if (strcmp(ev->channel, "ADSE_WORLD") == 0) {
         adse_world_state s;
-        int rej = hs_lcm_check(ev->data, (size_t)ev->datalen, __adse_world_state_get_hash(),
-                               HS_LCM_SIZE(adse_world_state));
-        if (rej == 0 && adse_world_state_decode(ev->data, 0, ev->datalen, &s) != ev->datalen) rej = HS_REJ_SIZE;
+        int rej = hs_lcm_check(ev->data, ev->datalen, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state));
+        if (rej == 0 && adse_world_state_decode(ev->data, 0, len, &s) != len) rej = HS_REJ_SIZE;
         if (rej == 0 && s.run_id != r->run_id) rej = HS_REJ_RUN;
         if (rej == 0 && s.n_agents != r->n) rej = HS_REJ_FIELD;
         if (rej == 0 && r->have_state && s.tick <= r->state.tick) rej = HS_REJ_STALE;
@@ -110,8 +118,16 @@ static int next_event(hs_replay_t *r)
             r->have_state = true;
         }
     }
-    lcm_eventlog_free_event(ev);
     return 0;
+}
+
+/* The message of a log that ends before what is needed. */
+static void log_ends(const hs_replay_t *r, const char *what, char *err, size_t errlen)
+{
+    if (r->read_err[0] != '\0')
+        snprintf(err, errlen, "--log: %s", r->read_err);
+    else
+        snprintf(err, errlen, "--log '%s' ends before %s (a run cut short?)", r->path, what);
 }
 
 int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent_output_t *out, hs_rx_stats_t *st,
@@ -123,9 +139,10 @@ int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent
         for (i = 0; i < r->n; ++i) all &= r->node[i].next_tick > k;
         if (all) break;
         if (next_event(r) != 0) {
+            char what[64];
             for (i = 0; i < r->n && r->node[i].next_tick > k; ++i) {}
-            snprintf(err, errlen, "--log '%s' ends before agent %d's input of tick %lld (a run cut short?)", r->path, i,
-                     (long long)k);
+            snprintf(what, sizeof what, "agent %d's input of tick %lld", i, (long long)k);
+            log_ends(r, what, err, errlen);
             return -1;
         }
     }
@@ -147,8 +164,9 @@ int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3
 {
     while (!(r->have_state && r->state.tick >= k)) {
         if (next_event(r) != 0) {
-            snprintf(err, errlen, "--log '%s' ends before the world state (ADSE_WORLD) of tick %lld", r->path,
-                     (long long)k);
+            char what[64];
+            snprintf(what, sizeof what, "the world state (ADSE_WORLD) of tick %lld", (long long)k);
+            log_ends(r, what, err, errlen);
             return -1;
         }
     }
@@ -181,7 +199,7 @@ void hs_replay_close(hs_replay_t *r, FILE *report)
             fprintf(report, "\n");
         }
     }
-    lcm_eventlog_destroy(r->log);
+    hs_lcmlog_close(&r->log);
     free(r);
 }
 

@@ -59,7 +59,10 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
             }
         }
     }
-    hs_evlog_close(&t->log);
+    if (hs_evlog_close(&t->log) != 0 && ok && rc == 0) {
+        snprintf(err, errlen, "writing the LCM log failed");
+        rc = -1;
+    }
     lcm_destroy(t->lcm);
     free(t);
     return rc;

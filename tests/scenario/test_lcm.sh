@@ -80,11 +80,12 @@ head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries 
 nu
 "$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
 nu
-lcm-logger -q -f --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
+# (-v -c: all but the integrity record the player plays too, which is not the new log's)
+lcm-logger -q -f -v -c ADSE_LOG_DIGEST --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
 sleep 0.5
 lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
 sleep 0.5; kill -INT "$LG"; wait "$LG" 2>/dev/null
-"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" "$T/relog.lcmlog" "$T/c2"
+"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" 2> /dev/null
 cut -d, -f3- "$T/c1/events.csv" > "$T/e1"; cut -d, -f3- "$T/c2/events.csv" > "$T/e2"
 same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $(($(wc -l < "$T/e1") - 1)) events"
 
@@ -190,11 +191,13 @@ expect 2 "unknown built-in scenario" "$AG" --id 1 --lcm-url "$U" --scenario pape
 nu
 expect 1 "no world said HELLO" "$AG" --id 1 --lcm-url "$U" --scenario paper-1 --wait 0.3
 expect 2 "needs --log FILE" "$RP" --scenario paper-1 --out "$T/u"
-expect 2 "--log '$T/missing.lcmlog': cannot read it" "$RP" --log "$T/missing.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "--log: $T/missing.lcmlog: cannot open it" "$RP" --log "$T/missing.lcmlog" --scenario paper-1 --out "$T/u"
 expect 2 "agent 0 of the logged run had another configuration" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --seed 3 --out "$T/u"
-expect 2 "no run in it" "$RP" --log /dev/null --scenario paper-1 --out "$T/u"
+expect 2 "offset 0: empty file: not an LCM log" "$RP" --log /dev/null --scenario paper-1 --out "$T/u"
+/usr/bin/python3 "$(dirname "$0")/lcmlog_edit.py" write "$T/nohello.lcmlog" ADSE_WORLD 00
+expect 2 "no run in it" "$RP" --log "$T/nohello.lcmlog" --scenario paper-1 --out "$T/u"
 head -c 3000000 "$T/run.lcmlog" > "$T/cut.lcmlog"
-expect 1 "ends before" "$RP" --log "$T/cut.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "a log cut short" "$RP" --log "$T/cut.lcmlog" --scenario paper-1 --out "$T/u"
 expect 2 "not for a replay" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --transport lcm --out "$T/u"
 [ -z "$(ls -A "$T/u" 2>/dev/null)" ] && ok "usage errors: nothing written" || ko "usage errors left: $(ls -A "$T/u")"
 
