@@ -38,22 +38,37 @@ static void put64(uint8_t *p, uint64_t v)
 
 int hs_lcmlog_open(hs_lcmlog_reader_t *r, const char *path, bool require_digest, char *err, size_t errlen)
 {
-    memset(r, 0, sizeof *r);
-    snprintf(r->path, sizeof r->path, "%s", path);
-    r->require_digest = require_digest;
-    r->digest = HS_FNV1A_START;
-    r->f = fopen(path, "rb");
-    if (r->f == NULL) {
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        memset(r, 0, sizeof *r);
         snprintf(err, errlen, "%s: cannot open it (%s)", path, strerror(errno));
         return -1;
     }
-    r->buf = malloc(HS_LCMLOG_DATA_MAX);
-    if (r->buf == NULL) {
-        snprintf(err, errlen, "%s: out of memory", path);
-        fclose(r->f);
-        r->f = NULL;
-        return -1;
-    }
+    return hs_lcmlog_open_stream(r, f, path, require_digest, err, errlen);
+}
+
+int hs_lcmlog_open_stream(hs_lcmlog_reader_t *r, FILE *f, const char *name, bool require_digest, char *err,
+                          size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    snprintf(r->path, sizeof r->path, "%s", name);
+    r->require_digest = require_digest;
+    r->digest = HS_FNV1A_START;
+    r->f = f;
+    (void)err;
+    (void)errlen;
+    return 0;
+}
+
+/* Room for n data bytes (n <= HS_LCMLOG_DATA_MAX, checked by the caller): the buffer grows to the largest event. */
+static int reserve(hs_lcmlog_reader_t *r, uint32_t n)
+{
+    uint8_t *b;
+    if (n <= r->cap) return 0;
+    b = realloc(r->buf, n);
+    if (b == NULL) return -1;
+    r->buf = b;
+    r->cap = n;
     return 0;
 }
 
@@ -181,9 +196,10 @@ int hs_lcmlog_next(hs_lcmlog_reader_t *r, hs_lcmlog_event_t *ev, char *err, size
     if (got < ev->channellen) return short_read(r, at, "channel", got, ev->channellen, err, errlen);
     if (memchr(ev->channel, '\0', ev->channellen) != NULL)
         return fail(r, at + HS_LCMLOG_HEADER, "a NUL byte in the channel name", err, errlen);
-    got = rd(r, r->buf, ev->datalen);
+    if (reserve(r, ev->datalen) != 0) return fail(r, at + 24, "out of memory for the data", err, errlen);
+    got = ev->datalen == 0 ? 0 : rd(r, r->buf, ev->datalen);
     if (got < ev->datalen) return short_read(r, at, "data", got, ev->datalen, err, errlen);
-    ev->data = r->buf;
+    ev->data = r->buf != NULL ? r->buf : (const uint8_t *)""; /* never NULL */
     r->n_events++;
     if (strcmp(ev->channel, HS_LCMLOG_DIGEST_CHANNEL) == 0) return check_digest(r, ev, d0, n0, err, errlen);
     return 1;

@@ -6,7 +6,7 @@
  * timestamp [us] (i64), channel length (u32), data length (u32), the channel
  * (no NUL), the data: the format of liblcm's lcm_eventlog, which lcm-logplayer
  * and lcm-spy read. The reader checks every length against a stated maximum
- * before it reads (never allocates a claimed length) and names the file, the
+ * before it reads or allocates for it and names the file, the
  * byte offset and the field of the first thing that is wrong.
  *
  * The writer ends the file with one event on HS_LCMLOG_DIGEST_CHANNEL whose
@@ -46,7 +46,8 @@ typedef struct {
 typedef struct {
     FILE *f;
     char path[1024]; /* for messages */
-    uint8_t *buf;    /* HS_LCMLOG_DATA_MAX bytes */
+    uint8_t *buf;    /* the current event's data: grown to the largest so far, never past HS_LCMLOG_DATA_MAX */
+    uint32_t cap;
     uint64_t offset, n_events, digest;
     bool require_digest; /* a file without the record is an error */
     bool verified;       /* the record was read and matched */
@@ -58,6 +59,9 @@ typedef struct {
  * integrity record. -1 with a message in err when it cannot be opened.
  */
 int hs_lcmlog_open(hs_lcmlog_reader_t *r, const char *path, bool require_digest, char *err, size_t errlen);
+/* The same over an open stream f (name: for messages); the reader closes f. */
+int hs_lcmlog_open_stream(hs_lcmlog_reader_t *r, FILE *f, const char *name, bool require_digest, char *err,
+                          size_t errlen);
 /*
  * The next event into ev: 1 an event, 0 the end of the log (the integrity
  * record, if any, was verified and is not returned), -1 the file is not a
