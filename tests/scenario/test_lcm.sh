@@ -88,18 +88,19 @@ head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries 
 nu
 "$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
 nu
+# (-v -c: all but the integrity record the player plays too, which is not the new log's)
 n_small=$("$L2C" "$T/small.lcmlog" "$T/c1" > /dev/null 2>&1; wc -l < "$T/c1/events.csv")
-lcm-logger -q -f --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
+lcm-logger -q -f -v -c ADSE_LOG_DIGEST --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
 # wait for the logger (its file appears when it runs), not for a guessed time
 w=0; while [ ! -e "$T/relog.lcmlog" ] && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
 sleep 0.2 # the file is opened before the subscription: a margin, at half speed below
 lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
-# then until every event is in the logger's file (up to 10 s)
+# then until every event is in the logger's file (up to 10 s; the integrity record is not relogged)
 w=0; while [ $w -lt 200 ]; do
-    "$L2C" "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && [ "$(wc -l < "$T/c2/events.csv")" -ge "$n_small" ] && break
+    "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && [ "$(wc -l < "$T/c2/events.csv")" -ge $((n_small - 1)) ] && break
     sleep 0.05; w=$((w + 1)); done
 kill -INT "$LG"; wait "$LG" 2>/dev/null
-"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" "$T/relog.lcmlog" "$T/c2"
+"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" 2> /dev/null
 cut -d, -f3- "$T/c1/events.csv" > "$T/e1"; cut -d, -f3- "$T/c2/events.csv" > "$T/e2"
 same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $(($(wc -l < "$T/e1") - 1)) events"
 
@@ -207,11 +208,13 @@ expect 2 "unknown built-in scenario" "$AG" --id 1 --lcm-url "$U" --scenario pape
 nu
 expect 1 "no world said HELLO" "$AG" --id 1 --lcm-url "$U" --scenario paper-1 --wait 0.3
 expect 2 "needs --log FILE" "$RP" --scenario paper-1 --out "$T/u"
-expect 2 "--log '$T/missing.lcmlog': cannot read it" "$RP" --log "$T/missing.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "--log: $T/missing.lcmlog: cannot open it" "$RP" --log "$T/missing.lcmlog" --scenario paper-1 --out "$T/u"
 expect 2 "agent 0 of the logged run had another configuration" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --seed 3 --out "$T/u"
-expect 2 "no run in it" "$RP" --log /dev/null --scenario paper-1 --out "$T/u"
+expect 2 "offset 0: empty file: not an LCM log" "$RP" --log /dev/null --scenario paper-1 --out "$T/u"
+/usr/bin/python3 "$(dirname "$0")/lcmlog_edit.py" write "$T/nohello.lcmlog" ADSE_WORLD 00
+expect 2 "no run in it" "$RP" --log "$T/nohello.lcmlog" --scenario paper-1 --out "$T/u"
 head -c 3000000 "$T/run.lcmlog" > "$T/cut.lcmlog"
-expect 1 "ends before" "$RP" --log "$T/cut.lcmlog" --scenario paper-1 --out "$T/u"
+expect 2 "a log cut short" "$RP" --log "$T/cut.lcmlog" --scenario paper-1 --out "$T/u"
 expect 2 "not for a replay" "$RP" --log "$T/run.lcmlog" --scenario paper-1 --transport lcm --out "$T/u"
 [ -z "$(ls -A "$T/u" 2>/dev/null)" ] && ok "usage errors: nothing written" || ko "usage errors left: $(ls -A "$T/u")"
 
