@@ -7,10 +7,10 @@ HS_DIRS := world lcm cli dyn
 HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c builtins.c) $(addprefix host_sim/world/,agents.c rx.c) \
                $(addprefix host_sim/lcm/,lcm_conv.c node.c)
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
-HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c summary.c) \
-              $(addprefix host_sim/world/,world.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
+HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_watch.c summary.c) \
+              $(addprefix host_sim/world/,world.c traj.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
               $(addprefix host_sim/lcm/,transport.c transport_end.c runner_lcm.c supervise.c eventlog.c replay.c)
-HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
+HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c json_out.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
 HS_HDR := $(wildcard host_sim/*/*.h)
 HS_CFLAGS := $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC)
 HS_LIBS := $(B)/host/libhostdyn.a $(B)/host/libadse_tp.a $(B)/host/libadse_codec.a $(B)/host/libadse.a
@@ -26,6 +26,10 @@ $(B)/host/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) | $(DEPS_STAMP)
 $(B)/bin/host_sim: $(call hs_obj,host,$(HS_SRC)) $(HS_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $^ $(HS_LDLIBS) -o $@
+
+# The version (the Makefile's VERSION) of every program: opts.c answers --version.
+$(B)/host/hs/cli/opts.o $(B)/san/hs/cli/opts.o: Makefile
+$(B)/host/hs/cli/opts.o $(B)/san/hs/cli/opts.o: HS_CFLAGS += -DADSE_VERSION='"$(VERSION)"'
 
 host_sim: $(B)/bin/host_sim
 .PHONY: host_sim

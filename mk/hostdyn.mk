@@ -18,7 +18,7 @@ $(HOSTDYN_LIB): $(HOSTDYN_OBJ)
 
 $(B)/bin/bench_fleet: host_sim/dyn/bench_fleet.c $(HOSTDYN_LIB) $(HOSTDYN_HDR)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) -Ihost_sim/dyn $< $(HOSTDYN_LIB) $(HOSTDYN_LIBS) -o $@
+	$(CC) $(HOST_CFLAGS) -DADSE_VERSION='"$(VERSION)"' -Ihost_sim/dyn $< $(HOSTDYN_LIB) $(HOSTDYN_LIBS) -o $@
 
 $(B)/host/tests-host/%: tests/host/%.c $(HOSTDYN_LIB) $(HOSTDYN_HDR) tests/support/adse_test.h
 	@mkdir -p $(@D)

@@ -3,7 +3,7 @@ OUT ?= out
 HOST_SIM := $(B)/bin/host_sim
 
 # make run: paper-1..4 (the paper's Sect. V-A and V-B) with their plots and a comparison table in out/.
-run: $(DEPS_STAMP) $(HOST_SIM)
+run: $(DEPS_STAMP) $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@mkdir -p $(OUT)
 	$(HOST_SIM) run --scenario paper-1 --out $(OUT)/paper-1
 	$(HOST_SIM) run --scenario paper-2 --out $(OUT)/paper-2
@@ -17,7 +17,7 @@ run: $(DEPS_STAMP) $(HOST_SIM)
 
 # Scenario tests: the CLI contract, then the paper-level outcomes, then the golden CSVs
 # (tests/golden/README.md).
-test-scenario: $(HOST_SIM)
+test-scenario: $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@sh scripts/run-tests.sh cmd scenario-cli -- sh tests/scenario/test_cli.sh $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd scenario-paper -- sh tests/scenario/test_paper.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-formation -- sh tests/scenario/test_formation.sh $(HOST_SIM) $(PYTHON)

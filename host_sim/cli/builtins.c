@@ -139,14 +139,8 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
     return hs_scenario_parse_doc(sc, builtin_doc(b), &je, name, err, errlen);
 }
 
-const char *hs_scenario_builtin_json(const char *name)
+json_t *hs_scenario_builtin_doc(const char *name)
 {
-    /* Returned text is owned by the caller's process lifetime (one show per run). */
     const builtin_t *b = find_builtin(name);
-    json_t *root;
-    char *s;
-    if (b == NULL || (root = builtin_doc(b)) == NULL) return NULL;
-    s = json_dumps(root, JSON_INDENT(2) | JSON_PRESERVE_ORDER);
-    json_decref(root);
-    return s;
+    return b ? builtin_doc(b) : NULL;
 }

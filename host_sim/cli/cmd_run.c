@@ -1,6 +1,7 @@
 /*
- * cmd_run.c - `host_sim run` (see cmd_run.h): options, checks, the outputs,
- * the agent runner and truth source the options select, and one cleanup path.
+ * cmd_run.c - `host_sim run` (see cmd_run.h): checks, the outputs, the agent
+ * runner and truth source the options select (cmd_run_opts.c), and one cleanup
+ * path (interrupts and progress: run_watch.h).
  */
 #include "cmd_run.h"
 #include "commands.h"
@@ -14,6 +15,7 @@
 
 #include "live.h"
 #include "replay.h"
+#include "run_watch.h"
 #include "runner_inproc.h"
 #include "scenario.h"
 #include "summary.h"
@@ -23,127 +25,6 @@
 #define HS_PATH_MAX 4096
 #define HS_FILE_MAX (HS_PATH_MAX + 64) /* a file in the output folder */
 #define HS_ERR_MAX (3 * HS_FILE_MAX)
-#define N_RUN_OPTS 14
-
-static const char *const TRANSPORTS[] = {"inproc", "lcm", NULL};
-
-void hs_run_args_default(hs_run_args_t *a, const char *prog, const char *who)
-{
-    memset(a, 0, sizeof *a);
-    a->prog = prog;
-    a->who = who;
-    a->transport = "inproc";
-    a->agent_timeout = 10.0;
-}
-
-/* The option table of run, pointing into *a (rec_expect: room for the --record-agent range). */
-static void run_table(hs_run_args_t *a, hs_opt_t *o, char *rec_expect, size_t n)
-{
-    const hs_opt_t rows[N_RUN_OPTS] = {
-        {"--scenario", HS_OPT_STRING, &a->name, NULL, "NAME", "a built-in scenario (see 'host_sim list')", NULL, 0, 0,
-         NULL},
-        {"--scenario-file", HS_OPT_STRING, &a->file, NULL, "FILE",
-         "a scenario JSON file (format: 'host_sim show paper-1', host_sim/README.md)", NULL, 0, 0, NULL},
-        {"--seed", HS_OPT_UINT, &a->seed, &a->have_seed, "N",
-         "random seed, integer in [0, 4294967295] (default: the scenario's)", "an integer in [0, 4294967295]",
-         4294967295ULL, 0, NULL},
-        {"--duration", HS_OPT_SECONDS, &a->duration, NULL, "S",
-         "simulated seconds, in (0, 3600] (default: the scenario's)", "seconds in (0, 3600]", 0, 3600.0, NULL},
-        {"--out", HS_OPT_STRING, &a->out, NULL, "DIR", "output folder (default: out/NAME); created if missing", NULL, 0,
-         0, NULL},
-        {"--record-agent", HS_OPT_UINT, &a->rec, &a->have_rec, "I",
-         "also record agent I's input stream for the firmware replay\n(DIR/replay_agent_I.adri)", rec_expect,
-         ADSE_MAX_AGENTS - 1, 0, NULL},
-        {"--transport", HS_OPT_CHOICE, &a->transport, NULL, "T",
-         "inproc (default): agents step inside host_sim;\nlcm: one adse_agent process per agent over LCM, lockstep on "
-         "simulated\ntime, same results (channels: host_sim/README.md, 'LCM channels')",
-         "inproc or lcm", 0, 0, TRANSPORTS},
-        {"--lcm-url", HS_OPT_STRING, &a->lcm_url, NULL, "URL",
-         "LCM URL (default: udpm://239.255.76.67:PORT?ttl=0, a port of this run's own)", NULL, 0, 0, NULL},
-        {"--spawn-agents", HS_OPT_FLAG, &a->spawn_flag, NULL, NULL,
-         "start the agents as child processes (default with --transport lcm)", NULL, 0, 0, NULL},
-        {"--wait-agents", HS_OPT_FLAG, &a->wait_flag, NULL, NULL,
-         "wait for agents started elsewhere: adse_agent --id I --lcm-url URL\n--scenario NAME --seed N (on this host "
-         "or "
-         "another on the same network)",
-         NULL, 0, 0, NULL},
-        {"--agent-timeout", HS_OPT_SECONDS, &a->agent_timeout, NULL, "S",
-         "how long to wait for the agents' READY and for each tick (default 10)", "seconds in (0, 3600]", 0, 3600.0,
-         NULL},
-        {"--agent-bin", HS_OPT_STRING, &a->agent_bin, NULL, "PATH",
-         "the agent program to spawn (default: adse_agent next to host_sim)", NULL, 0, 0, NULL},
-        {"--lcm-log", HS_OPT_STRING, &a->lcm_log, NULL, "FILE",
-         "LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\nadse_replay)", NULL, 0, 0, NULL},
-        {"--replay-log", HS_OPT_STRING, &a->replay_log, NULL, "FILE",
-         "no simulation: the agents offline over FILE's inputs (what adse_replay runs)", NULL, 0, 0, NULL},
-    };
-    snprintf(rec_expect, n, "an agent id in [0, %d]", ADSE_MAX_AGENTS - 1);
-    memcpy(o, rows, sizeof rows);
-}
-
-static const char RUN_USAGE[] =
-    "usage: host_sim run (--scenario NAME | --scenario-file FILE) [--seed N] [--duration S] [--out DIR]\n"
-    "       host_sim list\n"
-    "       host_sim show NAME\n"
-    "       host_sim --help\n"
-    "\n"
-    "Simulates a team of quadrotors (6-DOF, SUNDIALS CVODE) running adse, the active\n"
-    "decentralized scale estimation of Spica & Robuffo Giordano (IROS 2016).\n"
-    "\n"
-    "run options:\n";
-static const char RUN_FOOTER[] =
-    "\n"
-    "outputs in DIR: timeseries.csv (columns: host_sim/README.md), summary.json (metrics).\n"
-    "exit codes: 0 ok, 1 run failed, 2 bad usage or input.\n";
-
-static hs_opts_t run_opts(const hs_opt_t *o)
-{
-    hs_opts_t t;
-    memset(&t, 0, sizeof t);
-    t.prog = "host_sim";
-    t.who = "host_sim run";
-    t.unknown = t.incomplete = "unknown or incomplete option '%s' (see 'host_sim --help')";
-    t.usage = RUN_USAGE;
-    t.footer = RUN_FOOTER;
-    t.opt = o;
-    t.n_opt = N_RUN_OPTS;
-    return t;
-}
-
-int hs_run_rows(hs_run_args_t *a, const char *const *names, hs_opt_t *o, int max)
-{
-    hs_opt_t all[N_RUN_OPTS];
-    static char rec_expect[64];
-    int k, j, n = 0;
-    run_table(a, all, rec_expect, sizeof rec_expect);
-    for (k = 0; names[k] != NULL && n < max; ++k) {
-        for (j = 0; j < N_RUN_OPTS; ++j)
-            if (strcmp(all[j].name, names[k]) == 0) o[n++] = all[j];
-    }
-    return n;
-}
-
-int hs_run_parse(hs_run_args_t *a, int argc, char **argv)
-{
-    hs_opt_t o[N_RUN_OPTS];
-    char rec_expect[64];
-    hs_opts_t t;
-    run_table(a, o, rec_expect, sizeof rec_expect);
-    t = run_opts(o);
-    return hs_opts_parse(&t, argc, argv, NULL);
-}
-
-void hs_run_help(FILE *f)
-{
-    hs_run_args_t a;
-    hs_opt_t o[N_RUN_OPTS];
-    char rec_expect[64];
-    hs_opts_t t;
-    hs_run_args_default(&a, "host_sim", "host_sim run");
-    run_table(&a, o, rec_expect, sizeof rec_expect);
-    t = run_opts(o);
-    hs_opts_help(&t, f);
-}
 
 /* ------------------------------------------------------------------ the command */
 
@@ -154,8 +35,10 @@ typedef struct {
     const char *out;
     char outbuf[HS_PATH_MAX], csv_tmp[HS_FILE_MAX], csv_path[HS_FILE_MAX], sum_tmp[HS_FILE_MAX], sum_path[HS_FILE_MAX];
     char rec_tmp[HS_FILE_MAX], rec_path[HS_FILE_MAX], log_tmp[HS_FILE_MAX], seed_str[32];
+    char traj_tmp[HS_FILE_MAX], traj_path[HS_FILE_MAX];
     const char *agent_args[8];
-    FILE *csv;
+    FILE *csv, *traj;
+    hs_progress_t prog;
     hs_runner_t runner;
     hs_truth_src_t truth;
     bool have_runner, have_truth, lcm;
@@ -237,7 +120,14 @@ static int open_outputs(run_t *r)
     snprintf(r->sum_tmp, sizeof r->sum_tmp, "%s/.summary.json.tmp", out);
     snprintf(r->rec_path, sizeof r->rec_path, "%s/replay_agent_%llu.adri", out, r->a->rec);
     snprintf(r->rec_tmp, sizeof r->rec_tmp, "%s/.replay_agent_%llu.adri.tmp", out, r->a->rec);
+    snprintf(r->traj_path, sizeof r->traj_path, "%s/trajectories.csv", out);
+    snprintf(r->traj_tmp, sizeof r->traj_tmp, "%s/.trajectories.csv.tmp", out);
     r->csv = fopen(r->csv_tmp, "w");
+    if (r->csv != NULL && (r->traj = fopen(r->traj_tmp, "w")) == NULL) {
+        fclose(r->csv);
+        remove(r->csv_tmp);
+        r->csv = NULL;
+    }
     if (r->csv == NULL) {
         fprintf(stderr, "%s: --out '%s': cannot write %s (%s)\n", r->a->prog, out, r->csv_tmp, strerror(errno));
         return HS_EXIT_USAGE;
@@ -315,11 +205,19 @@ static int open_truth(run_t *r)
 static int run_world(run_t *r)
 {
     hs_run_opts_t opt;
+    int rc;
     memset(&opt, 0, sizeof opt);
     opt.csv = r->csv;
+    opt.traj = r->traj;
+    opt.stop = hs_stop_flag();
+    hs_progress_init(&r->prog, stderr, r->sc.name, r->sc.tick_us, r->a->quiet, r->a->progress_s);
+    opt.progress = hs_progress_tick;
+    opt.progress_ctx = &r->prog;
     opt.runner = &r->runner;
     opt.truth = &r->truth;
-    return hs_world_run(&r->sc, &opt, &r->res, r->err, sizeof r->err);
+    rc = hs_world_run(&r->sc, &opt, &r->res, r->err, sizeof r->err);
+    hs_progress_done(&r->prog);
+    return rc;
 }
 
 /* rc != 0: the run failed so far; a later failure does not replace the first message. */
@@ -329,17 +227,22 @@ static int fail_once(run_t *r, int rc, const char *msg)
     return -1;
 }
 
-/* The LCM log's temporary file: into place after a good run, else removed. */
+/* The LCM log's temporary file: into place after a good run, and after a failed one (the run to look into;
+ * said on stderr); removed after an interrupted run or bad usage. */
 static int place_lcm_log(run_t *r, int rc)
 {
     const char *log = r->a->lcm_log;
     char m[HS_ERR_MAX - 64];
     if (!r->lcm || log == NULL || !r->have_runner) return rc;
-    if (rc == 0 && rename(r->log_tmp, log) != 0) {
+    if (rc == HS_EXIT_USAGE || hs_stop_signal() != 0) {
+        remove(r->log_tmp);
+    } else if (rename(r->log_tmp, log) != 0) {
         snprintf(m, sizeof m, "--lcm-log '%s': cannot rename %s into place (%s)", log, r->log_tmp, strerror(errno));
+        if (rc != 0) remove(r->log_tmp);
         rc = fail_once(r, rc, m);
+    } else if (rc != 0) {
+        fprintf(stderr, "%s: the run failed; its LCM log is kept for inspection: %s\n", r->a->prog, log);
     }
-    if (rc != 0) remove(r->log_tmp);
     return rc;
 }
 
@@ -347,22 +250,24 @@ static int place_lcm_log(run_t *r, int rc)
 static int place_outputs(run_t *r, int rc)
 {
     char m[HS_ERR_MAX - 64];
-    if (fclose(r->csv) != 0 && rc == 0) {
-        snprintf(m, sizeof m, "writing %s failed", r->csv_tmp);
+    if ((fclose(r->csv) != 0 || fclose(r->traj) != 0) && rc == 0) {
+        snprintf(m, sizeof m, "writing %s or %s failed", r->csv_tmp, r->traj_tmp);
         rc = fail_once(r, rc, m);
     }
     if (rc == 0 && hs_write_summary(r->sum_tmp, &r->sc, r->sc.seed, &r->res) != 0) {
         snprintf(m, sizeof m, "writing %s failed", r->sum_tmp);
         rc = fail_once(r, rc, m);
     }
-    if (rc == 0 && (rename(r->csv_tmp, r->csv_path) != 0 || rename(r->sum_tmp, r->sum_path) != 0 ||
-                    (r->a->have_rec && rename(r->rec_tmp, r->rec_path) != 0))) {
+    if (rc == 0 && (rename(r->csv_tmp, r->csv_path) != 0 || rename(r->traj_tmp, r->traj_path) != 0 ||
+                    rename(r->sum_tmp, r->sum_path) != 0 || (r->a->have_rec && rename(r->rec_tmp, r->rec_path) != 0))) {
         snprintf(m, sizeof m, "renaming outputs into %s failed (%s)", r->out, strerror(errno));
         remove(r->csv_path);
+        remove(r->traj_path);
         rc = fail_once(r, rc, m);
     }
     if (rc != 0) {
         remove(r->csv_tmp);
+        remove(r->traj_tmp);
         remove(r->sum_tmp);
         if (r->a->have_rec) remove(r->rec_tmp);
     }
@@ -384,10 +289,19 @@ static int run_close(run_t *r, int rc)
     if (r->csv == NULL) return rc;
     if (rc == HS_EXIT_USAGE) {
         fclose(r->csv);
+        fclose(r->traj);
         remove(r->csv_tmp);
+        remove(r->traj_tmp);
         return rc;
     }
-    if (place_outputs(r, rc) != 0) {
+    if (place_outputs(r, hs_stop_signal() != 0 ? -1 : rc) != 0) {
+        const int sig = hs_stop_signal();
+        if (sig != 0) {
+            fprintf(stderr, "%s: %s: %s by %s: no output written, its temporary files in %s removed\n", r->a->prog,
+                    r->sc.name, strncmp(r->err, "interrupted", 11) == 0 ? r->err : "interrupted", hs_signal_name(sig),
+                    r->out);
+            return 128 + sig;
+        }
         fprintf(stderr, "%s: %s: %s\n", r->a->prog, r->sc.name, r->err);
         return HS_EXIT_FAIL;
     }
@@ -404,6 +318,7 @@ int hs_cmd_run(const hs_run_args_t *a)
         return HS_EXIT_FAIL;
     }
     r->a = a;
+    hs_signals_catch();
     rc = check_args(r);
     if (rc == 0) rc = open_outputs(r);
     if (rc == 0) rc = open_runner(r);
@@ -417,7 +332,9 @@ int hs_cmd_run(const hs_run_args_t *a)
 int hs_cmd_run_main(int argc, char **argv)
 {
     hs_run_args_t a;
+    int rc;
     hs_run_args_default(&a, "host_sim", "host_sim run");
-    if (hs_run_parse(&a, argc, argv) != HS_OPTS_OK) return HS_EXIT_USAGE;
+    rc = hs_run_parse(&a, argc, argv);
+    if (rc != HS_OPTS_OK) return rc == HS_OPTS_HELP ? 0 : HS_EXIT_USAGE;
     return hs_cmd_run(&a);
 }

@@ -24,6 +24,8 @@ typedef struct {
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;
     bool spawn_flag, wait_flag;
     double agent_timeout;
+    bool quiet;        /* no progress line */
+    double progress_s; /* --progress S, 0: the defaults (run_watch.h) */
 } hs_run_args_t;
 
 /* The defaults (prog and who as given). */

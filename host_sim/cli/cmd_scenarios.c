@@ -3,10 +3,13 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cmd_run.h"
 #include "commands.h"
+#include "json_out.h"
 #include "scenario.h"
+#include "scenario_json.h"
 
 int hs_cmd_list(int argc, char **argv)
 {
@@ -20,14 +23,63 @@ int hs_cmd_list(int argc, char **argv)
     return 0;
 }
 
+/* Every agent parameter a scenario may set (the rows not set by the scenario itself), with sc's values. */
+static json_t *all_params(const hs_scenario_t *sc)
+{
+    json_t *o = json_object();
+    int i;
+    for (i = 0; i < ADSE_PARAM_COUNT; ++i) {
+        const adse_param_id_t id = (adse_param_id_t)i;
+        const adse_param_info_t *r = adse_param_info(id);
+        const double v = adse_param_get(&sc->params, id);
+        char s[40];
+        if (hs_param_is_scenario_level(id)) continue;
+        if (r->type == ADSE_PT_BOOL) {
+            json_object_set_new(o, adse_param_desc(id)->key, json_boolean(v != 0.0));
+        } else if (r->type == ADSE_PT_REAL) {
+            /* the shortest decimal of the parameter's own precision */
+            hs_json_shortest(v, sizeof(adse_real_t) == sizeof(float), s, sizeof s);
+            json_object_set_new(o, adse_param_desc(id)->key, json_real(strtod(s, NULL)));
+        } else {
+            json_object_set_new(o, adse_param_desc(id)->key, json_integer((json_int_t)v));
+        }
+    }
+    return o;
+}
+
+/* The built-in's document with n_agents and every parameter (the defaults included). */
+static json_t *full_doc(const char *name, const hs_scenario_t *sc)
+{
+    json_t *doc = hs_scenario_builtin_doc(name), *out = json_object(), *v;
+    const char *key;
+    static const char *const head[] = {"name", "description", "motion", NULL};
+    int k;
+    if (doc == NULL) return NULL;
+    for (k = 0; head[k] != NULL; ++k)
+        if ((v = json_object_get(doc, head[k])) != NULL) json_object_set(out, head[k], v);
+    json_object_foreach(doc, key, v)
+    {
+        if (strcmp(key, "agents") == 0) json_object_set_new(out, "n_agents", json_integer(sc->n_agents));
+        if (strcmp(key, "params") != 0 && json_object_get(out, key) == NULL) json_object_set(out, key, v);
+    }
+    json_object_set_new(out, "params", all_params(sc));
+    json_decref(doc);
+    return out;
+}
+
 int hs_cmd_show(int argc, char **argv)
 {
-    const char *j = argc == 1 ? hs_scenario_builtin_json(argv[0]) : NULL;
-    if (j == NULL) {
+    static hs_scenario_t sc;
+    char err[1024];
+    json_t *doc;
+    int rc;
+    if (argc != 1 || hs_scenario_load_builtin(&sc, argv[0], err, sizeof err) != 0) {
         fprintf(stderr, "host_sim show: expected one built-in scenario name (see 'host_sim list')\n");
         return HS_EXIT_USAGE;
     }
-    printf("%s\n", j);
-    free((void *)j);
-    return 0;
+    doc = full_doc(argv[0], &sc);
+    rc = doc != NULL ? hs_json_print(stdout, doc) : -1;
+    json_decref(doc);
+    if (rc != 0) fprintf(stderr, "host_sim show: out of memory\n");
+    return rc != 0 ? HS_EXIT_FAIL : 0;
 }

@@ -26,6 +26,10 @@ int main(int argc, char **argv)
         hs_run_help(stderr);
         return HS_EXIT_USAGE;
     }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("host_sim %s\n", hs_version());
+        return 0;
+    }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "help") == 0) {
         hs_run_help(stdout);
         return 0;

@@ -9,6 +9,11 @@
 #include <string.h>
 
 #define HELP_COL 23 /* width of the option column in --help */
+#ifndef ADSE_VERSION
+#define ADSE_VERSION "unknown" /* the build passes the Makefile's VERSION */
+#endif
+
+const char *hs_version(void) { return ADSE_VERSION; }
 
 static int parse_uint(const char *s, unsigned long long max, unsigned long long *out)
 {
@@ -83,6 +88,10 @@ int hs_opts_parse(const hs_opts_t *t, int argc, char **argv, int *n_pos)
     for (k = 0; k < argc; ++k) {
         const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
         const hs_opt_t *o = a[0] == '-' ? find(t, a) : NULL;
+        if (o == NULL && strcmp(a, "--version") == 0) {
+            printf("%s %s\n", t->prog, ADSE_VERSION);
+            return HS_OPTS_HELP;
+        }
         if (o == NULL && a[0] != '-' && t->pos != NULL && np < t->max_pos) {
             t->pos[np++] = a;
             continue;
@@ -133,5 +142,6 @@ void hs_opts_help(const hs_opts_t *t, FILE *f)
         len = fprintf(f, "  %s%s%s", o->name, o->arg ? " " : "", o->arg ? o->arg : "");
         print_lines(f, o->help, len);
     }
+    print_lines(f, "print the version and exit", fprintf(f, "  --version"));
     if (t->footer != NULL) fputs(t->footer, f);
 }

@@ -62,6 +62,10 @@ enum { HS_OPTS_OK = 0, HS_OPTS_HELP = 1, HS_OPTS_USAGE = 2 };
  * stderr. The number of positional arguments in *n_pos (may be NULL).
  */
 int hs_opts_parse(const hs_opts_t *t, int argc, char **argv, int *n_pos);
+/* (--version prints "PROG VERSION" to stdout and returns HS_OPTS_HELP.) */
+
+/* The programs' version ("0.1.0", the Makefile's VERSION); every parser answers --version with it. */
+const char *hs_version(void);
 
 /* The help text: usage, one line per option row (and its continuation lines), footer. */
 void hs_opts_help(const hs_opts_t *t, FILE *f);

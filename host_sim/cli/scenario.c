@@ -57,6 +57,13 @@ static int parse_agents(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         return hs_json_fail(c, "agents", "has %zu agents, expected 2 to %d", json_array_size(arr), ADSE_MAX_AGENTS);
     }
     sc->n_agents = (int)json_array_size(arr);
+    if (json_object_get(root, "n_agents") != NULL) {
+        long long n = 0;
+        if (hs_json_get_int(c, root, "n_agents", "n_agents", 2, ADSE_MAX_AGENTS, &n, true)) return -1;
+        if (n != sc->n_agents)
+            return hs_json_fail(c, "n_agents", "is %lld but \"agents\" has %d entries (omit it, or make them agree)", n,
+                                sc->n_agents);
+    }
     for (k = 0; k < json_array_size(arr); ++k) {
         json_t *a = json_array_get(arr, k);
         hs_agent_init_t *ai = &sc->agent[k];
@@ -67,6 +74,16 @@ static int parse_agents(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
             return -1;
     }
     return 0;
+}
+
+/* Some edge (i, j) whose reverse (j, i) is also an edge. */
+static bool has_reciprocal(const hs_scenario_t *sc)
+{
+    int a, b;
+    for (a = 0; a < sc->n_edges; ++a)
+        for (b = 0; b < sc->n_edges; ++b)
+            if (sc->edge[a].i == sc->edge[b].j && sc->edge[a].j == sc->edge[b].i) return true;
+    return false;
 }
 
 static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
@@ -121,7 +138,10 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         }
         if (deg[k] == 0) return hs_json_fail(c, "edges", "agent %zu has no neighbour", k);
     }
-    return 0;
+    return has_reciprocal(sc) ? 0
+                              : hs_json_fail(c, "edges",
+                                             "no reciprocal pair (i, j) and (j, i): the scale is estimated on "
+                                             "reciprocal edges only, the team needs at least one");
 }
 
 /* The desired formation: one {"p": [x, y, z], "psi_deg": a} per agent. */
@@ -297,9 +317,9 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 
 static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = {"name",     "description", "motion", "duration_s", "seed",      "tick_us",
-                                       "frame_us", "log_every",   "agents", "edges",      "formation", "sensors",
-                                       "link",     "integrator",  "params", NULL};
+    static const char *const keys[] = {"name",     "description", "motion",     "duration_s", "seed",  "tick_us",
+                                       "frame_us", "log_every",   "n_agents",   "agents",     "edges", "formation",
+                                       "sensors",  "link",        "integrator", "params",     NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
     if (hs_json_check_keys(c, root, "", keys)) return -1;
     memset(sc, 0, sizeof *sc);

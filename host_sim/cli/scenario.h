@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <jansson.h>
 #include <stdbool.h>
 
 #include "adse/agent.h"
@@ -66,7 +67,7 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
 int hs_scenario_load_file(hs_scenario_t *sc, const char *path, char *err, size_t errlen);
 int hs_scenario_load_string(hs_scenario_t *sc, const char *json, const char *source, char *err, size_t errlen);
 
-/* The JSON text of a built-in (for `host_sim show`), NULL if unknown. */
-const char *hs_scenario_builtin_json(const char *name);
+/* The JSON document of a built-in (for `host_sim show`; the caller's to json_decref), NULL if unknown. */
+json_t *hs_scenario_builtin_doc(const char *name);
 
 #endif /* HS_SCENARIO_H */

@@ -47,9 +47,16 @@ int hs_json_check_keys(hs_json_ctx_t *c, json_t *obj, const char *where, const c
         int ok = 0, k;
         for (k = 0; allowed[k] != NULL; ++k) ok |= strcmp(key, allowed[k]) == 0;
         if (!ok) {
-            char f[160];
+            char f[160], list[1024];
+            size_t len = 0;
+            list[0] = '\0';
+            for (k = 0; allowed[k] != NULL && len < sizeof list; ++k) {
+                const int n = snprintf(list + len, sizeof list - len, "%s%s", k ? ", " : "", allowed[k]);
+                if (n < 0) break;
+                len += (size_t)n;
+            }
             snprintf(f, sizeof f, "%s%s%s", where, where[0] ? "." : "", key);
-            return hs_json_fail(c, f, "unknown key (allowed here:%s%s...)", " ", allowed[0]);
+            return hs_json_fail(c, f, "unknown key (allowed here: %s)", list);
         }
     }
     return 0;

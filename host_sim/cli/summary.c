@@ -52,10 +52,11 @@ int hs_write_summary(const char *path, const hs_scenario_t *sc, uint64_t seed, c
 
 void hs_print_result(FILE *f, const hs_scenario_t *sc, const hs_result_t *r, const char *out)
 {
+    char conv[32] = "never";
+    if (r->t_conv_s >= 0.0) snprintf(conv, sizeof conv, "%.3f", r->t_conv_s);
     fprintf(f,
-            "%s seed %llu: t_conv_s %s%.3f, lambda_bar_mean %.4g, e_L_final %.3g, scale_err_final %.3g, "
+            "%s seed %llu: t_conv_s %s, lambda_bar_mean %.4g, e_L_final %.3g, scale_err_final %.3g, "
             "lambda6B_min %.3g, rtf %.0fx -> %s\n",
-            sc->name, (unsigned long long)sc->seed, r->t_conv_s < 0 ? "never " : "",
-            r->t_conv_s < 0 ? 0.0 : r->t_conv_s, r->lambda_bar_mean, r->e_L_final, r->scale_err_final, r->lambda6B_min,
-            r->rtf, out);
+            sc->name, (unsigned long long)sc->seed, conv, r->lambda_bar_mean, r->e_L_final, r->scale_err_final,
+            r->lambda6B_min, r->rtf, out);
 }

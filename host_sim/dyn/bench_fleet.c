@@ -132,6 +132,10 @@ static bool positive(const char *s, double *out)
 int main(int argc, char **argv)
 {
     double T_s = 20.0, rtol = 1e-6, atol = 1e-6;
+    if (argc == 2 && strcmp(argv[1], "--version") == 0) {
+        printf("bench_fleet %s\n", ADSE_VERSION);
+        return 0;
+    }
     if ((argc > 1 && !positive(argv[1], &T_s)) || (argc > 2 && !positive(argv[2], &rtol)) ||
         (argc > 3 && !positive(argv[3], &atol))) {
         fprintf(stderr, "usage: bench_fleet [T_s > 0] [rtol > 0] [atol > 0] [foh|zoh|both]\n");

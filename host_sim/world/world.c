@@ -13,6 +13,7 @@
 #include "agents.h"
 #include "lcm_conv.h"
 #include "metrics.h"
+#include "traj.h"
 
 typedef struct {
     hs_team_t team;
@@ -91,6 +92,7 @@ static int run_tick(world_t *w, const hs_run_opts_t *opt, int64_t k, hs_result_t
     if (rn->step(rn->self, io, err, errlen) != 0 || check_steps(io, res, err, errlen) != 0) return -1;
     if (tr->act(tr->self, io, err, errlen) != 0 || rn->end_tick(rn->self, io, err, errlen) != 0) return -1;
     hs_metrics_tick(&w->metrics, io, tr->n_ticks, opt->csv, res);
+    if (opt->traj != NULL && (k % w->team.sc->log_every == 0 || k == tr->n_ticks)) hs_traj_row(opt->traj, io);
     return 0;
 }
 
@@ -107,6 +109,11 @@ static int run_loop(world_t *w, const hs_run_opts_t *opt, hs_result_t *res, char
     const double t0 = wall_now();
     int64_t k;
     for (k = 0; k <= n_ticks; ++k) {
+        if (opt->stop != NULL && *opt->stop) {
+            snprintf(err, errlen, "interrupted at t = %.3f s", (double)k * (double)w->team.sc->tick_us * 1e-6);
+            return -1;
+        }
+        if (opt->progress != NULL && k % HS_PROGRESS_TICKS == 0) opt->progress(opt->progress_ctx, k, n_ticks);
         if (run_tick(w, opt, k, res, err, errlen) != 0) return -1;
         if (k == n_ticks) break;
         if (opt->truth->advance(opt->truth->self, &w->io, err, errlen) != 0) return -1;
@@ -134,8 +141,10 @@ int hs_world_run(const hs_scenario_t *sc, const hs_run_opts_t *opt, hs_result_t 
     w->io.n = sc->n_agents;
     if (build_team(&w->team, sc, err, errlen) == 0 &&
         opt->runner->start(opt->runner->self, &w->team, opt->truth->n_ticks, err, errlen) == 0 &&
-        hs_metrics_init(&w->metrics, sc, opt->csv, res, err, errlen) == 0)
+        hs_metrics_init(&w->metrics, sc, opt->csv, res, err, errlen) == 0) {
+        if (opt->traj != NULL) hs_traj_header(opt->traj, sc->n_agents);
         rc = run_loop(w, opt, res, err, errlen);
+    }
     hs_metrics_free(&w->metrics);
     free(w);
     return rc;

@@ -25,6 +25,7 @@
 #ifndef HS_WORLD_H
 #define HS_WORLD_H
 
+#include <signal.h>
 #include <stdio.h>
 #include "runner.h"
 #include "scenario.h"
@@ -56,10 +57,17 @@ typedef struct {
 } hs_result_t;
 
 typedef struct {
-    FILE *csv;             /* timeseries sink, NULL: none */
-    hs_runner_t *runner;   /* who steps the agents: runner_inproc.h, lcm/transport.h, lcm/replay.h */
-    hs_truth_src_t *truth; /* where the true states come from: live.h (the fleet), lcm/replay.h (a log) */
+    FILE *csv;  /* timeseries sink, NULL: none */
+    FILE *traj; /* trajectories sink (traj.h), NULL: none */
+    /* every HS_PROGRESS_TICKS ticks, the tick k of 0..n_ticks (NULL: none) */
+    void (*progress)(void *ctx, int64_t k, int64_t n_ticks);
+    void *progress_ctx;
+    const volatile sig_atomic_t *stop; /* non-zero: the run stops before the next tick, "interrupted" (NULL: never) */
+    hs_runner_t *runner;               /* who steps the agents: runner_inproc.h, lcm/transport.h, lcm/replay.h */
+    hs_truth_src_t *truth;             /* where the true states come from: live.h (the fleet), lcm/replay.h (a log) */
 } hs_run_opts_t;
+
+#define HS_PROGRESS_TICKS 64
 
 /* Run the scenario (ticks 0..truth->n_ticks). 0 on success; -1 with a message in err on failure.
  * The runner is started here; runner and truth are the caller's to close. */

@@ -47,7 +47,14 @@ expect 2 "field 'duration_s': value -1 is out of range, expected [0.002, 3600]" 
 sed 's/"motion": "active"/"motion": "dance"/' "$T/good.json" > "$T/motion.json"
 expect 2 "field 'motion': value \"dance\" is unknown" run --scenario-file "$T/motion.json" --out "$T/o2"
 sed 's/"seed": 1,/"seed": 1, "sede": 2,/' "$T/good.json" > "$T/typo.json"
-expect 2 "field 'sede': unknown key" run --scenario-file "$T/typo.json" --out "$T/o2"
+expect 2 "field 'sede': unknown key (allowed here: name, description, motion, duration_s, seed, tick_us, frame_us, log_every, n_agents, agents, edges, formation, sensors, link, integrator, params)" run --scenario-file "$T/typo.json" --out "$T/o2"
+sed 's/"loss": 0.0/"los": 0.0/' "$T/good.json" > "$T/typo2.json"
+expect 2 "field 'link.los': unknown key (allowed here: latency_ticks, loss, duplicate)" run --scenario-file "$T/typo2.json" --out "$T/o2"
+sed 's/"n_agents": 6/"n_agents": 5/' "$T/good.json" > "$T/nag.json"
+expect 2 "field 'n_agents': is 5 but \"agents\" has 6 entries" run --scenario-file "$T/nag.json" --out "$T/o2"
+/usr/bin/python3 -c "
+import json,sys; d=json.load(open('$T/good.json')); d['edges']=[e for e in d['edges'] if e not in ([1,0],[2,1],[3,2],[4,3],[5,4])]; json.dump(d,open('$T/norecip.json','w'))"
+expect 2 "field 'edges': no reciprocal pair (i, j) and (j, i)" run --scenario-file "$T/norecip.json" --out "$T/o2"
 sed 's/"latency_ticks": 1/"latency_ticks": 0/' "$T/good.json" > "$T/lat.json"
 expect 2 "field 'link.latency_ticks': value 0 is out of range, expected [1, 50]" run --scenario-file "$T/lat.json" --out "$T/o2"
 sed 's/"frame_us": 20000/"frame_us": 20001/' "$T/good.json" > "$T/frame.json"
@@ -86,9 +93,11 @@ if [ -s "$T/params_md" ] && cmp -s "$T/readme_params" "$T/params_md"; then pass=
 expect 2 "field 'params.kL': is not a parameter; expected one of: max_dt_us," run --scenario-file "$T/bad_param.json" --out "$T/o2"
 expect 2 "field 'params.E_hi': value 0.0001 is rejected: E_hi must be above E_lo" run --scenario-file "$T/bad_cross.json" --out "$T/o2"
 
-# a good short run writes exactly the two files
-"$HS" run --scenario paper-1 --duration 0.2 --out "$T/o3" > /dev/null 2>&1
-if [ "$(ls "$T/o3" | tr '\n' ' ')" = "summary.json timeseries.csv " ]; then pass=$((pass + 1)); echo "ok   outputs"; else fail=$((fail + 1)); echo "FAIL outputs: $(ls -a "$T/o3")"; fi
+# a good short run writes exactly the three files
+"$HS" run --scenario paper-1 --duration 0.2 --out "$T/o3" > "$T/o3.out" 2>&1
+if [ "$(ls -A "$T/o3" | tr '\n' ' ')" = "summary.json timeseries.csv trajectories.csv " ]; then pass=$((pass + 1)); echo "ok   outputs"; else fail=$((fail + 1)); echo "FAIL outputs: $(ls -a "$T/o3")"; fi
+
+. "$(dirname "$0")/test_cli_more.sh"
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -146,7 +146,8 @@ wait "$A5"; a5=$?
 # nobody comes
 nu
 expect 1 "no READY from agent(s) 0, 1, 2, 3, 4, 5" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --wait-agents --agent-timeout 1 --lcm-log "$T/none.lcmlog" --out "$T/none"
-[ -z "$(ls -A "$T/none" 2>/dev/null)" ] && [ ! -e "$T/none.lcmlog" ] && [ ! -e "$T/none.lcmlog.tmp" ] && ok "timeout: no output, no log left" || ko "timeout left files: $(ls -A "$T/none" "$T"/none.lcmlog* 2>&1)"
+[ -z "$(ls -A "$T/none" 2>/dev/null)" ] && [ -s "$T/none.lcmlog" ] && [ ! -e "$T/none.lcmlog.tmp" ] && grep -qF "its LCM log is kept for inspection: $T/none.lcmlog" "$T/err" \
+    && ok "timeout: no output; the failed run's LCM log kept where it was asked, and said so" || ko "timeout: files $(ls -A "$T/none" "$T"/none.lcmlog* 2>&1); $(cat "$T/err")"
 # let the hand-started agents of the refused run go
 for p in $AP; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
 
@@ -161,7 +162,9 @@ chmod +x "$T/dying_agent"
 nu
 expect 1 "agent 3 (pid" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/dying_agent" --lcm-log "$T/dead.lcmlog" --out "$T/dead"
 grep -q "killed by signal 9" "$T/err" && ok "the error says how it died" || ko "error: $(cat "$T/err")"
-[ -z "$(ls -A "$T/dead" 2>/dev/null)" ] && [ ! -e "$T/dead.lcmlog.tmp" ] && [ ! -e "$T/dead.lcmlog" ] && ok "dead agent: nothing half-written" || ko "dead agent left files"
+[ -z "$(ls -A "$T/dead" 2>/dev/null)" ] && [ ! -e "$T/dead.lcmlog.tmp" ] && [ -s "$T/dead.lcmlog" ] && grep -qF "LCM log is kept for inspection: $T/dead.lcmlog" "$T/err" \
+    && ok "dead agent: no output half-written, the LCM log kept and named" || ko "dead agent: files $(ls -A "$T/dead" "$T"/dead.lcmlog* 2>&1)"
+"$L2C" "$T/dead.lcmlog" "$T/dead_csv" > /dev/null 2>&1 && [ -s "$T/dead_csv/events.csv" ] && ok "the failed run's log reads (adse_lcmlog2csv)" || ko "the kept log does not read"
 sleep 0.2; no_agents_left "$U" "dead agent"
 nu
 expect 1 "agent 0 (pid" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
