@@ -4,9 +4,14 @@
 usage: compare.py DIR1 DIR2 ... [--markdown FILE]
 
 Prints a table (rows: metric, columns: run's scenario) of DIR/summary.json
-values, then derived lines relative to the first run:
-  t_conv ratio          (run k / first)   -- null t_conv_s means "never" (+inf)
-  lambda_bar_mean ratio (first / run k)
+values; then, for the built-in paper scenarios among the runs, the paper's own
+numbers (Sect. V: t_conv case 1 4.162 s, case 2 6.788 s, case 3 never with a
+0.0328 1/m residual, case 4 1.644 s) next to this run's; then the comparisons
+the paper makes, for each pair present (active / its baseline):
+  case 1 vs case 2 (paper-1, paper-2)   and   case 4 vs case 3 (paper-4, paper-3)
+  t_conv ratio (baseline / active), lambda_bar_mean ratio (active / baseline),
+  with the paper's ratio where it has one. null t_conv_s means "never" (+inf).
+No ratio is printed between runs the paper does not compare.
 With --markdown FILE the same content is also written as Markdown (written to a
 temporary file and renamed, so FILE is never half-written).
 Exit codes: 0 ok, 2 bad usage or a missing/malformed summary.json field.
@@ -28,6 +33,11 @@ REQUIRED = (("t_conv_s", True), ("lambda_bar_mean", False))
 ORDER = ("seed", "duration_s", "t_conv_s", "lambda_bar_mean", "lambda_min_mean", "e_L_final", "e_F_final",
          "lambda6B_min", "scale_err_final", "wall_s", "rtf")
 SKIP = ("scenario", "chi_tilde_final")
+# The paper's figures (Sect. V-A, V-B): t_conv [s] (inf: never) and the residual max|chi_tilde| [1/m].
+PAPER = {"paper-1": ("case 1", 4.162, None), "paper-2": ("case 2", 6.788, None),
+         "paper-3": ("case 3", math.inf, 0.0328), "paper-4": ("case 4", 1.644, None)}
+# The pairs the paper compares: (active, baseline).
+PAIRS = (("paper-1", "paper-2"), ("paper-4", "paper-3"))
 
 
 class Run(object):
@@ -127,15 +137,48 @@ def build(runs):
         for e in edges:
             rows.append(["chi_tilde_final[%s]" % e] +
                         ["%.4g" % r.chi_tilde[e] if e in r.chi_tilde else "-" for r in runs])
-    derived = []
-    first = runs[0]
-    for k, r in enumerate(runs[1:], start=1):
-        t, _ = ratio_text(r.values.get("t_conv_s"), first.values.get("t_conv_s"), labels[k], labels[0])
-        derived.append(("t_conv ratio (%s / %s)" % (labels[k], labels[0]), t))
-        t, _ = ratio_text(first.values.get("lambda_bar_mean"), r.values.get("lambda_bar_mean"), labels[0],
-                          labels[k])
-        derived.append(("lambda_bar_mean ratio (%s / %s)" % (labels[0], labels[k]), t))
-    return ["metric"] + labels, rows, derived
+    return ["metric"] + labels, rows, paper_rows(runs) + pair_rows(runs)
+
+
+def max_chi(run):
+    return max(abs(x) for x in run.chi_tilde.values()) if run.chi_tilde else None
+
+
+def paper_rows(runs):
+    """(what, this run, the paper) for each built-in paper scenario among the runs."""
+    out = []
+    for r in runs:
+        if r.scenario not in PAPER:
+            continue
+        case, t_p, chi_p = PAPER[r.scenario]
+        out.append(("%s (%s): t_conv_s" % (case, r.scenario), fmt("t_conv_s", r.values.get("t_conv_s")),
+                    fmt("t_conv_s", t_p)))
+        if chi_p is not None:
+            m = max_chi(r)
+            out.append(("%s (%s): max abs chi_tilde_final [1/m]" % (case, r.scenario),
+                        "-" if m is None else "%.4g" % m, "%.4g" % chi_p))
+    return out
+
+
+def pair_rows(runs):
+    """The paper's comparisons, for each of its pairs whose two runs are both given."""
+    by = {}
+    for r in runs:
+        by.setdefault(r.scenario, r)
+    out = []
+    for act, base in PAIRS:
+        if act not in by or base not in by:
+            continue
+        a, b = by[act], by[base]
+        ca, cb = PAPER[act][0], PAPER[base][0]
+        t, _ = ratio_text(b.values.get("t_conv_s"), a.values.get("t_conv_s"), base, act)
+        tp, _ = ratio_text(PAPER[base][1], PAPER[act][1], cb, ca)
+        out.append(("%s vs %s: t_conv ratio (%s / %s)" % (ca, cb, base, act), t, tp))
+        t, _ = ratio_text(a.values.get("lambda_bar_mean"), b.values.get("lambda_bar_mean"), act, base)
+        out.append(("%s vs %s: lambda_bar_mean ratio (%s / %s)" % (ca, cb, act, base), t, "-"))
+    return out
+
+
 
 
 def render_text(header, rows, derived):
@@ -149,9 +192,11 @@ def render_text(header, rows, derived):
             lines.append("  ".join("-" * x for x in w))
     if derived:
         lines.append("")
-        wd = max(len(a) for a, _ in derived)
-        for a, b in derived:
-            lines.append("%s: %s" % (a.ljust(wd), b))
+        wd = max(len(a) for a, _, _ in derived)
+        w1 = max(len(b) for _, b, _ in derived)
+        lines.append("%s  %s  %s" % ("against the paper".ljust(wd), "this run".rjust(w1), "paper"))
+        for a, b, c in derived:
+            lines.append("%s: %s  %s" % (a.ljust(wd), b.rjust(w1), c))
     return "\n".join(lines) + "\n"
 
 
@@ -169,10 +214,12 @@ def render_markdown(header, rows, derived, dirs):
         out.append("| " + " | ".join(md_cell(c) for c in row) + " |")
     if derived:
         out.append("")
-        out.append("| derived | value |")
-        out.append("|---|---:|")
-        for a, b in derived:
-            out.append("| %s | %s |" % (md_cell(a), md_cell(b)))
+        out.append("## Against the paper (Spica & Robuffo Giordano, IROS 2016, Sect. V)")
+        out.append("")
+        out.append("| | this run | paper |")
+        out.append("|---|---:|---:|")
+        for a, b, c in derived:
+            out.append("| %s | %s | %s |" % (md_cell(a), md_cell(b), md_cell(c)))
     return "\n".join(out) + "\n"
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plot the panels of Fig. 3 of Spica & Robuffo Giordano (IROS 2016) for two host_sim runs.
 
-usage: plot_fig3.py --case1 DIR1 --case2 DIR2 --out FILE.png [--label1 TEXT] [--label2 TEXT]
+usage: plot_fig3.py --case1 DIR1 --case2 DIR2 --out FILE [--width IN] [--label1 TEXT] [--label2 TEXT]
 
 case 1 (the active strategy, blue) is drawn against case 2 (random motion, red):
   (a) observability index lambda_bar (solid) and smallest eigenvalue lambda_1 (dashed), log y
@@ -9,7 +9,10 @@ case 1 (the active strategy, blue) is drawn against case 2 (random motion, red):
       vertical dashed line at each case's t_conv_s (summary.json; null = never converged)
   (c) bearing localization error e_L, log y
   (d) smallest non-zero eigenvalue lambda_6^B of B_G^T B_G
-  extra panels, only if the columns exist (formation scenarios): e_F, k_E, w_lambda
+The four panels that mean something in Scenario I (no formation: e_F, k_E and w_lambda are
+Fig. 4's, plot_fig4.py). Panel (b) also marks the paper's convergence times (dotted: case 1
+4.162 s, case 2 6.788 s, Sect. V-A). Output format from the extension of --out (.png, .pdf,
+.svg), --width 3.5 (one column) or 7 (a page) inches, 8 pt fonts (figstyle.py).
 Columns are selected by name; a panel whose columns are absent from both runs is
 skipped with a warning. Exit codes: 0 ok, 2 bad usage, missing folder/file,
 missing t_s column, malformed data or no Fig. 3 panel drawable.
@@ -25,16 +28,13 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import runio  # noqa: E402
 from runio import RunError  # noqa: E402
 
+import figstyle  # noqa: E402
 import numpy as np  # noqa: E402
-import matplotlib  # noqa: E402
-
-matplotlib.use("Agg")
-matplotlib.rcParams["svg.hashsalt"] = "adse"  # deterministic ids should anyone save SVG
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLORS = ("tab:blue", "tab:red")
 CHI_THRESHOLD = 0.01  # 1/m, Sect. V-A
-DPI = 150
+PAPER_T_CONV = (4.162, 6.788)  # s, Sect. V-A: case 1 (active), case 2 (random)
 
 
 class Case(object):
@@ -110,12 +110,12 @@ def panel_lambda(ax, cases):
     if drawn:
         ax.set_yscale("log")
         log_limits(ax, arrays)
-        ax.set_title(r"(a) observability index $\bar\lambda$ (solid), smallest eigenvalue $\lambda_1$ (dashed)")
+        ax.set_title(r"(a) observability $\bar\lambda$ (solid), $\lambda_1$ (dashed)")
         ax.set_ylabel(r"$\bar\lambda$, $\lambda_1$  [m$^2$/s$^2$]")
     return drawn, ("lambda_bar", "lambda_1")
 
 
-def panel_chi(ax, cases, colors=COLORS):
+def panel_chi(ax, cases, colors=COLORS, paper=True):
     drawn = False
     amax = 0.0
     for c, color in zip(cases, colors):
@@ -139,13 +139,16 @@ def panel_chi(ax, cases, colors=COLORS):
         else:
             ax.axvline(c.t_conv, color=color, ls="--", lw=1.2,
                        label=r"%s: $t_{conv}$ = %.3f s" % (c.label, c.t_conv))
+    if paper:
+        for t_p, color, n in zip(PAPER_T_CONV, colors, (1, 2)):
+            ax.axvline(t_p, color=color, ls=":", lw=1.0, label=r"paper case %d: %.3f s" % (n, t_p))
     # symlog: linear inside +-1e-3, logarithmic outside, so both the initial
     # error (~0.5 1/m) and the 0.01 1/m threshold band are readable.
     ax.set_yscale("symlog", linthresh=1e-3, linscale=0.5)
     if amax > 0:
         top = 10.0 ** math.ceil(math.log10(max(amax, 2 * CHI_THRESHOLD)) + 1e-9)
         ax.set_ylim(-top, top)
-    ax.set_title(r"(b) SfM estimation error $\tilde\chi = \hat\chi - \chi$")
+    ax.set_title(r"(b) SfM error $\tilde\chi = \hat\chi - \chi$")
     ax.set_ylabel(r"$\tilde\chi_{ij}$  [1/m]  (symlog)")
     return True, ("chitilde_*",)
 
@@ -177,48 +180,27 @@ PANELS = (
     ("c", lambda ax, cs: panel_simple(ax, cs, "e_L", r"(c) bearing localization error $e_L$",
                                       r"$\|e_L\|$  [-]", True)),
     ("d", lambda ax, cs: panel_simple(ax, cs, "lambda6B",
-                                      r"(d) smallest non-zero eigenvalue $\lambda_6^B$ of $B_G^T B_G$",
+                                      r"(d) rigidity eigenvalue $\lambda_6^B$ of $B_G^T B_G$",
                                       r"$\lambda_6^B$  [-]", False)),
 )
-EXTRA = (
-    ("e_F", r"formation error $e_F$", r"$\|e_F\|$  [-]", True),
-    ("k_E", r"activation $k_E$", r"$k_E$  [-]", False),
-    ("w_lambda", r"observability weight $w_\lambda$", r"$w_\lambda$  [-]", False),
-)
-
-
-def build_figure(cases):
-    specs = [fn for _, fn in PANELS]
-    extras = [e for e in EXTRA if any(c.family(e[0]) for c in cases)]
-    n = len(PANELS) + len(extras)
-    rows = int(math.ceil(n / 2.0))
-    fig, axes = plt.subplots(rows, 2, figsize=(13.0, 3.6 * rows), squeeze=False)
+def build_figure(cases, width):
+    fig, axes = plt.subplots(2, 2, figsize=(width, 0.62 * width + 0.6), squeeze=False)
     flat = list(axes.ravel())
-    used, n_fig3 = [], 0
-    for fn in specs:
-        ax = flat[len(used)]
+    n_fig3 = 0
+    for (_, fn), ax in zip(PANELS, flat):
         ok, names = fn(ax, cases)
         if ok:
-            used.append(ax)
             n_fig3 += 1
+            ax.set_xlabel("time t  [s]")
+            ax.grid(True, which="major", alpha=0.35)
+            ax.legend(loc="best", framealpha=0.85, fontsize=5.5 if width < 5 else 6.5)
+            ts = np.concatenate([c.t for c in cases])
+            ax.set_xlim(float(np.nanmin(ts)), float(np.nanmax(ts)))
         else:
-            ax.clear()
+            ax.set_axis_off()
+            ax.text(0.5, 0.5, "no column %s" % " / ".join(names), ha="center", va="center", transform=ax.transAxes)
             warn("panel skipped: no column %s in either run" % " / ".join(names))
-    letters = "efghij"
-    for k, (name, title, ylabel, log) in enumerate(extras):
-        ax = flat[len(used)]
-        ok, _ = panel_simple(ax, cases, name, "(%s) %s" % (letters[k], title), ylabel, log)
-        if ok:
-            used.append(ax)
-    for ax in flat[len(used):]:
-        fig.delaxes(ax)
-    for ax in used:
-        ax.set_xlabel("time t  [s]")
-        ax.grid(True, which="major", alpha=0.35)
-        ax.legend(fontsize=7.5, loc="best", framealpha=0.85)
-        ts = np.concatenate([c.t for c in cases])
-        ax.set_xlim(float(np.nanmin(ts)), float(np.nanmax(ts)))
-    fig.suptitle("Fig. 3 panels: %s (blue) vs %s (red)" % (cases[0].label, cases[1].label), fontsize=11)
+    fig.suptitle("Fig. 3: %s (blue) vs %s (red)" % (cases[0].label, cases[1].label))
     fig.tight_layout()
     return fig, n_fig3
 
@@ -227,36 +209,31 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description="Plot Fig. 3 panels for two host_sim runs.")
     ap.add_argument("--case1", required=True, metavar="DIR", help="run folder of case 1 (active, blue)")
     ap.add_argument("--case2", required=True, metavar="DIR", help="run folder of case 2 (random, red)")
-    ap.add_argument("--out", required=True, metavar="FILE.png", help="output PNG file")
+    figstyle.add_args(ap, "fig3.png")
     ap.add_argument("--label1", help="legend label of case 1 (default: 'case 1: SCENARIO')")
     ap.add_argument("--label2", help="legend label of case 2 (default: 'case 2: SCENARIO')")
     args = ap.parse_args(argv)
+    bad = figstyle.check_args(args)
+    if bad:
+        sys.stderr.write("plot_fig3.py: error: %s\n" % bad)
+        return runio.EXIT_USAGE
     try:
         cases = [Case(args.case1, args.label1, 1), Case(args.case2, args.label2, 2)]
     except RunError as e:
         sys.stderr.write("plot_fig3.py: error: %s\n" % e)
         return runio.EXIT_USAGE
-    fig, n_fig3 = build_figure(cases)
+    fig, n_fig3 = build_figure(cases, args.width)
     if n_fig3 == 0:
         plt.close(fig)
         sys.stderr.write("plot_fig3.py: error: %s, %s: none of the Fig. 3 columns (lambda_bar, lambda_1, "
                          "chitilde_*, e_L, lambda6B) found\n" % (runio.timeseries_path(args.case1),
                                                                runio.timeseries_path(args.case2)))
         return runio.EXIT_USAGE
-    out = os.path.abspath(args.out)
-    tmp = os.path.join(os.path.dirname(out), ".%s.tmp%d" % (os.path.basename(out), os.getpid()))
     try:
-        # No timestamp is written to PNG metadata; drop the version string as well
-        # so identical inputs give identical bytes across matplotlib versions.
-        fig.savefig(tmp, format="png", dpi=DPI, metadata={"Software": None})
-        os.replace(tmp, out)
+        figstyle.save(fig, args.out)
     except (OSError, ValueError) as e:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        sys.stderr.write("plot_fig3.py: error: %s: cannot write the PNG: %s\n" % (args.out, e))
+        sys.stderr.write("plot_fig3.py: error: %s: cannot write the figure: %s\n" % (args.out, e))
         return runio.EXIT_USAGE
-    finally:
-        plt.close(fig)
     print("wrote %s" % args.out)
     return runio.EXIT_OK
 

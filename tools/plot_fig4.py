@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Plot the panels of Fig. 4 of Spica & Robuffo Giordano (IROS 2016) for two host_sim runs.
 
-usage: plot_fig4.py --case3 DIR3 --case4 DIR4 --out FILE.png [--label3 TEXT] [--label4 TEXT]
+usage: plot_fig4.py --case3 DIR3 --case4 DIR4 --out FILE [--width IN] [--label3 TEXT] [--label4 TEXT]
+
+Output format from the extension of --out (.png, .pdf, .svg), --width in inches (figstyle.py).
 
 case 3 (formation control only, red) is drawn against case 4 (formation control plus
 null-space observability maximization, blue), in a 2x3 grid like the paper:
@@ -33,7 +35,8 @@ sys.dont_write_bytecode = True  # keep tools/ free of __pycache__
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import runio  # noqa: E402
 from runio import RunError  # noqa: E402
-import plot_fig3 as fig3  # noqa: E402  (Agg backend, svg.hashsalt, positive(), log_limits())
+import plot_fig3 as fig3  # noqa: E402  (positive(), log_limits(), panel_chi())
+import figstyle  # noqa: E402
 
 import numpy as np  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
@@ -42,6 +45,7 @@ PROG = "plot_fig4.py"
 COLORS = ("tab:red", "tab:blue")  # case 3, case 4 (as in the paper)
 K_E_ACTIVE = 0.5  # "the optimization is mostly active being k_E > 0.5" (Sect. V-B)
 T_TOL = 1e-9  # s, two t_s values closer than this are the same instant
+PAPER_T_CONV_4 = 1.644  # s, Sect. V-B (case 3 never converges)
 AGENT_COL = re.compile(r"^(k_E|w_lambda)_(\d+)$")
 
 
@@ -158,9 +162,11 @@ def panel_lambda(ax, cases, c4, interval):
 
 
 def panel_chi(ax, cases):
-    drawn, names = fig3.panel_chi(ax, cases, COLORS)
+    drawn, names = fig3.panel_chi(ax, cases, COLORS, paper=False)
     if not drawn:
         return empty_panel(ax, r"(b) SfM estimation error $\tilde\chi = \hat\chi - \chi$", names)
+    ax.axvline(PAPER_T_CONV_4, color=COLORS[1], ls=":", lw=1.0, label="paper case 4: %.3f s (case 3: never)"
+               % PAPER_T_CONV_4)
     return True
 
 
@@ -207,9 +213,9 @@ def panel_simple(ax, cases, name, title, ylabel, log):
     return True
 
 
-def build_figure(c3, c4, interval):
+def build_figure(c3, c4, interval, width):
     cases = (c3, c4)
-    fig = plt.figure(figsize=(19.0, 9.0))
+    fig = plt.figure(figsize=(width, 0.55 * width + 0.5))
     gs = fig.add_gridspec(2, 3)
     gs_c = gs[0, 2].subgridspec(2, 1, hspace=0.06)
     ax_a, ax_b = fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])
@@ -237,10 +243,10 @@ def build_figure(c3, c4, interval):
         else:
             ax.tick_params(labelbottom=False)
         ax.grid(True, which="major", alpha=0.35)
-        ax.legend(fontsize=7.0, loc="best", framealpha=0.85)
+        ax.legend(fontsize=5.0 if width < 5 else 5.5, loc="best", framealpha=0.85)
         if t1 > t0:
             ax.set_xlim(t0, t1)
-    fig.suptitle("Fig. 4 panels: %s (red) vs %s (blue)" % (c3.label, c4.label), fontsize=11)
+    fig.suptitle("Fig. 4: %s (red) vs %s (blue)" % (c3.label, c4.label))
     fig.tight_layout()
     return fig
 
@@ -250,10 +256,14 @@ def main(argv=None):
     ap.add_argument("--case3", required=True, metavar="DIR", help="run folder of case 3 (formation only, red)")
     ap.add_argument("--case4", required=True, metavar="DIR",
                     help="run folder of case 4 (formation + active perception, blue)")
-    ap.add_argument("--out", required=True, metavar="FILE.png", help="output PNG file")
+    figstyle.add_args(ap, "fig4.png")
     ap.add_argument("--label3", help="legend label of case 3 (default: 'case 3: SCENARIO')")
     ap.add_argument("--label4", help="legend label of case 4 (default: 'case 4: SCENARIO')")
     args = ap.parse_args(argv)
+    bad = figstyle.check_args(args)
+    if bad:
+        sys.stderr.write("%s: error: %s\n" % (PROG, bad))
+        return runio.EXIT_USAGE
     try:
         c3, c4 = Case(args.case3, args.label3, 3), Case(args.case4, args.label4, 4)
         for c in (c3, c4):
@@ -266,20 +276,12 @@ def main(argv=None):
         return runio.EXIT_USAGE
     if interval is None:
         warn("%s: k_E_0 never exceeds %g; no interval to average lambda_bar over" % (c4.csv, K_E_ACTIVE))
-    fig = build_figure(c3, c4, interval)
-    out = os.path.abspath(args.out)
-    tmp = os.path.join(os.path.dirname(out), ".%s.tmp%d" % (os.path.basename(out), os.getpid()))
+    fig = build_figure(c3, c4, interval, args.width)
     try:
-        # No timestamp and no version string in the PNG metadata: same inputs, same bytes.
-        fig.savefig(tmp, format="png", dpi=fig3.DPI, metadata={"Software": None})
-        os.replace(tmp, out)
+        figstyle.save(fig, args.out)
     except (OSError, ValueError) as e:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        sys.stderr.write("%s: error: %s: cannot write the PNG: %s\n" % (PROG, args.out, e))
+        sys.stderr.write("%s: error: %s: cannot write the figure: %s\n" % (PROG, args.out, e))
         return runio.EXIT_USAGE
-    finally:
-        plt.close(fig)
     print(ratio_line(c4, interval))
     print("wrote %s" % args.out)
     return runio.EXIT_OK

@@ -101,9 +101,19 @@ def load_timeseries(run_dir):
     ragged rows or non-numeric cells (nan/inf are accepted).
     """
     _check_dir(run_dir)
-    path = timeseries_path(run_dir)
+    return load_csv(timeseries_path(run_dir), "timeseries.csv")
+
+
+def load_trajectories(run_dir):
+    """(columns, data) of the run's trajectories.csv (host_sim/README.md), checked as load_timeseries."""
+    _check_dir(run_dir)
+    return load_csv(os.path.join(run_dir, "trajectories.csv"), "trajectories.csv")
+
+
+def load_csv(path, what):
+    """(columns, data) of a host_sim CSV file (what: its name in messages)."""
     if not os.path.isfile(path):
-        raise RunError("%s: file not found (expected the run's timeseries.csv)" % path)
+        raise RunError("%s: file not found (expected the run's %s)" % (path, what))
     try:
         with open(path, "r", encoding="utf-8", newline="") as f:
             rows = list(csv.reader(f))

@@ -7,6 +7,7 @@ Exit code non-zero if any test fails.
 """
 
 import json
+import math
 import os
 import re
 import shutil
@@ -20,6 +21,7 @@ COMPARE = os.path.join(HERE, "compare.py")
 CHECK = os.path.join(HERE, "check_metrics.py")
 PLOT = os.path.join(HERE, "plot_fig3.py")
 PLOT4 = os.path.join(HERE, "plot_fig4.py")
+TRAJ = os.path.join(HERE, "plot_traj.py")
 
 
 def summary(**kw):
@@ -128,30 +130,43 @@ class CompareTest(ToolTest):
         self.assertEqual(rc, 0, err)
         self.assertIn("paper-1", out)
         self.assertIn("paper-2", out)
-        self.assertRegex(out, r"t_conv ratio \(paper-2 / paper-1\)\s*: 1\.500")
-        self.assertRegex(out, r"lambda_bar_mean ratio \(paper-1 / paper-2\)\s*: 8\.000")
+        self.assertRegex(out, r"case 1 vs case 2: t_conv ratio \(paper-2 / paper-1\)\s*:\s+1\.500  1\.631")
+        self.assertRegex(out, r"case 1 vs case 2: lambda_bar_mean ratio \(paper-1 / paper-2\)\s*:\s+8\.000")
         with open(md) as f:
             text = f.read()
         self.assertIn("| metric | paper-1 | paper-2 |", text)
         self.assertIn("| t_conv_s | 2 | 3 |", text)
-        self.assertIn("| t_conv ratio (paper-2 / paper-1) | 1.500 |", text)
-        self.assertIn("| lambda_bar_mean ratio (paper-1 / paper-2) | 8.000 |", text)
+        self.assertIn("| case 1 (paper-1): t_conv_s | 2 | 4.162 |", text)
+        self.assertIn("| case 2 (paper-2): t_conv_s | 3 | 6.788 |", text)
+        self.assertIn("| case 1 vs case 2: t_conv ratio (paper-2 / paper-1) | 1.500 | 1.631 |", text)
+        self.assertIn("| case 1 vs case 2: lambda_bar_mean ratio (paper-1 / paper-2) | 8.000 | - |", text)
         self.assertEqual([x for x in os.listdir(self.tmp) if x.startswith(".")], [])  # no temp file left
 
-    def test_never_aware_ratios(self):
-        a = self.make_run("a", summary(t_conv_s=2.0))
-        b = self.make_run("b", summary(scenario="paper-2", t_conv_s=None))
+    def test_paper_pairs_only(self):
+        runs = [self.make_run("r%d" % n, summary(scenario="paper-%d" % n, t_conv_s=None if n == 3 else float(n),
+                                                 chi_tilde_final={"0-1": 0.05, "1-2": -0.2} if n == 3 else
+                                                 {"0-1": 1e-5}))
+                for n in (1, 2, 3, 4)]
+        rc, out, err = run(COMPARE, *runs)
+        self.assertEqual(rc, 0, err)
+        self.assertRegex(out, r"case 3 \(paper-3\): t_conv_s\s*:\s+never  never")
+        self.assertRegex(out, r"case 3 \(paper-3\): max abs chi_tilde_final \[1/m\]\s*:\s+0\.2  0\.0328")
+        self.assertRegex(out, r"case 4 \(paper-4\): t_conv_s\s*:\s+4  1\.644")
+        self.assertRegex(out, r"case 4 vs case 3: t_conv ratio \(paper-3 / paper-4\)\s*: inf \(paper-3 never")
+        self.assertRegex(out, r"case 4 vs case 3: lambda_bar_mean ratio \(paper-4 / paper-3\)")
+        # the paper compares 1 with 2 and 4 with 3, nothing else
+        self.assertNotIn("paper-3 / paper-1", out)
+        self.assertNotIn("paper-1 / paper-3", out)
+        self.assertEqual(len(re.findall(r" vs case ", out)), 4)
+
+    def test_other_scenarios_no_ratios(self):
+        a = self.make_run("a", summary(scenario="mine"))
+        b = self.make_run("b", summary(scenario="theirs", t_conv_s=None))
         rc, out, err = run(COMPARE, a, b)
         self.assertEqual(rc, 0, err)
         self.assertRegex(out, r"t_conv_s\s+2\s+never")
-        self.assertRegex(out, r"t_conv ratio \(paper-2 / paper-1\)\s*: inf \(paper-2 never converged\)")
-        rc, out, err = run(COMPARE, b, a)
-        self.assertEqual(rc, 0, err)
-        self.assertRegex(out, r"t_conv ratio \(paper-1 / paper-2\)\s*: 0 \(paper-2 never converged\)")
-        c = self.make_run("c", summary(scenario="paper-3", t_conv_s=None))
-        rc, out, err = run(COMPARE, b, c)
-        self.assertEqual(rc, 0, err)
-        self.assertIn("n/a (neither", out)
+        self.assertNotIn("ratio (", out)
+        self.assertNotIn("paper", out)
 
     def test_duplicate_scenarios_get_distinct_columns(self):
         a = self.make_run("a", summary())
@@ -289,6 +304,31 @@ class PlotTest(ToolTest):
         with open(png2, "rb") as f:
             self.assertEqual(f.read(), data, "same inputs must give the same PNG bytes")
 
+    def test_format_from_extension_and_width(self):
+        a = self.make_run("a", summary(), timeseries())
+        b = self.make_run("b", summary(scenario="paper-2"), timeseries(scale=0.3))
+        for ext, magic in ((".pdf", b"%PDF"), (".svg", b"<?xml")):
+            f = os.path.join(self.tmp, "f" + ext)
+            rc, out, err = run(PLOT, "--case1", a, "--case2", b, "--out", f, "--width", "3.5")
+            self.assertEqual(rc, 0, err)
+            with open(f, "rb") as fh:
+                self.assertEqual(fh.read(len(magic)), magic, ext)
+        with open(os.path.join(self.tmp, "f.svg")) as fh:
+            svg = fh.read()
+        m = re.search(r'<svg[^>]* width="([0-9.]+)pt"', svg)
+        self.assertAlmostEqual(float(m.group(1)), 3.5 * 72, delta=0.5)  # 3.5 in wide
+        self.assertIn("paper case 1: 4.162 s", svg)  # the paper's convergence times are drawn
+        for title in ("(a)", "(b)", "(c)", "(d)"):
+            self.assertIn(title, svg)
+        for absent in ("(e)", "w_lambda", "observability weight"):
+            self.assertNotIn(absent, svg)  # Scenario I: no formation panels
+        rc, _, err = run(PLOT, "--case1", a, "--case2", b, "--out", os.path.join(self.tmp, "f.jpeg"))
+        self.assertEqual(rc, 2)
+        self.assertIn("unknown extension '.jpeg' (expected .png, .pdf or .svg)", err)
+        rc, _, err = run(PLOT, "--case1", a, "--case2", b, "--out", os.path.join(self.tmp, "g.png"), "--width", "40")
+        self.assertEqual(rc, 2)
+        self.assertIn("--width 40: expected inches in [2, 12]", err)
+
     def test_optional_column_missing_skips_panel(self):
         a = self.make_run("a", summary(), timeseries(drop=("lambda6B",)))
         b = self.make_run("b", summary(), timeseries(drop=("lambda6B",)))
@@ -319,6 +359,53 @@ class PlotTest(ToolTest):
         self.assertEqual(rc, 2)
         self.assertIn("line 3 has 1 fields, expected 2", err)
         self.assertFalse(os.path.exists(png))
+
+
+def trajectories(n=40):
+    cols = ["t_s"] + ["%s_%d" % (c, i) for i in range(3) for c in ("x", "y", "z", "psi")] + \
+        ["%s_%d" % (c, i) for i in range(3) for c in ("xh", "yh", "zh", "psih")]
+    out = [",".join(cols)]
+    for k in range(n):
+        t = 0.1 * k
+        true = [[i + 0.1 * t, 0.5 * i - 0.05 * t, 1.0 + 0.1 * i, 0.1 * i] for i in range(3)]
+        # the estimate: the truth turned by 0.3 rad, shifted by (5, -2, 0.5), converging in shape
+        est = []
+        for i, (x, y, z, psi) in enumerate(true):
+            e = 0.5 * 0.5 ** t
+            est.append([math.cos(0.3) * x - math.sin(0.3) * y + 5.0 + e, math.sin(0.3) * x + math.cos(0.3) * y - 2.0,
+                        z + 0.5, psi + 0.3])
+        out.append(",".join("%.9g" % v for v in [t] + sum(true, []) + sum(est, [])))
+    return "\n".join(out) + "\n"
+
+
+class PlotTrajTest(ToolTest):
+    def test_figure_and_alignment(self):
+        d = self.make_run("a", summary(scenario="hold", chi_tilde_final={"0-1": 0.0, "1-2": 0.0}), timeseries())
+        with open(os.path.join(d, "trajectories.csv"), "w") as f:
+            f.write(trajectories())
+        sc = os.path.join(self.tmp, "sc.json")
+        with open(sc, "w") as f:
+            json.dump({"edges": [[0, 1], [1, 0], [1, 2], [2, 1], [0, 2]]}, f)
+        for args in ((), ("--scenario", sc)):
+            out = os.path.join(self.tmp, "t%d.svg" % len(args))
+            rc, o, err = run(TRAJ, d, "--out", out, "--width", "3.5", *args)
+            self.assertEqual(rc, 0, err)
+            with open(out) as f:
+                svg = f.read()
+            self.assertIn("top view", svg)
+            self.assertIn("side view", svg)
+            self.assertIn("reciprocal" if not args else "graph at t = 4 s", svg)
+        sys.path.insert(0, HERE)
+        import plot_traj
+        import runio
+        cols, data = runio.load_trajectories(d)
+        _, true, est = plot_traj.poses(cols, data)
+        al = plot_traj.align(true, est)
+        # once the shape error has died out, the aligned estimate is the truth (yaw and translation removed)
+        self.assertLess(float(abs(al[-1] - true[-1]).max()), 1e-3)
+        rc, _, err = run(TRAJ, self.make_run("b", summary(), timeseries()), "--out", os.path.join(self.tmp, "x.png"))
+        self.assertEqual(rc, 2)
+        self.assertIn("trajectories.csv: file not found", err)
 
 
 RATIO_RE = re.compile(r"^lambda_bar mean while k_E > 0\.5 \(case 4, t in \[(\S+), (\S+)\] s\): "
