@@ -90,6 +90,12 @@ test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
 .PHONY: test-lcm
 TEST_EXTRA += test-lcm
 
+# lcm-gen's C, Python and Java targets accept the types; a recorded log decodes with the Python ones
+test-pydecode: $(B)/bin/host_sim $(B)/bin/adse_agent
+	@sh scripts/run-tests.sh cmd lcm-pydecode -- $(PYTHON) tests/lcm/test_pydecode.py $(B)/bin $(TP_TYPES) codec/lcm/adse_agent_msg.lcm
+.PHONY: test-pydecode
+TEST_EXTRA += test-pydecode
+
 check-lcm-types:
 	@sh scripts/check-lcm-types.sh --self-test
 	@sh scripts/check-lcm-types.sh $(LCM_TYPES) $(TP_TYPES)

@@ -55,7 +55,7 @@
 
 /* per neighbour slot (adse_nbr_telemetry_t <-> adse.nbr_telemetry) */
 #define NBR_REALS(X)                                                                                                   \
-    X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
+    X(chi_hat, chi_hat, chi_hat) X(lambda, lambda, lambda_ij) X(energy, energy, energy) X(psi_ij, psi_ij, psi_ij)
 #define NBR_FLAGS(X) X(owned, owned, owned) X(sfm_active, sfm_active, sfm_active)
 
 #define COUNT(name, c, l) +1 /* NOLINT(bugprone-macro-parentheses): a term of a sum */
