@@ -35,5 +35,13 @@ if cc "$T/app.c" $(PKG_CONFIG_SYSROOT_DIR="$T/root" PKG_CONFIG_PATH="$T/root/opt
 else
     fail=$((fail + 1)); echo "FAIL external build against the installed adse"
 fi
+# examples/three_agents.c: the 3-agent program a user writes against the installed library converges
+PC="pkg-config --cflags --libs adse"
+if cc -std=c99 -Wall -Wextra -Werror -pedantic examples/three_agents.c $(PKG_CONFIG_SYSROOT_DIR="$T/root" PKG_CONFIG_PATH="$T/root/opt/adse/lib/pkgconfig" $PC) -lm -o "$T/three" \
+    && "$T/three" > "$T/three.out"; then
+    pass=$((pass + 1)); echo "ok   examples/three_agents.c builds against the installed adse and converges:"; sed 's/^/     /' "$T/three.out"
+else
+    fail=$((fail + 1)); echo "FAIL examples/three_agents.c:"; cat "$T/three.out" 2>/dev/null
+fi
 echo "install: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
