@@ -26,7 +26,10 @@ void hs_json_shortest(double v, int float_prec, char *buf, size_t len)
         snprintf(buf, len, "%.*f", dec > 0 ? dec : 0, v);
         if (!reads_back(buf, v, float_prec)) snprintf(buf, len, "%.*g", p, v);
     }
-    if (isfinite(v) && strpbrk(buf, ".eE") == NULL && strlen(buf) + 3 <= len) strcat(buf, ".0");
+    if (isfinite(v) && strpbrk(buf, ".eE") == NULL) {
+        const size_t n = strlen(buf);
+        snprintf(buf + n, len - n, ".0");
+    }
 }
 
 /* A growing string; s NULL after a failed allocation (every later append is a no-op). */
