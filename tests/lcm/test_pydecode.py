@@ -83,6 +83,8 @@ def main():
             kind = next((k for p, k in kinds.items() if ch == p or (p.endswith("_") and ch.startswith(p))), None)
             if ch == "LCM_SELF_TEST":
                 continue  # liblcm's own probe on udpm URLs, not an adse channel
+            if ch == "ADSE_LOG_DIGEST":
+                continue  # the log's integrity record (host_sim/README.md, "Log format"), not an LCM type
             try:
                 m = adse[kind].decode(data)
             except (KeyError, ValueError, struct.error) as e:
