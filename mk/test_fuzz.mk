@@ -47,9 +47,9 @@ fuzz-build: $(FUZZ_BINS)
 fuzz: $(FUZZ_BINS)
 	@echo "fuzz: ADSE_FUZZ_AGENT_FINITE=$${ADSE_FUZZ_AGENT_FINITE:-1} (0: the agent target does not check finiteness, tests/fuzz/README.md)"
 	@sh scripts/run-fuzz.sh $(FZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
-# FUZZ_AGENT_FINITE=0: the agent target does not check that accepted inputs keep the outputs finite,
-# which lib/ breaks today (issue 16; tests/fuzz/known/ holds inputs that show it). Set 1 once fixed.
-FUZZ_AGENT_FINITE ?= 0
+# FUZZ_AGENT_FINITE=1: the agent target checks that accepted inputs keep the outputs finite (the
+# inputs of tests/fuzz/known/ broke it until lib bounded its inputs physically: max_speed_mps etc.)
+FUZZ_AGENT_FINITE ?= 1
 test-fuzz: $(FUZZ_BINS)
 	@ADSE_FUZZ_AGENT_FINITE=$(FUZZ_AGENT_FINITE) sh scripts/run-tests.sh cmd fuzz -- \
 	    sh scripts/run-fuzz.sh $(FZ) $(FUZZ_TEST_SECONDS) $(FUZZ_TARGETS)

@@ -14,6 +14,12 @@ for t in "$@"; do
     n_seeds=$(find "$seeds" -type f 2>/dev/null | wc -l)
     if "$bin" -runs=0 "$seeds" > "$log.replay" 2>&1; then pass=$((pass + 1)); echo "ok   $t: the $n_seeds committed inputs replay"
     else fail=$((fail + 1)); echo "FAIL $t: replaying the committed corpus"; tail -30 "$log.replay"; fi
+    # inputs that once broke a contract (tests/fuzz/known/<t>-*): regressions
+    for k in tests/fuzz/known/"$t"-*; do
+        [ -f "$k" ] || continue
+        if "$bin" "$k" > "$log.known" 2>&1; then pass=$((pass + 1)); echo "ok   $t: $(basename "$k") holds"
+        else fail=$((fail + 1)); echo "FAIL $t: $(basename "$k")"; tail -20 "$log.known"; fi
+    done
     if "$bin" -max_total_time="$SECS" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
         -artifact_prefix="$D/crash-$t-" "$work" "$seeds" > "$log" 2>&1; then st=ok; else st=FAIL; fi
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -14,6 +14,33 @@
 
 static bool t_ok(int64_t t_us) { return t_us >= 0 && t_us <= T_MAX_US; }
 
+/* |v| <= bound, on the squared norm (NaN fails). */
+static bool within(adse_vec3_t v, adse_real_t bound) { return adse_v3_norm2(v) <= bound * bound; }
+
+/*
+ * Physical bounds on a finite message (not in the paper; found by fuzzing: a
+ * neighbour's velocity of 1e20 m/s passed validation, and four ticks later the
+ * receiver's estimate was 1e37 m and its command NaN). Positions, measured
+ * velocities and rates, the estimate's rates, chi-hat (the team's own chi_max)
+ * and the consensus states (1e30: six neighbours' sums stay far from the float
+ * range) each within a stated bound (params.h).
+ */
+static bool msg_in_range(const adse_msg_t *m, const adse_params_t *prm)
+{
+    const adse_real_t P = prm->max_pos_m, R = prm->max_est_rate, C = ADSE_R(1e30);
+    int k;
+    if (!(ADSE_FABS(m->pose.p.x) <= P && ADSE_FABS(m->pose.p.y) <= P && ADSE_FABS(m->pose.p.z) <= P)) return false;
+    if (!within(m->u_b, prm->max_speed_mps) || !(ADSE_FABS(m->w) <= prm->max_rate_rad_s)) return false;
+    if (!within(m->p_dot, R) || !(ADSE_FABS(m->psi_dot) <= R)) return false;
+    for (k = 0; k < (int)m->n_bearings; ++k) {
+        if (!within(m->bearing_rate[k], R) || !(m->chi_hat[k] <= prm->sfm.chi_max)) return false;
+    }
+    for (k = 0; k < ADSE_CONS_CHANNELS; ++k) {
+        if (!(ADSE_FABS(m->cons[k].x) <= C && ADSE_FABS(m->cons[k].z) <= C)) return false;
+    }
+    return true;
+}
+
 int adse_agent_slot(const adse_agent_t *self, uint8_t id)
 {
     int k;
@@ -44,6 +71,7 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
     if (self->magic != AGENT_MAGIC) return ADSE_E_STATE;
     st = adse_msg_validate(m, (int)prm->n_agents, prm->bearing_norm_tol);
     if (st != ADSE_OK) return st;
+    if (!msg_in_range(m, prm)) return ADSE_E_MSG_RANGE;
     k = adse_agent_slot(self, m->sender);
     if (k < 0) return ADSE_E_UNKNOWN_ID;
     if (!t_ok(m->t_us) || m->t_us > now_us) return ADSE_E_MSG_STALE;
@@ -107,6 +135,7 @@ adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_par
         if (dt_us <= 0 || dt_us > prm->max_dt_us) return ADSE_E_DT;
     }
     if (!adse_v3_isfinite(in->u_b) || !isfinite(in->w)) return ADSE_E_VEL_NONFINITE;
+    if (!within(in->u_b, prm->max_speed_mps) || !(ADSE_FABS(in->w) <= prm->max_rate_rad_s)) return ADSE_E_VEL_RANGE;
     if (in->has_frame) {
         const adse_status_t st = validate_frame(self, prm, in);
         if (st != ADSE_OK) return st;

@@ -20,6 +20,8 @@ const char *adse_status_str(adse_status_t s)
     case ADSE_E_MSG_STALE: return "ADSE_E_MSG_STALE";
     case ADSE_E_MSG_FIELD: return "ADSE_E_MSG_FIELD";
     case ADSE_E_STATE: return "ADSE_E_STATE";
+    case ADSE_E_VEL_RANGE: return "ADSE_E_VEL_RANGE";
+    case ADSE_E_MSG_RANGE: return "ADSE_E_MSG_RANGE";
     case ADSE_W_DEGENERATE: return "ADSE_W_DEGENERATE";
     case ADSE_W_CLAMPED: return "ADSE_W_CLAMPED";
     }

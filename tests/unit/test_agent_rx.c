@@ -162,13 +162,48 @@ static void test_older_than_accepted_is_stale(void **state)
     assert_int_equal(in.n_msgs, 0);
 }
 
+/* Physical bounds (adse/params.h): a finite but impossible message or own velocity is rejected
+ * with its status, nothing changed; at the bound it is accepted. */
+static void test_physical_bounds(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a, before;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    adse_msg_t m;
+    (void)state;
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    m = msg_from(1u, T_US - 2000);
+    m.u_b.x = ADSE_R(1e20); /* the fuzzer's find: 1e20 m/s passed validation */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_RANGE);
+    m = msg_from(1u, T_US - 2000);
+    m.pose.p.y = prm.max_pos_m * ADSE_R(2.0);
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_RANGE);
+    m = msg_from(1u, T_US - 2000);
+    m.cons[0].x = ADSE_R(1e35);
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_RANGE);
+    m = msg_from(1u, T_US - 2000);
+    m.u_b.z = prm.max_speed_mps; /* at the bound */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_OK);
+    empty_input(&in);
+    in.u_b.x = prm.max_speed_mps * ADSE_R(1.5);
+    before = a;
+    assert_int_equal(adse_agent_step(&a, &prm, &in, &out), ADSE_E_VEL_RANGE);
+    assert_memory_equal(&a, &before, sizeof a);
+    in.u_b.x = ADSE_R(0.0);
+    in.w = -prm.max_rate_rad_s * ADSE_R(2.0);
+    assert_int_equal(adse_agent_step(&a, &prm, &in, &out), ADSE_E_VEL_RANGE);
+    in.w = prm.max_rate_rad_s;
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_keeps_newest_per_sender),
-        cmocka_unit_test(test_rejects_leave_batch_unchanged),
-        cmocka_unit_test(test_decode_in_place),
-        cmocka_unit_test(test_older_than_accepted_is_stale),
+        cmocka_unit_test(test_keeps_newest_per_sender), cmocka_unit_test(test_rejects_leave_batch_unchanged),
+        cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
+        cmocka_unit_test(test_physical_bounds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,6 +57,10 @@ typedef enum {
     X(top, I64,    max_msg_age_us,   "max_msg_age_us",   100000, 1,     1e7,   "us",        "neighbour data older than this is not used") \
     X(top, REAL,   bearing_norm_tol, "bearing_norm_tol", 1e-3,   1e-7,  0.25,  "-",         "| |beta| - 1 | accepted on input bearings") \
     X(top, REAL,   bearing_zero,     "bearing_zero",     1e-3,   1e-7,  0.25,  "-",         "|beta| below this is a zero bearing") \
+    X(top, REAL,   max_speed_mps,    "max_speed_mps",    50.0,   0.1,   1e3,   "m/s",       "own and neighbours' measured speed above this is not physical: input rejected (racing quadrotors reach ~40 m/s)") \
+    X(top, REAL,   max_rate_rad_s,   "max_rate_rad_s",   50.0,   0.1,   1e3,   "rad/s",     "own and neighbours' measured yaw rate above this is not physical: input rejected") \
+    X(top, REAL,   max_pos_m,        "max_pos_m",        1e5,    1.0,   1e7,   "m",         "a neighbour's estimated position beyond this in any axis is rejected (radio range)") \
+    X(top, REAL,   max_est_rate,     "max_est_rate",     1e4,    1.0,   1e6,   "m/s",       "a neighbour's estimate or bearing rate beyond this is rejected (the filter's k_L/d_min per edge is 1e3)") \
     X(top, REAL,   relyaw_min_xy,    "relyaw_min_xy",    0.05,   1e-4,  0.99,  "-",         "least horizontal norm of a bearing for the relative yaw (Sect. III-C)") \
     X(top, REAL,   bearing_gate_rad, "bearing_gate_rad", 0.1,    0,     3.2,   "rad",       "outlier gate: a detection farther than this from the predicted bearing (7) is not used (0: off)") \
     X(top, U8,     bearing_reacquire, "bearing_reacquire", 5,    1,     200,   "frames",    "after this many gated detections in a row the next one is taken (the prediction is lost)") \

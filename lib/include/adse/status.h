@@ -29,6 +29,8 @@ typedef enum {
     ADSE_E_MSG_STALE = -13,     /* a received message is older than the last one from that sender, or from the future */
     ADSE_E_MSG_FIELD = -14,     /* a received message field is out of range (ids, counts, flags) */
     ADSE_E_STATE = -15,         /* the agent was not initialised */
+    ADSE_E_VEL_RANGE = -16,     /* own velocity or yaw rate beyond max_speed_mps / max_rate_rad_s (adse/params.h) */
+    ADSE_E_MSG_RANGE = -17,     /* a received message's position, velocity, rate or state beyond its physical bound */
 
     /* --- completed with a documented fallback; see the per-instance counters --- */
     ADSE_W_DEGENERATE = 1, /* a quantity was undefined (bearing along +-z, lambda ~ 0) */
