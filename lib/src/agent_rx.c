@@ -20,25 +20,27 @@ static bool within(adse_vec3_t v, adse_real_t bound) { return adse_v3_norm2(v) <
 /*
  * Physical bounds on a finite message (not in the paper; found by fuzzing: a
  * neighbour's velocity of 1e20 m/s passed validation, and four ticks later the
- * receiver's estimate was 1e37 m and its command NaN). Positions, measured
- * velocities and rates, the estimate's rates, chi-hat (the team's own chi_max)
- * and the consensus states (1e30: six neighbours' sums stay far from the float
- * range) each within a stated bound (params.h).
+ * receiver's estimate was 1e37 m and its command NaN). Bounded, on squared
+ * norms (one compare per vector): the position, the measured velocity and yaw
+ * rate, the estimate's rates, chi-hat (0, or within the team's [chi_min,
+ * chi_max]: 1/chi becomes a distance) and the consensus states (their squares
+ * summed below 1e36: six neighbours' sums stay far from the float range). The
+ * bearing rates need no bound: the receiver renormalises what they move.
+ * Cost on the M4F: about 100 instructions per message.
  */
 static bool msg_in_range(const adse_msg_t *m, const adse_params_t *prm)
 {
-    const adse_real_t P = prm->max_pos_m, R = prm->max_est_rate, C = ADSE_R(1e30);
+    const adse_real_t R = prm->max_est_rate;
+    adse_real_t c2 = ADSE_R(0.0);
     int k;
-    if (!(ADSE_FABS(m->pose.p.x) <= P && ADSE_FABS(m->pose.p.y) <= P && ADSE_FABS(m->pose.p.z) <= P)) return false;
-    if (!within(m->u_b, prm->max_speed_mps) || !(ADSE_FABS(m->w) <= prm->max_rate_rad_s)) return false;
-    if (!within(m->p_dot, R) || !(ADSE_FABS(m->psi_dot) <= R)) return false;
+    if (!within(m->pose.p, prm->max_pos_m) || !within(m->u_b, prm->max_speed_mps) || !within(m->p_dot, R)) return false;
+    if (!(ADSE_FABS(m->w) <= prm->max_rate_rad_s) || !(ADSE_FABS(m->psi_dot) <= R)) return false;
     for (k = 0; k < (int)m->n_bearings; ++k) {
-        if (!within(m->bearing_rate[k], R) || !(m->chi_hat[k] <= prm->sfm.chi_max)) return false;
+        const adse_real_t chi = m->chi_hat[k];
+        if (chi != ADSE_R(0.0) && !(chi >= prm->sfm.chi_min && chi <= prm->sfm.chi_max)) return false;
     }
-    for (k = 0; k < ADSE_CONS_CHANNELS; ++k) {
-        if (!(ADSE_FABS(m->cons[k].x) <= C && ADSE_FABS(m->cons[k].z) <= C)) return false;
-    }
-    return true;
+    for (k = 0; k < ADSE_CONS_CHANNELS; ++k) c2 += m->cons[k].x * m->cons[k].x + m->cons[k].z * m->cons[k].z;
+    return c2 <= ADSE_R(1e36);
 }
 
 int adse_agent_slot(const adse_agent_t *self, uint8_t id)
