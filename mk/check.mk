@@ -32,7 +32,7 @@ TIDY_CODEC_INC = $(addprefix -I,$(sort $(shell find codec -type d 2>/dev/null)))
 
 check-tidy: $(DEPS_STAMP) $(GEN_STAMP) $(TP_STAMP)
 	@rc=0; t="env B=$(B) sh scripts/check-tidy.sh"; \
-	$$t host_sim "$(call tidy_flags,$(HS_CFLAGS))" $(TIDY_HS_SRC) || rc=1; \
+	$$t host_sim "$(call tidy_flags,$(HS_CFLAGS)) -DADSE_VERSION=\"$(VERSION)\"" $(TIDY_HS_SRC) || rc=1; \
 	$$t firmware-host "$(call tidy_flags,$(FW_HOST_CFLAGS))" $(TIDY_FW_SRC) || rc=1; \
 	$$t --cross firmware-qemu "$(call tidy_flags,$(FW_CROSS_CFLAGS)) -Ifirmware/boards/qemu-mps2-an386 \
 	    -DADSE_BOARD_NUM_IRQ=32" $(wildcard firmware/boards/common/*.c firmware/boards/qemu-mps2-an386/*.c) || rc=1; \
