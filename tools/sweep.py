@@ -45,6 +45,7 @@ def run_one(host_sim, text, seed, keep):
             rc, err = p.returncode, p.stderr
         except OSError as e:
             rc, err = -1, "%s: %s" % (host_sim, e.strerror)
+        err = err.replace(d + _os.sep, "")  # the temporary folder's name would make errors differ
         files = {}
         if rc == 0:
             names = ("summary.json",) if keep == "summary" else RUN_FILES
@@ -191,7 +192,11 @@ def main(argv):
     except sweep_spec.SpecError as e:
         print("sweep.py: error: %s" % e, file=sys.stderr)
         return 2
-    os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
+    runs_dir = os.path.join(args.out, "runs")
+    os.makedirs(runs_dir, exist_ok=True)
+    for n in os.listdir(runs_dir):  # left by a sweep that was killed while storing a run
+        if n.startswith(".tmp-"):
+            shutil.rmtree(os.path.join(runs_dir, n), ignore_errors=True)
     todo = [r for r in runs if not is_done(args.out, r)]
     skipped = len(runs) - len(todo)
     if args.max_runs is not None:
@@ -207,10 +212,12 @@ def main(argv):
     n = {s: sum(1 for r in rows if r["status"] == s) for s in ("ok", "failed", "missing")}
     print("sweep: ran %d in %.1f s; study: %d ok, %d failed, %d missing -> %s/results.csv, stats.md, "
           "dist.png, cdf.png" % (len(todo), wall, n["ok"], n["failed"], n["missing"], args.out), file=sys.stderr)
-    for r in rows:
-        if r["status"] == "failed":
-            print("sweep: failed: %s seed %d (runs/%s): %s" % (r["condition"], r["seed"], r["run_id"], r["error"]),
-                  file=sys.stderr)
+    failed = [r for r in rows if r["status"] == "failed"]
+    for r in failed[:10]:
+        print("sweep: failed: %s seed %d (runs/%s): %s" % (r["condition"], r["seed"], r["run_id"], r["error"]),
+              file=sys.stderr)
+    if len(failed) > 10:
+        print("sweep: ... and %d more failed runs (results.csv, column error)" % (len(failed) - 10), file=sys.stderr)
     return 1 if n["failed"] else 0
 
 
