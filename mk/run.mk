@@ -36,6 +36,13 @@ test-tools:
 .PHONY: test-tools
 TEST_EXTRA += test-tools
 
+# The study runner on Dask (tools/sweep.py): 2 s runs on a local cluster, a started scheduler and
+# two workers, and interrupted studies (tests/sweep/test_sweep.py).
+test-sweep: $(HOST_SIM)
+	@sh scripts/run-tests.sh cmd sweep -- $(PYTHON) tests/sweep/test_sweep.py $(HOST_SIM)
+.PHONY: test-sweep
+TEST_EXTRA += test-sweep
+
 # make bench: real-time factor of paper-1 (6 agents, 20 s simulated), best of 3.
 bench: $(DEPS_STAMP) $(HOST_SIM) $(B)/bin/bench_fleet
 	@sh scripts/bench.sh $(HOST_SIM) $(B)/bin/bench_fleet

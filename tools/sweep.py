@@ -2,7 +2,7 @@
 """sweep.py: a Monte Carlo study of host_sim runs on Dask (tools/README.md, "sweep.py").
 
   sweep.py SPEC.json --out DIR [--scheduler tcp://HOST:8786] [--workers N] [--host-sim PATH]
-           [--duration S] [--max-runs N] [--keep all|summary] [--quiet]
+           [--duration S] [--max-runs N] [--keep all|summary] [--dist F] [--cdf F] [--quiet]
 
 Runs every (scenario, grid point, seed) of the spec into DIR/runs/<id>/ (id: a hash of the run's
 resolved scenario JSON and seed), skipping runs already there, then writes DIR/results.csv,
@@ -172,6 +172,9 @@ def parse_args(argv):
     ap.add_argument("--keep", choices=("all", "summary"), default="all",
                     help="files kept per run: all (default) or summary.json only")
     ap.add_argument("--connect-timeout", default="30s", metavar="T", help="for --scheduler (default 30s)")
+    ap.add_argument("--dist", metavar="FILE", help="the distribution plot (default DIR/dist.png; "
+                    "the format from the extension: .png, .pdf, .svg)")
+    ap.add_argument("--cdf", metavar="FILE", help="the CDF plot (default DIR/cdf.png)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     if args.workers is not None and args.workers < 1:
@@ -180,6 +183,11 @@ def parse_args(argv):
         ap.error("--max-runs %d: expected 0 or more" % args.max_runs)
     if args.duration is not None and not (0 < args.duration <= 3600):
         ap.error("--duration %g: expected seconds in (0, 3600]" % args.duration)
+    args.dist = args.dist or os.path.join(args.out, "dist.png")
+    args.cdf = args.cdf or os.path.join(args.out, "cdf.png")
+    for opt, f in (("--dist", args.dist), ("--cdf", args.cdf)):
+        if os.path.splitext(f)[1].lower() not in sweep_report.figstyle.FORMATS:
+            ap.error("%s %s: unknown extension (expected .png, .pdf or .svg)" % (opt, f))
     args.host_sim = os.path.abspath(args.host_sim)
     return args
 
@@ -208,10 +216,10 @@ def main(argv):
         execute(args, todo)
     wall = time.monotonic() - t0
     rows = sweep_report.collect(args.out, runs, spec)
-    sweep_report.write_all(args.out, rows, spec, runs)
+    sweep_report.write_all(args.out, rows, spec, (args.dist, args.cdf))
     n = {s: sum(1 for r in rows if r["status"] == s) for s in ("ok", "failed", "missing")}
-    print("sweep: ran %d in %.1f s; study: %d ok, %d failed, %d missing -> %s/results.csv, stats.md, "
-          "dist.png, cdf.png" % (len(todo), wall, n["ok"], n["failed"], n["missing"], args.out), file=sys.stderr)
+    print("sweep: ran %d in %.1f s; study: %d ok, %d failed, %d missing -> %s/results.csv, stats.md, %s, %s"
+          % (len(todo), wall, n["ok"], n["failed"], n["missing"], args.out, args.dist, args.cdf), file=sys.stderr)
     failed = [r for r in rows if r["status"] == "failed"]
     for r in failed[:10]:
         print("sweep: failed: %s seed %d (runs/%s): %s" % (r["condition"], r["seed"], r["run_id"], r["error"]),

@@ -202,23 +202,44 @@ def _finite(rows, cond, m):
     return [t_value(r, m) for r in rows if r["condition"] == cond and r["status"] == "ok"]
 
 
+def _box(vals, never_y):
+    """Box-plot statistics of times where never (+inf) sits at never_y: the same median and
+    quartiles as stats.md."""
+    st = metric_stats(vals)
+    fin = [x for x in vals if not math.isinf(x)] or [never_y]
+
+    def y(v):
+        return never_y if math.isinf(v) else v
+    return {"med": y(st["median"]), "q1": y(st["q1"]), "q3": y(st["q3"]), "whislo": min(fin),
+            "whishi": never_y if st["never"] else max(fin)}
+
+
 def plot_dist(rows, path, width=7.0):
+    """Per condition: box (median, quartiles, never counted as +inf) and points of each time;
+    the runs that never converged are drawn on a "never" line above the axis' times."""
     conds = conditions(rows)
     fig, axes = figstyle.plt.subplots(1, len(METRICS), figsize=(width, 0.45 * width), squeeze=False)
     rng = np.random.default_rng(0)
     for ax, m in zip(axes[0], METRICS):
         vals = [_finite(rows, c, m) for c in conds]
-        fin = [[x for x in v if not math.isinf(x)] for v in vals]
-        top = max([x for v in fin for x in v] or [1.0]) * 1.08
-        ax.boxplot([v if v else [np.nan] for v in fin], positions=range(len(conds)), widths=0.5, showfliers=False)
-        for i, (v, f) in enumerate(zip(vals, fin)):
-            ax.plot(i + rng.uniform(-0.15, 0.15, len(f)), f, ".", ms=2.5, alpha=0.6, color="C%d" % (i % 10))
-            nev = len(v) - len(f)
+        fin = [x for v in vals for x in v if not math.isinf(x)]
+        never_y = max(fin or [1.0]) * 1.1
+        keep = [i for i, v in enumerate(vals) if v]
+        ax.bxp([_box(vals[i], never_y) for i in keep], positions=keep, widths=0.5, showfliers=False)
+        for i in keep:
+            ys = [never_y if math.isinf(x) else x for x in vals[i]]
+            ax.plot(i + rng.uniform(-0.15, 0.15, len(ys)), ys, ".", ms=2.5, alpha=0.6, color="C%d" % (i % 10))
+            nev = sum(1 for x in vals[i] if math.isinf(x))
             if nev:
-                ax.text(i, top, "never: %d" % nev, ha="center", va="bottom", fontsize=7, color="C3")
+                ax.text(i + 0.3, never_y, "%d" % nev, ha="left", va="center", fontsize=7, color="C3")
+        ax.axhline(never_y, color="0.6", lw=0.5, ls=":")
+        ticks = [t for t in ax.get_yticks() if 0 <= t < never_y * 0.95]
+        ax.set_yticks(ticks + [never_y])
+        ax.set_yticklabels(["%g" % t for t in ticks] + ["never"])
         ax.set_xticks(range(len(conds)))
         ax.set_xticklabels(conds, rotation=20 if len(conds) > 2 else 0, ha="right" if len(conds) > 2 else "center")
-        ax.set_ylim(0, top * 1.12)
+        ax.set_xlim(-0.6, len(conds) - 0.4)
+        ax.set_ylim(0, never_y * 1.06)
         ax.set_ylabel("%s [s]" % m)
         ax.grid(True, axis="y", alpha=0.4)
     fig.tight_layout()
@@ -244,17 +265,17 @@ def plot_cdf(rows, path, width=7.0):
         ax.set_xlabel("%s [s]" % m)
         ax.set_ylabel("fraction of runs converged")
         ax.grid(True, alpha=0.4)
-        ax.legend(loc="upper left")
+        ax.legend(loc="center right")
     fig.tight_layout()
     figstyle.save(fig, path)
     figstyle.plt.close(fig)
 
 
-def write_all(out, rows, spec, runs):
+def write_all(out, rows, spec, plots):
     runio.atomic_write_text(os.path.join(out, "results.csv"), table_text(rows, spec))
     cs, ps = condition_stats(rows), pair_stats(rows, spec)
     runio.atomic_write_text(os.path.join(out, "stats.md"), stats_md(cs, ps))
     runio.atomic_write_text(os.path.join(out, "stats.json"),
                             json.dumps(_jsonable({"conditions": cs, "pairs": ps}), indent=1) + "\n")
-    plot_dist(rows, os.path.join(out, "dist.png"))
-    plot_cdf(rows, os.path.join(out, "cdf.png"))
+    plot_dist(rows, plots[0])
+    plot_cdf(rows, plots[1])

@@ -183,7 +183,8 @@ class StudyTest(unittest.TestCase):
         cls.d = tempfile.mkdtemp(prefix="adse-test-sweep-")
         cls.spec = write_spec(cls.d, "study.json", STUDY)
         cls.local = os.path.join(cls.d, "local")
-        cls.local_run = sweep([cls.spec, "--out", cls.local, "--workers", "2"], check_rc=1)
+        cls.local_run = sweep([cls.spec, "--out", cls.local, "--workers", "2",
+                               "--cdf", os.path.join(cls.local, "cdf.pdf")], check_rc=1)
         cls.cluster = Cluster(cls.d)
 
     @classmethod
@@ -192,8 +193,10 @@ class StudyTest(unittest.TestCase):
         shutil.rmtree(cls.d, ignore_errors=True)
 
     def test_local_study_writes_table_stats_plots(self):
-        for n in ("results.csv", "stats.md", "stats.json", "dist.png", "cdf.png"):
-            self.assertGreater(os.path.getsize(os.path.join(self.local, n)), 0, n)
+        for n, magic in (("results.csv", b"run_id,"), ("stats.md", b"# Study"), ("stats.json", b"{"),
+                         ("dist.png", b"\x89PNG"), ("cdf.pdf", b"%PDF")):
+            with open(os.path.join(self.local, n), "rb") as f:
+                self.assertEqual(f.read(len(magic)), magic, n)
         with open(os.path.join(self.local, "results.csv"), encoding="utf-8") as f:
             rows = list(csv.DictReader(f))
         self.assertEqual(len(rows), 9)
