@@ -122,7 +122,11 @@ class Progress:
 def make_client(args):
     from dask.distributed import Client, LocalCluster
     if args.scheduler:
-        return Client(args.scheduler, timeout=args.connect_timeout), None
+        try:
+            return Client(args.scheduler, timeout=args.connect_timeout), None
+        except (OSError, ValueError) as e:  # asyncio / distributed timeouts are OSErrors
+            print("sweep.py: error: cannot reach the Dask scheduler %s: %s" % (args.scheduler, e), file=sys.stderr)
+            sys.exit(2)
     n = args.workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=40)

@@ -138,6 +138,13 @@ class SpecTest(unittest.TestCase):
                 self.assertEqual(p.returncode, 2, p.stderr)
                 self.assertIn(msg, p.stderr)
 
+    def test_unreachable_scheduler_exits_2(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = sweep([write_spec(d, "s.json", {"scenarios": ["paper-1"], "seeds": [1]}), "--out", os.path.join(d, "o"),
+                       "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", "2s"])
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("cannot reach the Dask scheduler tcp://127.0.0.1:1", p.stderr)
+
     def test_resolve_crosses_the_grid_and_ids_are_stable(self):
         with tempfile.TemporaryDirectory() as d:
             scn = os.path.join(d, "base.json")
@@ -258,7 +265,7 @@ class StudyTest(unittest.TestCase):
         out = os.path.join(self.d, "killed")
         spec = write_spec(self.d, "long.json", {"scenarios": ["paper-1"], "seeds": {"start": 1, "count": 24}})
         argv = [PY, SWEEP, spec, "--out", out, "--host-sim", HOST_SIM, "--duration", "4",
-                "--scheduler", self.cluster.address]
+                "--scheduler", self.cluster.address, "--keep", "summary"]
         p = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             wait_for("3 finished runs", lambda: len(done_runs(out)) >= 3)
@@ -274,6 +281,7 @@ class StudyTest(unittest.TestCase):
         self.assertEqual(len(after), 24)
         self.assertEqual({k: after[k] for k in before}, before)
         self.assertEqual([n for n in os.listdir(os.path.join(out, "runs")) if n.startswith(".")], [])
+        self.assertEqual(sorted(os.listdir(os.path.join(out, "runs", min(after)))), ["scenario.json", "summary.json"])
 
 
 if __name__ == "__main__":
