@@ -13,10 +13,10 @@ run: $(DEPS_STAMP) $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	$(PYTHON) tools/plot_fig4.py --case3 $(OUT)/paper-3 --case4 $(OUT)/paper-4 --out $(OUT)/fig4.png
 	$(HOST_SIM) show paper-1 > $(OUT)/paper-1/scenario.json
 	$(HOST_SIM) show paper-4 > $(OUT)/paper-4/scenario.json
-	$(PYTHON) tools/plot_traj.py $(OUT)/paper-1 --scenario $(OUT)/paper-1/scenario.json --out $(OUT)/traj-paper-1.png
+	$(PYTHON) tools/plot_traj.py $(OUT)/paper-1 --scenario $(OUT)/paper-1/scenario.json --out $(OUT)/traj-paper-1.png --gif $(OUT)/team-paper-1.gif
 	$(PYTHON) tools/plot_traj.py $(OUT)/paper-4 --scenario $(OUT)/paper-4/scenario.json --out $(OUT)/traj-paper-4.png
 	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 $(OUT)/paper-3 $(OUT)/paper-4 --markdown $(OUT)/comparison.md
-	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, plots: $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/traj-paper-1.png $(OUT)/traj-paper-4.png, table: $(OUT)/comparison.md"
+	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, plots: $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/traj-paper-1.png $(OUT)/traj-paper-4.png $(OUT)/team-paper-1.gif, table: $(OUT)/comparison.md"
 .PHONY: run
 
 # Scenario tests: the CLI contract, then the paper-level outcomes, then the golden CSVs

@@ -126,12 +126,60 @@ def build(run_dir, scenario, width):
     return fig
 
 
+def animate(run_dir, scenario, width, path, max_frames=120, fps=10):
+    """A GIF of the team from above: true positions (filled), aligned estimates (hollow), the
+    graph, trails of the last seconds. At most max_frames frames, evenly over the run."""
+    from matplotlib import animation
+    cols, data = runio.load_trajectories(run_dir)
+    t, true, est = poses(cols, data)
+    est = align(true, est)
+    edges, _ = graph_edges(run_dir, scenario)
+    n = true.shape[1]
+    idx = np.unique(np.linspace(0, len(t) - 1, min(max_frames, len(t))).round().astype(int))
+    fig, ax = plt.subplots(figsize=(width, width))
+    pts = np.concatenate([true[:, :, :2].reshape(-1, 2), est[:, :, :2].reshape(-1, 2)])
+    lo, hi = pts.min(axis=0) - 0.5, pts.max(axis=0) + 0.5
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel("x  [m]")
+    ax.set_ylabel("y  [m]")
+    links = [ax.plot([], [], color="0.6", lw=0.7, zorder=1)[0] for _ in edges]
+    trails = [ax.plot([], [], color="C%d" % i, lw=0.8)[0] for i in range(n)]
+    now_t = [ax.plot([], [], "o", color="C%d" % i, ms=6)[0] for i in range(n)]
+    now_e = [ax.plot([], [], "o", color="C%d" % i, ms=9, mfc="none")[0] for i in range(n)]
+    title = ax.set_title("")
+
+    def frame(k):
+        r = idx[k]
+        first = int(np.searchsorted(t, t[r] - 3.0, side="left"))  # the trail: the last 3 s
+        for (i, j), ln in zip(edges, links):
+            ln.set_data(true[r, [i, j], 0], true[r, [i, j], 1])
+        for i in range(n):
+            trails[i].set_data(true[first:r + 1, i, 0], true[first:r + 1, i, 1])
+            now_t[i].set_data([true[r, i, 0]], [true[r, i, 1]])
+            now_e[i].set_data([est[r, i, 0]], [est[r, i, 1]])
+        title.set_text("t = %.2f s (filled: true, ring: estimate)" % t[r])
+        return links + trails + now_t + now_e + [title]
+
+    anim = animation.FuncAnimation(fig, frame, frames=len(idx), blit=False)
+    anim.save(path, writer=animation.PillowWriter(fps=fps))
+    plt.close(fig)
+    return len(idx)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Trajectory figure of one host_sim run.")
     ap.add_argument("run_dir", metavar="RUN_DIR")
     ap.add_argument("--scenario", metavar="FILE.json", help="the run's scenario document (its edges)")
     figstyle.add_args(ap, "trajectories.png")
+    ap.add_argument("--gif", metavar="FILE.gif", help="also an animation of the team from above (GIF)")
+    ap.add_argument("--gif-frames", type=int, default=120, metavar="N", help="most frames of the GIF (default 120)")
     args = ap.parse_args(argv)
+    if args.gif is not None and (not args.gif.endswith(".gif") or args.gif_frames < 2):
+        sys.stderr.write("plot_traj.py: error: --gif wants a FILE.gif and --gif-frames >= 2\n")
+        return runio.EXIT_USAGE
     bad = figstyle.check_args(args)
     if bad:
         sys.stderr.write("plot_traj.py: error: %s\n" % bad)
@@ -147,6 +195,13 @@ def main(argv=None):
         sys.stderr.write("plot_traj.py: error: %s: cannot write: %s\n" % (args.out, e))
         return runio.EXIT_USAGE
     print("wrote %s" % args.out)
+    if args.gif is not None:
+        try:
+            k = animate(args.run_dir, args.scenario, min(args.width, 5.0), args.gif, args.gif_frames)
+        except (OSError, ValueError) as e:
+            sys.stderr.write("plot_traj.py: error: %s: cannot write: %s\n" % (args.gif, e))
+            return runio.EXIT_USAGE
+        print("wrote %s (%d frames)" % (args.gif, k))
     return runio.EXIT_OK
 
 

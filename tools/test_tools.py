@@ -403,6 +403,18 @@ class PlotTrajTest(ToolTest):
         al = plot_traj.align(true, est)
         # once the shape error has died out, the aligned estimate is the truth (yaw and translation removed)
         self.assertLess(float(abs(al[-1] - true[-1]).max()), 1e-3)
+        # the animation: a GIF of at most --gif-frames frames
+        gif = os.path.join(self.tmp, "team.gif")
+        rc, o, err = run(TRAJ, d, "--out", os.path.join(self.tmp, "t.png"), "--gif", gif, "--gif-frames", "6")
+        self.assertEqual(rc, 0, err)
+        with open(gif, "rb") as f:
+            self.assertEqual(f.read(6), b"GIF89a")
+        from PIL import Image
+        with Image.open(gif) as im:
+            self.assertTrue(2 <= im.n_frames <= 6, im.n_frames)
+        rc, _, err = run(TRAJ, d, "--out", os.path.join(self.tmp, "t.png"), "--gif", os.path.join(self.tmp, "x.mp4"))
+        self.assertEqual(rc, 2)
+        self.assertIn("--gif wants a FILE.gif", err)
         rc, _, err = run(TRAJ, self.make_run("b", summary(), timeseries()), "--out", os.path.join(self.tmp, "x.png"))
         self.assertEqual(rc, 2)
         self.assertIn("trajectories.csv: file not found", err)
