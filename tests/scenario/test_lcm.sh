@@ -33,9 +33,15 @@ same_summary() {
     grep -vE '"(wall_s|rtf)"' "$1" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$2" > "$T/sb"
     same "$T/sa" "$T/sb" "$3"
 }
-no_agents_left() { # no_agents_left URL WHAT: no process has URL among its arguments (read from /proc)
+no_agents_left() { # no_agents_left URL WHAT: no process has URL among its arguments (read from /proc),
+    # within 10 s: a killed process leaves /proc when the kernel is done with it, not at a known time
     printf '%s\n' "$1" > "$T/pat"   # a pattern file: the grep below does not carry the URL itself
-    left=$(grep -alFf "$T/pat" /proc/[0-9]*/cmdline 2>/dev/null | sed 's|/proc/\([0-9]*\)/cmdline|\1|' | tr '\n' ' ')
+    w=0
+    while :; do
+        left=$(grep -alFf "$T/pat" /proc/[0-9]*/cmdline 2>/dev/null | sed 's|/proc/\([0-9]*\)/cmdline|\1|' | tr '\n' ' ')
+        [ -z "$left" ] || [ $w -ge 200 ] && break
+        sleep 0.05; w=$((w + 1))
+    done
     if [ -n "$left" ]; then ko "$2: processes left running: $left"; else ok "$2: no agent left running"; fi
 }
 # expect CODE 'substring of stderr' CMD ARGS...
@@ -89,20 +95,30 @@ nu
 "$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
 nu
 # (-v -c: all but the integrity record the player plays too, which is not the new log's)
-n_small=$("$L2C" "$T/small.lcmlog" "$T/c1" > /dev/null 2>&1; wc -l < "$T/c1/events.csv")
-lcm-logger -q -f -v -c ADSE_LOG_DIGEST --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 & LG=$!; BG="$BG $LG"
-# wait for the logger (its file appears when it runs), not for a guessed time
-w=0; while [ ! -e "$T/relog.lcmlog" ] && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
-sleep 0.2 # the file is opened before the subscription: a margin, at half speed below
-lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
-# then until every event is in the logger's file (up to 10 s; the integrity record is not relogged)
-w=0; while [ $w -lt 200 ]; do
-    "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && [ "$(wc -l < "$T/c2/events.csv")" -ge $((n_small - 1)) ] && break
-    sleep 0.05; w=$((w + 1)); done
-kill -INT "$LG"; wait "$LG" 2>/dev/null
-"$L2C" "$T/small.lcmlog" "$T/c1" && "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" 2> /dev/null
-cut -d, -f3- "$T/c1/events.csv" > "$T/e1"; cut -d, -f3- "$T/c2/events.csv" > "$T/e2"
-same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $(($(wc -l < "$T/e1") - 1)) events"
+"$L2C" "$T/small.lcmlog" "$T/c1" > /dev/null 2>&1 || ko "lcmlog2csv of the small log"
+tail -n +2 "$T/c1/events.csv" | cut -d, -f3- > "$T/e1"; n_ev=$(wc -l < "$T/e1")
+# No guess of when the logger has subscribed (its file appears a little before): a logger that
+# missed the first events records a shorter log, and the round trip is tried again with a new one
+# (it flushes every 10 ms; its file is complete once it has stopped).
+got=no; try=0
+while [ $try -lt 10 ] && [ $got = no ]; do
+    try=$((try + 1)); rm -rf "$T/relog.lcmlog" "$T/c2"
+    lcm-logger -q -f -v -c ADSE_LOG_DIGEST --flush-interval=10 --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 &
+    LG=$!
+    w=0; while [ ! -e "$T/relog.lcmlog" ] && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
+    lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
+    # the last events are in flight: until the logger's file holds as many (5 s at most)
+    w=0; while [ $w -lt 100 ]; do
+        rm -rf "$T/c2"
+        "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 &&
+            [ "$(($(wc -l < "$T/c2/events.csv") - 1))" -ge "$n_ev" ] && break
+        sleep 0.05; w=$((w + 1))
+    done
+    kill -INT "$LG"; wait "$LG" 2>/dev/null; rm -rf "$T/c2"
+    "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && tail -n +2 "$T/c2/events.csv" | cut -d, -f3- > "$T/e2"
+    cmp -s "$T/e1" "$T/e2" && got=yes
+done
+same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $n_ev events (play $try)"
 
 # ---------------------------------------------------------------- link model: loss, latency, duplication
 "$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' \
@@ -181,7 +197,7 @@ grep -q "killed by signal 9" "$T/err" && ok "the error says how it died" || ko "
 [ -z "$(ls -A "$T/dead" 2>/dev/null)" ] && [ ! -e "$T/dead.lcmlog.tmp" ] && [ -s "$T/dead.lcmlog" ] && grep -qF "LCM log is kept for inspection: $T/dead.lcmlog" "$T/err" \
     && ok "dead agent: no output half-written, the LCM log kept and named" || ko "dead agent: files $(ls -A "$T/dead" "$T"/dead.lcmlog* 2>&1)"
 "$L2C" "$T/dead.lcmlog" "$T/dead_csv" > /dev/null 2>&1 && [ -s "$T/dead_csv/events.csv" ] && ok "the failed run's log reads (adse_lcmlog2csv)" || ko "the kept log does not read"
-sleep 0.2; no_agents_left "$U" "dead agent"
+no_agents_left "$U" "dead agent"
 nu
 # every agent fails at once: which one the world notices first is not determined (no assertion on order)
 expect 1 "exited with status 1" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
@@ -196,7 +212,7 @@ AGENT_EOF
 chmod +x "$T/hanging_agent"
 nu
 expect 1 "no reply from agent(s) 2 within 1.0 s" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/hanging_agent" --agent-timeout 1 --out "$T/hang"
-sleep 0.2; no_agents_left "$U" "hung agent"
+no_agents_left "$U" "hung agent"
 
 # ---------------------------------------------------------------- usage and input errors (exit 2)
 expect 2 "--transport 'tcp': expected inproc or lcm" "$HS" run --scenario paper-1 --transport tcp --out "$T/u"
