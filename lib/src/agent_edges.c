@@ -5,7 +5,6 @@
 #include "agent_tick.h"
 
 #include <math.h>
-#include <string.h>
 
 #include "adse/relyaw.h"
 

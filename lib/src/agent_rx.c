@@ -6,7 +6,6 @@
 #include "agent_tick.h"
 
 #include <math.h>
-#include <string.h>
 
 /* Time stamps are accepted in [0, 2^62] us (146,000 years): differences of two
  * accepted stamps can then never overflow int64_t, whatever arrives on the wire. */
