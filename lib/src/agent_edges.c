@@ -36,6 +36,35 @@ static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t
     return true;
 }
 
+/*
+ * Under stated noise (sigma_b > 0; not in the paper): the held bearing is a
+ * filtered one. Between frames it is predicted with (7) and its variance grows
+ * by beta_q (u_ij's error and chi's through (7)); a detection b is fused with
+ * the Kalman gain g = var/(var + sigma_b^2). The innovation tests the
+ * prediction: when |b - pred|^2 exceeds its expected 2 (var + sigma_b^2) (two
+ * tangent axes), the variance is raised to match (covariance matching), so a
+ * poor prediction (start-up chi, a manoeuvre) never holds the bearing back.
+ * Why: (6) runs k_L = 100 on the bearings; fed the raw detections it passes
+ * 0.5 deg of noise to the estimates (paper-1: e_L ~ 0.015, scale error spikes
+ * over 1% to t = 20 s); fed these, ~0.3x the noise.
+ */
+#define FUSE_NIS_MAX ADSE_R(2.0)
+#define FUSE_NIS_FADE ADSE_R(0.1)
+static void fuse(adse_nbr_state_t *n, const adse_params_t *prm, adse_vec3_t b, adse_real_t dt_s)
+{
+    const adse_real_t vb = ADSE_R(0.5) * prm->sfm.sigma_b * prm->sfm.sigma_b; /* per axis */
+    adse_vec3_t pred, r;
+    adse_real_t var = n->beta_var + dt_s * n->beta_q, nis, g;
+    if (!adse_v3_normalize(&pred, adse_v3_axpy(n->beta, dt_s, n->beta_rate), ADSE_R(0.5))) pred = n->beta;
+    r = adse_v3_sub(b, pred);
+    nis = adse_v3_norm2(r) / (ADSE_R(2.0) * (var + vb));
+    n->nis_avg += FUSE_NIS_FADE * (nis - n->nis_avg);
+    if (n->nis_avg > FUSE_NIS_MAX) var = n->nis_avg * (var + vb) - vb;
+    g = var / (var + vb);
+    if (!adse_v3_normalize(&n->beta, adse_v3_axpy(pred, g, r), ADSE_R(0.5))) n->beta = b;
+    n->beta_var = (ADSE_R(1.0) - g) * var;
+}
+
 /* The frame's bearings: a late frame (exposure before this tick) is advanced
  * by its lateness with the held bearing's rate (7). Detections of robots that
  * are not sensed neighbours are dropped and counted; outliers are gated. */
@@ -56,7 +85,14 @@ static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const a
         n = &self->nbr[s];
         if (prm->predict_bearings && n->have_bearing) b = adse_v3_axpy(b, late_s, n->beta_rate);
         if (gated(self, prm, n, in->bearing[k].beta, dt_s, cos_gate)) continue;
-        if (!adse_v3_normalize(&n->beta, b, ADSE_R(0.5))) n->beta = in->bearing[k].beta;
+        if (!adse_v3_normalize(&b, b, ADSE_R(0.5))) b = in->bearing[k].beta;
+        if (prm->sfm.sigma_b > ADSE_R(0.0) && n->have_bearing) {
+            fuse(n, prm, b, dt_s);
+        } else {
+            n->beta = b;
+            n->beta_var = ADSE_R(0.5) * prm->sfm.sigma_b * prm->sfm.sigma_b;
+        }
+        n->beta_meas = b;
         n->have_bearing = true;
         n->frame_t_us = in->frame_t_us;
         taken |= 1u << s;
@@ -67,10 +103,11 @@ static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const a
 }
 
 void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
-                              const adse_tick_t *t)
+                              adse_tick_t *t)
 {
     const uint32_t taken = in->has_frame ? take_frame(self, prm, in, t->mv.dt_s) : 0u;
     int k;
+    t->taken = taken;
     /* the others: the held bearing propagated with (7) */
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         adse_nbr_state_t *n = &self->nbr[k];
@@ -78,6 +115,7 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
         {
             const adse_vec3_t p = adse_v3_axpy(n->beta, t->mv.dt_s, n->beta_rate);
             (void)adse_v3_normalize(&n->beta, p, ADSE_R(0.5));
+            n->beta_var += t->mv.dt_s * n->beta_q;
         }
     }
 }
@@ -164,16 +202,29 @@ static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
 }
 
 /* SfM observer (8) and innovation energy (10) on an owned edge. */
-static void observe_edge(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, const nbr_view_t *v,
-                         adse_vec3_t u_ij, adse_tick_t *t)
+static void observe_edge(adse_agent_t *self, const adse_params_t *prm, int k, const nbr_view_t *v, adse_vec3_t u_ij,
+                         adse_tick_t *t)
 {
+    adse_nbr_state_t *n = &self->nbr[k];
+    const bool noisy = prm->sfm.sigma_b > ADSE_R(0.0); /* adse/sfm.h, "Under noise" */
     adse_status_t st;
     if (!n->sfm_active) {
         /* Sect. V: chi_hat(t0) comes from q_hat(t0) */
-        adse_sfm_init(&n->sfm, &prm->sfm, n->beta, chi_estimate(v, self->pose, prm));
+        if (noisy)
+            adse_sfm_kf_init(&n->sfm, &prm->sfm, n->beta, chi_estimate(v, self->pose, prm));
+        else
+            adse_sfm_init(&n->sfm, &prm->sfm, n->beta, chi_estimate(v, self->pose, prm));
         n->sfm_active = true;
     }
-    st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
+    if (noisy) {
+        st = adse_sfm_kf_predict(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
+        if ((t->taken & (1u << k)) != 0u) {
+            const adse_status_t su = adse_sfm_kf_update(&n->sfm, &prm->sfm, n->beta_meas);
+            if (su != ADSE_OK) st = su;
+        }
+    } else {
+        st = adse_sfm_step(&n->sfm, &prm->sfm, n->beta, u_ij, t->w_i, t->mv.dt_s);
+    }
     adse_tick_note(t, st, ADSE_W_DEGENERATE, &self->counters.n_sfm_degenerate);
     adse_tick_note(t, st, ADSE_W_CLAMPED, &self->counters.n_chi_clamped);
     adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
@@ -227,7 +278,7 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
     psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
     t->u_ij[k] = adse_v3_sub(adse_v3_rotz(psi_ij, v.u_b), t->u_i);
 
-    if (n->owner && n->psi_valid) observe_edge(self, prm, n, &v, t->u_ij[k], t);
+    if (n->owner && n->psi_valid) observe_edge(self, prm, k, &v, t->u_ij[k], t);
     if (n->reciprocal && n->psi_valid) {
         n->lambda = adse_observ_lambda(n->beta, t->u_ij[k]);
         if (n->owner) t->lambda_pow_sum += adse_observ_pow(n->lambda, prm->p, prm->lambda_floor, NULL);
@@ -235,8 +286,16 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
     /* rate of the held bearing for the next ticks, (7) */
     chi = chi_of(n, &v, self->pose, prm, &metric);
     if (n->have_bearing) {
+        const adse_vec3_t pu = adse_v3_project(n->beta, t->u_ij[k]);
         n->beta_rate = adse_v3_add(adse_v3_neg(adse_v3_scale(adse_v3_skew_e3(n->beta), t->w_i)),
-                                   adse_v3_scale(adse_v3_project(n->beta, t->u_ij[k]), chi));
+                                   adse_v3_scale(pu, chi));
+        if (prm->sfm.sigma_b > ADSE_R(0.0)) {
+            /* chi's variance: our observer's; a neighbour's observer (not sent:
+             * taken as converged); our estimate's (as uncertain as chi_hat(t0)) */
+            const adse_real_t rel = prm->sfm.chi0_sigma * chi;
+            const adse_real_t var_chi = n->sfm_active ? n->sfm.P[3][3] : ADSE_R(0.0) * rel;
+            n->beta_q = chi * chi * prm->sfm.sigma_u * prm->sfm.sigma_u + adse_v3_norm2(pu) * var_chi;
+        }
     }
     if (v.fresh) add_terms(self, prm, k, &v, psi_ij, chi, metric, t);
 }

@@ -39,6 +39,7 @@ typedef struct {
     adse_vec3_t u_i;      /* measured own velocity (yaw frame) */
     adse_real_t w_i;      /* measured own yaw rate */
     uint32_t fresh;       /* bit k: neighbour slot k's message is fresh */
+    uint32_t taken;       /* bit k: slot k's bearing came from this tick's frame */
     adse_status_t result; /* ADSE_OK or the last ADSE_W_* of the tick */
     /* from the pass over neighbours */
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
@@ -74,7 +75,7 @@ int adse_agent_slot(const adse_agent_t *self, uint8_t id);
 
 /* agent_edges.c */
 void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
-                              const adse_tick_t *t);
+                              adse_tick_t *t);
 void adse_agent_edges(adse_agent_t *self, const adse_params_t *prm, int64_t now_us, adse_tick_t *t);
 
 /* agent_global.c */

@@ -183,6 +183,10 @@ typedef struct {
     uint8_t gated_run;     /* consecutive detections the outlier gate refused */
     adse_vec3_t beta;      /* held/predicted bearing of this neighbour */
     adse_vec3_t beta_rate; /* its rate by (7) */
+    adse_vec3_t beta_meas; /* this tick's detection (advanced to now), under noise */
+    adse_real_t beta_var;  /* under noise: variance of beta per axis [rad^2] */
+    adse_real_t beta_q;    /* and its growth rate through (7) [rad^2/s] */
+    adse_real_t nis_avg;   /* running mean of the detections' normalised innovation */
     int64_t frame_t_us;
     bool psi_valid;
     adse_real_t psi_ij;

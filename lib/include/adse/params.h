@@ -82,6 +82,9 @@ typedef enum {
     X(sfm, REAL,   chi_min,          "chi_min",          0.01,   1e-6,  100,   "1/m",       "lower bound of chi_hat (100 m: beyond any camera's range)") \
     X(sfm, REAL,   chi_max,          "chi_max",          10.0,     1e-6,  1e3,   "1/m",       "upper bound of chi_hat (0.1 m: closer than two airframes can be)") \
     X(sfm, REAL,   lambda_floor,     "sfm_lambda_floor", 1e-6,   1e-12, 1,     "m^2/s^2",   "lambda at or below this: H = h I in (8)") \
+    X(sfm, REAL,   sigma_b,          "bearing_sigma_rad", 0.0,   0,     0.2,   "rad",       "stated bearing noise of a detection (1-sigma angle, as sensors.bearing_noise_deg; default: that value); > 0: the gains of (8) from its covariance (adse/sfm.h; 0: the paper's constant gains)") \
+    X(sfm, REAL,   sigma_u,          "sfm_sigma_u",      0.002,  0,     10,    "m/s/sqrt(Hz)", "error density of u_ij in (8) and (7) under noise (velocity, relative yaw; 0.5 deg of relative-yaw noise at 0.7 m/s is ~0.001)") \
+    X(sfm, REAL,   chi0_sigma,       "sfm_chi0_sigma",   1.0,    1e-3,  100,   "-",         "1-sigma error of chi_hat(t0) relative to it, under noise") \
     X(active, REAL, k_nu,            "k_nu",             10.0,     1e-6,  1e3,   "1/s",       "speed-norm gain of (12)") \
     X(active, REAL, nu_star,         "nu_star",          0.25,   1e-4,  100,   "m^2/s^2",   "desired nu = |u|^2/2 of (12)") \
     X(active, REAL, k_lambda,        "k_lambda",         15.0,     0,     1e3,   "-",         "gradient gain k_lambda of (12)") \
