@@ -48,6 +48,13 @@ static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t
  * 0.5 deg of noise to the estimates (paper-1: e_L ~ 0.015, scale error spikes
  * over 1% to t = 20 s); fed these, ~0.3x the noise.
  */
+/* Relative 1-sigma error of an estimate-based chi (a one-way edge: from the
+ * pose estimates), in the prediction (7) of the filtered bearing. Why 1%: the
+ * localized team's distances are that good (the target of t_scale_1pct_s);
+ * paper-1 at 0.5 deg, 30 seeds: 0 gave one run over 1% at 20 s (lag of the
+ * bearing on short one-way edges), 3% a t_scale_1pct_s median of 5.2 s, 1%
+ * 2.1 s and every run under 1% at 20 s. */
+#define CHI_EST_REL ADSE_R(0.01)
 #define FUSE_NIS_MAX ADSE_R(2.0)
 #define FUSE_NIS_FADE ADSE_R(0.1)
 static void fuse(adse_nbr_state_t *n, const adse_params_t *prm, adse_vec3_t b, adse_real_t dt_s)
@@ -248,11 +255,13 @@ static void add_terms(const adse_agent_t *self, const adse_params_t *prm, int k,
     if (senses) {
         t->loc_out[t->n_out].nbr = v->pose;
         t->loc_out[t->n_out].beta_meas = n->beta;
+        t->loc_out[t->n_out].age_s = v->age_s;
         t->n_out++;
     }
     if (sensed) {
         t->loc_in[t->n_in].nbr = v->pose;
         t->loc_in[t->n_in].beta_meas = v->beta_back;
+        t->loc_in[t->n_in].age_s = v->age_s;
         t->n_in++;
     }
     if (n->reciprocal && metric) {
@@ -290,10 +299,10 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
         n->beta_rate = adse_v3_add(adse_v3_neg(adse_v3_scale(adse_v3_skew_e3(n->beta), t->w_i)),
                                    adse_v3_scale(pu, chi));
         if (prm->sfm.sigma_b > ADSE_R(0.0)) {
-            /* chi's variance: our observer's; a neighbour's observer (not sent:
-             * taken as converged); our estimate's (as uncertain as chi_hat(t0)) */
-            const adse_real_t rel = prm->sfm.chi0_sigma * chi;
-            const adse_real_t var_chi = n->sfm_active ? n->sfm.P[3][3] : ADSE_R(0.0) * rel;
+            /* chi's variance: our observer's, else (the neighbour's observer,
+             * whose variance is not sent, or our estimate) CHI_EST_REL */
+            const adse_real_t rel = CHI_EST_REL * chi;
+            const adse_real_t var_chi = n->sfm_active ? n->sfm.P[3][3] : rel * rel;
             n->beta_q = chi * chi * prm->sfm.sigma_u * prm->sfm.sigma_u + adse_v3_norm2(pu) * var_chi;
         }
     }

@@ -13,6 +13,18 @@ static bool edge_dir(adse_vec3_t r, adse_real_t d_min, adse_vec3_t *b, adse_real
     return true;
 }
 
+/* The gain of a term of stiffness k s in the loop delayed by tau = tick_s +
+ * age_s: at most ADSE_LOC_EXCHANGE_C / (tau s) (see the header); k without a
+ * tick (adse_loc_rate) or for s <= 0. */
+static adse_real_t exchange_gain(adse_real_t k, adse_real_t s, adse_real_t tick_s, adse_real_t age_s)
+{
+    const adse_real_t tau = tick_s + age_s;
+    if (tick_s > ADSE_R(0.0) && s > ADSE_R(0.0) && tau * k * s > ADSE_LOC_EXCHANGE_C) {
+        return ADSE_LOC_EXCHANGE_C / (tau * s);
+    }
+    return k;
+}
+
 /* Rate and stiffness of agent i at pose self. in_m_w[k] = R_k beta_ki_meas,
  * precomputed because the neighbours are held over the sub-steps. Returns the
  * number of edges skipped for coincident estimates. */
@@ -39,9 +51,10 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
             ++skipped;
             continue;
         }
-        pd = adse_v3_axpy(pd, -k_L * inv_d, adse_v3_project(b, m_w));
-        yd += k_L * (b.y * m_w.x - b.x * m_w.y);
-        stiff += k_L * (inv_d * inv_d + b.x * b.x + b.y * b.y);
+        const adse_real_t k_e = exchange_gain(k_L, inv_d * inv_d + b.x * b.x + b.y * b.y, tick_s, out[e].age_s);
+        pd = adse_v3_axpy(pd, -k_e * inv_d, adse_v3_project(b, m_w));
+        yd += k_e * (b.y * m_w.x - b.x * m_w.y);
+        stiff += k_e * (inv_d * inv_d + b.x * b.x + b.y * b.y);
     }
     /* (6), in edges (k,i): beta_hat_ki depends on p_i only (not on psi_i), with
      * d(beta_hat_ki . m)/dp_i = +(1/d) R_k P_ki m. */
@@ -52,8 +65,9 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
             ++skipped;
             continue;
         }
-        pd = adse_v3_axpy(pd, k_L * inv_d, adse_v3_project(b, in_m_w[e]));
-        stiff += k_L * inv_d * inv_d;
+        const adse_real_t k_e = exchange_gain(k_L, inv_d * inv_d, tick_s, in[e].age_s);
+        pd = adse_v3_axpy(pd, k_e * inv_d, adse_v3_project(b, in_m_w[e]));
+        stiff += k_e * inv_d * inv_d;
     }
     /* (6), virtual distances: -grad_{p_i} (|p_ij|^2 - d^2)^2 / 4 = (|p_ij|^2 - d^2) p_ij
      * with p_ij = p_j - p_i. This is the descending sign; the paper's D_lk
@@ -63,13 +77,9 @@ static int rate_core(adse_vec3_t *p_dot, adse_real_t *psi_dot, adse_real_t *rho,
         const adse_vec3_t r = adse_v3_sub(dist[e].p_nbr, self.p);
         const adse_real_t n2 = adse_v3_norm2(r), d2 = dist[e].d * dist[e].d;
         const adse_real_t h = ADSE_R(3.0) * n2 - d2;
-        const adse_real_t tau = tick_s + dist[e].age_s;
-        adse_real_t k_e = k_d;
         /* both ends of the edge apply this term, through a loop delayed by
          * tau (see the header): keep tau k_e h <= ADSE_LOC_EXCHANGE_C */
-        if (tick_s > ADSE_R(0.0) && h > ADSE_R(0.0) && tau * k_d * h > ADSE_LOC_EXCHANGE_C) {
-            k_e = ADSE_LOC_EXCHANGE_C / (tau * h);
-        }
+        const adse_real_t k_e = exchange_gain(k_d, h, tick_s, dist[e].age_s);
         pd = adse_v3_axpy(pd, k_e * (n2 - d2), r);
         if (h > ADSE_R(0.0)) stiff += k_e * h;
     }

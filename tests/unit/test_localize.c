@@ -139,6 +139,7 @@ static int team_step(adse_pose_t *q, const truth_t *t, const adse_vec3_t *u, con
             if (a == i) {
                 out[n_out].nbr = old[b];
                 out[n_out].beta_meas = true_bearing(t, i, b);
+                out[n_out].age_s = ADSE_R(0.0);
                 ++n_out;
                 if (has_edge(b, a)) {
                     dist[n_dist].p_nbr = old[b].p;
@@ -150,6 +151,7 @@ static int team_step(adse_pose_t *q, const truth_t *t, const adse_vec3_t *u, con
             if (b == i) {
                 in[n_in].nbr = old[a];
                 in[n_in].beta_meas = true_bearing(t, a, i);
+                in[n_in].age_s = ADSE_R(0.0);
                 ++n_in;
             }
         }
@@ -239,12 +241,14 @@ static void test_bearing_term_is_gradient(void **state)
                                         adse_test_rng_unit(&rng));
             out[e].nbr.psi = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
             out[e].beta_meas = adse_test_rng_unit(&rng);
+            out[e].age_s = ADSE_R(0.0);
         }
         for (e = 0; e < 2; ++e) {
             in[e].nbr.p = adse_v3_axpy(self.p, (adse_real_t)adse_test_rng_range(&rng, 0.5, 2.3),
                                        adse_test_rng_unit(&rng));
             in[e].nbr.psi = (adse_real_t)adse_test_rng_range(&rng, -3.1, 3.1);
             in[e].beta_meas = adse_test_rng_unit(&rng);
+            in[e].age_s = ADSE_R(0.0);
         }
         adse_loc_rate(&p_dot, &psi_dot, &prm, self, adse_v3_zero(), ADSE_R(0.0), out, 3, in, 2, NULL, 0);
         x[0] = (double)self.p.x;
@@ -445,16 +449,18 @@ static void test_short_distances_need_substeps(void **state)
     assert_true(!(plain.e_L < 0.1));
     assert_true(plain.clamped > 0);
     /* Sub-stepped: up to 8 sub-steps, never clamped, converged like the
-     * nominal case (t_conv 4.9 s; double e_L 6e-14 at 30 s, slope as there).
+     * nominal case (t_conv 4.9 s; double e_L 6e-14 at 30 s, slope as there);
+     * with the exchange bound of the bearing terms (adse/localize.h) the edges
+     * under ~0.9 m are slower: t_conv 10.9 s, double e_L 5.7e-8 at 30 s.
      * Float stalls as in the nominal test, with ulp(0.3 m) and 0.2 m
      * distances: measured e_L 3.3e-5, scale 1.6e-4, yaw 3.1e-4 rad. */
     assert_true(sub.max_sub > 1);
     assert_int_equal(sub.clamped, 0);
     /* bounded: e_L never rose above its start (measured max = start = 0.456) */
     ADSE_ASSERT_NEAR(sub.e_L_max, sub.e_L0, 1e-6);
-    ADSE_ASSERT_NEAR(sub.e_L, 0.0, ADSE_TEST_TOL(1e-4, 1e-8));
-    ADSE_ASSERT_NEAR(sub.scale, 0.0, ADSE_TEST_TOL(2e-3, 1e-8));
-    ADSE_ASSERT_NEAR(sub.yaw, 0.0, ADSE_TEST_TOL(2e-3, 1e-8));
+    ADSE_ASSERT_NEAR(sub.e_L, 0.0, ADSE_TEST_TOL(1e-4, 1e-6));
+    ADSE_ASSERT_NEAR(sub.scale, 0.0, ADSE_TEST_TOL(2e-3, 1e-6));
+    ADSE_ASSERT_NEAR(sub.yaw, 0.0, ADSE_TEST_TOL(2e-3, 1e-6));
 }
 
 /* Agents move with model (1) and known u, w; the filter uses the feed-forward. */
@@ -524,6 +530,7 @@ static void test_hostile_inputs(void **state)
     out[0].nbr.p = adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0));
     out[0].nbr.psi = ADSE_R(0.0);
     out[0].beta_meas = adse_v3(ADSE_R(0.0), ADSE_R(1.0), ADSE_R(0.0));
+    out[0].age_s = ADSE_R(0.0);
     dist[0].p_nbr = out[0].nbr.p;
     dist[0].d = ADSE_R(1.0);
     dist[0].age_s = ADSE_R(0.0);
@@ -583,26 +590,53 @@ static void test_hostile_inputs(void **state)
                      ADSE_W_DEGENERATE);
     ADSE_ASSERT_V3_NEAR(q.p, self.p, 0.0);
 
-    /* Sub-step count: one out edge at 0.1 m (d_min 0.05): rho = 100 (100 + |b_xy|^2)
-     * = 10100 /s with b along x -> dt rho = 20.2 -> 21 sub-steps; capped at 8 -> clamped. */
+    /* Sub-step count. One out edge at 0.1 m (d_min 0.05), b along x: stiffness
+     * s = 1/d^2 + |b_xy|^2 = 101 /m^2, and k_L s dt = 20.2 > ADSE_LOC_EXCHANGE_C, so
+     * the exchange bound sets k_e = C/(dt s): rho = C/dt = 250 /s, one sub-step. */
     q = self;
     out[0].nbr.p = adse_v3_add(self.p, adse_v3(ADSE_R(0.1), ADSE_R(0.0), ADSE_R(0.0)));
     out[0].beta_meas = adse_v3(ADSE_R(0.0), ADSE_R(1.0), ADSE_R(0.0));
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, NULL, 0, DT),
                      ADSE_OK);
-    assert_int_equal(rate.substeps, 21);
+    assert_int_equal(rate.substeps, 1);
+    /* Without the bound (adse_loc_rate: the paper's k_L) the same edge moves
+     * p_i at k_L/d |P_b R_i m| = 1000 |cos psi_i| m/s (b = x, m = y, psi_i = 3.1). */
+    adse_loc_rate(&rate.p_dot, &rate.psi_dot, &prm, self, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, NULL, 0);
+    ADSE_ASSERT_NEAR(adse_v3_norm(rate.p_dot), 1000.0 * fabs(cos(3.1)), ADSE_TEST_TOL(1e-2, 1e-9));
+    /* Three such edges (x, y, z at 0.1 m; stiffness 101, 101, 100): each at its
+     * bound, rho = 3 C/dt = 750 /s -> dt rho / c = 1.5 -> 2 sub-steps; capped at 1: clamped. */
+    {
+        adse_loc_bearing_t three[3];
+        int e;
+        for (e = 0; e < 3; ++e) {
+            const adse_vec3_t dir = e == 0   ? adse_v3(ADSE_R(1.0), ADSE_R(0.0), ADSE_R(0.0))
+                                    : e == 1 ? adse_v3(ADSE_R(0.0), ADSE_R(1.0), ADSE_R(0.0))
+                                             : adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
+            three[e].nbr.p = adse_v3_axpy(self.p, ADSE_R(0.1), dir);
+            three[e].nbr.psi = ADSE_R(0.0);
+            three[e].beta_meas = dir;
+            three[e].age_s = ADSE_R(0.0);
+        }
+        q = self;
+        assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), three, 3, NULL, 0, NULL, 0, DT),
+                         ADSE_OK);
+        assert_int_equal(rate.substeps, 2);
+        q = self;
+        prm.max_substeps = 1;
+        assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), three, 3, NULL, 0, NULL, 0, DT),
+                         ADSE_W_CLAMPED);
+        assert_int_equal(rate.substeps, 1);
+        prm.max_substeps = 16;
+    }
+    /* Older data, a weaker bound: at age 3 dt (tau = 4 dt) the single edge's gain is C/(4 dt s). */
     q = self;
-    prm.max_substeps = 8;
-    assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, NULL, 0, DT),
-                     ADSE_W_CLAMPED);
-    assert_int_equal(rate.substeps, 8);
-    /* d below d_min is floored in 1/d: at 0.01 m the stiffness is that of 0.05 m. */
-    q = self;
-    prm.max_substeps = 1000;
-    out[0].nbr.p = adse_v3_add(self.p, adse_v3(ADSE_R(0.01), ADSE_R(0.0), ADSE_R(0.0)));
+    out[0].age_s = ADSE_R(3.0) * DT;
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, NULL, 0, DT),
                      ADSE_OK);
-    assert_int_equal(rate.substeps, 81); /* dt * 100 * (400 + 1) = 80.2 */
+    /* one sub-step: p moves by dt (k_e/d) |cos psi_i|, k_e = 0.5/(4 dt 101) */
+    ADSE_ASSERT_NEAR(adse_v3_norm(adse_v3_sub(q.p, self.p)), 0.5 / (4.0 * 101.0 * 0.1) * fabs(cos(3.1)),
+                     ADSE_TEST_TOL(1e-6, 1e-12));
+    out[0].age_s = ADSE_R(0.0);
 }
 
 /*
@@ -637,6 +671,8 @@ static void test_long_edge_exchange_stable(void **state)
             out.beta_meas = adse_v3(sgn, ADSE_R(0.0), ADSE_R(0.0)); /* the true bearing: along x */
             in.nbr = prev[1 - i];
             in.beta_meas = adse_v3(-sgn, ADSE_R(0.0), ADSE_R(0.0));
+            out.age_s = dt;
+            in.age_s = dt;
             dist.p_nbr = prev[1 - i].p;
             dist.d = d;
             dist.age_s = dt; /* the neighbour's pose of the previous tick */

@@ -40,8 +40,20 @@
  * latency and 10% loss the team diverged at d ~ 10 m. adse_loc_step therefore
  * uses, per edge, the gain min(k_d, ADSE_LOC_EXCHANGE_C / (tau h)): with one
  * tick of latency the paper's k_d up to d = 11.2 m and a per-tick contraction
- * of at most 1/2 beyond; proportionally less for older data (the bearing
- * terms, which scale with 1/d^2, are far from their bound there).
+ * of at most 1/2 beyond; proportionally less for older data.
+ *
+ * The bearing terms close the same loop (not in the paper, whose analysis is
+ * in continuous time): an out edge (i,j) moves p_i and psi_i, and j applies
+ * the same bearing as its in edge, each from the other's estimate of a tick
+ * or more ago. Their stiffness is k_L (1/d^2 + |b_xy|^2) for an out edge and
+ * k_L/d^2 for an in edge, so with the paper's k_L = 100 and a 2 ms tick a
+ * pair closer than ~0.9 m corrects more than half its relative error per
+ * tick from each end and overshoots: measured on a static reciprocal pair at
+ * 0.3 m, e_L stayed at 0.04 (the estimates flip every tick), at 0.2 m 0.04.
+ * adse_loc_step uses, per bearing term, min(k_L, ADSE_LOC_EXCHANGE_C / (tau s))
+ * with s that stiffness over k_L and tau = dt + age_s: unchanged beyond
+ * ~0.9 m at one tick of latency, a per-tick contraction of at most 1/2 below.
+ * adse_loc_rate (no tick) applies the paper's k_L.
  *
  * Estimated distances are floored at d_min in 1/d (and in rho); an edge whose
  * two estimates are closer than ADSE_LOC_COINCIDENT_M has no bearing and is
@@ -73,6 +85,7 @@ typedef struct {
 typedef struct {
     adse_pose_t nbr;       /* neighbour's estimated pose (extrapolated to now by the caller) */
     adse_vec3_t beta_meas; /* out edge: beta_ij measured by i; in edge: beta_ki measured by k */
+    adse_real_t age_s;     /* age of the neighbour's data (message latency) [s], >= 0 */
 } adse_loc_bearing_t;
 
 /* A virtual distance on a reciprocal edge. */
