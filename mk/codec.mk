@@ -2,6 +2,7 @@
 #   codec/lcm/      the agent message over LCM (lcm-gen at build time)
 #   codec/replay/   the replay stream format (adse_replay.h) and its host-side writer
 #   codec/sensor/   body-frame sensor data -> adse_agent_input_t (the de-rotation)
+#   codec/auth/     SipHash-2-4 and the signing envelope (adse_auth.h)
 # One archive per variant, $(B)/<variant>/libadse_codec.a; the host variants also hold the
 # stream writer (stdio), the m4f one does not.
 LCM_TYPES := $(wildcard codec/lcm/*.lcm)
@@ -9,7 +10,7 @@ GEN_DIR := $(B)/gen
 GEN_STAMP := $(GEN_DIR)/.stamp
 # Generated code is not ours: compile it without the strict warning set.
 GEN_CFLAGS := -std=c99 -O2 -g -w -I$(GEN_DIR)
-CODEC_INC := -Icodec/lcm -Icodec/replay -Icodec/sensor -I$(GEN_DIR)
+CODEC_INC := -Icodec/lcm -Icodec/replay -Icodec/sensor -Icodec/auth -I$(GEN_DIR)
 CODEC_HDR := $(wildcard codec/*/*.h)
 
 $(GEN_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
@@ -19,7 +20,7 @@ $(GEN_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
 MSG_GEN_C = $(GEN_DIR)/adse_agent_msg.c
 
 # Our codec sources per directory (replay_write.c: host variants only).
-CODEC_SRC := codec/lcm/adse_msg_lcm.c codec/replay/replay_fmt.c codec/sensor/sensor.c
+CODEC_SRC := codec/lcm/adse_msg_lcm.c codec/replay/replay_fmt.c codec/sensor/sensor.c codec/auth/siphash.c codec/auth/auth.c
 CODEC_HOST_SRC := codec/replay/replay_write.c
 
 define codec_cc
@@ -36,6 +37,8 @@ $(B)/$(1)/codec/%.o: codec/lcm/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 $(B)/$(1)/codec/%.o: codec/replay/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 	$$(codec_cc)
 $(B)/$(1)/codec/%.o: codec/sensor/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
+	$$(codec_cc)
+$(B)/$(1)/codec/%.o: codec/auth/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 	$$(codec_cc)
 $(B)/$(1)/codec/%.o: CODEC_CC := $(2) $(3) $(CODEC_INC)
 $(B)/$(1)/libadse_codec.a: $(B)/$(1)/codec/gen_agent_msg.o $(patsubst %.c,$(B)/$(1)/codec/%.o,$(notdir $(6)))
@@ -74,8 +77,10 @@ $(B)/$(1)/tests-codec/%: tests/codec/%.c $(B)/$(1)/libadse_codec.a $(B)/$(1)/lib
         tests/support/adse_test.h $(LIB_HDR)
 	@mkdir -p $$(@D)
 	$$(CC) $(2) -D_POSIX_C_SOURCE=200809L $(CODEC_INC) -Itests/support $$< $(B)/$(1)/libadse_codec.a \
-	    $(B)/$(1)/libadse.a -lcmocka -lm -o $$@
+	    $(B)/$(1)/libadse.a $$(CODEC_TEST_LIBS) -lcmocka -lm -o $$@
 endef
+# test_auth compares SipHash-2-4 with libsodium's (only the test links it; the codec has no dependency)
+$(B)/%/tests-codec/test_auth: CODEC_TEST_LIBS := -lsodium
 $(eval $(call codec_test_rules,test-float,$(HOST_CFLAGS) $(TEST_DEFS)))
 $(eval $(call codec_test_rules,test-asan,$(HOST_CFLAGS) $(TEST_DEFS) $(SAN) -O1))
 CODEC_TEST_BINS := $(foreach v,test-float test-asan,$(addprefix $(B)/$(v)/tests-codec/,$(CODEC_TESTS)))
