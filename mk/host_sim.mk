@@ -5,7 +5,7 @@
 HS_DIRS := world lcm cli dyn
 # in every host_sim program: option parser, scenarios, agent configurations, message intake, the agent side of LCM
 HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c scenario_camera.c builtins.c) $(addprefix host_sim/world/,agents.c rx.c) \
-               $(addprefix host_sim/lcm/,lcm_conv.c node.c)
+               $(addprefix host_sim/lcm/,lcm_conv.c node.c lcm_auth.c)
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
 HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_watch.c summary.c) \
               $(addprefix host_sim/world/,world.c traj.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \

@@ -2,7 +2,7 @@
  * agent_main.c - adse_agent: one agent as its own process on LCM (lcm/agent_proc.h).
  *
  *   adse_agent --id I --lcm-url URL (--scenario NAME | --scenario-file FILE) [--seed N]
- *              [--run-id R] [--wait S] [--idle-timeout S] [--parent]
+ *              [--run-id R] [--wait S] [--idle-timeout S] [--key-file PATH] [--parent]
  *
  * Exit codes: 0 the run ended, 1 the run failed (world aborted or went
  * silent, LCM error), 2 bad usage or input (flags, scenario, a world with
@@ -15,19 +15,20 @@
 #include <unistd.h>
 
 #include "agent_proc.h"
+#include "lcm_auth.h"
 #include "opts.h"
 #include "scenario.h"
 
 typedef struct {
     unsigned long long id, seed, run_id;
     bool have_id, have_seed, have_run_id, parent;
-    const char *url, *name, *file;
+    const char *url, *name, *file, *key_file;
     double wait_s, idle_s;
 } agent_args_t;
 
 static const char USAGE[] =
     "usage: adse_agent --id I --lcm-url URL (--scenario NAME | --scenario-file FILE) [--seed N]\n"
-    "                  [--run-id R] [--wait S] [--idle-timeout S] [--parent]\n"
+    "                  [--run-id R] [--wait S] [--idle-timeout S] [--key-file PATH] [--parent]\n"
     "\n"
     "One adse agent as its own process, driven over LCM by 'host_sim run --transport lcm'.\n";
 
@@ -53,6 +54,8 @@ static int parse(agent_args_t *a, int argc, char **argv)
          "give up if no world says HELLO within S seconds (default 60)", "seconds in (0, 86400]", 0, 86400.0, NULL},
         {"--idle-timeout", HS_OPT_SECONDS, &a->idle_s, NULL, "S",
          "give up if a joined world is silent for S seconds (default 30)", "seconds in (0, 86400]", 0, 86400.0, NULL},
+        {"--key-file", HS_OPT_STRING, &a->key_file, NULL, "PATH",
+         "the team key (the world's --key-file): sign and verify every packet", NULL, 0, 0, NULL},
         {"--parent", HS_OPT_FLAG, &a->parent, NULL, NULL,
          "exit when the parent process exits (set by host_sim for its children)", NULL, 0, 0, NULL},
         {"--help", HS_OPT_HELP, NULL, NULL, NULL, "this text", NULL, 0, 0, NULL},
@@ -76,6 +79,7 @@ int main(int argc, char **argv)
     agent_args_t a;
     hs_agent_proc_opts_t po;
     static hs_scenario_t sc;
+    uint8_t key[ADSE_AUTH_KEY_SIZE];
     char err[1024];
     int rc;
     memset(&a, 0, sizeof a);
@@ -101,6 +105,11 @@ int main(int argc, char **argv)
         return HS_EXIT_USAGE;
     }
     if (a.have_seed) sc.seed = a.seed;
+    if (a.key_file != NULL && hs_key_load(a.key_file, key, err, sizeof err) != 0) {
+        fprintf(stderr, "adse_agent: %s\n", err);
+        return HS_EXIT_USAGE;
+    }
+    po.key = a.key_file ? key : NULL;
     po.url = a.url;
     po.id = (int)a.id;
     po.run_id = a.have_run_id ? (int64_t)a.run_id : -1;

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "lcm_auth.h"
 #include "live.h"
 #include "replay.h"
 #include "run_watch.h"
@@ -37,6 +38,7 @@ typedef struct {
     char rec_tmp[HS_FILE_MAX], rec_path[HS_FILE_MAX], log_tmp[HS_FILE_MAX], seed_str[32];
     char traj_tmp[HS_FILE_MAX], traj_path[HS_FILE_MAX];
     const char *agent_args[8];
+    uint8_t key[ADSE_AUTH_KEY_SIZE]; /* --key-file's */
     FILE *csv, *traj;
     hs_progress_t prog;
     hs_runner_t runner;
@@ -68,9 +70,14 @@ static int check_args(run_t *r)
     }
     if (a->have_seed) r->sc.seed = a->seed;
     r->lcm = strcmp(a->transport, "lcm") == 0;
-    if (!r->lcm && (a->lcm_url || a->lcm_log || a->agent_bin || a->spawn_flag || a->wait_flag))
-        return usage_error(r,
-                           "--lcm-url, --lcm-log, --agent-bin, --spawn-agents and --wait-agents need --transport lcm");
+    if (!r->lcm && (a->lcm_url || a->lcm_log || a->agent_bin || a->spawn_flag || a->wait_flag ||
+                    (a->key_file && a->replay_log == NULL)))
+        return usage_error(
+            r, "--lcm-url, --lcm-log, --agent-bin, --spawn-agents, --wait-agents and --key-file need --transport lcm");
+    if (a->key_file != NULL && hs_key_load(a->key_file, r->key, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "%s: %s\n", a->prog, r->err);
+        return HS_EXIT_USAGE;
+    }
     if (a->spawn_flag && a->wait_flag) return usage_error(r, "give at most one of --spawn-agents and --wait-agents");
     if (a->replay_log != NULL && (r->lcm || a->have_rec || a->duration > 0.0))
         return usage_error(
@@ -146,8 +153,14 @@ static hs_lcm_world_t *open_lcm(run_t *r)
     r->agent_args[1] = a->name ? a->name : a->file;
     r->agent_args[2] = "--seed";
     r->agent_args[3] = r->seed_str;
-    r->agent_args[4] = NULL;
+    r->agent_args[4] = a->key_file ? "--key-file" : NULL;
+    r->agent_args[5] = a->key_file;
+    r->agent_args[6] = NULL;
     memset(&lo, 0, sizeof lo);
+    lo.key = a->key_file ? r->key : NULL;
+    if (a->key_file == NULL)
+        fprintf(stderr, "%s: warning: LCM packets unsigned (no --key-file): anyone on the group can forge them\n",
+                a->prog);
     lo.url = a->lcm_url;
     lo.wait_agents = a->wait_flag;
     lo.agent_bin = a->agent_bin;
@@ -169,7 +182,8 @@ static hs_lcm_world_t *open_lcm(run_t *r)
 static int open_runner(run_t *r)
 {
     if (r->a->replay_log != NULL) {
-        hs_replay_t *rp = hs_replay_open(r->a->replay_log, &r->sc, r->err, sizeof r->err);
+        hs_replay_t *rp = hs_replay_open(r->a->replay_log, &r->sc, r->a->key_file ? r->key : NULL, r->err,
+                                         sizeof r->err);
         if (rp == NULL) {
             fprintf(stderr, "%s: %s\n", r->a->prog, r->err);
             return HS_EXIT_USAGE;

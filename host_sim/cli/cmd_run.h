@@ -22,6 +22,7 @@ typedef struct {
     double duration;       /* 0: the scenario's */
     const char *transport; /* "inproc" or "lcm" */
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;
+    const char *key_file; /* the team key (--key-file), NULL: unsigned LCM packets */
     bool spawn_flag, wait_flag;
     double agent_timeout;
     bool quiet;        /* no progress line */

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "adse/config.h"
-#define N_RUN_OPTS 18
+#define N_RUN_OPTS 19
 
 static const char *const TRANSPORTS[] = {"inproc", "lcm", NULL};
 
@@ -59,6 +59,10 @@ static void run_table(hs_run_args_t *a, hs_opt_t *o, char *rec_expect, size_t n)
          "the agent program to spawn (default: adse_agent next to host_sim)", NULL, 0, 0, NULL},
         {"--lcm-log", HS_OPT_STRING, &a->lcm_log, NULL, "FILE",
          "LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\nadse_replay)", NULL, 0, 0, NULL},
+        {"--key-file", HS_OPT_STRING, &a->key_file, NULL, "PATH",
+         "sign and verify every LCM packet with the team key in PATH (16 bytes or 32 hex\ndigits, mode 0600; "
+         "host_sim/README.md, 'Signed packets'); without it, unsigned",
+         NULL, 0, 0, NULL},
         {"--replay-log", HS_OPT_STRING, &a->replay_log, NULL, "FILE",
          "no simulation: the agents offline over FILE's inputs (what adse_replay runs)", NULL, 0, 0, NULL},
         {"--quiet", HS_OPT_FLAG, &a->quiet, NULL, NULL, "no progress line on stderr", NULL, 0, 0, NULL},

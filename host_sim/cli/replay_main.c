@@ -20,9 +20,9 @@
 
 int main(int argc, char **argv)
 {
-    static const char *const run_rows[] = {"--scenario", "--scenario-file", "--seed", "--out", NULL};
+    static const char *const run_rows[] = {"--scenario", "--scenario-file", "--seed", "--out", "--key-file", NULL};
     hs_run_args_t a;
-    hs_opt_t o[8] = {
+    hs_opt_t o[9] = {
         {"--log", HS_OPT_STRING, &a.replay_log, NULL, "FILE",
          "the LCM log of a run (host_sim run --transport lcm --lcm-log FILE)", NULL, 0, 0, NULL},
     };
@@ -38,11 +38,12 @@ int main(int argc, char **argv)
     t.unknown = "option '%s' is not for a replay (see --help)";
     t.incomplete = "unknown or incomplete option '%s' (see --help)";
     t.usage = "usage: adse_replay --log FILE (--scenario NAME | --scenario-file FILE) [--seed N] [--out DIR]\n"
+              "                   [--key-file PATH]\n"
               "Runs the agents offline over the sensor inputs recorded in FILE (host_sim run --transport lcm\n"
               "--lcm-log FILE) and writes DIR/timeseries.csv and DIR/summary.json, as the live run did.\n";
     t.footer = "exit codes: 0 ok, 1 replay failed, 2 bad usage or input.\n";
     t.opt = o;
-    t.n_opt = 1 + hs_run_rows(&a, run_rows, o + 1, 5);
+    t.n_opt = 1 + hs_run_rows(&a, run_rows, o + 1, 6);
     o[t.n_opt++] = help[0];
     o[t.n_opt++] = help[1];
     rc = hs_opts_parse(&t, argc - 1, argv + 1, NULL);

@@ -25,6 +25,8 @@ typedef struct {
     double last_input_s, done_s;
     adse_tick_output reply;
     uint8_t buf[2048];
+    hs_auth_t auth;                             /* signs its packets, verifies the world's */
+    uint8_t sealed[2048 + ADSE_AUTH_OVERHEAD]; /* a signed packet */
     char out_ch[32], status_ch[32];
     int lcm_fail;
 } agent_t;
@@ -34,6 +36,14 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* buf[0..n) on ch, signed when the run is; a failure is counted. */
+static void publish(agent_t *a, const char *ch, int n)
+{
+    const void *pkt = NULL;
+    n = n > 0 ? hs_auth_seal(&a->auth, ch, a->buf, n, a->sealed, sizeof a->sealed, &pkt) : -1;
+    if (n <= 0 || lcm_publish(a->lcm, ch, pkt, (unsigned)n) != 0) a->lcm_fail++;
 }
 
 static void publish_status(agent_t *a, int8_t state)
@@ -48,16 +58,19 @@ static void publish_status(agent_t *a, int8_t state)
     s.last_tick = a->node.next_tick - 1;
     for (k = 0; k < HS_NODE_N_REJECT; ++k) s.rejected[k] = (int64_t)a->node.rej[k];
     n = adse_agent_status_encode(a->buf, 0, (int)sizeof a->buf, &s);
-    if (n <= 0 || lcm_publish(a->lcm, a->status_ch, a->buf, (unsigned)n) != 0) a->lcm_fail++;
+    publish(a, a->status_ch, n);
 }
 
 static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     agent_t *a = user;
     adse_sim_ctrl c;
-    int r = hs_lcm_check(rb->data, rb->data_size, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl));
-    (void)channel;
-    if (r == 0 && adse_sim_ctrl_decode(rb->data, 0, (int)rb->data_size, &c) != (int)rb->data_size) r = HS_REJ_SIZE;
+    const void *d;
+    size_t n;
+    /* signed runs: nothing below sees a packet the world did not sign (a forged STOP cannot abort) */
+    int r = hs_auth_open(&a->auth, channel, rb->data, rb->data_size, &d, &n, NULL);
+    if (r == 0) r = hs_lcm_check(d, n, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl));
+    if (r == 0 && adse_sim_ctrl_decode(d, 0, (int)n, &c) != (int)n) r = HS_REJ_SIZE;
     if (r == 0 && !a->bound && c.cmd == ADSE_SIM_CTRL_HELLO && (!a->fixed_run || c.run_id == a->node.run_id)) {
         if (c.n_agents != a->node.n_agents || c.n_ticks < 0) {
             a->node.rej[HS_REJ_CTRL]++;
@@ -81,7 +94,7 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
     }
     if (c.cmd == ADSE_SIM_CTRL_HELLO) {
         publish_status(a, a->mismatch ? ADSE_AGENT_STATUS_MISMATCH : ADSE_AGENT_STATUS_READY);
-    } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == -1) {
+    } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == -1 && !a->done) {
         a->aborted = true;
     } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == a->n_ticks && a->node.next_tick - 1 == c.last_tick) {
         if (!a->done) a->done_s = now_s();
@@ -106,7 +119,7 @@ static void on_input(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == HS_NODE_IGNORED) return;
     if (r == HS_NODE_STEPPED) a->last_input_s = now_s();
     n = adse_tick_output_encode(a->buf, 0, (int)sizeof a->buf, &a->reply);
-    if (n <= 0 || lcm_publish(a->lcm, a->out_ch, a->buf, (unsigned)n) != 0) a->lcm_fail++;
+    publish(a, a->out_ch, n);
 }
 
 static void print_counts(const agent_t *a)
@@ -177,6 +190,8 @@ int hs_agent_proc_run(const hs_scenario_t *sc, const hs_agent_proc_opts_t *o)
         return EXIT_USAGE;
     }
     a->fixed_run = o->run_id >= 0;
+    hs_auth_init(&a->auth, o->key, o->id, (uint16_t)(1u << HS_AUTH_WORLD));
+    a->node.auth = &a->auth;
     a->lcm = lcm_create(o->url);
     if (a->lcm == NULL) {
         fprintf(

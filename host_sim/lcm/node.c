@@ -18,8 +18,8 @@ const char *hs_reject_name(int reason)
                                                         "foreign-run", "wrong-id",  "stale-tick",
                                                         "future-tick", "bad-field", "rejected-input",
                                                         "non-finite",  "bad-msg",   "bad-ctrl",
-                                                        "r12",         "r13",       "r14",
-                                                        "r15"};
+                                                        "unsigned",    "bad-tag",   "replayed",
+                                                        "unknown-sender", "unknown-key", "r17", "r18", "r19"};
     return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
 }
 
@@ -76,6 +76,7 @@ int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, 
         return -1;
     }
     n->run_id = run_id;
+    snprintf(n->in_ch, sizeof n->in_ch, "ADSE_IN_%d", id);
     return 0;
 }
 
@@ -87,7 +88,8 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
     hs_rx_stats_t st;
     const char *why = "";
     adse_status_t s;
-    int r = hs_lcm_check(data, len, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input));
+    int r = n->auth != NULL ? hs_auth_open(n->auth, n->in_ch, data, len, &data, &len, NULL) : 0;
+    if (r == 0) r = hs_lcm_check(data, len, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input));
     if (r == 0 && adse_tick_input_decode(data, 0, (int)len, &L) != (int)len) r = HS_REJ_SIZE;
     if (r == 0 && L.run_id != n->run_id) r = HS_REJ_RUN;
     if (r == 0 && L.agent_id != n->id) r = HS_REJ_ID;

@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "lcm_auth.h"
 #include "scenario.h"
 #include "adse_tick_output.h"
 
@@ -35,7 +36,13 @@ enum {
     HS_REJ_NONFINITE = 9,   /* (world) a reply with a non-finite command or telemetry */
     HS_REJ_MSG = 10,        /* (world) a reply whose message fails adse_msg_validate or is not the sender's */
     HS_REJ_CTRL = 11,       /* a control packet that does not fit the run (STOP at the wrong tick, ...) */
-    HS_NODE_N_REJECT = 16
+    /* signed runs (lcm_auth.h): */
+    HS_REJ_UNSIGNED = 12,       /* no envelope */
+    HS_REJ_BAD_TAG = 13,        /* forged, tampered, another channel's, or signed with another key of the same id */
+    HS_REJ_REPLAYED = 14,       /* a sequence already accepted, or older than the replay window */
+    HS_REJ_UNKNOWN_SENDER = 15, /* a sender id that does not talk to this process */
+    HS_REJ_UNKNOWN_KEY = 16,    /* signed with another key id (another key file) */
+    HS_NODE_N_REJECT = 20
 };
 /* Short names of the reasons, for reports ("size", "fingerprint", ...). */
 const char *hs_reject_name(int reason);
@@ -64,6 +71,8 @@ typedef struct {
     adse_tick_output reply; /* the last reply, for a world that asks again */
     uint64_t rej[HS_NODE_N_REJECT];
     uint64_t n_resent; /* inputs of the last tick again: answered from the cached reply */
+    hs_auth_t *auth;   /* the envelope check of its inputs (NULL or off: unsigned) */
+    char in_ch[24];    /* its input channel, ADSE_IN_<id> (the tag covers it) */
 } hs_node_t;
 
 /* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */
@@ -76,7 +85,7 @@ typedef enum {
     HS_NODE_REFUSED = 3  /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
 } hs_node_result_t;
 
-/* One packet received on ADSE_IN_<id>. */
+/* One packet received on ADSE_IN_<id> (verified first when n->auth is on). */
 hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply);
 
 #endif /* HS_NODE_H */

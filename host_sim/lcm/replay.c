@@ -25,18 +25,26 @@ struct hs_replay {
     adse_world_state state;
     uint64_t rej_world[HS_NODE_N_REJECT];
     unsigned long long n_events;
+    const uint8_t *key;           /* NULL: an unsigned log */
+    hs_auth_t auth;               /* the world's ADSE_CTRL and ADSE_WORLD packets */
+    hs_auth_t in[ADSE_MAX_AGENTS]; /* agent i's inputs: its own window, as the live agent had */
 };
 
 /* The run's HELLO: 1 ev is one, 0 it is not, -1 it does not fit sc (message in err). */
 static int hello(hs_replay_t *r, const hs_lcmlog_event_t *ev, const hs_scenario_t *sc, char *err, size_t errlen)
 {
     adse_sim_ctrl c;
-    const int len = (int)ev->datalen;
+    const void *d;
+    size_t n;
     int i;
-    if (strcmp(ev->channel, "ADSE_CTRL") != 0 ||
-        hs_lcm_check(ev->data, ev->datalen, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) != 0 ||
-        adse_sim_ctrl_decode(ev->data, 0, len, &c) != len || c.cmd != ADSE_SIM_CTRL_HELLO)
+    if (strcmp(ev->channel, "ADSE_CTRL") != 0 || hs_auth_open(&r->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL))
         return 0;
+    if (hs_lcm_check(d, n, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) != 0) {
+        if (r->key != NULL || !adse_auth_peek(ev->data, ev->datalen, NULL, NULL, NULL)) return 0;
+        snprintf(err, errlen, "--log '%s': its packets are signed (lcm_auth.h): give the run's --key-file", r->path);
+        return -1;
+    }
+    if (adse_sim_ctrl_decode(d, 0, (int)n, &c) != (int)n || c.cmd != ADSE_SIM_CTRL_HELLO) return 0;
     if (c.n_agents != sc->n_agents) {
         snprintf(err, errlen, "--log '%s': the run had %d agents, scenario %s has %d", r->path, c.n_agents, sc->name,
                  sc->n_agents);
@@ -52,6 +60,8 @@ static int hello(hs_replay_t *r, const hs_lcmlog_event_t *ev, const hs_scenario_
     r->n_ticks = c.n_ticks;
     for (i = 0; i < r->n; ++i) {
         if (hs_node_init(&r->node[i], sc, i, r->run_id, err, errlen) != 0) return -1;
+        hs_auth_init_offline(&r->in[i], r->key, (uint16_t)(1u << HS_AUTH_WORLD));
+        r->node[i].auth = &r->in[i];
         if ((int64_t)r->node[i].digest != c.cfg_digest[i]) {
             snprintf(err, errlen,
                      "--log '%s': agent %d of the logged run had another configuration (digest %016llx, "
@@ -63,7 +73,7 @@ static int hello(hs_replay_t *r, const hs_lcmlog_event_t *ev, const hs_scenario_
     return 1;
 }
 
-hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen)
+hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, const uint8_t *key, char *err, size_t errlen)
 {
     hs_replay_t *r = calloc(1, sizeof *r);
     char m[HS_LCMLOG_ERR];
@@ -73,6 +83,8 @@ hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err
         return NULL;
     }
     snprintf(r->path, sizeof r->path, "%s", path);
+    r->key = key;
+    hs_auth_init_offline(&r->auth, key, (uint16_t)(1u << HS_AUTH_WORLD));
     /* the whole log is checked (lengths, integrity record) before a tick is replayed */
     if (hs_lcmlog_check_file(path, true, m, sizeof m) != 0 || hs_lcmlog_open(&r->log, path, true, m, sizeof m) != 0) {
         snprintf(err, errlen, "--log: %s", m);
@@ -98,16 +110,18 @@ int64_t hs_replay_n_ticks(const hs_replay_t *r) { return r->n_ticks; }
 static int next_event(hs_replay_t *r)
 {
     const hs_lcmlog_event_t *ev = &r->ev;
-    int i, len;
+    const void *d;
+    size_t n;
+    int i;
     if (hs_lcmlog_next(&r->log, &r->ev, r->read_err, sizeof r->read_err) != 1) return 1;
-    len = (int)ev->datalen;
     r->n_events++;
     if ((i = hs_chan_index(ev->channel, "ADSE_IN_", r->n)) >= 0) {
         (void)hs_node_input(&r->node[i], ev->data, ev->datalen, &r->reply);
     } else if (strcmp(ev->channel, "ADSE_WORLD") == 0) {
         adse_world_state s;
-        int rej = hs_lcm_check(ev->data, ev->datalen, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state));
-        if (rej == 0 && adse_world_state_decode(ev->data, 0, len, &s) != len) rej = HS_REJ_SIZE;
+        int rej = hs_auth_open(&r->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL);
+        if (rej == 0) rej = hs_lcm_check(d, n, __adse_world_state_get_hash(), HS_LCM_SIZE(adse_world_state));
+        if (rej == 0 && adse_world_state_decode(d, 0, (int)n, &s) != (int)n) rej = HS_REJ_SIZE;
         if (rej == 0 && s.run_id != r->run_id) rej = HS_REJ_RUN;
         if (rej == 0 && s.n_agents != r->n) rej = HS_REJ_FIELD;
         if (rej == 0 && r->have_state && s.tick <= r->state.tick) rej = HS_REJ_STALE;

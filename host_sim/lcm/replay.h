@@ -27,7 +27,8 @@ typedef struct hs_replay hs_replay_t;
  * configuration digest of every agent, which must match sc's (same scenario
  * and seed). NULL with a message naming the file on error.
  */
-hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, char *err, size_t errlen);
+/* key: the run's team key (16 bytes, lcm_auth.h) for a signed log, NULL for an unsigned one. */
+hs_replay_t *hs_replay_open(const char *path, const hs_scenario_t *sc, const uint8_t *key, char *err, size_t errlen);
 int64_t hs_replay_n_ticks(const hs_replay_t *r);
 
 /* Read on until every agent has stepped tick k: its input, output, message stats and status. */

@@ -38,10 +38,14 @@ static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
     hs_lcm_world_t *t = user;
     adse_agent_status s;
     const int i = hs_chan_index(channel, "ADSE_STATUS_", t->n);
-    int r = hs_lcm_check(rb->data, rb->data_size, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
-    int k;
+    const void *d;
+    size_t n;
+    int k, from;
+    int r = hs_auth_open(&t->auth, channel, rb->data, rb->data_size, &d, &n, &from);
     if (i < 0) return; /* not a channel of this run's size: not ours to judge */
-    if (r == 0 && adse_agent_status_decode(rb->data, 0, (int)rb->data_size, &s) != (int)rb->data_size) r = HS_REJ_SIZE;
+    if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER; /* agent j signing on agent i's channel */
+    if (r == 0) r = hs_lcm_check(d, n, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
+    if (r == 0 && adse_agent_status_decode(d, 0, (int)n, &s) != (int)n) r = HS_REJ_SIZE;
     if (r == 0 && s.run_id != t->run_id) r = HS_REJ_RUN;
     if (r == 0 && s.agent_id != i) r = HS_REJ_ID;
     if (r == 0 && s.state != ADSE_AGENT_STATUS_READY && s.state != ADSE_AGENT_STATUS_DONE &&
@@ -70,9 +74,14 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     adse_agent_output_t out;
     const char *why = "";
     const int i = hs_chan_index(channel, "ADSE_OUT_", t->n);
-    int r = hs_lcm_check(rb->data, rb->data_size, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
+    const void *d;
+    size_t n;
+    int from;
+    int r = hs_auth_open(&t->auth, channel, rb->data, rb->data_size, &d, &n, &from);
     if (i < 0) return;
-    if (r == 0 && adse_tick_output_decode(rb->data, 0, (int)rb->data_size, Lp) != (int)rb->data_size) r = HS_REJ_SIZE;
+    if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER;
+    if (r == 0) r = hs_lcm_check(d, n, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
+    if (r == 0 && adse_tick_output_decode(d, 0, (int)n, Lp) != (int)n) r = HS_REJ_SIZE;
     if (r == 0 && Lp->run_id != t->run_id) r = HS_REJ_RUN;
     if (r == 0 && Lp->agent_id != i) r = HS_REJ_ID;
     if (r == 0 && t->out == NULL) r = HS_REJ_FUTURE; /* no tick in flight */
@@ -115,9 +124,11 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
 
 int hs_lcm_publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)
 {
+    const void *pkt = NULL;
+    len = hs_auth_seal(&t->auth, ch, buf, len, t->sealed, sizeof t->sealed, &pkt);
     if (len <= 0) return -1;
-    hs_evlog_own(&t->log, ch, buf, (uint32_t)len);
-    return lcm_publish(t->lcm, ch, buf, (unsigned)len) == 0 ? 0 : -1;
+    hs_evlog_own(&t->log, ch, pkt, (uint32_t)len);
+    return lcm_publish(t->lcm, ch, pkt, (unsigned)len) == 0 ? 0 : -1;
 }
 
 hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errlen)
@@ -148,6 +159,7 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     t->wait_agents = o->wait_agents;
     t->timeout_s = o->timeout_s > 0.0 ? o->timeout_s : 10.0;
     t->last_tick = -1;
+    hs_auth_init(&t->auth, o->key, HS_AUTH_WORLD, 0); /* the agents it accepts: hs_lcm_world_start */
     /* run id: distinguishes this run's packets from any other on the same group */
     rid = ((uint64_t)getpid() << 32) ^ (uint64_t)hs_utime_now();
     ur = fopen("/dev/urandom", "rb");
@@ -218,6 +230,7 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
     memcpy(t->digest, digest, sizeof(uint64_t) * (size_t)n);
     t->tick_us = tick_us;
     t->n_ticks = n_ticks;
+    t->auth.ver.known = (uint16_t)((1u << n) - 1u);
     if (!t->wait_agents) {
         t->procs.n = n;
         for (i = 0; i < n; ++i)

@@ -34,6 +34,7 @@ typedef struct {
         *agent_args;      /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
     double timeout_s;     /* handshake and every tick */
     const char *log_path; /* LCM event log of every channel, NULL: none */
+    const uint8_t *key;   /* the team key (lcm_auth.h; 16 bytes), NULL: unsigned packets */
 } hs_lcm_opts_t;
 
 typedef struct hs_lcm_world hs_lcm_world_t;

@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "eventlog.h"
+#include "lcm_auth.h"
 #include "node.h"
 #include "supervise.h"
 #include "transport.h"
@@ -61,6 +62,8 @@ struct hs_lcm_world {
     adse_tick_output out_pkt;
     adse_world_state state_pkt;
     uint8_t buf[4096];
+    hs_auth_t auth;                             /* signs what it publishes, verifies what it receives */
+    uint8_t sealed[4096 + ADSE_AUTH_OVERHEAD]; /* a signed packet */
 };
 
 static inline double now_s(void)
