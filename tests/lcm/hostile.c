@@ -1,7 +1,7 @@
 /*
  * hostile.c - hostile traffic on a live adse LCM run (tests/scenario/test_lcm.sh).
  *
- *   lcm_hostile --lcm-url URL [--max S]
+ *   lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH]
  *
  * Listens to the run (ADSE_CTRL for the run id, ADSE_IN_<i> / ADSE_OUT_<i>
  * for captured packets and the current tick) and, for every input the world
@@ -16,7 +16,16 @@
  * Every forgery is derived from a genuine packet (never from one of its own)
  * with one invalid change. Ends when the run STOPs (or after --max seconds) and prints what it sent,
  * "hostile: sent N ..." per kind. Only well-formed *valid* forgeries could
- * change a run (LCM has no authentication: host_sim/README.md); none are sent.
+ * change an unsigned run (host_sim/README.md, 'Signed packets'); none are sent to one.
+ *
+ * --wrong-key-file PATH: the run is signed (lcm_auth.h) and PATH is a key that
+ * is not the run's. Every kind above goes out twice, unsigned and signed with
+ * the wrong key (the genuine sender id, key id and the next sequence: valid
+ * in every field but the tag), plus the kinds only a signed run meets:
+ * verbatim replays of genuine frames (inputs and replies), genuine frames
+ * with one bit flipped, a genuine input moved to another agent's channel,
+ * unknown sender and key ids, the valid next tick with other velocities,
+ * a valid reply with another command, and a forged abort (STOP, last tick -1).
  */
 #include <lcm/lcm.h>
 #include <math.h>
@@ -25,6 +34,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "adse_auth.h"
 #include "agents.h"
 #include "node.h"
 #include "adse_agent_status.h"
@@ -54,6 +64,16 @@ enum {
     K_CTRL_RUN,
     K_CTRL_TICK,
     K_STATUS_RUN,
+    K_BASE, /* the kinds above go to any run; those below only to signed ones */
+    K_S_REPLAY_IN = K_BASE,
+    K_S_TAMPER_IN,
+    K_S_CROSS_IN,
+    K_S_SENDER,
+    K_S_KEYID,
+    K_S_VALID_NEXT,
+    K_S_ABORT,
+    K_S_REPLAY_OUT,
+    K_S_VALID_OUT,
     K_N
 };
 static const char *const kname[K_N] = {"in-truncated",
@@ -76,7 +96,16 @@ static const char *const kname[K_N] = {"in-truncated",
                                        "out-replay-old-tick",
                                        "ctrl-stop-foreign-run",
                                        "ctrl-stop-wrong-tick",
-                                       "status-foreign-run"};
+                                       "status-foreign-run",
+                                       "signed-replay-genuine-input",
+                                       "signed-genuine-input-one-bit-flipped",
+                                       "signed-genuine-input-other-channel",
+                                       "signed-unknown-sender",
+                                       "signed-unknown-key-id",
+                                       "signed-wrong-key-valid-next-tick",
+                                       "signed-wrong-key-abort",
+                                       "signed-replay-genuine-reply",
+                                       "signed-wrong-key-valid-reply"};
 
 #define HIST 8
 #define MINE 256 /* fingerprints of the packets it sent itself, which it must not take for genuine ones */
@@ -96,6 +125,17 @@ typedef struct {
     uint8_t buf[8192];
     uint64_t mine[MINE];
     int n_mine;
+    /* signed runs */
+    bool sign;
+    adse_auth_signer_t wrong;                        /* the wrong key; sender, key id, seq set per packet */
+    uint8_t key_id;                                  /* the run's, as its frames show it */
+    uint64_t seq[ADSE_AUTH_MAX_SENDERS];             /* the highest genuine sequence seen per sender */
+    uint8_t raw_in[ADSE_MAX_AGENTS][HIST][4200];     /* captured genuine input frames by tick % HIST */
+    size_t raw_in_len[ADSE_MAX_AGENTS][HIST];
+    uint8_t raw_out[ADSE_MAX_AGENTS][4200];          /* the last genuine reply frame */
+    size_t raw_out_len[ADSE_MAX_AGENTS];
+    uint8_t sealed[8192 + ADSE_AUTH_OVERHEAD];
+    int sender_override, keyid_delta;                /* K_S_SENDER, K_S_KEYID */
 } hostile_t;
 
 static bool is_mine(const hostile_t *h, const void *data, size_t n)
@@ -107,11 +147,47 @@ static bool is_mine(const hostile_t *h, const void *data, size_t n)
     return false;
 }
 
+static void pub_raw(hostile_t *h, const char *ch, const void *data, size_t len, int kind)
+{
+    h->mine[h->n_mine++ % MINE] = hs_fnv1a(HS_FNV1A_START, data, len);
+    if (lcm_publish(h->lcm, ch, data, (unsigned)len) == 0) h->sent[kind]++;
+}
+
+/* The genuine sender of a channel: agent i on ADSE_OUT_<i> / ADSE_STATUS_<i>, else the world. */
+static int sender_of(const char *ch)
+{
+    const char *d = strrchr(ch, '_');
+    if (strncmp(ch, "ADSE_OUT_", 9) == 0 || strncmp(ch, "ADSE_STATUS_", 12) == 0) return atoi(d + 1);
+    return ADSE_MAX_AGENTS; /* HS_AUTH_WORLD */
+}
+
+/* Unsigned; and for a signed run also sealed with the wrong key as the channel's sender would. */
 static void pub(hostile_t *h, const char *ch, const void *data, int len, int kind)
 {
+    size_t n = 0;
+    const int who = h->sender_override >= 0 ? h->sender_override : sender_of(ch);
     if (len <= 0) return;
-    h->mine[h->n_mine++ % MINE] = hs_fnv1a(HS_FNV1A_START, data, (size_t)len);
-    if (lcm_publish(h->lcm, ch, data, (unsigned)len) == 0) h->sent[kind]++;
+    if (kind < K_BASE) pub_raw(h, ch, data, (size_t)len, kind);
+    if (!h->sign) return;
+    h->wrong.sender = (uint8_t)who;
+    h->wrong.key_id = (uint8_t)(h->key_id + h->keyid_delta);
+    h->wrong.seq = h->seq[who % ADSE_AUTH_MAX_SENDERS]; /* the next one is the genuine sender's next */
+    if (adse_auth_sign(&h->wrong, ch, strlen(ch), data, (size_t)len, h->sealed, sizeof h->sealed, &n) == ADSE_AUTH_OK)
+        pub_raw(h, ch, h->sealed, n, kind);
+}
+
+/* The LCM bytes of a received packet (inside the envelope of a signed run); NULL: not one. */
+static const uint8_t *payload(hostile_t *h, const lcm_recv_buf_t *rb, int *len)
+{
+    uint8_t kid = 0, who = 0;
+    uint64_t seq = 0;
+    *len = (int)rb->data_size;
+    if (!h->sign) return rb->data;
+    if (!adse_auth_peek(rb->data, rb->data_size, &kid, &who, &seq) || who >= ADSE_AUTH_MAX_SENDERS) return NULL;
+    h->key_id = kid;
+    if (seq > h->seq[who]) h->seq[who] = seq;
+    *len = (int)(rb->data_size - ADSE_AUTH_OVERHEAD);
+    return (const uint8_t *)rb->data + ADSE_AUTH_HDR_SIZE;
 }
 
 static int enc_in(hostile_t *h, const adse_tick_input *L)
@@ -127,8 +203,11 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hostile_t *h = user;
     adse_sim_ctrl c;
+    int len;
+    const uint8_t *d;
     (void)channel;
-    if (adse_sim_ctrl_decode(rb->data, 0, (int)rb->data_size, &c) != (int)rb->data_size) return;
+    if (is_mine(h, rb->data, rb->data_size) || (d = payload(h, rb, &len)) == NULL) return;
+    if (adse_sim_ctrl_decode(d, 0, len, &c) != len) return;
     if (c.cmd == ADSE_SIM_CTRL_HELLO && !h->bound) {
         h->bound = true;
         h->run_id = c.run_id;
@@ -144,12 +223,85 @@ static void on_out(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hostile_t *h = user;
     adse_tick_output L;
-    if (is_mine(h, rb->data, rb->data_size)) return;
-    if (adse_tick_output_decode(rb->data, 0, (int)rb->data_size, &L) != (int)rb->data_size) return;
+    int len;
+    const uint8_t *d;
+    if (is_mine(h, rb->data, rb->data_size) || (d = payload(h, rb, &len)) == NULL) return;
+    if (adse_tick_output_decode(d, 0, len, &L) != len) return;
     if (!h->bound || L.run_id != h->run_id || L.agent_id < 0 || L.agent_id >= h->n || L.status < 0) return;
     (void)channel;
     h->last_out[L.agent_id] = L;
     h->have_out[L.agent_id] = true;
+    if (rb->data_size <= sizeof h->raw_out[0]) {
+        memcpy(h->raw_out[L.agent_id], rb->data, rb->data_size);
+        h->raw_out_len[L.agent_id] = rb->data_size;
+    }
+}
+
+/* The kinds only a signed run meets (see the top), reacting to the genuine input G. */
+static void attack_signed(hostile_t *h, const adse_tick_input *G, int kind)
+{
+    const int i = G->agent_id, j = (G->agent_id + 1) % h->n, slot = (int)(G->tick % HIST);
+    const int old = (int)((G->tick + HIST - 5) % HIST);
+    adse_tick_input L = *G;
+    adse_tick_output O = h->last_out[i];
+    adse_sim_ctrl c;
+    char ch[32], jch[32], och[32];
+    static uint8_t f[4200];
+    snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
+    snprintf(jch, sizeof jch, "ADSE_IN_%d", j);
+    snprintf(och, sizeof och, "ADSE_OUT_%d", i);
+    switch (kind) {
+    case K_S_REPLAY_IN: /* verbatim: the frame of 5 ticks ago, or else the one just seen */
+        if (G->tick >= 5 && h->raw_in_len[i][old] > 0 && h->in_hist[i][old].tick == G->tick - 5)
+            pub_raw(h, ch, h->raw_in[i][old], h->raw_in_len[i][old], kind);
+        else
+            pub_raw(h, ch, h->raw_in[i][slot], h->raw_in_len[i][slot], kind);
+        break;
+    case K_S_TAMPER_IN: /* one bit of the payload (in u_b) flipped */
+        memcpy(f, h->raw_in[i][slot], h->raw_in_len[i][slot]);
+        f[ADSE_AUTH_HDR_SIZE + 40] ^= 0x10;
+        pub_raw(h, ch, f, h->raw_in_len[i][slot], kind);
+        break;
+    case K_S_CROSS_IN: pub_raw(h, jch, h->raw_in[i][slot], h->raw_in_len[i][slot], kind); break;
+    case K_S_SENDER:
+    case K_S_KEYID:
+        L.tick++;
+        L.t_us += 2000;
+        h->sender_override = kind == K_S_SENDER ? 13 : -1;
+        h->keyid_delta = kind == K_S_KEYID ? 1 : 0;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        h->sender_override = -1;
+        h->keyid_delta = 0;
+        break;
+    case K_S_VALID_NEXT: /* the next tick, valid in every field, other velocities */
+        L.tick++;
+        L.t_us += 2000;
+        L.u_b[0] += 0.5;
+        L.w = -L.w;
+        L.n_rx = 0;
+        pub(h, ch, h->buf, enc_in(h, &L), kind);
+        break;
+    case K_S_ABORT:
+        memset(&c, 0, sizeof c);
+        c.run_id = h->run_id;
+        c.cmd = ADSE_SIM_CTRL_STOP;
+        c.n_agents = (int8_t)h->n;
+        c.last_tick = -1;
+        pub(h, "ADSE_CTRL", h->buf, adse_sim_ctrl_encode(h->buf, 0, (int)sizeof h->buf, &c), kind);
+        break;
+    case K_S_REPLAY_OUT:
+        if (h->raw_out_len[i] > 0) pub_raw(h, och, h->raw_out[i], h->raw_out_len[i], kind);
+        break;
+    case K_S_VALID_OUT: /* a valid reply for the tick in flight with another command */
+        if (!h->have_out[i]) break;
+        O.tick = G->tick;
+        O.t_us = G->t_us;
+        O.msg.t_us = G->t_us;
+        O.u_cmd_b[0] += 0.3;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    default: break;
+    }
 }
 
 /* One hostile packet, reacting to the genuine input L (just seen on ADSE_IN_<i>). */
@@ -160,7 +312,7 @@ static void attack(hostile_t *h, const adse_tick_input *G)
     adse_tick_output O;
     char ch[32], och[32];
     int len, kind = h->next_kind[i];
-    h->next_kind[i] = (h->next_kind[i] + 1) % K_N;
+    h->next_kind[i] = (h->next_kind[i] + 1) % (h->sign ? K_N : K_BASE);
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
     snprintf(och, sizeof och, "ADSE_OUT_%d", i);
     switch (kind) {
@@ -236,7 +388,9 @@ static void attack(hostile_t *h, const adse_tick_input *G)
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
     default:
-        if (kind >= K_OUT_TRUNC && kind <= K_OUT_STALE) {
+        if (kind >= K_BASE) {
+            attack_signed(h, G, kind);
+        } else if (kind >= K_OUT_TRUNC && kind <= K_OUT_STALE) {
             if (!h->have_out[i]) break;
             O = h->last_out[i];
             O.tick = G->tick; /* the tick in flight: only a check of the content can reject it */
@@ -301,21 +455,27 @@ static void on_in(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     hostile_t *h = user;
     static adse_tick_input L;
+    int len;
+    const uint8_t *d;
     (void)channel;
-    if (is_mine(h, rb->data, rb->data_size)) return;
-    if (adse_tick_input_decode(rb->data, 0, (int)rb->data_size, &L) != (int)rb->data_size) return;
+    if (is_mine(h, rb->data, rb->data_size) || (d = payload(h, rb, &len)) == NULL) return;
+    if (adse_tick_input_decode(d, 0, len, &L) != len) return;
     if (!h->bound || L.run_id != h->run_id || L.agent_id < 0 || L.agent_id >= h->n || L.tick < 0) return;
     if (h->have_in[L.agent_id][L.tick % HIST] && h->in_hist[L.agent_id][L.tick % HIST].tick == L.tick)
         return; /* a repeat */
     h->in_hist[L.agent_id][L.tick % HIST] = L;
     h->have_in[L.agent_id][L.tick % HIST] = true;
+    if (rb->data_size <= sizeof h->raw_in[0][0]) {
+        memcpy(h->raw_in[L.agent_id][L.tick % HIST], rb->data, rb->data_size);
+        h->raw_in_len[L.agent_id][L.tick % HIST] = rb->data_size;
+    }
     attack(h, &L);
 }
 
 int main(int argc, char **argv)
 {
     static hostile_t h;
-    const char *url = NULL;
+    const char *url = NULL, *wrong_key = NULL;
     double max_s = 120.0;
     struct timespec t0, t;
     unsigned long long tot = 0;
@@ -325,10 +485,24 @@ int main(int argc, char **argv)
             url = argv[k + 1];
         else if (strcmp(argv[k], "--max") == 0)
             max_s = atof(argv[k + 1]);
+        else if (strcmp(argv[k], "--wrong-key-file") == 0)
+            wrong_key = argv[k + 1];
     }
     if (url == NULL) {
-        fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S]\n");
+        fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH]\n");
         return 2;
+    }
+    h.sender_override = -1;
+    if (wrong_key != NULL) {
+        uint8_t key[ADSE_AUTH_KEY_SIZE];
+        FILE *kf = fopen(wrong_key, "rb");
+        if (kf == NULL || fread(key, 1, sizeof key, kf) != sizeof key) {
+            fprintf(stderr, "lcm_hostile: --wrong-key-file %s: cannot read 16 bytes\n", wrong_key);
+            return 2;
+        }
+        fclose(kf);
+        h.sign = true;
+        (void)adse_auth_signer_init(&h.wrong, key, 0, 0, 0);
     }
     h.lcm = lcm_create(url);
     if (h.lcm == NULL) {
