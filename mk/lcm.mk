@@ -3,7 +3,7 @@
 #   build/bin/adse_agent    one agent as its own process
 #   build/bin/adse_replay   the agents offline over a recorded LCM log
 #   build/bin/adse_lcmlog2csv  an LCM log as CSV files
-#   make test-lcm           byte-identical LCM / replay runs, hostile traffic (ASan+UBSan), netns
+#   make test-lcm           byte-identical LCM / replay runs, hostile traffic (ASan+UBSan), netns, signed runs
 #   make check-lcm-types    (part of make check) no strings, no variable-length arrays in any .lcm
 TP_TYPES := $(wildcard host_sim/lcm/*.lcm)
 TP_STAMP := $(GEN_DIR)/.stamp-transport
@@ -94,6 +94,7 @@ SAN_LOG_BINS := $(B)/san/bin/adse_replay $(B)/san/bin/adse_lcmlog2csv
 test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
 	@sh scripts/run-tests.sh cmd lcm -- sh tests/scenario/test_lcm.sh $(B)/bin $(B)/san/bin
 	@sh scripts/run-tests.sh cmd lcm-netns -- sh tests/scenario/test_netns.sh $(B)/bin
+	@sh scripts/run-tests.sh cmd lcm-auth -- sh tests/scenario/test_lcm_auth.sh $(B)/bin $(B)/san/bin
 .PHONY: test-lcm
 TEST_EXTRA += test-lcm
 

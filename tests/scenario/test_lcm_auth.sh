@@ -1,0 +1,120 @@
+#!/bin/sh
+# Signed LCM (issue 16, host_sim/README.md 'Signed packets'): --key-file errors; a signed run
+# byte-identical to an unsigned one; under a hostile sender with a wrong key (every kind of
+# lcm_hostile, unsigned and signed, verbatim replays, flipped bits, other channels, unknown
+# sender and key ids, valid next ticks and replies, forged aborts) the run ends, everything is
+# rejected and counted, and timeseries.csv is byte-identical to the clean signed run; the
+# signed log replays with the key and is refused without it.
+# Runs in a network namespace of its own (loopback only): no other test's multicast reaches it.
+# Needs root (CI runs as root): without it, this test FAILS.
+# Usage: test_lcm_auth.sh BIN_DIR SAN_BIN_DIR
+set -u
+B=${1:?usage: test_lcm_auth.sh BIN_DIR SAN_BIN_DIR}
+S=${2:?usage: test_lcm_auth.sh BIN_DIR SAN_BIN_DIR}
+HS=$B/host_sim; RP=$B/adse_replay; AG=$B/adse_agent
+pass=0; fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+ko() { fail=$((fail + 1)); echo "FAIL $*"; }
+if [ "$(id -u)" -ne 0 ]; then
+    ko "network namespaces need root (run make test as root, as CI does)"
+    echo "lcm-auth: $pass passed, $fail failed"; exit 1
+fi
+T=$(mktemp -d)
+NS=adse-auth-$$
+BG=""
+cleanup() {
+    for p in $BG; do kill "$p" 2>/dev/null; done
+    for p in $BG; do wait "$p" 2>/dev/null; done
+    ip netns del "$NS" 2>/dev/null
+    rm -rf "$T"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
+ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
+    ip -n "$NS" route add 224.0.0.0/4 dev lo || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
+X() { ip netns exec "$NS" "$@"; }
+U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+same() { if cmp -s "$1" "$2"; then ok "$3"; else ko "$3 ($(cmp "$1" "$2" 2>&1))"; fi; }
+expect() { # expect CODE 'substring of stderr' CMD ARGS...
+    code=$1; want=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"; got=$?
+    if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got: $want"
+    else ko "exit $got (want $code, stderr should contain '$want'): $*"; sed 's/^/     | /' "$T/err"; fi
+}
+
+umask 077
+head -c 16 /dev/urandom > "$T/key"; head -c 16 /dev/urandom > "$T/wrong"
+od -An -tx1 -v "$T/key" | tr -d ' \n' > "$T/key.hex"; echo >> "$T/key.hex"
+
+# ---------------------------------------------------------------- --key-file errors (exit 2, nothing run)
+RUN="$HS run --scenario paper-1 --duration 1 --transport lcm --out $T/u"
+head -c 15 /dev/urandom > "$T/short"
+expect 2 "--key-file '$T/short': 15 byte(s); expected the 128-bit key as 16 raw bytes or 32 hex digits" $RUN --key-file "$T/short"
+printf 'zz%030d\n' 0 > "$T/nothex"
+expect 2 "--key-file '$T/nothex': 33 byte(s); expected" $RUN --key-file "$T/nothex"
+cp "$T/key" "$T/open"; chmod 644 "$T/open"
+expect 2 "--key-file '$T/open': mode 0644 lets others read it; expected 0600 or 0400" $RUN --key-file "$T/open"
+expect 2 "--key-file '$T/missing': cannot open it (No such file or directory)" $RUN --key-file "$T/missing"
+ln -s "$T/key" "$T/link"
+expect 2 "--key-file '$T/link': cannot open it" $RUN --key-file "$T/link"
+expect 2 "--key-file need --transport lcm" "$HS" run --scenario paper-1 --duration 1 --key-file "$T/key" --out "$T/u"
+expect 2 "--key-file '$T/short'" "$AG" --id 0 --lcm-url "$U" --scenario paper-1 --key-file "$T/short"
+[ -z "$(ls -A "$T/u" 2>/dev/null)" ] && ok "key errors: nothing written" || ko "key errors left: $(ls -A "$T/u")"
+
+# ---------------------------------------------------------------- signing changes no result
+X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --out "$T/plain" > /dev/null 2> "$T/plain.err" \
+    || { ko "unsigned run"; cat "$T/plain.err"; }
+grep -q "warning: LCM packets unsigned (no --key-file)" "$T/plain.err" && ok "an unsigned run says so" || ko "no warning: $(cat "$T/plain.err")"
+X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key-file "$T/key.hex" --out "$T/signed" \
+    > /dev/null 2> "$T/signed.err" || { ko "signed run"; cat "$T/signed.err"; }
+same "$T/plain/timeseries.csv" "$T/signed/timeseries.csv" "signed run (hex key file): timeseries.csv byte-identical to the unsigned run"
+grep -vE '"(wall_s|rtf)"' "$T/plain/summary.json" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$T/signed/summary.json" > "$T/sb"
+same "$T/sa" "$T/sb" "signed run: summary.json identical but for wall_s/rtf"
+grep -q "^lcm: world rejected 0 packet(s)" "$T/signed.err" && [ "$(grep -c '^lcm: agent [0-5] rejected 0 packet(s)' "$T/signed.err")" -eq 6 ] \
+    && ok "clean signed run: nothing rejected" || ko "clean signed run rejections: $(grep '^lcm:' "$T/signed.err")"
+
+# ---------------------------------------------------------------- hostile sender with a wrong key, ASan+UBSan
+X "$S/lcm_hostile" --lcm-url "$U" --max 120 --wrong-key-file "$T/wrong" > "$T/hostile.out" 2>&1 & HP=$!; BG="$BG $HP"
+w=0; while ! grep -q "hostile: listening" "$T/hostile.out" 2>/dev/null && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
+X "$S/host_sim" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key-file "$T/key" --lcm-log "$T/h.lcmlog" \
+    --out "$T/hostile" > /dev/null 2> "$T/hostile.err"; hrc=$?
+wait "$HP"; hp=$?
+[ "$hrc" -eq 0 ] && ok "signed run under hostile traffic (ASan+UBSan) succeeds" || { ko "hostile run exit $hrc"; cat "$T/hostile.err"; }
+[ "$hp" -eq 0 ] && ok "the hostile sender ran to the run's end" || { ko "hostile sender exit $hp"; cat "$T/hostile.out"; }
+grep -qE 'ERROR: AddressSanitizer|runtime error' "$T/hostile.err" "$T/hostile.out" && ko "sanitizer report" || ok "no sanitizer report"
+same "$T/signed/timeseries.csv" "$T/hostile/timeseries.csv" "forged, replayed and tampered frames do not change timeseries.csv"
+/usr/bin/python3 - "$T/hostile.err" "$T/hostile.out" <<'PYEOF' && ok "every kind sent, and rejected and counted by the world and every agent" || ko "hostile counts"
+import re, sys
+w, agents, sent = {}, {}, {}
+for line in open(sys.argv[1]):
+    m = re.match(r"lcm: (world|agent \d+) rejected (\d+) packet\(s\)(.*)", line)
+    if not m: continue
+    d = w if m.group(1) == "world" else agents.setdefault(m.group(1), {})
+    for k, v in re.findall(r"([a-z-]+)=(\d+)", m.group(3)): d[k] = d.get(k, 0) + int(v)
+for line in open(sys.argv[2]):
+    m = re.match(r"hostile: sent (\d+) (\S+)$", line)
+    if m: sent[m.group(2)] = int(m.group(1))
+print("     sent:", sum(sent.values()), "packets,", len(sent), "kinds; signed-wrong-key-abort:", sent.get("signed-wrong-key-abort"))
+print("     world:", w)
+miss = [k for k, v in sent.items() if v == 0]
+if len(sent) != 30: miss.append(("kinds", len(sent)))
+miss += [("world", k) for k in ["unsigned", "bad-tag", "replayed"] if w.get(k, 0) == 0]
+if len(agents) != 6: miss.append(("agents reporting", len(agents)))
+for name, d in sorted(agents.items()):
+    print("     %s:" % name, d)
+    miss += [(name, k) for k in ["unsigned", "bad-tag", "replayed", "unknown-sender", "unknown-key"] if d.get(k, 0) == 0]
+    # nothing forged gets past the envelope: no reason a decoded packet is rejected for
+    miss += [(name, "decoded " + k) for k in ["size", "fingerprint", "foreign-run", "future-tick", "rejected-input", "bad-ctrl"] if d.get(k, 0)]
+miss += [("world", "decoded " + k) for k in ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "non-finite", "bad-msg"] if w.get(k, 0)]
+if miss: print("     missing or unexpected:", miss)
+sys.exit(1 if miss else 0)
+PYEOF
+# the signed log: replayed with the key, identical; without it, refused
+"$RP" --log "$T/h.lcmlog" --scenario paper-1 --key-file "$T/key" --out "$T/hrep" > /dev/null 2> "$T/hrep.err" || { ko "replay of the signed hostile log"; cat "$T/hrep.err"; }
+same "$T/signed/timeseries.csv" "$T/hrep/timeseries.csv" "adse_replay --key-file of the signed hostile log: identical"
+expect 2 "its packets are signed (lcm_auth.h): give the run's --key-file" "$RP" --log "$T/h.lcmlog" --scenario paper-1 --out "$T/u2"
+"$RP" --log "$T/h.lcmlog" --scenario paper-1 --key-file "$T/wrong" --out "$T/u3" > /dev/null 2>&1; rc=$?
+[ "$rc" -eq 2 ] && [ ! -e "$T/u3/timeseries.csv" ] && ok "replay with the wrong key: exit 2, nothing written" || ko "replay with the wrong key: exit $rc"
+
+echo "lcm-auth: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
