@@ -114,7 +114,8 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	@echo "== instructions per tick (QEMU mps2-an386, -icount shift=0; firmware/README.md)"
 	@grep -E 'ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/qemu.txt | sed 's/^adse-fw: /  /'
 	@$(PYTHON) firmware/tools/size_report.py --summary $(FW_OUT)/stm32f405/adse-stm32f405.map \
-	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json
+	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json \
+	    --auth-map $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
     --su-dir $(B)/m4f/codec --root adse_loop_tick

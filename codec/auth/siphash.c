@@ -8,40 +8,48 @@
 
 #define ROTL(x, b) (uint64_t)(((x) << (b)) | ((x) >> (64 - (b))))
 
-static uint64_t load64_le(const uint8_t *p)
+static uint32_t load32_le(const uint8_t *p)
 {
-    uint64_t v = 0;
-    int k;
-    for (k = 7; k >= 0; --k) v = (v << 8) | p[k];
-    return v;
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
 }
 
-/* SipRound (paper, section 2) */
-static void sipround(uint64_t *v0, uint64_t *v1, uint64_t *v2, uint64_t *v3)
-{
-    *v0 += *v1;
-    *v1 = ROTL(*v1, 13);
-    *v1 ^= *v0;
-    *v0 = ROTL(*v0, 32);
-    *v2 += *v3;
-    *v3 = ROTL(*v3, 16);
-    *v3 ^= *v2;
-    *v0 += *v3;
-    *v3 = ROTL(*v3, 21);
-    *v3 ^= *v0;
-    *v2 += *v1;
-    *v1 = ROTL(*v1, 17);
-    *v1 ^= *v2;
-    *v2 = ROTL(*v2, 32);
-}
+static uint64_t load64_le(const uint8_t *p) { return (uint64_t)load32_le(p) | (uint64_t)load32_le(p + 4) << 32; }
 
-/* Compression: c = 2 SipRounds per message word. */
-static void compress(adse_siphash_t *s, uint64_t m)
+/* SipRound (paper, section 2), on locals: on a 32-bit core the state lives in registers. */
+#define SIPROUND(v0, v1, v2, v3)                                                                                       \
+    do {                                                                                                               \
+        v0 += v1;                                                                                                      \
+        v1 = ROTL(v1, 13);                                                                                             \
+        v1 ^= v0;                                                                                                      \
+        v0 = ROTL(v0, 32);                                                                                             \
+        v2 += v3;                                                                                                      \
+        v3 = ROTL(v3, 16);                                                                                             \
+        v3 ^= v2;                                                                                                      \
+        v0 += v3;                                                                                                      \
+        v3 = ROTL(v3, 21);                                                                                             \
+        v3 ^= v0;                                                                                                      \
+        v2 += v1;                                                                                                      \
+        v1 = ROTL(v1, 17);                                                                                             \
+        v1 ^= v2;                                                                                                      \
+        v2 = ROTL(v2, 32);                                                                                             \
+    } while (0)
+
+/* Compression of n_blocks 8-byte words (or of the one word m when p is NULL): c = 2 SipRounds each. */
+static void compress(adse_siphash_t *s, const uint8_t *p, size_t n_blocks, uint64_t m)
 {
-    s->v3 ^= m;
-    sipround(&s->v0, &s->v1, &s->v2, &s->v3);
-    sipround(&s->v0, &s->v1, &s->v2, &s->v3);
-    s->v0 ^= m;
+    uint64_t v0 = s->v0, v1 = s->v1, v2 = s->v2, v3 = s->v3;
+    size_t k;
+    for (k = 0; k < n_blocks; ++k) {
+        const uint64_t w = p != NULL ? load64_le(p + 8 * k) : m;
+        v3 ^= w;
+        SIPROUND(v0, v1, v2, v3);
+        SIPROUND(v0, v1, v2, v3);
+        v0 ^= w;
+    }
+    s->v0 = v0;
+    s->v1 = v1;
+    s->v2 = v2;
+    s->v3 = v3;
 }
 
 void adse_siphash_init(adse_siphash_t *s, const uint8_t key[ADSE_AUTH_KEY_SIZE])
@@ -66,12 +74,14 @@ void adse_siphash_update(adse_siphash_t *s, const void *data, size_t len)
         s->tail |= (uint64_t)*p++ << (8u * fill);
         --len;
         if (++fill == 8) {
-            compress(s, s->tail);
+            compress(s, NULL, 1, s->tail);
             s->tail = 0;
             fill = 0;
         }
     }
-    for (; len >= 8; len -= 8, p += 8) compress(s, load64_le(p));
+    compress(s, p, len / 8, 0);
+    p += len & ~(size_t)7;
+    len &= 7;
     for (fill = 0; fill < len; ++fill) s->tail |= (uint64_t)p[fill] << (8u * fill);
 }
 
@@ -79,14 +89,18 @@ uint64_t adse_siphash_final(const adse_siphash_t *s)
 {
     adse_siphash_t f = *s;
     /* last block: the length mod 256 in the top byte */
-    compress(&f, f.tail | ((uint64_t)(f.len & 0xFFu) << 56));
+    uint64_t v0, v1, v2, v3;
+    compress(&f, NULL, 1, f.tail | ((uint64_t)(f.len & 0xFFu) << 56));
     /* finalisation: d = 4 SipRounds */
-    f.v2 ^= 0xFFu;
-    sipround(&f.v0, &f.v1, &f.v2, &f.v3);
-    sipround(&f.v0, &f.v1, &f.v2, &f.v3);
-    sipround(&f.v0, &f.v1, &f.v2, &f.v3);
-    sipround(&f.v0, &f.v1, &f.v2, &f.v3);
-    return f.v0 ^ f.v1 ^ f.v2 ^ f.v3;
+    v0 = f.v0;
+    v1 = f.v1;
+    v2 = f.v2 ^ 0xFFu;
+    v3 = f.v3;
+    SIPROUND(v0, v1, v2, v3);
+    SIPROUND(v0, v1, v2, v3);
+    SIPROUND(v0, v1, v2, v3);
+    SIPROUND(v0, v1, v2, v3);
+    return v0 ^ v1 ^ v2 ^ v3;
 }
 
 uint64_t adse_siphash24(const uint8_t key[ADSE_AUTH_KEY_SIZE], const void *data, size_t len)

@@ -22,6 +22,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/config.h"
+#include "adse_auth.h"
 #include "adse_sensor.h"
 
 /* Own state, one detection, one camera frame: the codec's sensor types. */
@@ -68,5 +69,13 @@ int adse_hal_radio_send(const uint8_t *buf, size_t len);
  * new setpoint).
  */
 void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s);
+
+/*
+ * The team's 128-bit message authentication key (codec/auth/adse_auth.h)
+ * into key[0..16). Returns false when the board holds none (key untouched):
+ * a board provisions it outside the image (OTP, a protected flash page, a
+ * secure element), never in the firmware binary it flashes to every robot.
+ */
+bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE]);
 
 #endif /* ADSE_HAL_H */

@@ -24,6 +24,14 @@ void adse_replay_hal_feed(const adse_replay_in_t *rec)
 
 int64_t adse_hal_time_us(void) { return H.last_t_us; }
 
+/* A fixed test key, 00 01 .. 0f (SipHash's reference key): a replay is a test, never a flight. */
+bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE])
+{
+    uint8_t k;
+    for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) key[k] = k;
+    return true;
+}
+
 bool adse_hal_state_read(adse_hal_state_t *out)
 {
     if (H.rec == NULL || !H.rec->state_valid) return false;

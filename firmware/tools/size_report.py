@@ -25,7 +25,7 @@ import sys
 FLASH_SECTIONS = ('.isr_vector', '.text', '.rodata', '.ARM.extab', '.ARM.exidx', '.data')
 RAM_SECTIONS = ('.data', '.bss')
 CORE = ('lib', 'msg codec', 'loop', 'libm', 'libgcc', 'libc')
-ORDER = CORE + ('replay', 'console', 'board', 'padding')
+ORDER = CORE + ('auth', 'replay', 'console', 'board', 'padding')
 
 TARGETS = {'flash': 32 * 1024, 'ram': 8 * 1024, 'stack': 1536, 'insn': 20000}
 
@@ -36,6 +36,8 @@ def component(path):
         return 'lib'
     if 'libadse_codec.a(' in b:
         member = b[b.index('(') + 1:].rstrip(')')
+        if member in ('siphash.o', 'auth.o'):
+            return 'auth'
         return 'replay' if member == 'replay_fmt.o' else 'msg codec'
     if b == 'loop.o':
         return 'loop'
@@ -157,6 +159,16 @@ def summary(a):
         rows.append(('instructions/tick, max', q['tick_insn_max'], TARGETS['insn'],
                      'QEMU -icount shift=0, tick %d of %d' % (q.get('tick_insn_max_at', -1), q.get('ticks', 0))))
         rows.append(('instructions/tick, mean', q['tick_insn_mean'], TARGETS['insn'], 'resolution 40 instructions'))
+    if a.auth_map:
+        fa = totals(parse_map(a.auth_map)[0])[0]['auth']
+        rows.append(('  flash, SipHash-2-4 + envelope (codec/auth) [B]', fa, TARGETS['flash'],
+                     os.path.basename(a.auth_map) + ', -Os; not in the loop yet'))
+    for n in (292, 64):
+        if 'auth_sign_insn_%d' % n in q:
+            rows.append(('  instructions, sign + verify of %d B' % n,
+                         q['auth_sign_insn_%d' % n] + q['auth_verify_insn_%d' % n], TARGETS['insn'],
+                         'sign %d + verify %d (QEMU, mean of 64)' % (q['auth_sign_insn_%d' % n],
+                                                                     q['auth_verify_insn_%d' % n])))
     print('== budget (firmware/README.md explains each measurement)')
     bad = 0
     for name, v, lim, how in rows:
@@ -173,6 +185,7 @@ def main():
     ap.add_argument('--qemu')
     ap.add_argument('--stack')
     ap.add_argument('--stack-alt')
+    ap.add_argument('--auth-map')
     a = ap.parse_args()
     if a.summary:
         return summary(a)

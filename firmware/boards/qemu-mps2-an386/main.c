@@ -23,6 +23,9 @@
  */
 #include <stdint.h>
 #include <string.h>
+#include "adse_auth.h"
+#include "adse_hal.h"
+#include "adse_msg_lcm.h"
 #include "adse_replay.h"
 #include "cm4.h"
 #include "loop.h"
@@ -93,6 +96,42 @@ static void say(const char *k, uint64_t v)
     sh_puts(k);
     sh_put_u64(v);
     sh_puts("\n");
+}
+
+/*
+ * The cost of message authentication (codec/auth): instructions per sign and
+ * per verify of one payload of len bytes with the board's key, the mean of
+ * AUTH_REPS calls (SysTick resolution 40 instructions / AUTH_REPS). The
+ * verifier's window is reset before each verify (a few instructions, counted).
+ */
+#define AUTH_REPS 64u
+static void auth_cost(size_t len, const char *sign_name, const char *verify_name)
+{
+    static uint8_t payload[ADSE_MSG_WIRE_SIZE], frame[ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD];
+    static adse_auth_signer_t sg;
+    static adse_auth_verifier_t v;
+    static const char ad[] = "adse";
+    uint8_t key[ADSE_AUTH_KEY_SIZE];
+    uint32_t t0, c0, k, n_ok = 0, c_sign, c_verify;
+    size_t flen = 0;
+    if (!adse_hal_team_key(key)) return;
+    for (k = 0; k < len; ++k) payload[k] = (uint8_t)(k * 7u);
+    (void)adse_auth_signer_init(&sg, key, 0, 1, 0);
+    (void)adse_auth_verifier_init(&v, key, 0, 0x2u, 0);
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    for (k = 0; k < AUTH_REPS; ++k) (void)adse_auth_sign(&sg, ad, 4, payload, len, frame, sizeof frame, &flen);
+    c_sign = counts_since(t0, c0);
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    for (k = 0; k < AUTH_REPS; ++k) {
+        v.win[1].top = 0;
+        v.win[1].bitmap = 0;
+        n_ok += adse_auth_verify(&v, ad, 4, frame, flen, NULL, NULL, NULL) == ADSE_AUTH_OK ? 1u : 0u;
+    }
+    c_verify = counts_since(t0, c0);
+    say(sign_name, ((uint64_t)c_sign * 40u + AUTH_REPS / 2u) / AUTH_REPS);
+    say(verify_name, n_ok == AUTH_REPS ? ((uint64_t)c_verify * 40u + AUTH_REPS / 2u) / AUTH_REPS : 0u);
 }
 
 /* Split the command line into at most 3 words (QEMU passes "KERNEL ARGS..."). */
@@ -207,6 +246,8 @@ int main(void)
     }
     (void)sh_close(fi);
     (void)sh_close(fo);
+    auth_cost(ADSE_MSG_WIRE_SIZE, "adse-fw: auth_sign_insn_292 ", "adse-fw: auth_verify_insn_292 ");
+    auth_cost(64u, "adse-fw: auth_sign_insn_64 ", "adse-fw: auth_verify_insn_64 ");
 
     {
         const adse_loop_counters_t *k = adse_loop_counters();

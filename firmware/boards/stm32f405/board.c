@@ -70,6 +70,23 @@ int adse_hal_radio_send(const uint8_t *buf, size_t len)
     return 0;
 }
 
+/*
+ * The team key from OTP block 0 (the STM32F405's one-time-programmable area,
+ * 0x1FFF7800, 32 bytes per block; written once at provisioning, e.g. with
+ * STM32CubeProgrammer, and lockable through its lock byte). An unwritten
+ * block reads all 0xFF: no key. PORTING POINT: a board with a secure element
+ * reads it there instead.
+ */
+#define OTP_BLOCK0 ((const volatile uint8_t *)0x1FFF7800u)
+bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE])
+{
+    uint8_t k, all = 0xFFu;
+    for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) all &= OTP_BLOCK0[k];
+    if (all == 0xFFu) return false;
+    for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) key[k] = OTP_BLOCK0[k];
+    return true;
+}
+
 /* PORTING POINT: forward to the low-level velocity/yaw-rate controller. */
 void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s)
 {
