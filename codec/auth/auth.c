@@ -7,9 +7,9 @@
 
 const char *adse_auth_status_str(adse_auth_status_t s)
 {
-    static const char *const names[ADSE_AUTH_N_STATUS] = {
-        "ok",       "unsigned", "unknown-key", "unknown-sender", "bad-tag",
-        "replayed", "no-space", "exhausted",   "bad-argument"};
+    static const char *const names[ADSE_AUTH_N_STATUS] = {"ok",          "unsigned", "unknown-key", "unknown-sender",
+                                                          "bad-tag",     "replayed", "no-space",    "exhausted",
+                                                          "bad-argument"};
     const int k = -(int)s;
     return k >= 0 && k < ADSE_AUTH_N_STATUS ? names[k] : "?";
 }
@@ -66,7 +66,8 @@ adse_auth_status_t adse_auth_sign(adse_auth_signer_t *s, const void *ad, size_t 
     hdr[1] = s->key_id;
     hdr[2] = s->sender;
     put48_le(hdr + 3, s->seq + 1u);
-    if (len > 0 && (const uint8_t *)payload != out + ADSE_AUTH_HDR_SIZE) memmove(out + ADSE_AUTH_HDR_SIZE, payload, len);
+    if (len > 0 && (const uint8_t *)payload != out + ADSE_AUTH_HDR_SIZE)
+        memmove(out + ADSE_AUTH_HDR_SIZE, payload, len);
     memcpy(out, hdr, ADSE_AUTH_HDR_SIZE);
     tag = tag_of(s->key, hdr, ad, ad_len, out + ADSE_AUTH_HDR_SIZE, len);
     for (k = 0; k < 8; ++k) out[ADSE_AUTH_HDR_SIZE + len + (size_t)k] = (uint8_t)(tag >> (8 * k));
@@ -135,7 +136,8 @@ adse_auth_status_t adse_auth_verify(adse_auth_verifier_t *v, const void *ad, siz
                                     size_t len, const uint8_t **payload, size_t *payload_len, uint8_t *sender)
 {
     adse_auth_status_t st = ADSE_AUTH_E_UNSIGNED;
-    if (frame != NULL && len >= ADSE_AUTH_OVERHEAD && frame[0] == ADSE_AUTH_MAGIC) st = check(v, ad, ad_len, frame, len);
+    if (frame != NULL && len >= ADSE_AUTH_OVERHEAD && frame[0] == ADSE_AUTH_MAGIC)
+        st = check(v, ad, ad_len, frame, len);
     if (st != ADSE_AUTH_OK) {
         v->n_rej[-(int)st]++;
         return st;

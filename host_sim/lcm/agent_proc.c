@@ -25,7 +25,7 @@ typedef struct {
     double last_input_s, done_s;
     adse_tick_output reply;
     uint8_t buf[2048];
-    hs_auth_t auth;                             /* signs its packets, verifies the world's */
+    hs_auth_t auth;                            /* signs its packets, verifies the world's */
     uint8_t sealed[2048 + ADSE_AUTH_OVERHEAD]; /* a signed packet */
     char out_ch[32], status_ch[32];
     int lcm_fail;

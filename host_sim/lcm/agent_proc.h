@@ -15,11 +15,11 @@
 #include "scenario.h"
 
 typedef struct {
-    const char *url; /* LCM URL */
-    int id;          /* this agent's id in the scenario */
-    int64_t run_id;  /* join only this run, -1: the first HELLO seen */
-    double wait_s;   /* give up if no world says HELLO within this */
-    double idle_s;   /* give up if a joined world is silent for this long */
+    const char *url;    /* LCM URL */
+    int id;             /* this agent's id in the scenario */
+    int64_t run_id;     /* join only this run, -1: the first HELLO seen */
+    double wait_s;      /* give up if no world says HELLO within this */
+    double idle_s;      /* give up if a joined world is silent for this long */
     const uint8_t *key; /* the team key (lcm_auth.h), NULL: unsigned packets */
 } hs_agent_proc_opts_t;
 

@@ -100,10 +100,7 @@ void hs_auth_init(hs_auth_t *a, const uint8_t *key, int self, uint16_t known)
     init(a, key, self, known, t > (uint64_t)FLOOR_10US ? t - (uint64_t)FLOOR_10US : 0);
 }
 
-void hs_auth_init_offline(hs_auth_t *a, const uint8_t *key, uint16_t known)
-{
-    init(a, key, HS_AUTH_WORLD, known, 0);
-}
+void hs_auth_init_offline(hs_auth_t *a, const uint8_t *key, uint16_t known) { init(a, key, HS_AUTH_WORLD, known, 0); }
 
 int hs_auth_seal(hs_auth_t *a, const char *ch, const void *payload, int len, uint8_t *out, size_t cap,
                  const void **packet)

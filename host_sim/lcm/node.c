@@ -14,12 +14,10 @@
 
 const char *hs_reject_name(int reason)
 {
-    static const char *const names[HS_NODE_N_REJECT] = {"ok",          "size",      "fingerprint",
-                                                        "foreign-run", "wrong-id",  "stale-tick",
-                                                        "future-tick", "bad-field", "rejected-input",
-                                                        "non-finite",  "bad-msg",   "bad-ctrl",
-                                                        "unsigned",    "bad-tag",   "replayed",
-                                                        "unknown-sender", "unknown-key", "r17", "r18", "r19"};
+    static const char *const names[HS_NODE_N_REJECT] = {
+        "ok",        "size",           "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick",
+        "bad-field", "rejected-input", "non-finite",  "bad-msg",     "bad-ctrl", "unsigned",   "bad-tag",
+        "replayed",  "unknown-sender", "unknown-key", "r17",         "r18",      "r19"};
     return reason >= 0 && reason < HS_NODE_N_REJECT ? names[reason] : "?";
 }
 

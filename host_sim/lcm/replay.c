@@ -25,8 +25,8 @@ struct hs_replay {
     adse_world_state state;
     uint64_t rej_world[HS_NODE_N_REJECT];
     unsigned long long n_events;
-    const uint8_t *key;           /* NULL: an unsigned log */
-    hs_auth_t auth;               /* the world's ADSE_CTRL and ADSE_WORLD packets */
+    const uint8_t *key;            /* NULL: an unsigned log */
+    hs_auth_t auth;                /* the world's ADSE_CTRL and ADSE_WORLD packets */
     hs_auth_t in[ADSE_MAX_AGENTS]; /* agent i's inputs: its own window, as the live agent had */
 };
 
@@ -37,7 +37,8 @@ static int hello(hs_replay_t *r, const hs_lcmlog_event_t *ev, const hs_scenario_
     const void *d;
     size_t n;
     int i;
-    if (strcmp(ev->channel, "ADSE_CTRL") != 0 || hs_auth_open(&r->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL))
+    if (strcmp(ev->channel, "ADSE_CTRL") != 0 ||
+        hs_auth_open(&r->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL))
         return 0;
     if (hs_lcm_check(d, n, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) != 0) {
         if (r->key != NULL || !adse_auth_peek(ev->data, ev->datalen, NULL, NULL, NULL)) return 0;

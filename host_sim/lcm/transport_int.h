@@ -62,7 +62,7 @@ struct hs_lcm_world {
     adse_tick_output out_pkt;
     adse_world_state state_pkt;
     uint8_t buf[4096];
-    hs_auth_t auth;                             /* signs what it publishes, verifies what it receives */
+    hs_auth_t auth;                            /* signs what it publishes, verifies what it receives */
     uint8_t sealed[4096 + ADSE_AUTH_OVERHEAD]; /* a signed packet */
 };
 

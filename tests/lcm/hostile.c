@@ -127,15 +127,15 @@ typedef struct {
     int n_mine;
     /* signed runs */
     bool sign;
-    adse_auth_signer_t wrong;                        /* the wrong key; sender, key id, seq set per packet */
-    uint8_t key_id;                                  /* the run's, as its frames show it */
-    uint64_t seq[ADSE_AUTH_MAX_SENDERS];             /* the highest genuine sequence seen per sender */
-    uint8_t raw_in[ADSE_MAX_AGENTS][HIST][4200];     /* captured genuine input frames by tick % HIST */
+    adse_auth_signer_t wrong;                    /* the wrong key; sender, key id, seq set per packet */
+    uint8_t key_id;                              /* the run's, as its frames show it */
+    uint64_t seq[ADSE_AUTH_MAX_SENDERS];         /* the highest genuine sequence seen per sender */
+    uint8_t raw_in[ADSE_MAX_AGENTS][HIST][4200]; /* captured genuine input frames by tick % HIST */
     size_t raw_in_len[ADSE_MAX_AGENTS][HIST];
-    uint8_t raw_out[ADSE_MAX_AGENTS][4200];          /* the last genuine reply frame */
+    uint8_t raw_out[ADSE_MAX_AGENTS][4200]; /* the last genuine reply frame */
     size_t raw_out_len[ADSE_MAX_AGENTS];
     uint8_t sealed[8192 + ADSE_AUTH_OVERHEAD];
-    int sender_override, keyid_delta;                /* K_S_SENDER, K_S_KEYID */
+    int sender_override, keyid_delta; /* K_S_SENDER, K_S_KEYID */
 } hostile_t;
 
 static bool is_mine(const hostile_t *h, const void *data, size_t n)
