@@ -18,29 +18,29 @@ static uint64_t load64_le(const uint8_t *p) { return (uint64_t)load32_le(p) | (u
 /* SipRound (paper, section 2), on locals: on a 32-bit core the state lives in registers. */
 #define SIPROUND(v0, v1, v2, v3)                                                                                       \
     do {                                                                                                               \
-        v0 += v1;                                                                                                      \
-        v1 = ROTL(v1, 13);                                                                                             \
-        v1 ^= v0;                                                                                                      \
-        v0 = ROTL(v0, 32);                                                                                             \
-        v2 += v3;                                                                                                      \
-        v3 = ROTL(v3, 16);                                                                                             \
-        v3 ^= v2;                                                                                                      \
-        v0 += v3;                                                                                                      \
-        v3 = ROTL(v3, 21);                                                                                             \
-        v3 ^= v0;                                                                                                      \
-        v2 += v1;                                                                                                      \
-        v1 = ROTL(v1, 17);                                                                                             \
-        v1 ^= v2;                                                                                                      \
-        v2 = ROTL(v2, 32);                                                                                             \
+        (v0) += (v1);                                                                                                  \
+        (v1) = ROTL((v1), 13);                                                                                         \
+        (v1) ^= (v0);                                                                                                  \
+        (v0) = ROTL((v0), 32);                                                                                         \
+        (v2) += (v3);                                                                                                  \
+        (v3) = ROTL((v3), 16);                                                                                         \
+        (v3) ^= (v2);                                                                                                  \
+        (v0) += (v3);                                                                                                  \
+        (v3) = ROTL((v3), 21);                                                                                         \
+        (v3) ^= (v0);                                                                                                  \
+        (v2) += (v1);                                                                                                  \
+        (v1) = ROTL((v1), 17);                                                                                         \
+        (v1) ^= (v2);                                                                                                  \
+        (v2) = ROTL((v2), 32);                                                                                         \
     } while (0)
 
-/* Compression of n_blocks 8-byte words (or of the one word m when p is NULL): c = 2 SipRounds each. */
-static void compress(adse_siphash_t *s, const uint8_t *p, size_t n_blocks, uint64_t m)
+/* Compression of the n_blocks 8-byte words at p: c = 2 SipRounds each. */
+static void compress(adse_siphash_t *s, const uint8_t *p, size_t n_blocks)
 {
     uint64_t v0 = s->v0, v1 = s->v1, v2 = s->v2, v3 = s->v3;
     size_t k;
     for (k = 0; k < n_blocks; ++k) {
-        const uint64_t w = p != NULL ? load64_le(p + 8 * k) : m;
+        const uint64_t w = load64_le(p + 8 * k);
         v3 ^= w;
         SIPROUND(v0, v1, v2, v3);
         SIPROUND(v0, v1, v2, v3);
@@ -50,6 +50,15 @@ static void compress(adse_siphash_t *s, const uint8_t *p, size_t n_blocks, uint6
     s->v1 = v1;
     s->v2 = v2;
     s->v3 = v3;
+}
+
+/* One word m (the tail block, the last block). */
+static void compress_word(adse_siphash_t *s, uint64_t m)
+{
+    uint8_t b[8];
+    int k;
+    for (k = 0; k < 8; ++k) b[k] = (uint8_t)(m >> (8 * k));
+    compress(s, b, 1);
 }
 
 void adse_siphash_init(adse_siphash_t *s, const uint8_t key[ADSE_AUTH_KEY_SIZE])
@@ -68,18 +77,19 @@ void adse_siphash_update(adse_siphash_t *s, const void *data, size_t len)
 {
     const uint8_t *p = data;
     size_t fill = s->len & 7u;
+    if (len == 0) return;
     s->len += len;
     /* complete a pending block byte by byte */
     while (fill != 0 && len > 0) {
         s->tail |= (uint64_t)*p++ << (8u * fill);
         --len;
         if (++fill == 8) {
-            compress(s, NULL, 1, s->tail);
+            compress_word(s, s->tail);
             s->tail = 0;
             fill = 0;
         }
     }
-    compress(s, p, len / 8, 0);
+    compress(s, p, len / 8);
     p += len & ~(size_t)7;
     len &= 7;
     for (fill = 0; fill < len; ++fill) s->tail |= (uint64_t)p[fill] << (8u * fill);
@@ -90,7 +100,7 @@ uint64_t adse_siphash_final(const adse_siphash_t *s)
     adse_siphash_t f = *s;
     /* last block: the length mod 256 in the top byte */
     uint64_t v0, v1, v2, v3;
-    compress(&f, NULL, 1, f.tail | ((uint64_t)(f.len & 0xFFu) << 56));
+    compress_word(&f, f.tail | ((uint64_t)(f.len & 0xFFu) << 56));
     /* finalisation: d = 4 SipRounds */
     v0 = f.v0;
     v1 = f.v1;
