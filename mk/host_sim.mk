@@ -3,11 +3,13 @@
 #   host_sim/lcm    the LCM transport: protocol, agent side, process supervision, event log, replay
 #   host_sim/cli    the programs' command lines: option parser, commands, scenario files, built-ins
 HS_DIRS := world lcm cli dyn
-# in every host_sim program: option parser, scenarios, agent configurations, message intake, the agent side of LCM
-HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c scenario_camera.c builtins.c) $(addprefix host_sim/world/,agents.c rx.c) \
+# in every host_sim program: option parser, scenarios, output files and the signal cleanup, agent configurations,
+# message intake, the agent side of LCM
+HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c scenario_camera.c builtins.c cleanup.c outfile.c) \
+               $(addprefix host_sim/world/,agents.c rx.c) \
                $(addprefix host_sim/lcm/,lcm_conv.c node.c)
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
-HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_watch.c summary.c) \
+HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_out.c run_watch.c summary.c) \
               $(addprefix host_sim/world/,world.c traj.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
               $(addprefix host_sim/lcm/,transport.c transport_end.c runner_lcm.c supervise.c eventlog.c lcmlog.c replay.c)
 HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c json_out.c) $(HS_RUN_SRC) $(HS_CORE_SRC)

@@ -1,20 +1,20 @@
 /*
- * cmd_run.c - `host_sim run` (see cmd_run.h): checks, the outputs, the agent
- * runner and truth source the options select (cmd_run_opts.c), and one cleanup
- * path (interrupts and progress: run_watch.h).
+ * cmd_run.c - `host_sim run` (see cmd_run.h): checks, the outputs (run_out.h),
+ * the agent runner and truth source the options select (cmd_run_opts.c), and
+ * one cleanup path (signals: cleanup.h; progress: run_watch.h).
  */
 #include "cmd_run.h"
 #include "commands.h"
 
-#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
+#include "cleanup.h"
 #include "live.h"
 #include "replay.h"
+#include "run_out.h"
 #include "run_watch.h"
 #include "runner_inproc.h"
 #include "scenario.h"
@@ -22,9 +22,7 @@
 #include "transport.h"
 #include "world.h"
 
-#define HS_PATH_MAX 4096
-#define HS_FILE_MAX (HS_PATH_MAX + 64) /* a file in the output folder */
-#define HS_ERR_MAX (3 * HS_FILE_MAX)
+#define HS_ERR_MAX (3 * HS_PATH_MAX)
 
 /* ------------------------------------------------------------------ the command */
 
@@ -32,12 +30,10 @@
 typedef struct {
     const hs_run_args_t *a;
     hs_scenario_t sc;
-    const char *out;
-    char outbuf[HS_PATH_MAX], csv_tmp[HS_FILE_MAX], csv_path[HS_FILE_MAX], sum_tmp[HS_FILE_MAX], sum_path[HS_FILE_MAX];
-    char rec_tmp[HS_FILE_MAX], rec_path[HS_FILE_MAX], log_tmp[HS_FILE_MAX], seed_str[32];
-    char traj_tmp[HS_FILE_MAX], traj_path[HS_FILE_MAX];
+    hs_run_out_t out;
+    bool have_out;
+    char seed_str[32];
     const char *agent_args[8];
-    FILE *csv, *traj;
     hs_progress_t prog;
     hs_runner_t runner;
     hs_truth_src_t truth;
@@ -83,55 +79,18 @@ static int check_args(run_t *r)
     return 0;
 }
 
-static int mkdir_p(const char *path)
-{
-    char buf[HS_PATH_MAX];
-    size_t k, n = strlen(path);
-    if (n == 0 || n >= sizeof buf) return -1;
-    memcpy(buf, path, n + 1);
-    for (k = 1; k <= n; ++k) {
-        if (buf[k] == '/' || buf[k] == '\0') {
-            const char c = buf[k];
-            buf[k] = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-            buf[k] = c;
-        }
-    }
-    return 0;
-}
-
-/* The output folder and the timeseries' temporary file. */
+/* Every output checked and created before the run (run_out.h), and what a signal says. */
 static int open_outputs(run_t *r)
 {
-    const char *out = r->a->out;
-    if (out == NULL) {
-        snprintf(r->outbuf, sizeof r->outbuf, "out/%s", r->sc.name);
-        out = r->outbuf;
-    }
-    r->out = out;
-    if (mkdir_p(out) != 0 || access(out, W_OK) != 0) {
-        fprintf(stderr, "%s: --out '%s': cannot create or write to this folder (%s)\n", r->a->prog, out,
-                strerror(errno));
-        return HS_EXIT_USAGE;
-    }
-    snprintf(r->csv_path, sizeof r->csv_path, "%s/timeseries.csv", out);
-    snprintf(r->csv_tmp, sizeof r->csv_tmp, "%s/.timeseries.csv.tmp", out);
-    snprintf(r->sum_path, sizeof r->sum_path, "%s/summary.json", out);
-    snprintf(r->sum_tmp, sizeof r->sum_tmp, "%s/.summary.json.tmp", out);
-    snprintf(r->rec_path, sizeof r->rec_path, "%s/replay_agent_%llu.adri", out, r->a->rec);
-    snprintf(r->rec_tmp, sizeof r->rec_tmp, "%s/.replay_agent_%llu.adri.tmp", out, r->a->rec);
-    snprintf(r->traj_path, sizeof r->traj_path, "%s/trajectories.csv", out);
-    snprintf(r->traj_tmp, sizeof r->traj_tmp, "%s/.trajectories.csv.tmp", out);
-    r->csv = fopen(r->csv_tmp, "w");
-    if (r->csv != NULL && (r->traj = fopen(r->traj_tmp, "w")) == NULL) {
-        fclose(r->csv);
-        remove(r->csv_tmp);
-        r->csv = NULL;
-    }
-    if (r->csv == NULL) {
-        fprintf(stderr, "%s: --out '%s': cannot write %s (%s)\n", r->a->prog, out, r->csv_tmp, strerror(errno));
-        return HS_EXIT_USAGE;
-    }
+    const double dur = r->a->duration > 0.0 ? r->a->duration : r->sc.duration_s;
+    char head[256], tail[HS_PATH_MAX + 96];
+    const int rc = hs_run_out_open(&r->out, r->a, r->sc.name, r->sc.n_agents,
+                                   (int64_t)llround(dur * 1e6 / (double)r->sc.tick_us), dur);
+    if (rc != 0) return rc;
+    r->have_out = true;
+    snprintf(head, sizeof head, "%s: %s: interrupted by ", r->a->prog, r->sc.name);
+    snprintf(tail, sizeof tail, ": no output written, its temporary files in %s removed", r->out.dir);
+    hs_cleanup_message(head, tail);
     return 0;
 }
 
@@ -153,10 +112,7 @@ static hs_lcm_world_t *open_lcm(run_t *r)
     lo.agent_bin = a->agent_bin;
     lo.agent_args = r->agent_args;
     lo.timeout_s = a->agent_timeout;
-    if (a->lcm_log != NULL) {
-        snprintf(r->log_tmp, sizeof r->log_tmp, "%s.tmp", a->lcm_log);
-        lo.log_path = r->log_tmp;
-    }
+    lo.log = r->out.have_log ? r->out.log.f : NULL;
     t = hs_lcm_world_open(&lo, r->err, sizeof r->err);
     if (t != NULL && a->wait_flag)
         fprintf(stderr, "host_sim: waiting for %d agents on %s (adse_agent --id I --lcm-url '%s' %s %s --seed %s)\n",
@@ -195,7 +151,7 @@ static int open_runner(run_t *r)
 static int open_truth(run_t *r)
 {
     if (r->have_truth) return 0;
-    if (hs_live_open(&r->sc, r->a->duration, r->a->have_rec ? r->rec_tmp : NULL, (int)r->a->rec, &r->truth, r->err,
+    if (hs_live_open(&r->sc, r->a->duration, r->a->have_rec ? r->out.rec_fd : NULL, (int)r->a->rec, &r->truth, r->err,
                      sizeof r->err) == NULL)
         return -1;
     r->have_truth = true;
@@ -207,15 +163,17 @@ static int run_world(run_t *r)
     hs_run_opts_t opt;
     int rc;
     memset(&opt, 0, sizeof opt);
-    opt.csv = r->csv;
-    opt.traj = r->traj;
-    opt.stop = hs_stop_flag();
+    opt.csv = r->out.csv.f;
+    opt.traj = r->out.traj.f;
+    opt.stop = hs_cleanup_stop_flag();
     hs_progress_init(&r->prog, stderr, r->sc.name, r->sc.tick_us, r->a->quiet, r->a->progress_s);
     opt.progress = hs_progress_tick;
     opt.progress_ctx = &r->prog;
     opt.runner = &r->runner;
     opt.truth = &r->truth;
+    hs_cleanup_soft(true); /* the first signal stops the world before its next tick */
     rc = hs_world_run(&r->sc, &opt, &r->res, r->err, sizeof r->err);
+    hs_cleanup_soft(false); /* from here a signal ends the program at once (cleanup.h) */
     hs_progress_done(&r->prog);
     return rc;
 }
@@ -227,85 +185,68 @@ static int fail_once(run_t *r, int rc, const char *msg)
     return -1;
 }
 
-/* The LCM log's temporary file: into place after a good run, and after a failed one (the run to look into;
- * said on stderr); removed after an interrupted run or bad usage. */
+/* The LCM log into place after a good run, and after a failed one (the run to look into; said on
+ * stderr); removed after bad usage. */
 static int place_lcm_log(run_t *r, int rc)
 {
-    const char *log = r->a->lcm_log;
     char m[HS_ERR_MAX - 64];
-    if (!r->lcm || log == NULL || !r->have_runner) return rc;
-    if (rc == HS_EXIT_USAGE || hs_stop_signal() != 0) {
-        remove(r->log_tmp);
-    } else if (rename(r->log_tmp, log) != 0) {
-        snprintf(m, sizeof m, "--lcm-log '%s': cannot rename %s into place (%s)", log, r->log_tmp, strerror(errno));
-        if (rc != 0) remove(r->log_tmp);
+    if (!r->out.have_log) return rc;
+    if (hs_run_out_log(&r->out, r->have_runner && rc != HS_EXIT_USAGE, m, sizeof m) != 0) {
         rc = fail_once(r, rc, m);
-    } else if (rc != 0) {
-        fprintf(stderr, "%s: the run failed; its LCM log is kept for inspection: %s\n", r->a->prog, log);
+    } else if (rc != 0 && rc != HS_EXIT_USAGE && r->have_runner) {
+        fprintf(stderr, "%s: the run failed; its LCM log is kept for inspection: %s\n", r->a->prog, r->a->lcm_log);
     }
     return rc;
 }
 
-/* Outputs into place after a good run (rc 0), else removed. */
+/* Outputs into place after a good run (rc 0; the summary written first), else removed. */
 static int place_outputs(run_t *r, int rc)
 {
     char m[HS_ERR_MAX - 64];
-    if ((fclose(r->csv) != 0 || fclose(r->traj) != 0) && rc == 0) {
-        snprintf(m, sizeof m, "writing %s or %s failed", r->csv_tmp, r->traj_tmp);
+    if (rc == 0 && hs_write_summary(r->out.sum.f, &r->sc, r->sc.seed, &r->res) != 0) {
+        snprintf(m, sizeof m, "writing %s failed", r->out.sum.tmp);
         rc = fail_once(r, rc, m);
     }
-    if (rc == 0 && hs_write_summary(r->sum_tmp, &r->sc, r->sc.seed, &r->res) != 0) {
-        snprintf(m, sizeof m, "writing %s failed", r->sum_tmp);
-        rc = fail_once(r, rc, m);
-    }
-    if (rc == 0 && (rename(r->csv_tmp, r->csv_path) != 0 || rename(r->traj_tmp, r->traj_path) != 0 ||
-                    rename(r->sum_tmp, r->sum_path) != 0 || (r->a->have_rec && rename(r->rec_tmp, r->rec_path) != 0))) {
-        snprintf(m, sizeof m, "renaming outputs into %s failed (%s)", r->out, strerror(errno));
-        remove(r->csv_path);
-        remove(r->traj_path);
-        rc = fail_once(r, rc, m);
-    }
-    if (rc != 0) {
-        remove(r->csv_tmp);
-        remove(r->traj_tmp);
-        remove(r->sum_tmp);
-        if (r->a->have_rec) remove(r->rec_tmp);
-    }
+    if (hs_run_out_close(&r->out, rc == 0, m, sizeof m) != 0) rc = fail_once(r, rc, m);
     return rc;
+}
+
+/* Interrupted (sig): nothing placed, the children reaped already; 128 + sig. */
+static int interrupted(run_t *r, int sig)
+{
+    char m[8];
+    (void)hs_run_out_log(&r->out, false, m, sizeof m);
+    (void)hs_run_out_close(&r->out, false, m, sizeof m);
+    fprintf(stderr, "%s: %s: %s by %s: no output written, its temporary files in %s removed\n", r->a->prog,
+            r->sc.name, strncmp(r->err, "interrupted", 11) == 0 ? r->err : "interrupted", hs_signal_name(sig),
+            r->out.dir);
+    return 128 + sig;
 }
 
 /*
  * The one cleanup path: close whatever was opened, in reverse order. rc: 0,
  * HS_EXIT_USAGE (its message printed already) or -1 (a run failure, message
- * in r->err). Returns the exit code.
+ * in r->err). Returns the exit code. The outputs are placed with the signals
+ * held: a signal before that point places nothing, one during it waits and
+ * is dropped (the run ends with its outputs).
  */
 static int run_close(run_t *r, int rc)
 {
     char cerr[HS_ERR_MAX];
+    int sig;
     if (r->have_truth && r->truth.close(r->truth.self, rc == 0, cerr, sizeof cerr) != 0) rc = fail_once(r, rc, cerr);
     if (r->have_runner && r->runner.close(r->runner.self, rc == 0, stderr, cerr, sizeof cerr) != 0)
         rc = fail_once(r, rc, cerr);
-    rc = place_lcm_log(r, rc);
-    if (r->csv == NULL) return rc;
-    if (rc == HS_EXIT_USAGE) {
-        fclose(r->csv);
-        fclose(r->traj);
-        remove(r->csv_tmp);
-        remove(r->traj_tmp);
-        return rc;
-    }
-    if (place_outputs(r, hs_stop_signal() != 0 ? -1 : rc) != 0) {
-        const int sig = hs_stop_signal();
-        if (sig != 0) {
-            fprintf(stderr, "%s: %s: %s by %s: no output written, its temporary files in %s removed\n", r->a->prog,
-                    r->sc.name, strncmp(r->err, "interrupted", 11) == 0 ? r->err : "interrupted", hs_signal_name(sig),
-                    r->out);
-            return 128 + sig;
-        }
+    if (!r->have_out) return rc;
+    sig = hs_cleanup_hold();
+    if (sig != 0) return interrupted(r, sig);
+    rc = place_outputs(r, place_lcm_log(r, rc));
+    if (rc != 0) {
+        if (rc == HS_EXIT_USAGE) return rc;
         fprintf(stderr, "%s: %s: %s\n", r->a->prog, r->sc.name, r->err);
         return HS_EXIT_FAIL;
     }
-    hs_print_result(stdout, &r->sc, &r->res, r->out);
+    hs_print_result(stdout, &r->sc, &r->res, r->out.dir);
     return 0;
 }
 
@@ -318,7 +259,7 @@ int hs_cmd_run(const hs_run_args_t *a)
         return HS_EXIT_FAIL;
     }
     r->a = a;
-    hs_signals_catch();
+    hs_cleanup_install(a->prog);
     rc = check_args(r);
     if (rc == 0) rc = open_outputs(r);
     if (rc == 0) rc = open_runner(r);

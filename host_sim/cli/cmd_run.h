@@ -3,9 +3,11 @@
  * what the command takes, its option table, and the command itself.
  *
  * Exit codes: 0 success, 1 the run failed (integration, agent rejected input,
- * transport), 2 bad usage or input (flags, scenario, output folder). Outputs
- * are written to temporary files and renamed into place only when complete:
- * a failed run leaves nothing behind.
+ * transport), 2 bad usage or input (flags, scenario, an output path, a folder
+ * another run holds), 130 / 143 interrupted by SIGINT / SIGTERM. Outputs are
+ * checked and created as temporary files before the run (run_out.h) and
+ * renamed into place only when complete: a failed or interrupted run leaves
+ * nothing behind.
  */
 #ifndef HS_CMD_RUN_H
 #define HS_CMD_RUN_H
@@ -22,6 +24,7 @@ typedef struct {
     double duration;       /* 0: the scenario's */
     const char *transport; /* "inproc" or "lcm" */
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;
+    unsigned long long log_warn_mib; /* warn before an --lcm-log projected over this [MiB] (0: never) */
     bool spawn_flag, wait_flag;
     double agent_timeout;
     bool quiet;        /* no progress line */

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "adse/config.h"
-#define N_RUN_OPTS 18
+#define N_RUN_OPTS 19
 
 static const char *const TRANSPORTS[] = {"inproc", "lcm", NULL};
 
@@ -19,6 +19,7 @@ void hs_run_args_default(hs_run_args_t *a, const char *prog, const char *who)
     a->who = who;
     a->transport = "inproc";
     a->agent_timeout = 10.0;
+    a->log_warn_mib = 1024;
 }
 
 /* The option table of run, pointing into *a (rec_expect: room for the --record-agent range). */
@@ -59,6 +60,9 @@ static void run_table(hs_run_args_t *a, hs_opt_t *o, char *rec_expect, size_t n)
          "the agent program to spawn (default: adse_agent next to host_sim)", NULL, 0, 0, NULL},
         {"--lcm-log", HS_OPT_STRING, &a->lcm_log, NULL, "FILE",
          "LCM event log of every channel (lcm-logplayer, lcm-spy, adse_lcmlog2csv,\nadse_replay)", NULL, 0, 0, NULL},
+        {"--lcm-log-warn", HS_OPT_UINT, &a->log_warn_mib, NULL, "MIB",
+         "warn on stderr before the run when the --lcm-log is projected over MIB MiB\n(default 1024: 1 GiB; 0: never)",
+         "an integer number of MiB in [0, 1048576]", 1048576ULL, 0, NULL},
         {"--replay-log", HS_OPT_STRING, &a->replay_log, NULL, "FILE",
          "no simulation: the agents offline over FILE's inputs (what adse_replay runs)", NULL, 0, 0, NULL},
         {"--quiet", HS_OPT_FLAG, &a->quiet, NULL, NULL, "no progress line on stderr", NULL, 0, 0, NULL},
@@ -87,7 +91,7 @@ static const char RUN_USAGE[] =
 static const char RUN_FOOTER[] =
     "\n"
     "outputs in DIR: timeseries.csv, trajectories.csv (columns: host_sim/README.md), summary.json\n"
-    "(metrics); written complete or not at all.\n"
+    "(metrics); written complete or not at all; one run at a time per DIR (DIR/.adse.lock).\n"
     "exit codes: 0 ok, 1 run failed, 2 bad usage or input, 130 / 143 interrupted (SIGINT / SIGTERM).\n";
 
 static hs_opts_t run_opts(const hs_opt_t *o)

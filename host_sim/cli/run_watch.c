@@ -1,32 +1,11 @@
 /*
- * run_watch.c - progress on stderr, and the stop signals (see run_watch.h).
+ * run_watch.c - progress on stderr (see run_watch.h).
  */
 #include "run_watch.h"
 
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
-
-static volatile sig_atomic_t g_stop; /* the signal number, 0: none */
-
-static void on_signal(int sig) { g_stop = sig; }
-
-void hs_signals_catch(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = (int)SA_RESETHAND; /* no SA_RESTART: a blocking wait returns (EINTR) and the run ends */
-    (void)sigaction(SIGINT, &sa, NULL);
-    (void)sigaction(SIGTERM, &sa, NULL);
-}
-
-const volatile sig_atomic_t *hs_stop_flag(void) { return &g_stop; }
-
-int hs_stop_signal(void) { return (int)g_stop; }
-
-const char *hs_signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
 
 static double wall_now(void)
 {

@@ -1,18 +1,13 @@
 /*
- * run_watch.h - what `host_sim run` tells you while it runs, and how it stops:
- *   progress  a line on stderr for runs longer than a moment: on a terminal one
- *             line redrawn in place (first after 2 s, then every 0.5 s), else a
- *             plain line every 10 s (--progress S: every S seconds from the first
- *             S; --quiet: none);
- *   signals   SIGINT and SIGTERM set a flag the scheduler reads before each tick
- *             (world.h, opts.stop): the run ends as a failed one, its temporary
- *             files are removed, and it exits 128 + the signal (130, 143). A
- *             second signal of the same kind kills at once (the default action).
+ * run_watch.h - what `host_sim run` tells you while it runs: a progress line
+ * on stderr for runs longer than a moment: on a terminal one line redrawn in
+ * place (first after 2 s, then every 0.5 s), else a plain line every 10 s
+ * (--progress S: every S seconds from the first S; --quiet: none). How it
+ * stops on SIGINT and SIGTERM: cleanup.h.
  */
 #ifndef HS_RUN_WATCH_H
 #define HS_RUN_WATCH_H
 
-#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -32,12 +27,5 @@ void hs_progress_init(hs_progress_t *p, FILE *f, const char *name, int64_t tick_
 void hs_progress_tick(void *ctx, int64_t k, int64_t n_ticks);
 /* After the run: a terminal's line is cleared. */
 void hs_progress_done(hs_progress_t *p);
-
-/* SIGINT and SIGTERM from now on set the flag hs_stop_flag() points at (once each, SA_RESETHAND). */
-void hs_signals_catch(void);
-const volatile sig_atomic_t *hs_stop_flag(void);
-/* The signal that stopped the run (0: none) and its name ("SIGINT"). */
-int hs_stop_signal(void);
-const char *hs_signal_name(int sig);
 
 #endif /* HS_RUN_WATCH_H */

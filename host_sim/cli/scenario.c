@@ -205,12 +205,31 @@ static int check_ibr(hs_json_ctx_t *c, const hs_scenario_t *sc, bool desired, co
     return 0;
 }
 
+/* A name is the default output folder out/NAME: letters, digits, '.', '_' and '-', first a letter or digit
+ * (no '/', no "..", no hidden or option-like name, nothing a shell or a CSV would need to quote). */
+static bool safe_name(const char *s)
+{
+    size_t k;
+    for (k = 0; s[k] != '\0'; ++k) {
+        const char ch = s[k];
+        const bool alnum = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9');
+        if (!alnum && (k == 0 || (ch != '.' && ch != '_' && ch != '-'))) return false;
+    }
+    return k > 0;
+}
+
 /* name, description, motion */
 static int parse_header(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
     json_t *v = json_object_get(root, "name");
-    if (v == NULL || !json_is_string(v) || json_string_length(v) == 0 || json_string_length(v) >= sizeof sc->name) {
-        return hs_json_fail(c, "name", "expected a non-empty string of at most %zu characters", sizeof sc->name - 1);
+    const char *name = json_is_string(v) ? json_string_value(v) : "";
+    if (!json_is_string(v))
+        return hs_json_fail(c, "name", "is %s, expected a string", v != NULL ? hs_json_type_name(v) : "missing");
+    if (json_string_length(v) >= sizeof sc->name || strlen(name) != json_string_length(v) || !safe_name(name)) {
+        return hs_json_fail(c, "name",
+                            "'%.80s': expected 1 to %zu of A-Z a-z 0-9 . _ -, the first a letter or digit (it names "
+                            "the default output folder out/NAME)",
+                            name, sizeof sc->name - 1);
     }
     snprintf(sc->name, sizeof sc->name, "%s", json_string_value(v));
     v = json_object_get(root, "description");

@@ -8,7 +8,7 @@
 
 static json_t *num_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-int hs_write_summary(const char *path, const hs_scenario_t *sc, uint64_t seed, const hs_result_t *r)
+int hs_write_summary(FILE *f, const hs_scenario_t *sc, uint64_t seed, const hs_result_t *r)
 {
     json_t *o = json_object(), *chi = json_object();
     int e, rc;
@@ -49,7 +49,7 @@ int hs_write_summary(const char *path, const hs_scenario_t *sc, uint64_t seed, c
     json_object_set_new(o, "outliers_injected", json_integer((json_int_t)r->n_outliers_injected));
     json_object_set_new(o, "bearings_gated", json_integer((json_int_t)r->n_bearings_gated));
     json_object_set_new(o, "bearings_unknown", json_integer((json_int_t)r->n_bearings_unknown));
-    rc = json_dump_file(o, path, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
+    rc = json_dumpf(o, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
     json_decref(o);
     return rc;
 }

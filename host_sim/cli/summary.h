@@ -10,8 +10,8 @@
 #include "scenario.h"
 #include "world.h"
 
-/* 0, or -1 when the file could not be written. */
-int hs_write_summary(const char *path, const hs_scenario_t *sc, uint64_t seed, const hs_result_t *r);
+/* summary.json to f (the caller closes it): 0, or -1 when a write failed. */
+int hs_write_summary(FILE *f, const hs_scenario_t *sc, uint64_t seed, const hs_result_t *r);
 
 /* "NAME seed N: t_conv_s ..., rtf ...x -> OUT" */
 void hs_print_result(FILE *f, const hs_scenario_t *sc, const hs_result_t *r, const char *out);

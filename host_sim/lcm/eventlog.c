@@ -6,7 +6,11 @@
 #include <string.h>
 #include <sys/time.h>
 
+#include "adse_tick_input.h"
+#include "adse_tick_output.h"
+#include "adse_world_state.h"
 #include "agents.h"
+#include "node.h"
 
 int64_t hs_utime_now(void)
 {
@@ -15,12 +19,21 @@ int64_t hs_utime_now(void)
     return (int64_t)tv.tv_sec * 1000000 + tv.tv_usec;
 }
 
-int hs_evlog_open(hs_evlog_t *l, const char *path)
+void hs_evlog_open(hs_evlog_t *l, FILE *f)
 {
     memset(l, 0, sizeof *l);
-    if (path == NULL) return 0;
-    l->on = hs_lcmlog_wopen(&l->w, path) == 0;
-    return l->on ? 0 : -1;
+    if (f == NULL) return;
+    hs_lcmlog_wopen(&l->w, f);
+    l->on = true;
+}
+
+uint64_t hs_evlog_projected_bytes(int n_agents, int64_t n_ticks)
+{
+    /* per tick: every agent's input (published) and output (received), the world's state */
+    const uint64_t agent = 2u * HS_LCMLOG_HEADER + sizeof "ADSE_IN_0" - 1 + sizeof "ADSE_OUT_0" - 1 +
+                           (uint64_t)HS_LCM_SIZE(adse_tick_input) + (uint64_t)HS_LCM_SIZE(adse_tick_output);
+    const uint64_t world = HS_LCMLOG_HEADER + sizeof "ADSE_WORLD" - 1 + (uint64_t)HS_LCM_SIZE(adse_world_state);
+    return (uint64_t)(n_ticks + 1) * ((uint64_t)n_agents * agent + world);
 }
 
 static void write_event(hs_evlog_t *l, const char *channel, const void *data, uint32_t len, int64_t utime)

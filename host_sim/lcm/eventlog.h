@@ -12,6 +12,7 @@
 #include <lcm/lcm.h>
 #include <stdbool.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "lcmlog.h"
 
@@ -26,13 +27,17 @@ typedef struct {
     unsigned long long n_events;
 } hs_evlog_t;
 
-/* Open path for writing; path NULL: no log. -1 when it cannot be created. */
-int hs_evlog_open(hs_evlog_t *l, const char *path);
+/* Log to f (a stream the caller owns and closes: outfile.h); f NULL: no log. */
+void hs_evlog_open(hs_evlog_t *l, FILE *f);
+/* The size of the log of a run of n_agents over n_ticks ticks [bytes]: what it logs every tick
+ * (the agents' inputs and outputs, the world's state), without the few control packets and any
+ * inputs sent again. */
+uint64_t hs_evlog_projected_bytes(int n_agents, int64_t n_ticks);
 /* A packet the world is about to publish on channel. */
 void hs_evlog_own(hs_evlog_t *l, const char *channel, const void *data, uint32_t len);
 /* A packet that arrived (subscribe every channel to this). */
 void hs_evlog_received(hs_evlog_t *l, const lcm_recv_buf_t *rb, const char *channel);
-/* Write the integrity record and close: 0, or -1 when any write failed. */
+/* Write the integrity record and flush (the stream stays open): 0, or -1 when any write failed. */
 int hs_evlog_close(hs_evlog_t *l);
 
 /* Wall-clock time [us since the epoch], as LCM stamps events. */

@@ -218,12 +218,11 @@ int hs_lcmlog_check_file(const char *path, bool require_digest, char *err, size_
 
 /* ------------------------------------------------------------------------------------------------ writer */
 
-int hs_lcmlog_wopen(hs_lcmlog_writer_t *w, const char *path)
+void hs_lcmlog_wopen(hs_lcmlog_writer_t *w, FILE *f)
 {
     memset(w, 0, sizeof *w);
     w->digest = HS_FNV1A_START;
-    w->f = fopen(path, "wb");
-    return w->f != NULL ? 0 : -1;
+    w->f = f;
 }
 
 static void wbytes(hs_lcmlog_writer_t *w, const void *p, size_t n)
@@ -271,7 +270,7 @@ int hs_lcmlog_wclose(hs_lcmlog_writer_t *w, int64_t utime)
     put64(d + 16, w->n_bytes);
     put64(d + 24, w->digest);
     put_event(w, HS_LCMLOG_DIGEST_CHANNEL, d, sizeof d, utime);
-    if (fclose(w->f) != 0) w->failed = true;
-    w->f = NULL;
+    if (fflush(w->f) != 0 || ferror(w->f)) w->failed = true;
+    w->f = NULL; /* the caller's to close */
     return w->failed ? -1 : 0;
 }

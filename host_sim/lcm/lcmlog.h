@@ -79,10 +79,11 @@ typedef struct {
     bool failed;                  /* a write failed: nothing more is written */
 } hs_lcmlog_writer_t;
 
-int hs_lcmlog_wopen(hs_lcmlog_writer_t *w, const char *path);
+/* Write a log to f (the caller's: it opens and closes it, see outfile.h). */
+void hs_lcmlog_wopen(hs_lcmlog_writer_t *w, FILE *f);
 /* One event (numbered in order from 0); one over the reader's limits is skipped and counted. */
 void hs_lcmlog_write(hs_lcmlog_writer_t *w, const char *channel, const void *data, uint32_t len, int64_t utime);
-/* The integrity record, then close: 0, or -1 when any write failed. */
+/* The integrity record, then flush (f stays open): 0, or -1 when any write failed. */
 int hs_lcmlog_wclose(hs_lcmlog_writer_t *w, int64_t utime);
 
 #endif /* HS_LCMLOG_H */

@@ -11,11 +11,20 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cleanup.h"
+
 static double now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* child i was reaped (its status in child_status[i]): the signal cleanup forgets it */
+static void reaped(hs_procs_t *p, int i)
+{
+    hs_cleanup_drop_child(p->pid[i]);
+    p->pid[i] = 0;
 }
 
 int hs_procs_init(hs_procs_t *p, const char *agent_bin, const char *const *agent_args, char *err, size_t errlen)
@@ -48,7 +57,7 @@ int hs_procs_check(hs_procs_t *p, char *err, size_t errlen)
         if (p->pid[i] <= 0) continue;
         if (waitpid(p->pid[i], &stt, WNOHANG) == p->pid[i]) {
             const pid_t pid = p->pid[i];
-            p->pid[i] = 0;
+            reaped(p, i);
             p->child_status[i] = stt;
             if (WIFEXITED(stt))
                 snprintf(err, errlen, "agent %d (pid %d) exited with status %d (its messages are above)", i, (int)pid,
@@ -97,13 +106,14 @@ int hs_procs_spawn(hs_procs_t *p, int i, const char *url, int64_t run_id, char *
         _exit(127);
     }
     p->pid[i] = pid;
+    hs_cleanup_add_child(pid); /* SIGTERM from the signal cleanup if host_sim is interrupted */
     return 0;
 }
 
 int hs_procs_exited(hs_procs_t *p, int i, int *status)
 {
     if (p->pid[i] > 0 && waitpid(p->pid[i], &p->child_status[i], WNOHANG) == p->pid[i]) {
-        p->pid[i] = 0;
+        reaped(p, i);
         *status = p->child_status[i];
         return 1;
     }
@@ -134,7 +144,7 @@ void hs_procs_kill(hs_procs_t *p, double grace_s)
             for (i = 0; i < p->n; ++i) {
                 if (p->pid[i] > 0) {
                     if (waitpid(p->pid[i], &p->child_status[i], WNOHANG) == p->pid[i])
-                        p->pid[i] = 0;
+                        reaped(p, i);
                     else
                         any = true;
                 }
@@ -145,6 +155,6 @@ void hs_procs_kill(hs_procs_t *p, double grace_s)
     for (i = 0; i < p->n; ++i)
         if (p->pid[i] > 0) {
             (void)waitpid(p->pid[i], &p->child_status[i], 0);
-            p->pid[i] = 0;
+            reaped(p, i);
         }
 }

@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <lcm/lcm.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -157,7 +158,17 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
         fclose(ur);
     }
     t->run_id = (int64_t)(rid & 0x7FFFFFFFFFFFFFFFull);
-    t->lcm = lcm_create(t->url);
+    {
+        /* LCM's receive thread is made here: it inherits SIGINT and SIGTERM held, so they reach
+         * this thread, whose waits they interrupt, and its holding them (cli/cleanup.h) is exact */
+        sigset_t stop, old;
+        sigemptyset(&stop);
+        sigaddset(&stop, SIGINT);
+        sigaddset(&stop, SIGTERM);
+        (void)sigprocmask(SIG_BLOCK, &stop, &old);
+        t->lcm = lcm_create(t->url);
+        (void)sigprocmask(SIG_SETMASK, &old, NULL);
+    }
     if (t->lcm == NULL) {
         snprintf(err, errlen,
                  "--lcm-url '%s': LCM could not open it (expected e.g. udpm://239.255.76.67:7667?ttl=0; "
@@ -166,13 +177,8 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
         free(t);
         return NULL;
     }
-    if (o->log_path != NULL) {
-        if (hs_evlog_open(&t->log, o->log_path) != 0) {
-            snprintf(err, errlen, "--lcm-log '%s': cannot write (%s)", o->log_path, strerror(errno));
-            lcm_destroy(t->lcm);
-            free(t);
-            return NULL;
-        }
+    if (o->log != NULL) {
+        hs_evlog_open(&t->log, o->log);
         lcm_subscribe(t->lcm, ".*", on_any, t);
     }
     lcm_subscribe(t->lcm, "ADSE_STATUS_[0-9]+", on_status, t);

@@ -33,7 +33,7 @@ typedef struct {
     const char *const
         *agent_args;      /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
     double timeout_s;     /* handshake and every tick */
-    const char *log_path; /* LCM event log of every channel, NULL: none */
+    FILE *log;            /* LCM event log of every channel (the caller's stream), NULL: none */
 } hs_lcm_opts_t;
 
 typedef struct hs_lcm_world hs_lcm_world_t;

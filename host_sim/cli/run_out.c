@@ -1,0 +1,159 @@
+/*
+ * run_out.c - the output files of one run (see run_out.h).
+ */
+#include "run_out.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include "eventlog.h"
+#include "opts.h"
+
+#define ERR_MAX (2 * HS_PATH_MAX)
+#define MIB (1024.0 * 1024.0)
+#define GIB (1024.0 * MIB)
+
+static void init(hs_run_out_t *o)
+{
+    hs_outfile_t *const f[5] = {&o->csv, &o->traj, &o->sum, &o->rec, &o->log};
+    int k;
+    memset(o, 0, sizeof *o);
+    o->lock.fd = o->lock.slot = -1;
+    for (k = 0; k < 5; ++k) f[k]->slot = -1;
+}
+
+/* n bytes as "12.3 GiB" or "456 MiB" */
+static const char *size_str(double n, char *buf, size_t len)
+{
+    if (n >= GIB)
+        snprintf(buf, len, "%.1f GiB", n / GIB);
+    else
+        snprintf(buf, len, "%.0f MiB", n / MIB);
+    return buf;
+}
+
+/* A warning before a run writes a log over the threshold: how big, and how much room there is. */
+static void warn_log_size(const hs_run_args_t *a, int n_agents, int64_t n_ticks, double duration_s)
+{
+    const double bytes = (double)hs_evlog_projected_bytes(n_agents, n_ticks);
+    const char *slash = strrchr(a->lcm_log, '/');
+    char dir[HS_PATH_MAX], s1[32], s2[32], s3[32];
+    struct statvfs fs;
+    if (a->log_warn_mib == 0 || bytes <= (double)a->log_warn_mib * MIB) return;
+    fprintf(stderr,
+            "%s: warning: --lcm-log '%s' will be about %s (%s per simulated second: %d agents, %.0f s), over "
+            "--lcm-log-warn %llu MiB",
+            a->prog, a->lcm_log, size_str(bytes, s1, sizeof s1), size_str(bytes / duration_s, s2, sizeof s2), n_agents,
+            duration_s, a->log_warn_mib);
+    if (slash == NULL)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", slash == a->lcm_log ? 1 : (int)(slash - a->lcm_log), a->lcm_log);
+    if (statvfs(dir, &fs) == 0) {
+        const double avail = (double)fs.f_bavail * (double)fs.f_frsize;
+        fprintf(stderr, "; its file system has %s free%s", size_str(avail, s3, sizeof s3),
+                avail < bytes ? ": the log will not fit" : "");
+    }
+    fprintf(stderr, "\n");
+}
+
+static int refuse(const hs_run_args_t *a, const char *opt, const char *path, const char *why)
+{
+    if (path != NULL)
+        fprintf(stderr, "%s: %s '%s': %s\n", a->prog, opt, path, why);
+    else
+        fprintf(stderr, "%s: %s: %s\n", a->prog, opt, why);
+    return HS_EXIT_USAGE;
+}
+
+/* The folder's files (their paths checked before anything is made). */
+static int plan(hs_run_out_t *o, const hs_run_args_t *a, const char *name, char (*path)[HS_PATH_MAX], char *err)
+{
+    static const char *const files[3] = {"timeseries.csv", "trajectories.csv", "summary.json"};
+    char rec[64];
+    int k;
+    if (a->out != NULL)
+        snprintf(o->dir, sizeof o->dir, "%.*s", (int)sizeof o->dir - 1, a->out);
+    else
+        snprintf(o->dir, sizeof o->dir, "out/%s", name); /* name: a safe name of at most 63 characters */
+    if (hs_path_check(a->out != NULL ? a->out : o->dir, 0, err, ERR_MAX) != 0) return -1;
+    snprintf(rec, sizeof rec, "replay_agent_%llu.adri", a->rec);
+    for (k = 0; k < 4; ++k)
+        if ((k < 3 || a->have_rec) &&
+            hs_path_join(path[k], HS_PATH_MAX, o->dir, k < 3 ? files[k] : rec, HS_TMP_EXTRA, err, ERR_MAX) != 0)
+            return -1;
+    return 0;
+}
+
+/* The temporary files, once the folder is there and locked. */
+static int create(hs_run_out_t *o, const hs_run_args_t *a, char (*path)[HS_PATH_MAX], char *err)
+{
+    hs_outfile_t *const f[4] = {&o->csv, &o->traj, &o->sum, &o->rec};
+    int k;
+    for (k = 0; k < 4; ++k)
+        if ((k < 3 || a->have_rec) && hs_outfile_open(f[k], path[k], err, ERR_MAX) != 0)
+            return refuse(a, "--out", o->dir, err);
+    o->have_rec = a->have_rec;
+    if (o->have_rec && hs_outfile_fdpath(&o->rec, o->rec_fd, sizeof o->rec_fd) != 0)
+        return refuse(a, "--out", o->dir, "cannot name the recording's temporary file");
+    if (a->lcm_log != NULL) {
+        if (hs_outfile_open(&o->log, a->lcm_log, err, ERR_MAX) != 0) return refuse(a, "--lcm-log", a->lcm_log, err);
+        o->have_log = true;
+    }
+    return 0;
+}
+
+int hs_run_out_open(hs_run_out_t *o, const hs_run_args_t *a, const char *name, int n_agents, int64_t n_ticks,
+                    double duration_s)
+{
+    char path[4][HS_PATH_MAX], err[ERR_MAX];
+    bool made = false;
+    int rc;
+    init(o);
+    if (plan(o, a, name, path, err) != 0) return refuse(a, "--out", NULL, err);
+    if (a->lcm_log != NULL && hs_path_check(a->lcm_log, HS_TMP_EXTRA, err, sizeof err) != 0)
+        return refuse(a, "--lcm-log", NULL, err);
+    if (hs_dir_ready(o->dir, true, &made, err, sizeof err) != 0) return refuse(a, "--out", NULL, err);
+    rc = hs_dirlock_take(&o->lock, o->dir, err, sizeof err);
+    if (rc != 0) {
+        rc = refuse(a, "--out", o->dir, err);
+    } else if (a->lcm_log != NULL && hs_file_ready(a->lcm_log, err, sizeof err) != 0) {
+        rc = refuse(a, "--lcm-log", NULL, err);
+    } else {
+        rc = create(o, a, path, err);
+    }
+    if (rc != 0) {
+        (void)hs_run_out_log(o, false, err, sizeof err);
+        (void)hs_run_out_close(o, false, err, sizeof err);
+        if (made) (void)rmdir(o->dir);
+        return rc;
+    }
+    if (o->have_log) warn_log_size(a, n_agents, n_ticks, duration_s);
+    return 0;
+}
+
+int hs_run_out_log(hs_run_out_t *o, bool keep, char *err, size_t errlen)
+{
+    hs_outfile_t *const f[1] = {&o->log};
+    if (!o->have_log) return 0;
+    o->have_log = false;
+    if (keep) return hs_outfiles_commit(f, 1, err, errlen);
+    hs_outfile_discard(&o->log);
+    return 0;
+}
+
+int hs_run_out_close(hs_run_out_t *o, bool ok, char *err, size_t errlen)
+{
+    hs_outfile_t *const f[4] = {&o->csv, &o->traj, &o->sum, o->have_rec ? &o->rec : NULL};
+    int k, rc = 0;
+    if (ok) {
+        rc = hs_outfiles_commit(f, 4, err, errlen);
+    } else {
+        for (k = 0; k < 4; ++k)
+            if (f[k] != NULL) hs_outfile_discard(f[k]);
+    }
+    hs_dirlock_release(&o->lock);
+    return rc;
+}
