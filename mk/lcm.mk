@@ -102,6 +102,12 @@ test-logs: $(LCM_BINS) $(B)/bin/host_sim $(SAN_LOG_BINS)
 	@sh scripts/run-tests.sh cmd logs -- sh tests/scenario/test_logs.sh $(B)/bin $(B)/san/bin
 .PHONY: test-logs
 TEST_EXTRA += test-logs
+# outputs that cannot be lost or redirected: the folder lock, planted links, names and paths, signals, checks
+# before the run, the log size warning (host_sim run, adse_replay, adse_lcmlog2csv)
+test-outputs: $(LCM_BINS) $(B)/bin/host_sim
+	@sh scripts/run-tests.sh cmd outputs -- sh tests/scenario/test_outputs.sh $(B)/bin
+.PHONY: test-outputs
+TEST_EXTRA += test-outputs
 # lcm-gen's C, Python and Java targets accept the types; a recorded log decodes with the Python ones
 test-pydecode: $(B)/bin/host_sim $(B)/bin/adse_agent
 	@sh scripts/run-tests.sh cmd lcm-pydecode -- $(PYTHON) tests/lcm/test_pydecode.py $(B)/bin $(TP_TYPES) codec/lcm/adse_agent_msg.lcm

@@ -3,12 +3,15 @@
  *
  *   adse_lcmlog2csv [--unverified] LOG DIR
  *
- * Exit: 0 ok, 1 failed, 2 bad usage or a corrupt log.
+ * Exit: 0 ok, 1 failed, 2 bad usage, a corrupt log or an output folder that
+ * cannot be written (or another run holds), 130 / 143 interrupted by SIGINT /
+ * SIGTERM (cleanup.h: its temporary files removed).
  */
 #include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "cleanup.h"
 #include "log2csv.h"
 #include "opts.h"
 
@@ -26,6 +29,7 @@ int main(int argc, char **argv)
     const char *pos[2];
     hs_opts_t t;
     int n_pos = 0, rc;
+    hs_cleanup_install("adse_lcmlog2csv");
     memset(&t, 0, sizeof t);
     t.prog = t.who = "adse_lcmlog2csv";
     t.unknown = t.incomplete = "unknown option '%s' (see --help)";

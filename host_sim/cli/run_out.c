@@ -24,13 +24,13 @@ static void init(hs_run_out_t *o)
     for (k = 0; k < 5; ++k) f[k]->slot = -1;
 }
 
-/* n bytes as "12.3 GiB" or "456 MiB" */
+/* n bytes as "12.3 GiB" or "456.7 MiB" */
 static const char *size_str(double n, char *buf, size_t len)
 {
     if (n >= GIB)
         snprintf(buf, len, "%.1f GiB", n / GIB);
     else
-        snprintf(buf, len, "%.0f MiB", n / MIB);
+        snprintf(buf, len, "%.1f MiB", n / MIB);
     return buf;
 }
 
@@ -43,10 +43,10 @@ static void warn_log_size(const hs_run_args_t *a, int n_agents, int64_t n_ticks,
     struct statvfs fs;
     if (a->log_warn_mib == 0 || bytes <= (double)a->log_warn_mib * MIB) return;
     fprintf(stderr,
-            "%s: warning: --lcm-log '%s' will be about %s (%s per simulated second: %d agents, %.0f s), over "
-            "--lcm-log-warn %llu MiB",
-            a->prog, a->lcm_log, size_str(bytes, s1, sizeof s1), size_str(bytes / duration_s, s2, sizeof s2), n_agents,
-            duration_s, a->log_warn_mib);
+            "%s: warning: --lcm-log '%s' will be about %s (%.0f bytes: %s per simulated second, %d agents, %g s), "
+            "over --lcm-log-warn %llu MiB",
+            a->prog, a->lcm_log, size_str(bytes, s1, sizeof s1), bytes, size_str(bytes / duration_s, s2, sizeof s2),
+            n_agents, duration_s, a->log_warn_mib);
     if (slash == NULL)
         snprintf(dir, sizeof dir, ".");
     else

@@ -3,16 +3,16 @@
  */
 #include "log2csv.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
+#include "cleanup.h"
 #include "lcm_conv.h"
 #include "lcmlog.h"
 #include "node.h"
+#include "outfile.h"
 #include "adse_agent_status.h"
 #include "adse_sim_ctrl.h"
 #include "adse_tick_input.h"
@@ -23,8 +23,10 @@ enum { F_EVENTS, F_INPUTS, F_OUTPUTS, F_WORLD, F_N };
 static const char *const fname[F_N] = {"events.csv", "inputs.csv", "outputs.csv", "world.csv"};
 
 typedef struct {
-    char tmp[F_N][4096], path[F_N][4096];
+    hs_outfile_t file[F_N]; /* outfile.h: exclusive temporaries, renamed when complete */
+    hs_dirlock_t lock;     /* DIR is this run's */
     FILE *f[F_N];
+    int dir_slot; /* DIR in the signal cleanup when this run made it */
     adse_tick_input in;
     adse_tick_output out;
     adse_world_state ws;
@@ -135,39 +137,48 @@ static void convert(conv_t *c, const hs_lcmlog_event_t *ev)
     fprintf(c->f[F_EVENTS], ",%lu,%s\n", (unsigned long)ev->datalen, what);
 }
 
+/* DIR (made if missing), its lock and the temporary files; 2 with the message printed. */
 static int open_files(conv_t *c, const char *dir)
 {
+    char err[2 * HS_PATH_MAX], path[F_N][HS_PATH_MAX], tail[HS_PATH_MAX + 96];
     int k;
-    if (mkdir(dir, 0777) == 0)
-        c->made_dir = true;
-    else if (errno != EEXIST) {
-        fprintf(stderr, "adse_lcmlog2csv: %s: cannot create this folder (%s)\n", dir, strerror(errno));
+    for (k = 0; k < F_N; ++k)
+        if (hs_path_join(path[k], sizeof path[k], dir, fname[k], HS_TMP_EXTRA, err, sizeof err) != 0) break;
+    if (k < F_N || hs_dir_ready(dir, false, &c->made_dir, err, sizeof err) != 0) {
+        fprintf(stderr, "adse_lcmlog2csv: %s\n", err);
+        return 2;
+    }
+    if (c->made_dir) c->dir_slot = hs_cleanup_add(dir, true);
+    if (hs_dirlock_take(&c->lock, dir, err, sizeof err) != 0) {
+        fprintf(stderr, "adse_lcmlog2csv: '%s': %s\n", dir, err);
         return 2;
     }
     for (k = 0; k < F_N; ++k) {
-        snprintf(c->path[k], sizeof c->path[k], "%s/%s", dir, fname[k]);
-        snprintf(c->tmp[k], sizeof c->tmp[k], "%s/.%s.tmp", dir, fname[k]);
-        c->f[k] = fopen(c->tmp[k], "w");
-        if (c->f[k] == NULL) {
-            fprintf(stderr, "adse_lcmlog2csv: cannot write %s (%s)\n", c->tmp[k], strerror(errno));
+        if (hs_outfile_open(&c->file[k], path[k], err, sizeof err) != 0) {
+            fprintf(stderr, "adse_lcmlog2csv: %s\n", err);
             return 2;
         }
+        c->f[k] = c->file[k].f;
     }
+    snprintf(tail, sizeof tail, ": no CSV written, its temporary files in %s removed", dir);
+    hs_cleanup_message("adse_lcmlog2csv: interrupted by ", tail);
     return 0;
 }
 
 /* Close the files and rename them into place (rc 0), or remove them (and the folder, if this run made it). */
 static int close_files(conv_t *c, const char *dir, int rc)
 {
+    hs_outfile_t *const o[F_N] = {&c->file[0], &c->file[1], &c->file[2], &c->file[3]};
+    char err[2 * HS_PATH_MAX];
     int k;
-    for (k = 0; k < F_N; ++k)
-        if (c->f[k] != NULL && fclose(c->f[k]) != 0 && rc == 0) rc = 1;
-    for (k = 0; k < F_N && rc == 0; ++k)
-        if (rename(c->tmp[k], c->path[k]) != 0) rc = 1;
-    if (rc == 0) return 0;
-    for (k = 0; k < F_N; ++k) remove(c->tmp[k]);
-    if (c->made_dir) (void)rmdir(dir);
-    if (rc == 1) fprintf(stderr, "adse_lcmlog2csv: writing the CSV files in %s failed\n", dir);
+    if (rc == 0 && hs_outfiles_commit(o, F_N, err, sizeof err) != 0) {
+        fprintf(stderr, "adse_lcmlog2csv: writing the CSV files in %s failed: %s\n", dir, err);
+        rc = 1;
+    }
+    for (k = 0; k < F_N; ++k) hs_outfile_discard(o[k]);
+    hs_dirlock_release(&c->lock);
+    if (rc != 0 && c->made_dir) (void)rmdir(dir);
+    hs_cleanup_drop(c->dir_slot);
     return rc;
 }
 
@@ -190,10 +201,13 @@ int hs_log2csv(const char *log_path, const char *dir, bool unverified)
     hs_lcmlog_event_t ev;
     char err[HS_LCMLOG_ERR];
     int rc = 2;
+    int k;
     if (c == NULL) {
         fprintf(stderr, "adse_lcmlog2csv: out of memory\n");
         return 1;
     }
+    for (k = 0; k < F_N; ++k) c->file[k].slot = -1;
+    c->lock.fd = c->lock.slot = c->dir_slot = -1;
     /* the first event is read before anything is created: a file that is no log writes nothing */
     if (hs_lcmlog_open(&log, log_path, !unverified, err, sizeof err) != 0) {
         fprintf(stderr, "adse_lcmlog2csv: %s\n", err);

@@ -12,7 +12,9 @@
  * with a comma, quote or line break is quoted (RFC 4180). The log is read by
  * lcmlog.h's bounded reader: a corrupt or cut log, or one without its
  * integrity record (unless unverified), is an error (exit 2) and writes
- * nothing. Files are written to temporaries and renamed when complete.
+ * nothing. DIR is locked for the conversion and the files are written to
+ * exclusive temporaries, renamed when complete (cli/outfile.h); on an error
+ * or SIGINT / SIGTERM they are removed, and DIR too if this run made it.
  */
 #ifndef HS_LOG2CSV_H
 #define HS_LOG2CSV_H

@@ -1,0 +1,180 @@
+#!/bin/sh
+# Outputs that cannot be lost or redirected (issue 16; host_sim/README.md, "Outputs"), for every
+# program that writes: host_sim run, adse_replay, adse_lcmlog2csv. Each case below failed before
+# (unique exclusive temporaries, the folder lock, checked names and paths, the signal cleanup, the
+# --lcm-log checks and size warning); where it says "before:" it says how.
+# No guessed times: a run is signalled once it is seen writing (its progress line, its temporary
+# files), a lock is held by the test itself (flock(1)), and every wait polls a condition.
+# Usage: test_outputs.sh BIN_DIR
+set -u
+B=$(cd "${1:?usage: test_outputs.sh BIN_DIR}" && pwd)
+HS=$B/host_sim
+RP=$B/adse_replay
+L2C=$B/adse_lcmlog2csv
+T=$(mktemp -d)
+FIFO_PID=""
+trap 'exec 3>&- 2>/dev/null; rm -rf "$T"' EXIT
+pass=0; fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+ko() { fail=$((fail + 1)); echo "FAIL $*"; }
+# check 'what' CMD...: CMD exits 0
+check() { what=$1; shift; if "$@"; then ok "$what"; else ko "$what"; fi; }
+# expect CODE 'substring of stderr' CMD ARGS...
+expect() {
+    code=$1; want=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"; got=$?
+    if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got ($want)"
+    else ko "exit $got (want $code, stderr should contain '$want'): $(echo "$*" | cut -c1-160)"; sed 's/^/     | /' "$T/err" | cut -c1-300 | head -5; fi
+}
+# wait_for CMD...: poll until CMD succeeds (every 20 ms, at most 30 s)
+wait_for() { n=0; while ! "$@"; do n=$((n + 1)); [ $n -gt 1500 ] && return 1; sleep 0.02; done; return 0; }
+has_tmp() { ls -A "$1" 2>/dev/null | grep -q '\.tmp$'; }
+no_tmp() { ! has_tmp "$1"; }
+has_line() { grep -q -- "$2" "$1" 2>/dev/null; }
+same_files() { for f in timeseries.csv trajectories.csv summary.json; do cmp -s "$1/$f" "$2/$f" || return 1; done; }
+U="udpm://239.255.76.67:$((55000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
+agents_gone() { ! pgrep -f -- "--lcm-url $U" > /dev/null 2>&1; }
+echo precious > "$T/victim"
+victim_ok() { [ "$(cat "$T/victim")" = precious ]; }
+
+# ---------------------------------------------------------------- a second run is refused (the folder's lock)
+"$HS" run --scenario paper-1 --duration 0.2 --out "$T/c" > /dev/null 2>&1 || ko "reference run"
+cp -r "$T/c" "$T/c_ref"
+# before: both ran, sharing one temporary name: one exited 0 while the other's cleanup deleted its timeseries.csv
+expect 2 "in use by another process" flock "$T/c/.adse.lock" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/c"
+check "a run refused by the lock changes nothing in the folder" same_files "$T/c" "$T/c_ref"
+check "... and leaves no temporary file" no_tmp "$T/c"
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --out "$T/c" > /dev/null 2> "$T/long.err" &
+LONG=$!
+wait_for has_line "$T/long.err" ' t = ' || ko "the long run never started"
+expect 2 "in use by the run of pid $LONG" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/c"
+# ---------------------------------------------------------------- SIGTERM / SIGINT mid-run
+kill -TERM "$LONG"; wait "$LONG"; rc=$?
+check "SIGTERM mid-run: exit 143 (got $rc)" [ "$rc" -eq 143 ]
+check "SIGTERM: the earlier run's outputs in the folder untouched" same_files "$T/c" "$T/c_ref"
+check "SIGTERM: no temporary file or lock left ($(ls -A "$T/c" | tr '\n' ' '))" \
+    sh -c "[ \"\$(ls -A '$T/c' | tr '\n' ' ')\" = 'summary.json timeseries.csv trajectories.csv ' ]"
+check "SIGTERM: the message says so" grep -q 'by SIGTERM: no output written' "$T/long.err"
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --record-agent 2 --out "$T/c" > /dev/null 2> "$T/long.err" &
+LONG=$!
+wait_for has_line "$T/long.err" ' t = ' || ko "the long run never started"
+kill -INT "$LONG"; kill -INT "$LONG" 2> /dev/null; wait "$LONG"; rc=$?
+check "SIGINT (twice) mid-run with --record-agent: exit 130 (got $rc), outputs untouched, nothing left" \
+    sh -c "[ $rc -eq 130 ] && [ \"\$(ls -A '$T/c' | tr '\n' ' ')\" = 'summary.json timeseries.csv trajectories.csv ' ]"
+check "SIGINT: the earlier outputs byte-identical" same_files "$T/c" "$T/c_ref"
+# over LCM with a log: the agents are stopped too, no log and no temporary log left
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --transport lcm --lcm-url "$U" --lcm-log "$T/int.lcmlog" \
+    --out "$T/lcmint" > /dev/null 2> "$T/lcm.err" &
+LONG=$!
+wait_for has_line "$T/lcm.err" ' t = ' || ko "the LCM run never started"
+kill -TERM "$LONG"; wait "$LONG"; rc=$?
+check "LCM run with --lcm-log, SIGTERM: exit 143 (got $rc), no log, no temporary file" \
+    sh -c "[ $rc -eq 143 ] && [ -z \"\$(ls -A '$T/lcmint')\" ] && ! ls -A '$T' | grep -q 'int\\.lcmlog'"
+check "LCM run, SIGTERM: its agents are gone" wait_for agents_gone
+
+# ---------------------------------------------------------------- planted symbolic links
+# before: the temporary names were fixed and opened through links: the link's target was overwritten
+mkdir -p "$T/s" "$T/csv_s"
+for n in .timeseries.csv.tmp .trajectories.csv.tmp .summary.json.tmp .replay_agent_0.adri.tmp; do
+    ln -s "$T/victim" "$T/s/$n"
+done
+ln -s "$T/victim" "$T/s.lcmlog.tmp"
+"$HS" run --scenario paper-1 --duration 0.2 --record-agent 0 --transport lcm --lcm-url "$U" --lcm-log "$T/s.lcmlog" \
+    --out "$T/s" > /dev/null 2> "$T/s.err"; rc=$?
+check "links planted at every temporary name a run used: exit 0 (got $rc), their target untouched" \
+    sh -c "[ $rc -eq 0 ] && [ \"\$(cat '$T/victim')\" = precious ]"
+check "... the outputs are regular files, the log too" \
+    sh -c "[ -f '$T/s/timeseries.csv' ] && [ ! -L '$T/s/timeseries.csv' ] && [ -f '$T/s/replay_agent_0.adri' ] && [ -f '$T/s.lcmlog' ] && [ ! -L '$T/s.lcmlog' ]"
+for n in .events.csv.tmp .inputs.csv.tmp .outputs.csv.tmp .world.csv.tmp; do ln -s "$T/victim" "$T/csv_s/$n"; done
+"$L2C" "$T/s.lcmlog" "$T/csv_s" > /dev/null 2>&1; rc=$?
+check "adse_lcmlog2csv with links at its temporary names: exit 0 (got $rc), target untouched" \
+    sh -c "[ $rc -eq 0 ] && [ \"\$(cat '$T/victim')\" = precious ] && [ -s '$T/csv_s/events.csv' ]"
+expect 2 "in use by another process" flock "$T/c/.adse.lock" "$L2C" "$T/s.lcmlog" "$T/c"
+expect 2 "in use by another process" flock "$T/c/.adse.lock" "$RP" --log "$T/s.lcmlog" --scenario paper-1 --out "$T/c"
+check "adse_lcmlog2csv and adse_replay refused by the lock: the folder unchanged" same_files "$T/c" "$T/c_ref"
+check "... and no CSV of the log in it" [ ! -e "$T/c/events.csv" ]
+mkdir -p "$T/lk"; ln -s "$T/victim" "$T/lk/.adse.lock"
+expect 2 "a symbolic link is there" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/lk"
+check "a link at the lock's name: refused, its target untouched" victim_ok
+
+# ---------------------------------------------------------------- names and paths
+# before: the name went into out/NAME as is: "../../../../x" wrote outside out/
+mkdir -p "$T/w/a/b"
+for name in '../../../../x' 'a/b' '..' '.hidden' '-rf' 'sp ace'; do
+    "$HS" show paper-1 | sed "s#\"name\": \"paper-1\"#\"name\": \"$name\"#" > "$T/w/a/b/bad.json"
+    expect 2 "expected 1 to 63 of A-Z a-z 0-9 . _ -" sh -c "cd '$T/w/a/b' && exec '$HS' run --scenario-file bad.json --duration 0.2"
+done
+check "traversal names: nothing written outside out/ (no $T/x), nor in out/" \
+    sh -c "[ ! -e '$T/x' ] && [ ! -e '$T/w/a/b/out' ]"
+"$HS" show paper-1 | sed 's#"name": "paper-1"#"name": "my_run-2.b"#' > "$T/w/good.json"
+(cd "$T/w" && "$HS" run --scenario-file good.json --duration 0.2 > /dev/null 2>&1)
+check "a safe name: out/my_run-2.b" [ -s "$T/w/out/my_run-2.b/timeseries.csv" ]
+# before: an --out of ~4,090 characters ran (adse_lcmlog2csv: exit 0, files named "worl", "even"...)
+long="$T/L"; while [ ${#long} -lt 3890 ]; do long="$long/$(printf '%0200d' 0)"; done
+mkdir -p "$long"
+deep="$long/$(printf '%0*d' $((4090 - ${#long} - 1)) 0)"
+expect 2 "the most is" "$HS" run --scenario paper-1 --duration 0.2 --out "$deep"
+check "overlong --out: nothing created" sh -c "[ ! -e '$deep' ] && [ -z \"\$(find '$T/L' -type f)\" ]"
+expect 2 "the most is" "$L2C" "$T/s.lcmlog" "$deep"
+check "adse_lcmlog2csv, overlong DIR: no file (no truncated name)" sh -c "[ -z \"\$(find '$T/L' -type f)\" ]"
+expect 2 "NAME_MAX" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/$(printf '%0256d' 0)"
+expect 2 "less room for the temporary name" "$HS" run --scenario paper-1 --duration 0.2 --transport lcm \
+    --lcm-url "$U" --lcm-log "$T/$(printf '%0240d' 0)" --out "$T/nm"
+
+# ---------------------------------------------------------------- every output path checked before the run
+# before: an --lcm-log naming a folder failed after the whole run and discarded its results
+expect 2 "is a folder, expected a file name" "$HS" run --scenario paper-1 --duration 20 --transport lcm --lcm-url "$U" \
+    --lcm-log "$T/c" --out "$T/ld"
+check "--lcm-log a folder: refused before the run (no agent started, no output, no folder made)" \
+    sh -c "! grep -q 'lcm: world' '$T/err' && [ ! -e '$T/ld' ]"
+expect 2 "does not exist" "$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" \
+    --lcm-log "$T/nowhere/x.lcmlog" --out "$T/ld"
+expect 2 "not a folder" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/victim"
+check "--out a file: the file untouched" victim_ok
+expect 2 "not a folder" "$L2C" "$T/s.lcmlog" "$T/victim"
+
+# ---------------------------------------------------------------- the size warning, before the log is written
+# before: a 3,600 s LCM run would write ~52 GB of log without a word
+"$HS" run --scenario paper-1 --duration 3600 --progress 0.02 --transport lcm --lcm-url "$U" --lcm-log "$T/big.lcmlog" \
+    --out "$T/big" > /dev/null 2> "$T/big.err" &
+LONG=$!
+wait_for has_line "$T/big.err" ' t = ' || ko "the 3600 s LCM run never started"
+kill -TERM "$LONG"; wait "$LONG"
+sed -n 's/^host_sim: warning: //p' "$T/big.err" | sed 's/^/     /'
+gib=$(sed -n 's/.*will be about \([0-9.]*\) GiB.*/\1/p' "$T/big.err")
+check "3600 s over LCM: a warning with the projected size (${gib:-none} GiB, want 45 to 55) before the run" \
+    sh -c "[ -n '$gib' ] && awk 'BEGIN { exit !($gib >= 45 && $gib <= 55) }'"
+check "... no log left of the interrupted run" sh -c "! ls -A '$T' | grep -q 'big\\.lcmlog'"
+"$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" --lcm-log "$T/w.lcmlog" --lcm-log-warn 1 \
+    --out "$T/wl" > /dev/null 2> "$T/w.err"
+proj=$(sed -n 's/.*MiB (\([0-9]*\) bytes.*/\1/p' "$T/w.err"); real=$(wc -c < "$T/w.lcmlog")
+check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (within 2%)" \
+    sh -c "[ -n '$proj' ] && awk 'BEGIN { d = $proj - $real; if (d < 0) d = -d; exit !(d <= 0.02 * $real) }'"
+check "a 0.2 s log under the default 1 GiB: no warning" sh -c "! grep -q warning '$T/s.err'"
+
+# ---------------------------------------------------------------- interrupted while reading a log (a FIFO that stalls)
+# before: adse_lcmlog2csv had no handler (its .tmp files stayed), adse_replay took the interrupted
+# read for a cut log (exit 2)
+mkfifo "$T/fifo"
+exec 3<> "$T/fifo"
+head -c 60000 "$T/s.lcmlog" >&3
+"$L2C" --unverified "$T/fifo" "$T/csv_i" > /dev/null 2> "$T/l2c.err" &
+P=$!
+wait_for has_tmp "$T/csv_i" || ko "adse_lcmlog2csv never started writing"
+kill -TERM "$P"; wait "$P"; rc=$?
+check "adse_lcmlog2csv, SIGTERM mid-log: exit 143 (got $rc), no .tmp, the folder it made removed" \
+    sh -c "[ $rc -eq 143 ] && [ ! -e '$T/csv_i' ]"
+exec 3>&-
+rm -f "$T/fifo"; mkfifo "$T/fifo"
+exec 3<> "$T/fifo"
+head -c 60000 "$T/s.lcmlog" >&3
+"$RP" --log "$T/fifo" --scenario paper-1 --out "$T/rp_i" > /dev/null 2> "$T/rp.err" &
+P=$!
+wait_for has_tmp "$T/rp_i" || ko "adse_replay never created its outputs"
+kill -INT "$P"; wait "$P"; rc=$?
+check "adse_replay, SIGINT while it reads the log: exit 130 (got $rc), no .tmp, no lock" \
+    sh -c "[ $rc -eq 130 ] && [ -z \"\$(ls -A '$T/rp_i')\" ]"
+exec 3>&-
+
+echo "outputs: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
