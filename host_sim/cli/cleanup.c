@@ -4,6 +4,7 @@
 #include "cleanup.h"
 
 #include <limits.h>
+#include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -76,8 +77,7 @@ void hs_cleanup_install(const char *prog)
     struct sigaction sa;
     char head[MSG_MAX];
     g_owner = getpid();
-    copy(head, prog, sizeof head - 32);
-    strcat(head, ": interrupted by ");
+    snprintf(head, sizeof head, "%.*s: interrupted by ", (int)sizeof head - 32, prog);
     hs_cleanup_message(head, ": its temporary files removed");
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;

@@ -217,9 +217,8 @@ static int interrupted(run_t *r, int sig)
     char m[8];
     (void)hs_run_out_log(&r->out, false, m, sizeof m);
     (void)hs_run_out_close(&r->out, false, m, sizeof m);
-    fprintf(stderr, "%s: %s: %s by %s: no output written, its temporary files in %s removed\n", r->a->prog,
-            r->sc.name, strncmp(r->err, "interrupted", 11) == 0 ? r->err : "interrupted", hs_signal_name(sig),
-            r->out.dir);
+    fprintf(stderr, "%s: %s: %s by %s: no output written, its temporary files in %s removed\n", r->a->prog, r->sc.name,
+            strncmp(r->err, "interrupted", 11) == 0 ? r->err : "interrupted", hs_signal_name(sig), r->out.dir);
     return 128 + sig;
 }
 

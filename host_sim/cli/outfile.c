@@ -1,7 +1,7 @@
 /*
  * outfile.c - output files that cannot be lost or redirected (see outfile.h).
  */
-#define _DEFAULT_SOURCE /* flock(2) */
+#define _DEFAULT_SOURCE /* NOLINT(bugprone-reserved-identifier): flock(2) is BSD, not POSIX */
 #include "outfile.h"
 
 #include <errno.h>
@@ -30,7 +30,7 @@ int hs_path_check(const char *path, size_t name_extra, char *err, size_t errlen)
     const char *c = path, *end;
     char s[SHOW + 64];
     if (len == 0) {
-        snprintf(err, errlen, "an empty path");
+        snprintf(err, errlen, "'': an empty path");
         return -1;
     }
     if (len + 1 > HS_PATH_MAX) {
@@ -52,8 +52,7 @@ int hs_path_check(const char *path, size_t name_extra, char *err, size_t errlen)
     return 0;
 }
 
-int hs_path_join(char *buf, size_t n, const char *dir, const char *name, size_t name_extra, char *err,
-                 size_t errlen)
+int hs_path_join(char *buf, size_t n, const char *dir, const char *name, size_t name_extra, char *err, size_t errlen)
 {
     const int k = snprintf(buf, n, "%s/%s", dir, name);
     char s[SHOW + 64];
@@ -91,7 +90,7 @@ int hs_dir_ready(const char *dir, bool parents, bool *made, char *err, size_t er
     if (hs_path_check(dir, 0, err, errlen) != 0) return -1;
     if (stat(dir, &st) != 0) {
         if (errno != ENOENT || (parents ? mkdir_p(dir) : mkdir(dir, 0777)) != 0) {
-            snprintf(err, errlen, "'%s': cannot create this folder (%s)", hs_path_show(dir, s, sizeof s),
+            snprintf(err, errlen, "'%s': cannot create or write to this folder (%s)", hs_path_show(dir, s, sizeof s),
                      strerror(errno));
             return -1;
         }
@@ -101,7 +100,7 @@ int hs_dir_ready(const char *dir, bool parents, bool *made, char *err, size_t er
         return -1;
     }
     if (access(dir, W_OK | X_OK) != 0) {
-        snprintf(err, errlen, "'%s': cannot write to this folder (%s)", hs_path_show(dir, s, sizeof s),
+        snprintf(err, errlen, "'%s': cannot create or write to this folder (%s)", hs_path_show(dir, s, sizeof s),
                  strerror(errno));
         return -1;
     }
@@ -115,7 +114,8 @@ int hs_file_ready(const char *path, char *err, size_t errlen)
     struct stat st;
     if (hs_path_check(path, HS_TMP_EXTRA, err, errlen) != 0) return -1;
     if (slash != NULL && slash[1] == '\0') {
-        snprintf(err, errlen, "'%s': names a folder (it ends in '/'), expected a file", hs_path_show(path, s, sizeof s));
+        snprintf(err, errlen, "'%s': names a folder (it ends in '/'), expected a file",
+                 hs_path_show(path, s, sizeof s));
         return -1;
     }
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
@@ -288,7 +288,9 @@ static int lock_is_ours(int fd, const char *path, char *err, size_t errlen)
     if (fstat(fd, &a) != 0 || lstat(path, &b) != 0 || a.st_dev != b.st_dev || a.st_ino != b.st_ino) return 1;
     if (!S_ISREG(a.st_mode) || a.st_nlink != 1 || a.st_uid != geteuid()) {
         snprintf(err, errlen, "'%s' is not a lock file of this user (%s): remove it", hs_path_show(path, s, sizeof s),
-                 !S_ISREG(a.st_mode) ? "not a regular file" : a.st_nlink != 1 ? "it has other names" : "another owner");
+                 !S_ISREG(a.st_mode) ? "not a regular file"
+                 : a.st_nlink != 1   ? "it has other names"
+                                     : "another owner");
         return -1;
     }
     return 0;

@@ -36,8 +36,8 @@
 
 typedef struct {
     char path[HS_PATH_MAX], tmp[HS_PATH_MAX];
-    FILE *f;  /* open for writing, NULL once finished */
-    int slot; /* in the cleanup table, -1: none */
+    FILE *f;   /* open for writing, NULL once finished */
+    int slot;  /* in the cleanup table, -1: none */
     bool live; /* the temporary file exists */
 } hs_outfile_t;
 
@@ -54,8 +54,7 @@ const char *hs_path_show(const char *p, char *buf, size_t n);
 int hs_path_check(const char *path, size_t name_extra, char *err, size_t errlen);
 
 /* dir/name into buf (n bytes), checked as hs_path_check (name_extra for the last component). */
-int hs_path_join(char *buf, size_t n, const char *dir, const char *name, size_t name_extra, char *err,
-                 size_t errlen);
+int hs_path_join(char *buf, size_t n, const char *dir, const char *name, size_t name_extra, char *err, size_t errlen);
 
 /* dir is (made when missing, with its parents if parents; *made set when it was made) a folder
  * this process can write to. -1 with the reason. */

@@ -64,7 +64,7 @@ static int refuse(const hs_run_args_t *a, const char *opt, const char *path, con
     if (path != NULL)
         fprintf(stderr, "%s: %s '%s': %s\n", a->prog, opt, path, why);
     else
-        fprintf(stderr, "%s: %s: %s\n", a->prog, opt, why);
+        fprintf(stderr, "%s: %s %s\n", a->prog, opt, why); /* why starts with the path */
     return HS_EXIT_USAGE;
 }
 
@@ -130,7 +130,7 @@ int hs_run_out_open(hs_run_out_t *o, const hs_run_args_t *a, const char *name, i
         if (made) (void)rmdir(o->dir);
         return rc;
     }
-    if (o->have_log) warn_log_size(a, n_agents, n_ticks, duration_s);
+    if (o->have_log && a->lcm_log != NULL) warn_log_size(a, n_agents, n_ticks, duration_s);
     return 0;
 }
 

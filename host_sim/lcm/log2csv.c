@@ -24,7 +24,7 @@ static const char *const fname[F_N] = {"events.csv", "inputs.csv", "outputs.csv"
 
 typedef struct {
     hs_outfile_t file[F_N]; /* outfile.h: exclusive temporaries, renamed when complete */
-    hs_dirlock_t lock;     /* DIR is this run's */
+    hs_dirlock_t lock;      /* DIR is this run's */
     FILE *f[F_N];
     int dir_slot; /* DIR in the signal cleanup when this run made it */
     adse_tick_input in;
