@@ -37,6 +37,10 @@ agents_gone() { ! pgrep -f -- "--lcm-url $U" > /dev/null 2>&1; }
 echo precious > "$T/victim"
 victim_ok() { [ "$(cat "$T/victim")" = precious ]; }
 
+# a log (0.2 s over LCM) for the programs that read one
+"$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" --lcm-log "$T/clean.lcmlog" --out "$T/cl" \
+    > /dev/null 2>&1 || ko "the LCM run that records a log"
+
 # ---------------------------------------------------------------- a second run is refused (the folder's lock)
 "$HS" run --scenario paper-1 --duration 0.2 --out "$T/c" > /dev/null 2>&1 || ko "reference run"
 cp -r "$T/c" "$T/c_ref"
@@ -89,8 +93,8 @@ for n in .events.csv.tmp .inputs.csv.tmp .outputs.csv.tmp .world.csv.tmp; do ln 
 "$L2C" "$T/s.lcmlog" "$T/csv_s" > /dev/null 2>&1; rc=$?
 check "adse_lcmlog2csv with links at its temporary names: exit 0 (got $rc), target untouched" \
     sh -c "[ $rc -eq 0 ] && [ \"\$(cat '$T/victim')\" = precious ] && [ -s '$T/csv_s/events.csv' ]"
-expect 2 "in use by another process" flock "$T/c/.adse.lock" "$L2C" "$T/s.lcmlog" "$T/c"
-expect 2 "in use by another process" flock "$T/c/.adse.lock" "$RP" --log "$T/s.lcmlog" --scenario paper-1 --out "$T/c"
+expect 2 "in use by another process" flock "$T/c/.adse.lock" "$L2C" "$T/clean.lcmlog" "$T/c"
+expect 2 "in use by another process" flock "$T/c/.adse.lock" "$RP" --log "$T/clean.lcmlog" --scenario paper-1 --out "$T/c"
 check "adse_lcmlog2csv and adse_replay refused by the lock: the folder unchanged" same_files "$T/c" "$T/c_ref"
 check "... and no CSV of the log in it" [ ! -e "$T/c/events.csv" ]
 mkdir -p "$T/lk"; ln -s "$T/victim" "$T/lk/.adse.lock"
@@ -115,7 +119,7 @@ mkdir -p "$long"
 deep="$long/$(printf '%0*d' $((4090 - ${#long} - 1)) 0)"
 expect 2 "the most is" "$HS" run --scenario paper-1 --duration 0.2 --out "$deep"
 check "overlong --out: nothing created" sh -c "[ ! -e '$deep' ] && [ -z \"\$(find '$T/L' -type f)\" ]"
-expect 2 "the most is" "$L2C" "$T/s.lcmlog" "$deep"
+expect 2 "the most is" "$L2C" "$T/clean.lcmlog" "$deep"
 check "adse_lcmlog2csv, overlong DIR: no file (no truncated name)" sh -c "[ -z \"\$(find '$T/L' -type f)\" ]"
 expect 2 "NAME_MAX" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/$(printf '%0256d' 0)"
 expect 2 "less room for the temporary name" "$HS" run --scenario paper-1 --duration 0.2 --transport lcm \
@@ -131,7 +135,7 @@ expect 2 "does not exist" "$HS" run --scenario paper-1 --duration 0.2 --transpor
     --lcm-log "$T/nowhere/x.lcmlog" --out "$T/ld"
 expect 2 "not a folder" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/victim"
 check "--out a file: the file untouched" victim_ok
-expect 2 "not a folder" "$L2C" "$T/s.lcmlog" "$T/victim"
+expect 2 "not a folder" "$L2C" "$T/clean.lcmlog" "$T/victim"
 
 # ---------------------------------------------------------------- the size warning, before the log is written
 # before: a 3,600 s LCM run would write ~52 GB of log without a word
@@ -157,7 +161,7 @@ check "a 0.2 s log under the default 1 GiB: no warning" sh -c "! grep -q warning
 # read for a cut log (exit 2)
 mkfifo "$T/fifo"
 exec 3<> "$T/fifo"
-head -c 60000 "$T/s.lcmlog" >&3
+head -c 60000 "$T/clean.lcmlog" >&3
 "$L2C" --unverified "$T/fifo" "$T/csv_i" > /dev/null 2> "$T/l2c.err" &
 P=$!
 wait_for has_tmp "$T/csv_i" || ko "adse_lcmlog2csv never started writing"
@@ -167,7 +171,7 @@ check "adse_lcmlog2csv, SIGTERM mid-log: exit 143 (got $rc), no .tmp, the folder
 exec 3>&-
 rm -f "$T/fifo"; mkfifo "$T/fifo"
 exec 3<> "$T/fifo"
-head -c 60000 "$T/s.lcmlog" >&3
+head -c 60000 "$T/clean.lcmlog" >&3
 "$RP" --log "$T/fifo" --scenario paper-1 --out "$T/rp_i" > /dev/null 2> "$T/rp.err" &
 P=$!
 wait_for has_tmp "$T/rp_i" || ko "adse_replay never created its outputs"
