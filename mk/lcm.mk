@@ -42,7 +42,7 @@ $(call hs_obj,host,$(HS_SRC) $(HS_AGENT_SRC) $(HS_REPLAY_SRC) $(HS_L2C_SRC)): $(
 AGENT_LIBS := $(B)/host/libadse_tp.a $(B)/host/libadse_codec.a $(B)/host/libadse.a
 $(B)/bin/adse_agent: $(AGENT_OBJ) $(AGENT_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HOST_CFLAGS) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 
 $(B)/bin/adse_replay: $(call hs_obj,host,$(HS_REPLAY_SRC)) $(HS_LIBS)
 	@mkdir -p $(@D)
@@ -50,7 +50,7 @@ $(B)/bin/adse_replay: $(call hs_obj,host,$(HS_REPLAY_SRC)) $(HS_LIBS)
 
 $(B)/bin/adse_lcmlog2csv: $(call hs_obj,host,$(HS_L2C_SRC)) $(AGENT_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HOST_CFLAGS) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 
 LCM_BINS := $(B)/bin/adse_agent $(B)/bin/adse_replay $(B)/bin/adse_lcmlog2csv
 lcm: $(LCM_BINS)
@@ -77,16 +77,16 @@ $(B)/san/bin/host_sim: $(call hs_obj,san,$(HS_SRC)) $(B)/host/libhostdyn.a $(SAN
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
 $(B)/san/bin/adse_agent: $(call hs_obj,san,$(HS_AGENT_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 $(B)/san/bin/lcm_hostile: $(B)/san/hs/hostile.o $(call hs_obj,san,$(HS_CORE_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 $(B)/san/bin/adse_replay: $(call hs_obj,san,$(HS_REPLAY_SRC)) $(B)/host/libhostdyn.a $(SAN_LIBS)
 	@mkdir -p $(@D)
 	$(CC) $(HOST_CFLAGS) $(SAN) $^ $(HS_LDLIBS) -o $@
 $(B)/san/bin/adse_lcmlog2csv: $(call hs_obj,san,$(HS_L2C_SRC)) $(SAN_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HOST_CFLAGS) $(SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 SAN_BINS := $(B)/san/bin/host_sim $(B)/san/bin/adse_agent $(B)/san/bin/lcm_hostile
 SAN_LOG_BINS := $(B)/san/bin/adse_replay $(B)/san/bin/adse_lcmlog2csv
 
@@ -121,10 +121,10 @@ bench: $(B)/bin/adse_agent
 NODE_TEST_OBJ = $(call hs_obj,$(1),$(HS_CORE_SRC))
 $(B)/host/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) tests/support/adse_test.h
 	@mkdir -p $(@D)
-	$(CC) $(HS_CFLAGS) -Itests/support $< $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HS_CFLAGS) -Itests/support $< $(call NODE_TEST_OBJ,host) $(AGENT_LIBS) -lcmocka -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 $(B)/san/tests-host/test_node: tests/host/test_node.c $(call NODE_TEST_OBJ,san) $(SAN_LIBS) tests/support/adse_test.h
 	@mkdir -p $(@D)
-	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Itests/support $< $(call NODE_TEST_OBJ,san) $(SAN_LIBS) -lcmocka -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Itests/support $< $(call NODE_TEST_OBJ,san) $(SAN_LIBS) -lcmocka -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 test-node: $(B)/host/tests-host/test_node $(B)/san/tests-host/test_node
 	@sh scripts/run-tests.sh host $^
 .PHONY: test-node

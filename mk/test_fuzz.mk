@@ -13,7 +13,7 @@ FUZZ_TEST_SECONDS ?= 4
 FUZZ_TARGETS ?= msg agent scenario replay lcmlog
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS := $(WARN) -O1 -g -fno-fast-math -Ilib/include -I$(B)/gen -fsanitize=fuzzer-no-link $(FUZZ_SAN)
-FUZZ_HS_CFLAGS := $(FUZZ_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC)
+FUZZ_HS_CFLAGS := $(FUZZ_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC) $(SPARSE_CFLAGS)
 FZ := $(B)/fuzz
 
 $(FZ)/lib/%.o: lib/src/%.c $(LIB_HDR) $(LIB_INT_HDR) | $(DEPS_STAMP)
@@ -40,7 +40,7 @@ FUZZ_HS_OBJ := $(patsubst host_sim/%.c,$(FZ)/hs/%.o,$(HS_CORE_SRC) host_sim/lcm/
 FUZZ_LIBS := $(FZ)/libadse_tp.a $(FZ)/libadse_codec.a $(FZ)/libadse.a
 $(FZ)/bin/fuzz_%: $(FZ)/t/fuzz_%.o $(FUZZ_HS_OBJ) $(FUZZ_LIBS)
 	@mkdir -p $(@D)
-	$(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) $^ -ljansson $(LCM_LDLIBS) -lm -o $@
+	$(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 FUZZ_BINS := $(addprefix $(FZ)/bin/fuzz_,$(FUZZ_TARGETS))
 fuzz-build: $(FUZZ_BINS)
 

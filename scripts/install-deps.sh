@@ -5,7 +5,7 @@
 set -eu
 
 PKGS="make gcc libc6-dev pkg-config
-libsundials-dev libcmocka-dev liblcm-dev liblcm-bin libglib2.0-dev libjansson-dev
+libsundials-dev libsuitesparse-dev libcmocka-dev liblcm-dev liblcm-bin libglib2.0-dev libjansson-dev
 gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm
 cppcheck clang-tidy clang-format iproute2
 clang-14 libfuzzer-14-dev libclang-rt-14-dev

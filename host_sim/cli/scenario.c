@@ -13,8 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "adse/rigidity.h"
+#include "scenario_gen.h"
 #include "scenario_json.h"
+#include "sparse_rigidity.h"
 
 /* Element k of array `what` ("agents", "formation"): an object with only these keys. */
 static int item_object(hs_json_ctx_t *c, json_t *a, const char *what, size_t k, const char *const *keys)
@@ -50,11 +51,12 @@ static int parse_agents(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     json_t *arr = json_object_get(root, "agents");
     size_t k;
     if (arr == NULL || !json_is_array(arr)) {
-        return hs_json_fail(c, "agents", "%s, expected an array of 2 to %d agent objects",
+        return hs_json_fail(c, "agents", "%s, expected an array of 2 to %d agent objects (or \"generate\")",
                             arr ? hs_json_type_name(arr) : "missing", ADSE_MAX_AGENTS);
     }
     if (json_array_size(arr) < 2 || json_array_size(arr) > ADSE_MAX_AGENTS) {
-        return hs_json_fail(c, "agents", "has %zu agents, expected 2 to %d", json_array_size(arr), ADSE_MAX_AGENTS);
+        return hs_json_fail(c, "agents", "has %zu agents, expected 2 to %d (ADSE_MAX_AGENTS of this build)",
+                            json_array_size(arr), ADSE_MAX_AGENTS);
     }
     sc->n_agents = (int)json_array_size(arr);
     if (json_object_get(root, "n_agents") != NULL) {
@@ -180,29 +182,27 @@ static int parse_formation(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     return 0;
 }
 
-/* Infinitesimal bearing rigidity of the scenario's graph at the initial or desired poses. */
+/*
+ * Infinitesimal bearing rigidity of the scenario's graph at the initial or
+ * desired poses: the sparse, scale-invariant test (sparse_rigidity.h).
+ */
 static int check_ibr(hs_json_ctx_t *c, const hs_scenario_t *sc, bool desired, const char *field, const char *what)
 {
-    adse_vec3_t p[ADSE_MAX_AGENTS];
-    adse_real_t psi[ADSE_MAX_AGENTS];
-    const size_t work_len = ADSE_RIGIDITY_WORK_LEN(ADSE_MAX_AGENTS, HS_MAX_EDGES);
-    adse_real_t *work = malloc(work_len * sizeof *work);
-    adse_rigidity_info_t info;
-    adse_status_t st;
+    double p[ADSE_MAX_AGENTS][3], psi[ADSE_MAX_AGENTS];
+    hs_pair_t e[HS_MAX_EDGES];
+    hs_rig_result_t r;
     int k;
-    if (work == NULL) return hs_json_fail(c, field, "out of memory for the rigidity check");
     for (k = 0; k < sc->n_agents; ++k) {
-        const double *x = desired ? sc->agent[k].p_des : sc->agent[k].p_w;
-        p[k] = adse_v3((adse_real_t)x[0], (adse_real_t)x[1], (adse_real_t)x[2]);
-        psi[k] = (adse_real_t)(desired ? sc->agent[k].psi_des_rad : sc->agent[k].psi_rad);
+        memcpy(p[k], desired ? sc->agent[k].p_des : sc->agent[k].p_w, sizeof p[k]);
+        psi[k] = desired ? sc->agent[k].psi_des_rad : sc->agent[k].psi_rad;
     }
-    st = adse_rigidity_analyze(&info, p, psi, sc->n_agents, sc->edge, sc->n_edges, ADSE_R(1e-5), work, work_len);
-    free(work);
-    if (st < 0 || !info.ibr) {
-        return hs_json_fail(c, field, "%s is not infinitesimally bearing rigid with these edges (rank %d, expected %d)",
-                            what, info.rank, 4 * sc->n_agents - 5);
+    for (k = 0; k < sc->n_edges; ++k) {
+        e[k].i = sc->edge[k].i;
+        e[k].j = sc->edge[k].j;
     }
-    return 0;
+    if (hs_rigidity_check(&r, (const double(*)[3])p, psi, sc->n_agents, e, sc->n_edges, HS_RIG_TOL_DEFAULT) == 0)
+        return 0;
+    return hs_json_fail(c, field, "%s with these edges: %s", what, r.msg);
 }
 
 /* name, description, motion */
@@ -321,11 +321,12 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 
 static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = {"name",     "description", "motion",     "duration_s", "seed",      "tick_us",
-                                       "frame_us", "log_every",   "n_agents",   "agents",     "edges",     "formation",
-                                       "sensors",  "link",        "integrator", "params",     "randomize", NULL};
+    static const char *const keys[] = {"name",    "description", "motion",    "duration_s", "seed",
+                                       "tick_us", "frame_us",    "log_every", "n_agents",   "agents",
+                                       "edges",   "formation",   "sensors",   "link",       "integrator",
+                                       "params",  "randomize",   "generate",  NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
-    if (hs_json_check_keys(c, root, "", keys)) return -1;
+    if (hs_json_check_keys(c, root, "", keys) || hs_gen_expand(c, root)) return -1;
     memset(sc, 0, sizeof *sc);
     adse_params_default(&sc->params);
     if (parse_header(c, sc, root) || parse_timing(c, sc, root)) return -1;
