@@ -234,6 +234,232 @@ static void rank_matches_dense(void **state)
     assert_true(rigid > 30 && not_rigid > 30);
 }
 
+/* ------------------------------------------------------------------ generators */
+
+static char gen_err[1024];
+
+/* Build the team of a "generate" document; source names the (maybe virtual) scenario file. */
+static int gen(const char *json, const char *source, hs_gen_team_t *t)
+{
+    json_error_t je;
+    json_t *g = json_loads(json, 0, &je);
+    hs_json_ctx_t c;
+    int rc;
+    if (g == NULL) fail_msg("test JSON: %s", je.text);
+    c.source = source;
+    c.buf = gen_err;
+    c.len = sizeof gen_err;
+    c.failed = 0;
+    gen_err[0] = '\0';
+    rc = hs_gen_build(&c, g, 1, t);
+    json_decref(g);
+    return rc;
+}
+
+static double gdist(const hs_gen_team_t *t, int i, int j)
+{
+    const double dx = t->p[j][0] - t->p[i][0], dy = t->p[j][1] - t->p[i][1], dz = t->p[j][2] - t->p[i][2];
+    return sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+static void gen_random_seeded(void **state)
+{
+    static const char doc[] =
+        "{\"n_agents\": 40, \"seed\": 5, \"layout\": {\"kind\": \"random\", \"box_m\": [10, 10, 4],"
+        " \"min_sep_m\": 1.0, \"center_m\": [0, 0, 3]}, \"graph\": {\"kind\": \"knn\", \"k\": 4}}";
+    hs_gen_team_t a, b;
+    int i, j, deg;
+    (void)state;
+    assert_int_equal(gen(doc, "t.json", &a), 0);
+    assert_int_equal(gen(doc, "t.json", &b), 0);
+    assert_int_equal(a.n, 40);
+    assert_memory_equal(a.p, b.p, 40 * sizeof *a.p); /* same document, same team */
+    assert_memory_equal(a.psi_rad, b.psi_rad, 40 * sizeof *a.psi_rad);
+    assert_int_equal(a.n_edges, b.n_edges);
+    for (i = 0; i < 40; ++i) {
+        assert_true(fabs(a.p[i][0]) <= 5.0 && fabs(a.p[i][1]) <= 5.0 && fabs(a.p[i][2] - 3.0) <= 2.0);
+        assert_true(a.psi_rad[i] >= -3.15 && a.psi_rad[i] <= 3.15);
+        for (j = i + 1; j < 40; ++j) assert_true(gdist(&a, i, j) >= 1.0);
+    }
+    for (i = 0; i < a.n_edges; ++i) { /* sorted, no repeats, each with its reverse */
+        hs_pair_t rev;
+        rev.i = a.edge[i].j, rev.j = a.edge[i].i;
+        assert_true(i == 0 || a.edge[i - 1].i < a.edge[i].i ||
+                    (a.edge[i - 1].i == a.edge[i].i && a.edge[i - 1].j < a.edge[i].j));
+        for (j = 0; j < a.n_edges && (a.edge[j].i != rev.i || a.edge[j].j != rev.j); ++j) continue;
+        assert_true(j < a.n_edges);
+    }
+    deg = hs_gen_max_degree(&a, &i);
+    assert_true(deg >= 4 && a.n_edges >= 40 * 4);
+    hs_gen_free(&b);
+    assert_int_equal(gen("{\"n_agents\": 40, \"seed\": 6, \"layout\": {\"kind\": \"random\", \"box_m\": [10, 10, 4]},"
+                         " \"graph\": {\"kind\": \"knn\", \"k\": 4}}",
+                         "t.json", &b),
+                     0);
+    assert_true(memcmp(a.p, b.p, 40 * sizeof *a.p) != 0); /* another seed, another team */
+    hs_gen_free(&a);
+    hs_gen_free(&b);
+}
+
+static void gen_grid_round_graphs(void **state)
+{
+    hs_gen_team_t t;
+    hs_rig_result_t r;
+    int k;
+    (void)state;
+    assert_int_equal(
+        gen("{\"n_agents\": 6, \"yaw_deg\": 30, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 2, \"dims\":"
+            " [3, 2, 1]}, \"graph\": {\"kind\": \"complete\"}}",
+            "t.json", &t),
+        0);
+    ADSE_ASSERT_NEAR(t.p[4][0], 2.0, 0.0);
+    ADSE_ASSERT_NEAR(t.p[4][1], 2.0, 0.0);
+    ADSE_ASSERT_NEAR(t.psi_rad[3], 30.0 * 3.14159265358979323846 / 180.0, 1e-15);
+    assert_int_equal(t.n_edges, 30);
+    assert_int_equal(hs_rigidity_check(&r, (const double(*)[3])t.p, t.psi_rad, t.n, t.edge, t.n_edges, 1e-8), 0);
+    hs_gen_free(&t);
+    assert_int_equal(gen("{\"n_agents\": 8, \"layout\": {\"kind\": \"circle\", \"radius_m\": 3}, \"graph\": {\"kind\":"
+                         " \"ring\", \"hops\": 2}}",
+                         "t.json", &t),
+                     0);
+    for (k = 0; k < 8; ++k) ADSE_ASSERT_NEAR(gdist(&t, k, k) + hypot(t.p[k][0], t.p[k][1]), 3.0, 1e-12);
+    assert_int_equal(t.n_edges, 32);
+    hs_gen_free(&t);
+    assert_int_equal(gen("{\"n_agents\": 30, \"layout\": {\"kind\": \"sphere\", \"radius_m\": 2}, \"graph\": {\"kind\":"
+                         " \"disk\", \"radius_m\": 1.5}}",
+                         "t.json", &t),
+                     0);
+    for (k = 0; k < 30; ++k)
+        ADSE_ASSERT_NEAR(sqrt(t.p[k][0] * t.p[k][0] + t.p[k][1] * t.p[k][1] + t.p[k][2] * t.p[k][2]), 2.0, 1e-12);
+    for (k = 0; k < t.n_edges; ++k) assert_true(gdist(&t, t.edge[k].i, t.edge[k].j) <= 1.5);
+    assert_true(t.n_edges > 30);
+    hs_gen_free(&t);
+}
+
+static void gen_from_csv(void **state)
+{
+    char dir[] = "/tmp/adse_gen_XXXXXX", path[256];
+    FILE *f;
+    hs_gen_team_t t;
+    (void)state;
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/pos.csv", dir);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "x,y,z,psi_deg\n# four agents\n0,0,1,10\n2, 0.5, 1.2, -20\n1,2,0.8,45\n\n-1,1,1.5,90\n");
+    fclose(f);
+    snprintf(path, sizeof path, "%s/edges.csv", dir);
+    f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "0,1\n1,2\n2,3\n3,0\n0,2\n1,3\n");
+    fclose(f);
+    snprintf(path, sizeof path, "%s/scenario.json", dir);
+    assert_int_equal(gen("{\"layout\": {\"kind\": \"csv\", \"path\": \"pos.csv\"}, \"graph\": {\"kind\": \"csv\", "
+                         "\"path\": \"edges.csv\"}}",
+                         path, &t),
+                     0);
+    assert_int_equal(t.n, 4);
+    ADSE_ASSERT_NEAR(t.p[1][1], 0.5, 0.0);
+    ADSE_ASSERT_NEAR(t.psi_rad[3], 3.14159265358979323846 / 2.0, 1e-15);
+    assert_int_equal(t.n_edges, 12); /* both directions */
+    hs_gen_free(&t);
+    assert_int_equal(gen("{\"layout\": {\"kind\": \"csv\", \"path\": \"pos.csv\"}, \"graph\": {\"kind\": \"csv\", "
+                         "\"path\": \"edges.csv\", \"reciprocal\": false}}",
+                         path, &t),
+                     0);
+    assert_int_equal(t.n_edges, 6);
+    hs_gen_free(&t);
+    snprintf(path, sizeof path, "%s/pos.csv", dir);
+    f = fopen(path, "a");
+    assert_non_null(f);
+    fprintf(f, "1,2,oops\n");
+    fclose(f);
+    snprintf(path, sizeof path, "%s/scenario.json", dir);
+    assert_int_equal(
+        gen("{\"layout\": {\"kind\": \"csv\", \"path\": \"pos.csv\"}, \"graph\": {\"kind\": \"ring\"}}", path, &t), -1);
+    assert_non_null(strstr(gen_err, "field 'generate.layout.path'"));
+    assert_non_null(strstr(gen_err, "pos.csv line 8: expected 3 to 4 numbers"));
+    snprintf(path, sizeof path, "rm -rf %s", dir);
+    assert_int_equal(system(path), 0);
+}
+
+static void gen_errors(void **state)
+{
+    static const struct {
+        const char *doc, *want;
+    } cases[] = {
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"hex\"}, \"graph\": {\"kind\": \"ring\"}}",
+         "field 'generate.layout.kind': value \"hex\" is unknown, expected one of \"random\""},
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1}, \"graph\": {\"kind\": \"star\"}}",
+         "field 'generate.graph.kind': value \"star\" is unknown"},
+        {"{\"n_agents\": 50, \"layout\": {\"kind\": \"random\", \"box_m\": [2, 2, 2], \"min_sep_m\": 1.5}, \"graph\":"
+         " {\"kind\": \"ring\"}}",
+         "field 'generate.layout.min_sep_m': value 1.5 m: agent "},
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1}, \"graph\": {\"kind\": \"knn\", \"k\": "
+         "5}}",
+         "field 'generate.graph.k': value 5 is out of range, expected [1, 4]"},
+        {"{\"n_agents\": 9, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1, \"dims\": [2, 2, 2]}, \"graph\": "
+         "{\"kind\": \"ring\"}}",
+         "field 'generate.layout.dims': [2, 2, 2] holds 8 points, expected at least 9"},
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"csv\", \"path\": \"/nonexistent/p.csv\"}, \"graph\": {\"kind\": "
+         "\"ring\"}}",
+         "field 'generate.layout.path': /nonexistent/p.csv: No such file or directory"},
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1, \"radius\": 2}, \"graph\": {\"kind\": "
+         "\"ring\"}}",
+         "field 'generate.layout.radius': unknown key"},
+    };
+    size_t k;
+    hs_gen_team_t t;
+    (void)state;
+    for (k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        assert_int_equal(gen(cases[k].doc, "s.json", &t), -1);
+        if (strstr(gen_err, cases[k].want) == NULL) fail_msg("case %zu: '%s' lacks '%s'", k, gen_err, cases[k].want);
+        assert_null(t.p); /* nothing left to free */
+    }
+}
+
+/* A generated scenario loads through the scenario parser; above this build's limits it names them. */
+static void gen_scenario_limits(void **state)
+{
+    static const char head[] = "{\"name\": \"g\", \"motion\": \"active\", \"generate\": {\"n_agents\": %d, \"layout\":"
+                               " {\"kind\": \"random\", \"box_m\": [6, 6, 3], \"min_sep_m\": 1.2}, \"graph\": %s}}";
+    char doc[512], err[1024];
+    (void)state;
+    snprintf(doc, sizeof doc, head, 8, "{\"kind\": \"knn\", \"k\": 3}");
+    if (hs_scenario_load_string(&sc, doc, "gen.json", err, sizeof err) != 0) fail_msg("%s", err);
+    assert_int_equal(sc.n_agents, 8);
+    assert_true(sc.n_edges >= 24);
+    ADSE_ASSERT_REL(sc.agent[3].p_hat0[0], 1.5 * sc.agent[3].p_w[0], 1e-12);
+    snprintf(doc, sizeof doc, head, 20, "{\"kind\": \"knn\", \"k\": 3}");
+    assert_int_equal(hs_scenario_load_string(&sc, doc, "gen.json", err, sizeof err), -1);
+    assert_non_null(strstr(err, "field 'generate.n_agents': generates 20 agents; this build runs at most 8 per team "
+                                "(ADSE_MAX_AGENTS"));
+    snprintf(doc, sizeof doc, head, 8, "{\"kind\": \"complete\"}");
+    assert_int_equal(hs_scenario_load_string(&sc, doc, "gen.json", err, sizeof err), -1);
+    assert_non_null(strstr(err, "field 'generate.graph': agent 0 gets 7 neighbours; this build supports at most 6 "
+                                "(ADSE_MAX_NEIGHBORS"));
+    snprintf(doc, sizeof doc, head, 6, "{\"kind\": \"ring\"}");
+    assert_int_equal(hs_scenario_load_string(&sc, doc, "gen.json", err, sizeof err), -1);
+    assert_non_null(strstr(err, "not infinitesimally bearing rigid"));
+}
+
+/* 1000 agents, 6-nearest: generated and checked rigid (the time is in make bench-rigidity, not here). */
+static void gen_1000_knn_rigid(void **state)
+{
+    hs_gen_team_t t;
+    hs_rig_result_t r;
+    (void)state;
+    assert_int_equal(gen("{\"n_agents\": 1000, \"seed\": 3, \"layout\": {\"kind\": \"random\", \"box_m\": [60, 60, 20],"
+                         " \"min_sep_m\": 1.0}, \"graph\": {\"kind\": \"knn\", \"k\": 6}}",
+                         "t.json", &t),
+                     0);
+    assert_int_equal(t.n, 1000);
+    if (hs_rigidity_check(&r, (const double(*)[3])t.p, t.psi_rad, t.n, t.edge, t.n_edges, HS_RIG_TOL_DEFAULT) != 0)
+        fail_msg("%s", r.msg);
+    assert_int_equal(r.rank, 3995);
+    hs_gen_free(&t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +469,12 @@ int main(void)
         cmocka_unit_test(coincident_named),
         cmocka_unit_test(bad_input),
         cmocka_unit_test(rank_matches_dense),
+        cmocka_unit_test(gen_random_seeded),
+        cmocka_unit_test(gen_grid_round_graphs),
+        cmocka_unit_test(gen_from_csv),
+        cmocka_unit_test(gen_errors),
+        cmocka_unit_test(gen_scenario_limits),
+        cmocka_unit_test(gen_1000_knn_rigid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
