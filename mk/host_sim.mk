@@ -50,3 +50,11 @@ test-scenario-gen: $(B)/host/tests-host/test_scenario_gen $(B)/san/tests-host/te
 	@sh scripts/run-tests.sh host $^
 .PHONY: test-scenario-gen
 TEST_EXTRA += test-scenario-gen
+
+$(B)/bin/bench_rigidity: tests/host/bench_rigidity.c $(call GEN_TEST_LIBS,host)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $< $(call GEN_TEST_LIBS,host) -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+bench-rigidity: $(B)/bin/bench_rigidity
+	$(B)/bin/bench_rigidity
+.PHONY: bench-rigidity
+bench: bench-rigidity

@@ -67,6 +67,10 @@ static int check_args(run_t *r)
         return HS_EXIT_USAGE;
     }
     if (a->have_seed) r->sc.seed = a->seed;
+    if (a->have_global_every) {
+        if (a->global_every < 1) return usage_error(r, "--global-every 0: expected an integer in [1, 1000000]");
+        r->sc.global_every = (int)a->global_every;
+    }
     r->lcm = strcmp(a->transport, "lcm") == 0;
     if (!r->lcm && (a->lcm_url || a->lcm_log || a->agent_bin || a->spawn_flag || a->wait_flag))
         return usage_error(r,

@@ -17,8 +17,8 @@ typedef struct {
     const char *prog; /* in messages: "host_sim", "adse_replay" */
     const char *who;  /* in usage messages: "host_sim run", "adse_replay" */
     const char *name, *file, *out;
-    unsigned long long seed, rec;
-    bool have_seed, have_rec;
+    unsigned long long seed, rec, global_every;
+    bool have_seed, have_rec, have_global_every;
     double duration;       /* 0: the scenario's */
     const char *transport; /* "inproc" or "lcm" */
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "adse/config.h"
-#define N_RUN_OPTS 18
+#define N_RUN_OPTS 19
 
 static const char *const TRANSPORTS[] = {"inproc", "lcm", NULL};
 
@@ -34,6 +34,10 @@ static void run_table(hs_run_args_t *a, hs_opt_t *o, char *rec_expect, size_t n)
          4294967295ULL, 0, NULL},
         {"--duration", HS_OPT_SECONDS, &a->duration, NULL, "S",
          "simulated seconds, in (0, 3600] (default: the scenario's)", "seconds in (0, 3600]", 0, 3600.0, NULL},
+        {"--global-every", HS_OPT_UINT, &a->global_every, &a->have_global_every, "N",
+         "the metrics' global diagnostics (lambda_6^B) every N ticks, in [1, 1000000]\n(default: the scenario's "
+         "metrics.global_every, else log_every)",
+         "an integer in [1, 1000000]", 1000000ULL, 0, NULL},
         {"--out", HS_OPT_STRING, &a->out, NULL, "DIR", "output folder (default: out/NAME); created if missing", NULL, 0,
          0, NULL},
         {"--record-agent", HS_OPT_UINT, &a->rec, &a->have_rec, "I",

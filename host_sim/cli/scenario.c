@@ -262,6 +262,27 @@ static int parse_timing(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     return 0;
 }
 
+/* Largest team whose all-pairs scale error is checked every tick by default (2016 pairs). */
+#define SCALE_EVERY_TICK_MAX_N 64
+
+/* "metrics": global_every (default log_every), scale_every (default 1 up to 64 agents, else global_every). */
+static int parse_metrics(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
+{
+    static const char *const keys[] = {"global_every", "scale_every", NULL};
+    json_t *v = json_object_get(root, "metrics");
+    long long g = sc->log_every, s = -1;
+    if (v != NULL) {
+        if (!json_is_object(v)) return hs_json_fail(c, "metrics", "is %s, expected an object", hs_json_type_name(v));
+        if (hs_json_check_keys(c, v, "metrics", keys) ||
+            hs_json_get_int(c, v, "global_every", "metrics.global_every", 1, 1000000, &g, false) ||
+            hs_json_get_int(c, v, "scale_every", "metrics.scale_every", 1, 1000000, &s, false))
+            return -1;
+    }
+    sc->global_every = (int)g;
+    sc->scale_every = s > 0 ? (int)s : sc->n_agents <= SCALE_EVERY_TICK_MAX_N ? 1 : sc->global_every;
+    return 0;
+}
+
 /* An optional object section of root: NULL when absent (*bad 0), else checked against keys. */
 static json_t *section(hs_json_ctx_t *c, json_t *root, const char *name, const char *const *keys, int *bad)
 {
@@ -324,14 +345,14 @@ static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     static const char *const keys[] = {"name",    "description", "motion",    "duration_s", "seed",
                                        "tick_us", "frame_us",    "log_every", "n_agents",   "agents",
                                        "edges",   "formation",   "sensors",   "link",       "integrator",
-                                       "params",  "randomize",   "generate",  NULL};
+                                       "params",  "randomize",   "generate",  "metrics",    NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
     if (hs_json_check_keys(c, root, "", keys) || hs_gen_expand(c, root)) return -1;
     memset(sc, 0, sizeof *sc);
     adse_params_default(&sc->params);
     if (parse_header(c, sc, root) || parse_timing(c, sc, root)) return -1;
     if (parse_agents(c, sc, root) || parse_edges(c, sc, root) || parse_formation(c, sc, root)) return -1;
-    if (parse_models(c, sc, root) || hs_scenario_parse_params(c, sc, root)) return -1;
+    if (parse_models(c, sc, root) || parse_metrics(c, sc, root) || hs_scenario_parse_params(c, sc, root)) return -1;
     sc->params.n_agents = (uint8_t)sc->n_agents;
     sc->params.tick_us = sc->tick_us;
     if (sc->params.max_dt_us < sc->tick_us) sc->params.max_dt_us = sc->tick_us;

@@ -45,9 +45,12 @@ typedef struct {
     bool has_formation;             /* agent[].p_des / psi_des_rad are set */
     double duration_s;
     uint64_t seed;
-    int64_t tick_us;           /* control/communication tick (2000) */
-    int64_t frame_us;          /* camera period (20000) */
-    int log_every;             /* timeseries row every N ticks */
+    int64_t tick_us;  /* control/communication tick (2000) */
+    int64_t frame_us; /* camera period (20000) */
+    int log_every;    /* timeseries row every N ticks */
+    /* how often the metrics' global diagnostics are computed (host_sim/README.md, "Metrics and their cost"):
+     * lambda_6^B every global_every ticks, the all-pairs scale error every scale_every ticks (and on every row) */
+    int global_every, scale_every;
     double bearing_noise_rad;  /* std of angular bearing noise on the sphere */
     double velocity_noise_mps; /* std of velocity noise per axis */
     double fov_half_angle_rad; /* 0: omnidirectional */

@@ -157,7 +157,8 @@ static double scale_error(const hs_metrics_t *w, const hs_tick_t *io)
     return serr;
 }
 
-static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_tick_t *m)
+/* lambda_6^B of the true framework (lib's dense eigen-solver). */
+static double lambda6b(const hs_metrics_t *w, const hs_tick_t *io)
 {
     const hs_scenario_t *sc = w->sc;
     const hs_truth_t *tr = &io->truth;
@@ -165,17 +166,14 @@ static void metrics_slow(const hs_metrics_t *w, const hs_tick_t *io, hs_metrics_
     adse_vec3_t pv[ADSE_MAX_AGENTS];
     adse_real_t psv[ADSE_MAX_AGENTS];
     adse_rigidity_info_t info;
-    metrics_bearings(w, io, m);
     for (i = 0; i < w->n; ++i) {
         pv[i] = to_v3(tr->p_w[i]);
         psv[i] = (adse_real_t)tr->psi[i];
     }
     if (adse_rigidity_analyze(&info, pv, psv, w->n, sc->edge, sc->n_edges, ADSE_R(1e-5), w->rig_work,
-                              w->rig_work_len) >= 0) {
-        m->lambda6B = (double)info.lambda6;
-    } else {
-        m->lambda6B = 0.0;
-    }
+                              w->rig_work_len) >= 0)
+        return (double)info.lambda6;
+    return 0.0;
 }
 
 /* ------------------------------------------------------------------ consensus channels */
@@ -258,24 +256,45 @@ static void csv_row(const hs_metrics_t *w, const hs_tick_t *io, FILE *f, const h
     fprintf(f, "\n");
 }
 
+/*
+ * The all-pairs scale error of this tick, and t_scale_1pct_s: after an evaluation at
+ * t_bad with error >= 1%, the next one below 1% (at t) sets it to t_bad + (t - t_bad),
+ * which with scale_every = 1 is t_bad + tick, the tick-resolution definition.
+ */
+static void scale_tick(hs_metrics_t *mt, const hs_tick_t *io)
+{
+    hs_metrics_tick_t *m = &mt->m;
+    m->scale_err = scale_error(mt, io);
+    mt->scale_bad_at_end = !(m->scale_err < SCALE_CONV_THRESHOLD);
+    if (mt->scale_bad_at_end) {
+        mt->scale_bad_us = io->t_us;
+        mt->scale_pending = true;
+    } else if (mt->scale_pending) {
+        mt->scale_last_bad_s = (double)mt->scale_bad_us * 1e-6 + (double)(io->t_us - mt->scale_bad_us) * 1e-6;
+        mt->scale_pending = false;
+    }
+}
+
 void hs_metrics_tick(hs_metrics_t *mt, const hs_tick_t *io, int64_t n_ticks, FILE *csv, hs_result_t *res)
 {
     hs_metrics_tick_t *m = &mt->m;
-    const int64_t tick_us = mt->sc->tick_us;
+    const hs_scenario_t *sc = mt->sc;
+    const bool last = io->k == n_ticks, row = io->k % sc->log_every == 0 || last;
     bool bad = false;
     int e;
     metrics_fast(mt, io, m);
     mt->lam_sum += m->lambda_bar;
     mt->lmin_sum += m->lambda_1;
     for (e = 0; e < mt->n_recip; ++e) bad |= fabs(m->chi_hat[e] - m->chi[e]) >= CHI_CONV_THRESHOLD;
-    if (bad) mt->last_bad_s = (double)io->t_us * 1e-6 + (double)tick_us * 1e-6;
+    if (bad) mt->last_bad_s = (double)io->t_us * 1e-6 + (double)sc->tick_us * 1e-6;
     mt->ever_bad_at_end = bad;
-    m->scale_err = scale_error(mt, io);
-    mt->scale_bad_at_end = !(m->scale_err < SCALE_CONV_THRESHOLD);
-    if (mt->scale_bad_at_end) mt->scale_last_bad_s = (double)io->t_us * 1e-6 + (double)tick_us * 1e-6;
-    if (io->k % mt->sc->log_every == 0 || io->k == n_ticks) {
-        metrics_slow(mt, io, m);
+    if (row || io->k % sc->scale_every == 0) scale_tick(mt, io);
+    if (last || io->k % sc->global_every == 0) {
+        m->lambda6B = lambda6b(mt, io);
         if (m->lambda6B < res->lambda6B_min) res->lambda6B_min = m->lambda6B;
+    }
+    if (row) {
+        metrics_bearings(mt, io, m);
         if (csv) csv_row(mt, io, csv, m);
     }
 }

@@ -1,9 +1,12 @@
 /*
  * metrics.h - the run's metrics (design.md sect. 6): per tick the
  * scale-estimation terms of every reciprocal edge (chi, chi-hat, lambda_ij,
- * lambda-bar, lambda_1); every log_every ticks the slow ones (e_L, e_F,
- * scale error, lambda_6^B), the consensus estimates against their true
- * network values, and a timeseries row; at the end the summary (hs_result_t).
+ * lambda-bar, lambda_1), O(reciprocal edges); every scale_every ticks the
+ * scale error over all pairs, O(N^2); every log_every ticks the bearing errors
+ * over the sensing edges (e_L, e_F), the consensus estimates against their
+ * true network values and a timeseries row, O(N + edges); every global_every
+ * ticks lambda_6^B, the dense eigen-solver of lib (O((4N)^3)); all of them on
+ * the last tick; at the end the summary (hs_result_t). Costs: host_sim/README.md.
  */
 #ifndef HS_METRICS_H
 #define HS_METRICS_H
@@ -34,6 +37,8 @@ typedef struct {
     bool ever_bad_at_end;
     double scale_last_bad_s; /* the scale error was >= 1% until here */
     bool scale_bad_at_end;
+    int64_t scale_bad_us; /* the last evaluation at which it was >= 1% */
+    bool scale_pending;   /* ... and no evaluation since */
 } hs_metrics_t;
 
 /* For the team of sc; names the edges in res, writes the CSV header (csv NULL: none). -1: out of memory. */

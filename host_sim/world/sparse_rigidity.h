@@ -20,7 +20,7 @@
  * B^T B + sigma I (sigma = 1e-9 of its largest diagonal entry), orthogonal to
  * the trivial motions, and names the agents it moves most. Cost: the QR and the
  * factorization are sparse (fill depends on the graph; a 1000-agent 6-nearest
- * graph takes about a tenth of a second, host_sim/README.md), memory O(fill).
+ * graph takes about 0.4 s on this 2-core machine: make bench-rigidity), memory O(fill).
  * Deterministic: the same input gives the same result.
  */
 #ifndef HS_SPARSE_RIGIDITY_H
