@@ -85,9 +85,10 @@ static int layout_grid(hs_json_ctx_t *c, json_t *lay, hs_gen_team_t *t)
         return hs_json_fail(c, "generate.layout.dims", "[%lld, %lld, %lld] holds %lld points, expected at least %d",
                             d[0], d[1], d[2], d[0] * d[1] * d[2], t->n);
     for (k = 0; k < t->n; ++k) {
-        t->p[k][0] = h * (double)(k % d[0]);
-        t->p[k][1] = h * (double)((k / d[0]) % d[1]);
-        t->p[k][2] = h * (double)(k / (d[0] * d[1]));
+        const long long ix = k % d[0], iy = (k / d[0]) % d[1], iz = k / (d[0] * d[1]); /* integer cells */
+        t->p[k][0] = h * (double)ix;
+        t->p[k][1] = h * (double)iy;
+        t->p[k][2] = h * (double)iz;
     }
     return 0;
 }

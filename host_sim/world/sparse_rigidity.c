@@ -128,8 +128,8 @@ static int coincident(const double *q, int n, int *a_out, int *b_out)
 static cholmod_sparse *build_b(const double *q, const double *psi, int n, const hs_pair_t *e, int n_edges,
                                cholmod_common *cc)
 {
-    cholmod_triplet *t = cholmod_l_allocate_triplet((size_t)(3 * n_edges), (size_t)(4 * n), (size_t)(21 * n_edges), 0,
-                                                    CHOLMOD_REAL, cc);
+    cholmod_triplet *t = cholmod_l_allocate_triplet(((size_t)3 * (size_t)n_edges), ((size_t)4 * (size_t)n),
+                                                    ((size_t)21 * (size_t)n_edges), 0, CHOLMOD_REAL, cc);
     cholmod_sparse *b;
     ss_long *ti, *tj;
     double *tx;
@@ -181,17 +181,17 @@ static double max_col_norm(const cholmod_sparse *a)
 /* Orthonormal basis (columns of t, 4N x 5, column-major) of the trivial motions at q. */
 static void trivial_basis(double *t, const double *q, int n)
 {
-    const size_t len = (size_t)(4 * n);
+    const size_t len = ((size_t)4 * (size_t)n);
     int v, w, k, pass;
     memset(t, 0, N_TRIVIAL * len * sizeof *t);
     for (k = 0; k < n; ++k) {
-        t[0 * len + (size_t)(3 * k)] = 1.0;                              /* translation x */
-        t[1 * len + (size_t)(3 * k + 1)] = 1.0;                          /* translation y */
-        t[2 * len + (size_t)(3 * k + 2)] = 1.0;                          /* translation z */
-        memcpy(&t[3 * len + (size_t)(3 * k)], &q[3 * k], 3 * sizeof *q); /* scaling about the centroid */
-        t[4 * len + (size_t)(3 * k)] = -q[3 * k + 1];                    /* rotation about z */
-        t[4 * len + (size_t)(3 * k + 1)] = q[3 * k];
-        t[4 * len + (size_t)(3 * n + k)] = 1.0;
+        t[0 * len + ((size_t)3 * (size_t)k)] = 1.0;                              /* translation x */
+        t[1 * len + ((size_t)3 * (size_t)k + (size_t)1)] = 1.0;                  /* translation y */
+        t[2 * len + ((size_t)3 * (size_t)k + (size_t)2)] = 1.0;                  /* translation z */
+        memcpy(&t[3 * len + ((size_t)3 * (size_t)k)], &q[3 * k], 3 * sizeof *q); /* scaling about the centroid */
+        t[4 * len + ((size_t)3 * (size_t)k)] = -q[3 * k + 1];                    /* rotation about z */
+        t[4 * len + ((size_t)3 * (size_t)k + (size_t)1)] = q[3 * k];
+        t[4 * len + ((size_t)3 * (size_t)n + (size_t)k)] = 1.0;
     }
     for (v = 0; v < N_TRIVIAL; ++v) {
         double *a = &t[(size_t)v * len], nrm = 0.0;
@@ -213,7 +213,7 @@ static void trivial_basis(double *t, const double *q, int n)
 /* x <- x minus its trivial part, then x / |x|; returns |x| before the scaling. */
 static double deflate(double *x, const double *t, int n)
 {
-    const size_t len = (size_t)(4 * n);
+    const size_t len = ((size_t)4 * (size_t)n);
     double nrm = 0.0;
     size_t i;
     int v;
@@ -275,12 +275,12 @@ static int null_vector(double *v, cholmod_sparse *b, const double *t, int n, cho
         for (it = 0; it < INVIT_SWEEPS; ++it) {
             cholmod_dense *y = cholmod_l_solve(CHOLMOD_A, l, x, cc);
             if (y == NULL) break;
-            memcpy(xv, y->x, (size_t)(4 * n) * sizeof *xv);
+            memcpy(xv, y->x, ((size_t)4 * (size_t)n) * sizeof *xv);
             cholmod_l_free_dense(&y, cc);
             if (!(deflate(xv, t, n) > 0.0)) break;
         }
         if (it == INVIT_SWEEPS) {
-            memcpy(v, xv, (size_t)(4 * n) * sizeof *v);
+            memcpy(v, xv, ((size_t)4 * (size_t)n) * sizeof *v);
             rc = 0;
         }
     }
@@ -357,11 +357,11 @@ static int rank_test(hs_rig_result_t *r, const double *q, const double *psi, int
         snprintf(r->msg, sizeof r->msg, "infinitesimally bearing rigid (rank %d = 4N - 5)", r->rank);
     } else {
         r->status = HS_RIG_NOT_RIGID;
-        work = malloc((size_t)(N_TRIVIAL + 1) * (size_t)(4 * n) * sizeof *work);
+        work = malloc((size_t)(N_TRIVIAL + 1) * ((size_t)4 * (size_t)n) * sizeof *work);
         if (work != NULL) {
             trivial_basis(work, q, n);
-            if (null_vector(work + (size_t)N_TRIVIAL * (size_t)(4 * n), b, work, n, &cc) == 0)
-                movers(r, work + (size_t)N_TRIVIAL * (size_t)(4 * n), n);
+            if (null_vector(work + (size_t)N_TRIVIAL * ((size_t)4 * (size_t)n), b, work, n, &cc) == 0)
+                movers(r, work + (size_t)N_TRIVIAL * ((size_t)4 * (size_t)n), n);
         }
         free(work);
         not_rigid_msg(r);
@@ -378,7 +378,7 @@ int hs_rigidity_check(hs_rig_result_t *res, const double (*p_w)[3], const double
     int a = -1, b = -1, found, rc;
     result_init(res, n, n_edges);
     if (check_input(res, p_w, psi_rad, n, edges, n_edges, tol_rel)) return -1;
-    q = malloc((size_t)(3 * n) * sizeof *q);
+    q = malloc(((size_t)3 * (size_t)n) * sizeof *q);
     if (q == NULL) return fail(res, HS_RIG_FAILED, "out of memory for the rigidity check");
     res->scale_m = normalize(q, p_w, n);
     found = res->scale_m > 0.0 ? coincident(q, n, &a, &b) : 1;
