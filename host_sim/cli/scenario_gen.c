@@ -15,7 +15,7 @@
 
 #define GEN_PURPOSE_LAYOUT 0x474c4159ull /* "GLAY" */
 #define GEN_PURPOSE_YAW 0x47594157ull    /* "GYAW" */
-#define GEN_MAX_AGENTS 100000
+#define GEN_MAX_AGENTS 10000
 #define GEN_DRAWS_PER_AGENT 1000
 
 static const double PI = 3.14159265358979323846;
@@ -260,6 +260,15 @@ static int to_doc(json_t *root, const hs_gen_team_t *t)
     return json_array_size(agents) == (size_t)t->n && json_array_size(edges) == (size_t)t->n_edges ? 0 : -1;
 }
 
+/* The team's size against this build's limit. */
+static int too_many(hs_json_ctx_t *c, long long n)
+{
+    return hs_json_fail(c, "generate.n_agents",
+                        "generates %lld agents; this build runs at most %d per team (ADSE_MAX_AGENTS, "
+                        "lib/include/adse/config.h)",
+                        n, ADSE_MAX_AGENTS);
+}
+
 int hs_gen_expand(hs_json_ctx_t *c, json_t *root)
 {
     json_t *gen = json_object_get(root, "generate");
@@ -270,14 +279,14 @@ int hs_gen_expand(hs_json_ctx_t *c, json_t *root)
     if (json_object_get(root, "agents") != NULL || json_object_get(root, "edges") != NULL)
         return hs_json_fail(c, "generate", "is given with \"agents\" or \"edges\": expected one or the other");
     if (hs_json_get_int(c, root, "seed", "seed", 0, 4294967295LL, &seed, false)) return -1;
+    if (json_is_object(gen) && json_is_integer(json_object_get(gen, "n_agents")) &&
+        json_integer_value(json_object_get(gen, "n_agents")) > ADSE_MAX_AGENTS) /* before building it */
+        return too_many(c, (long long)json_integer_value(json_object_get(gen, "n_agents")));
     if (hs_gen_build(c, gen, (uint64_t)seed, &t)) return -1;
     if (t.n > ADSE_MAX_AGENTS) {
         const int n = t.n;
         hs_gen_free(&t);
-        return hs_json_fail(c, "generate.n_agents",
-                            "generates %d agents; this build runs at most %d per team (ADSE_MAX_AGENTS, "
-                            "lib/include/adse/config.h)",
-                            n, ADSE_MAX_AGENTS);
+        return too_many(c, n);
     }
     deg = hs_gen_max_degree(&t, &agent);
     if (deg > ADSE_MAX_NEIGHBORS) {

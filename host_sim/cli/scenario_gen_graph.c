@@ -3,14 +3,18 @@
  * scenario_gen_int.h).
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "scenario_gen_int.h"
 
 #define CSV_MAX_ROWS 1000000
+#define GEN_MAX_EDGES 10000000 /* directed; 80 MB of pairs */
 
 /* obj's "path", relative to the directory of c->source. */
 static int csv_path(hs_json_ctx_t *c, json_t *obj, const char *field, char *out, size_t len)
@@ -100,8 +104,20 @@ int hs_gen_read_csv(hs_json_ctx_t *c, json_t *obj, const char *field, int min_co
     int rc;
     *vals = NULL;
     if (csv_path(c, obj, field, path, sizeof path)) return -1;
-    f = fopen(path, "r");
-    if (f == NULL) return hs_json_fail(c, field, "%s: %s (expected a readable CSV file)", path, strerror(errno));
+    { /* a regular file only: a FIFO or a device could block or never end */
+        struct stat st;
+        const int fd = open(path, O_RDONLY | O_NONBLOCK);
+        if (fd < 0) return hs_json_fail(c, field, "%s: %s (expected a readable CSV file)", path, strerror(errno));
+        if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+            close(fd);
+            return hs_json_fail(c, field, "%s: not a regular file (expected a CSV file)", path);
+        }
+        f = fdopen(fd, "r");
+        if (f == NULL) {
+            close(fd);
+            return hs_json_fail(c, field, "%s: %s", path, strerror(errno));
+        }
+    }
     rc = read_rows(c, f, path, field, min_cols, max_cols, vals, rows);
     fclose(f);
     if (rc) {
@@ -128,6 +144,7 @@ typedef struct {
 
 static int push(elist_t *l, int i, int j)
 {
+    if (l->n == GEN_MAX_EDGES) return -1;
     if (l->n == l->cap) {
         const int cap = l->cap ? 2 * l->cap : 256;
         hs_pair_t *g = realloc(l->e, (size_t)cap * sizeof *g);
@@ -208,7 +225,7 @@ static int graph_csv(hs_json_ctx_t *c, json_t *g, elist_t *l, const hs_gen_team_
                               k + 1, a, b, t->n - 1);
         } else {
             rc = both ? push_both(l, (int)a, (int)b) : push(l, (int)a, (int)b);
-            if (rc) rc = hs_json_fail(c, "generate.graph", "out of memory");
+            if (rc) rc = hs_json_fail(c, "generate.graph", "more than %d edges, or out of memory", GEN_MAX_EDGES);
         }
     }
     free(v);
@@ -241,7 +258,11 @@ static int graph_pairs(hs_json_ctx_t *c, json_t *g, const char *kind, elist_t *l
     } else {
         return hs_json_fail(c, "generate.graph.kind", "value \"%s\" is unknown, expected one of " HS_GEN_GRAPHS, kind);
     }
-    return rc ? hs_json_fail(c, "generate.graph", "out of memory for the edges of %d agents", t->n) : 0;
+    return rc ? hs_json_fail(c, "generate.graph",
+                             "more than %d edges for %d agents, or out of memory (expected a "
+                             "sparser graph)",
+                             GEN_MAX_EDGES, t->n)
+              : 0;
 }
 
 int hs_gen_graph(hs_json_ctx_t *c, json_t *graph, hs_gen_team_t *t)

@@ -407,6 +407,12 @@ static void gen_errors(void **state)
         {"{\"n_agents\": 5, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1, \"radius\": 2}, \"graph\": {\"kind\": "
          "\"ring\"}}",
          "field 'generate.layout.radius': unknown key"},
+        {"{\"n_agents\": 5, \"layout\": {\"kind\": \"csv\", \"path\": \"/dev/null\"}, \"graph\": {\"kind\": "
+         "\"ring\"}}",
+         "field 'generate.layout.path': /dev/null: not a regular file"},
+        {"{\"n_agents\": 4000, \"layout\": {\"kind\": \"grid\", \"spacing_m\": 1}, \"graph\": {\"kind\": "
+         "\"complete\"}}",
+         "field 'generate.graph': more than 10000000 edges for 4000 agents"},
     };
     size_t k;
     hs_gen_team_t t;
