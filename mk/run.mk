@@ -26,6 +26,7 @@ test-scenario: $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@sh scripts/run-tests.sh cmd scenario-paper -- sh tests/scenario/test_paper.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-formation -- sh tests/scenario/test_formation.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-camera -- sh tests/scenario/test_camera.sh $(HOST_SIM) $(PYTHON)
+	@sh scripts/run-tests.sh cmd scenario-noise -- sh tests/scenario/test_noise.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-golden -- $(PYTHON) tools/golden.py --check $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd install -- sh tests/scenario/test_install.sh
 .PHONY: test-scenario

@@ -61,16 +61,17 @@ typedef struct {
 } builtin_t;
 
 /*
- * paper-4 starts (15) at w_lambda(t0) = w_max = 0.6 rad/s (see adse/formation.h
- * on why w_lambda = 0 is a poor start). The formation runs last 30 s: the
- * gradient law's final approach has rate ~ k_F lambda_6^B = 0.12 1/s.
+ * paper-4 starts (15) at w_lambda(t0) = 0, the default: with the excitation and
+ * the settling of E (adse/formation.h) the start does not matter (t_conv_s
+ * 1.418 s from 0.6). The formation runs last 30 s: the gradient law's final
+ * approach has rate ~ k_F lambda_6^B = 0.12 1/s.
  */
 static const builtin_t BUILTINS[] = {
     {"paper-1", "active", "Sect. V-A case 1: unconstrained active scale estimation, law (12)", 0.0, NULL},
     {"paper-2", "random", "Sect. V-A case 2: random motion at the same constant speed norm", 0.0, NULL},
     {"paper-3", "formation", "Sect. V-B case 3: bearing formation control only", 30.0, NULL},
     {"paper-4", "formation-active", "Sect. V-B case 4: formation control + null-space active perception (13)-(16)",
-     30.0, "{\"w_lambda0\": 0.6}"},
+     30.0, NULL},
     {"hold", "hold", "static team: localization from the initial estimate, no motion (no scale)", 0.0, NULL},
 };
 #define N_BUILTINS (sizeof BUILTINS / sizeof BUILTINS[0])

@@ -208,6 +208,25 @@ static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
     t->result = ADSE_W_DEGENERATE;
 }
 
+/*
+ * The edge's share of E for the gate (16). Not in the paper: E (10) sees
+ * chi-tilde only once the observer's (xi_v, chi-tilde) loop of (17), of
+ * bandwidth sqrt(alpha lambda), has responded, so an edge that has not yet
+ * been excited reads as converged (E ~ 0) and (16) stops the very motion that
+ * would excite it: paper-4 from w_lambda(0) = 0 took 2.73 s, from 0.1 never
+ * converged. Until int sqrt(alpha lambda) dt reaches ADSE_ENERGY_SETTLE (the
+ * loop's transient down to e^-5) the edge counts as E_hi: not converged.
+ */
+static adse_real_t edge_energy(adse_nbr_state_t *n, const adse_params_t *prm, adse_real_t dt_s)
+{
+    const adse_real_t e = adse_energy_value(&n->energy);
+    if (n->settle < ADSE_ENERGY_SETTLE) {
+        n->settle += dt_s * ADSE_SQRT(prm->sfm.alpha * n->sfm.lambda);
+        return e > prm->E_hi ? e : prm->E_hi;
+    }
+    return e;
+}
+
 /* SfM observer (8) and innovation energy (10) on an owned edge. */
 static void observe_edge(adse_agent_t *self, const adse_params_t *prm, int k, const nbr_view_t *v, adse_vec3_t u_ij,
                          adse_tick_t *t)
@@ -235,7 +254,7 @@ static void observe_edge(adse_agent_t *self, const adse_params_t *prm, int k, co
     adse_tick_note(t, st, ADSE_W_DEGENERATE, &self->counters.n_sfm_degenerate);
     adse_tick_note(t, st, ADSE_W_CLAMPED, &self->counters.n_chi_clamped);
     adse_energy_push(&n->energy, adse_v3_norm2(n->sfm.xi), t->dt_us);
-    t->energy_sum += adse_energy_value(&n->energy);
+    t->energy_sum += edge_energy(n, prm, t->mv.dt_s);
 }
 
 /* This neighbour's terms of (6) and of the formation law (fresh data only). */

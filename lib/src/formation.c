@@ -55,6 +55,7 @@ adse_status_t adse_nullspace_params_check(const adse_nullspace_params_t *prm)
 {
     ADSE_ASSERT(prm != NULL);
     if (!(isfinite(prm->k_w) && prm->k_w > ADSE_R(0.0))) return ADSE_E_PARAM;
+    if (!(isfinite(prm->k_x) && prm->k_x >= ADSE_R(0.0))) return ADSE_E_PARAM;
     if (!(isfinite(prm->gamma) && prm->gamma > ADSE_R(0.0))) return ADSE_E_PARAM;
     if (!(isfinite(prm->k_lambda) && prm->k_lambda > ADSE_R(0.0))) return ADSE_E_PARAM;
     if (!(isfinite(prm->w_max) && prm->w_max > ADSE_R(0.0))) return ADSE_E_PARAM;
@@ -68,10 +69,18 @@ adse_real_t adse_wlambda_step(adse_real_t w_lambda, adse_real_t grad_w, adse_rea
     adse_real_t rate = -prm->k_w * w_lambda, w;
     bool c = false;
     ADSE_ASSERT(prm != NULL && dt_s > ADSE_R(0.0));
+
     if (isfinite(grad_w) && isfinite(lambda_bar) && lambda_bar >= ADSE_R(0.0)) {
         rate += prm->k_lambda * k_E * (prm->gamma / (prm->gamma + lambda_bar)) * grad_w;
     }
     w = w_lambda + dt_s * rate;
+    {
+        /* excitation while the gate is open (header): |w| toward k_E w_max,
+         * the first-order approach in closed form (stable for any k_x dt) */
+        const adse_real_t sgn = w_lambda < ADSE_R(0.0) ? ADSE_R(-1.0) : ADSE_R(1.0);
+        const adse_real_t short_by = k_E * prm->w_max - sgn * w_lambda;
+        if (short_by > ADSE_R(0.0)) w += sgn * short_by * (ADSE_R(1.0) - ADSE_EXP(-prm->k_x * dt_s));
+    }
     if (w > prm->w_max) {
         w = prm->w_max;
         c = true;

@@ -376,6 +376,40 @@ static void test_k_E(void **state)
 /* Sect. V: k_w = 1, gamma = 0.05, k'_lambda = 2; w_max 0.6 rad/s, w0 = 0 (the table's defaults) */
 static adse_nullspace_params_t paper_ns(void) { return adse_nullspace_params_paper(); }
 
+/* The excitation on top of (15) (adse/formation.h): while the gate is open,
+ * |w| approaches k_E w_max at k_x, in closed form; never pushes |w| down. */
+static void test_wlambda_excitation(void **state)
+{
+    adse_nullspace_params_t p = paper_ns();
+    const adse_real_t dt = ADSE_R(0.002);
+    const double f = 1.0 - exp(-20.0 * 0.002);
+    adse_real_t w;
+    int k;
+    (void)state;
+    assert_true(p.k_x == ADSE_R(20.0));
+    /* from 0, gate open, no gradient: w_max (1 - e^{-k_x dt}) */
+    w = adse_wlambda_step(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.2), ADSE_R(1.0), &p, dt, NULL);
+    ADSE_ASSERT_NEAR(w, 0.6 * f, ADSE_TEST_TOL(1e-7, 1e-15));
+    /* negative w keeps its sign: target -k_E w_max = -0.3, short by 0.2 */
+    w = adse_wlambda_step(ADSE_R(-0.1), ADSE_R(0.0), ADSE_R(0.2), ADSE_R(0.5), &p, dt, NULL);
+    ADSE_ASSERT_NEAR(w, -0.1 * (1.0 - 0.002) - 0.2 * f, ADSE_TEST_TOL(1e-7, 1e-15));
+    /* above the target only (15) acts: damping */
+    w = adse_wlambda_step(ADSE_R(0.5), ADSE_R(0.0), ADSE_R(0.2), ADSE_R(0.5), &p, dt, NULL);
+    ADSE_ASSERT_NEAR(w, 0.5 * (1.0 - 0.002), ADSE_TEST_TOL(1e-7, 1e-15));
+    /* gate closed: none */
+    w = adse_wlambda_step(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.2), ADSE_R(0.0), &p, dt, NULL);
+    assert_true(w == ADSE_R(0.0));
+    /* from 0 with the gate open the flow reaches within 1% of w_max in
+     * ln(100)/k_x = 0.23 s (k_w = 1 holds it 1/20 below: k_w w = k_x (w_max - w)) */
+    w = ADSE_R(0.0);
+    for (k = 0; k < 150; ++k) w = adse_wlambda_step(w, ADSE_R(0.0), ADSE_R(0.2), ADSE_R(1.0), &p, dt, NULL);
+    assert_true((double)w > 0.6 * 20.0 / 21.0 * 0.99);
+    /* and a huge k_x dt stays bounded (closed form): one step lands on the target */
+    p.k_x = ADSE_R(1e3);
+    w = adse_wlambda_step(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(0.2), ADSE_R(1.0), &p, ADSE_R(0.1), NULL);
+    assert_true(w > ADSE_R(0.59) && w <= p.w_max);
+}
+
 /* (15): damping, the gamma/(gamma + lambda-bar) factor, k_E, the bound. */
 static void test_wlambda_step(void **state)
 {
@@ -385,6 +419,7 @@ static void test_wlambda_step(void **state)
     adse_real_t w;
     (void)state;
     assert_int_equal(adse_nullspace_params_check(&p), ADSE_OK);
+    p.k_x = ADSE_R(0.0); /* (15) as printed; the excitation: test_wlambda_excitation */
     /* damping only (k_E = 0): w (1 - k_w dt) */
     w = adse_wlambda_step(ADSE_R(0.3), ADSE_R(50.0), ADSE_R(0.2), ADSE_R(0.0), &p, dt, &cl);
     ADSE_ASSERT_NEAR(w, 0.3 * (1.0 - 0.002), ADSE_TEST_TOL(1e-7, 1e-15));
@@ -486,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_grad_w_fd),
         cmocka_unit_test(test_k_E),
         cmocka_unit_test(test_wlambda_step),
+        cmocka_unit_test(test_wlambda_excitation),
         cmocka_unit_test(test_saturate),
         cmocka_unit_test(test_agent_formation_config),
     };

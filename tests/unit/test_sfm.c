@@ -427,6 +427,117 @@ static void test_no_convergence_radial(void **state)
     assert_true(fabs((double)(s.chi_hat - ADSE_R(1.0) / d)) > 0.05);
 }
 
+/* ------------------------------------------------------- under noise (KF) */
+
+/* b rotated by sigma N(0,1) about a random axis orthogonal to it (host_sim's camera model). */
+static adse_vec3_t noisy(adse_vec3_t b, double sigma, adse_test_rng_t *rng)
+{
+    adse_vec3_t a = adse_test_rng_unit(rng), out;
+    const double ang = sigma * adse_test_rng_normal(rng);
+    a = adse_v3_axpy(a, -adse_v3_dot(a, b), b);
+    if (!adse_v3_normalize(&a, a, ADSE_R(1e-6))) return b;
+    out = adse_v3_add(adse_v3_scale(b, (adse_real_t)cos(ang)),
+                      adse_v3_scale(adse_v3_cross(a, b), (adse_real_t)sin(ang)));
+    return out;
+}
+
+/* A neighbour passing at 1 m/s (r0 = (2, -3, 0.5) m, u = (0.1, 1, 0.2) m/s), 50 Hz
+ * frames of 0.5 deg noise, 2 ms ticks, chi_hat(t0) 50% low. Returns the RMS of
+ * chi-tilde/chi over the last 2 s of 8 s; kf: the covariance gains. */
+static double noisy_pass(bool kf, uint64_t seed)
+{
+    adse_test_rng_t rng = adse_test_rng_seeded("sfm_noisy", seed);
+    adse_sfm_params_t prm = paper_params();
+    const adse_vec3_t r0 = adse_v3(ADSE_R(2.0), ADSE_R(-3.0), ADSE_R(0.5)),
+                      u = adse_v3(ADSE_R(0.1), ADSE_R(1.0), ADSE_R(0.2));
+    const double sigma = 0.5 * 3.14159265358979 / 180.0, dt = 0.002;
+    adse_vec3_t b_held;
+    adse_sfm_t s;
+    double acc = 0.0;
+    int k, n = 0;
+    prm.sigma_b = kf ? (adse_real_t)sigma : ADSE_R(0.0);
+    b_held = noisy(adse_v3_scale(r0, ADSE_R(1.0) / adse_v3_norm(r0)), sigma, &rng);
+    if (kf)
+        adse_sfm_kf_init(&s, &prm, b_held, ADSE_R(0.5) / adse_v3_norm(r0));
+    else
+        adse_sfm_init(&s, &prm, b_held, ADSE_R(0.5) / adse_v3_norm(r0));
+    for (k = 0; k < 4000; ++k) {
+        const adse_vec3_t r = adse_v3_axpy(r0, (adse_real_t)(k * dt), u);
+        const double chi = 1.0 / (double)adse_v3_norm(r);
+        const bool frame = k % 10 == 0;
+        if (frame && k > 0) b_held = noisy(adse_v3_scale(r, (adse_real_t)chi), sigma, &rng);
+        if (kf) {
+            assert_true(adse_sfm_kf_predict(&s, &prm, b_held, u, ADSE_R(0.0), (adse_real_t)dt) >= 0);
+            if (frame) assert_true(adse_sfm_kf_update(&s, &prm, b_held) >= 0);
+        } else {
+            assert_true(adse_sfm_step(&s, &prm, b_held, u, ADSE_R(0.0), (adse_real_t)dt) >= 0);
+        }
+        if (kf) {
+            /* the covariance stays symmetric with a non-negative diagonal */
+            assert_true(s.P[0][3] == s.P[3][0] && s.P[3][3] >= ADSE_R(0.0) && s.P[1][1] >= ADSE_R(0.0));
+        }
+        if (k >= 3000) {
+            const double e = ((double)s.chi_hat - chi) / chi;
+            acc += e * e;
+            ++n;
+        }
+    }
+    return sqrt(acc / n);
+}
+
+/*
+ * The paper's constant gains track the noise; the covariance gains average it.
+ * Over 5 seeds, measured RMS relative chi error in the last 2 s: paper gains
+ * 0.77-1.06%, covariance gains 0.009-0.053% (float and double alike). Bounds:
+ * the KF under 0.2% (4x its worst run), the paper gains over 0.5% and 10x the
+ * KF, so the test fails if either the noise model or the filter stops doing
+ * what the header says.
+ */
+static void test_kf_averages_noise(void **state)
+{
+    uint64_t seed;
+    (void)state;
+    for (seed = 1; seed <= 5; ++seed) {
+        const double e_kf = noisy_pass(true, seed), e_paper = noisy_pass(false, seed);
+        printf("[ info     ] seed %u: rms chi error, paper gains %.4f, covariance gains %.5f\n", (unsigned)seed,
+               e_paper, e_kf);
+        assert_true(e_kf < 0.002);
+        assert_true(e_paper > 0.005);
+        assert_true(e_paper > 10.0 * e_kf);
+    }
+}
+
+/* Without noise in the bearings the covariance gains still converge (stated sigma, exact data). */
+static void test_kf_exact_bearings(void **state)
+{
+    adse_sfm_params_t prm = paper_params();
+    const adse_vec3_t r0 = adse_v3(ADSE_R(2.0), ADSE_R(-3.0), ADSE_R(0.5)),
+                      u = adse_v3(ADSE_R(0.1), ADSE_R(1.0), ADSE_R(0.2));
+    adse_sfm_t s;
+    adse_real_t p33_0;
+    int k;
+    (void)state;
+    prm.sigma_b = ADSE_R(0.0087);
+    adse_sfm_kf_init(&s, &prm, adse_v3_scale(r0, ADSE_R(1.0) / adse_v3_norm(r0)), ADSE_R(0.5) / adse_v3_norm(r0));
+    /* P(t0) = diag(sigma^2/2 I, (chi0_sigma chi0)^2) */
+    ADSE_ASSERT_NEAR(s.P[0][0], 0.5 * 0.0087 * 0.0087, ADSE_TEST_TOL(1e-9, 1e-15));
+    p33_0 = s.P[3][3];
+    ADSE_ASSERT_REL(p33_0, pow(0.5 / sqrt(13.25), 2.0), ADSE_TEST_TOL(1e-5, 1e-12));
+    for (k = 0; k < 2000; ++k) {
+        const adse_vec3_t r = adse_v3_axpy(r0, (adse_real_t)(k * 0.002), u);
+        const adse_vec3_t b = adse_v3_scale(r, ADSE_R(1.0) / adse_v3_norm(r));
+        assert_true(adse_sfm_kf_predict(&s, &prm, b, u, ADSE_R(0.0), ADSE_R(0.002)) >= 0);
+        if (k % 10 == 0) assert_true(adse_sfm_kf_update(&s, &prm, b) >= 0);
+    }
+    {
+        const adse_vec3_t r = adse_v3_axpy(r0, ADSE_R(4.0), u);
+        /* measured 5.9e-4 relative after 4 s (float and double; the gains have
+         * fallen with the information: P_chi,chi by 1.7e-5); bound 2e-3 */
+        ADSE_ASSERT_REL(s.chi_hat, 1.0 / (double)adse_v3_norm(r), 2e-3);
+        assert_true(s.P[3][3] < ADSE_R(1e-3) * p33_0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -440,6 +551,8 @@ int main(void)
         cmocka_unit_test(test_converges_when_exciting_low),
         cmocka_unit_test(test_no_convergence_common_translation),
         cmocka_unit_test(test_no_convergence_radial),
+        cmocka_unit_test(test_kf_averages_noise),
+        cmocka_unit_test(test_kf_exact_bearings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

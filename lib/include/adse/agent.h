@@ -193,6 +193,7 @@ typedef struct {
     bool sfm_active;
     adse_sfm_t sfm;
     adse_energy_t energy;
+    adse_real_t settle; /* int sqrt(alpha lambda) dt of the observer: E meaningful at ADSE_ENERGY_SETTLE */
     adse_real_t lambda;
 } adse_nbr_state_t;
 

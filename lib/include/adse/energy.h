@@ -29,6 +29,8 @@
 #include "adse/status.h"
 
 #define ADSE_ENERGY_BLOCKS 50
+/* Excitation an edge's observer needs before its E means anything (agent_edges.c): int sqrt(alpha lambda) dt. */
+#define ADSE_ENERGY_SETTLE ADSE_R(5.0)
 /* Longest window (1000 s): keeps every duration, T + one block included, below 2^31 us. */
 #define ADSE_ENERGY_WINDOW_MAX_US INT64_C(1000000000)
 

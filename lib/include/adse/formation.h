@@ -43,10 +43,18 @@
  * u^F has died out the growth rate is -k_w + 4 c k'_lambda (c = lambda-bar /
  * w_lambda^2 of the pure rotation, a few m^2), but by then E, which only
  * measures chi-tilde while the motion excites (Prop. 1), has closed the gate
- * (16). So, like u_i(t0) of (12) (Sect. IV-A), w_lambda(t0) = w0 is a
- * parameter; (15) then settles on its own equilibrium
- *   w*^2 = gamma (2 k'_lambda / k_w - 1/c)    (k_E = 1)
- * and decays with k_w once k_E drops.
+ * (16). Measured on paper-4: from w_lambda(t0) = 0 t_conv_s was 2.73 s, from
+ * 0.1 never, from the bound 0.6 1.566 s.
+ *
+ * adse does two things the paper does not (both measured on paper-4):
+ * - E counts as E_hi for an edge whose observer has not yet been excited
+ *   (agent_edges.c), so (16) stays open until E can tell;
+ * - while the gate is open, |w_lambda| is raised toward k_E w_max at the rate
+ *   k_x (the sign of w_lambda kept, + from 0): the excitation that (16) asks
+ *   for, reached in ~1/k_x whatever w0; (15) as printed acts on top and,
+ *   once k_E drops, takes w_lambda back to 0. With k_x = 20 /s: t_conv_s
+ *   1.428 / 1.424 / 1.418 / 1.40 s from w0 = 0 / 0.1 / 0.6 / -0.3.
+ * Then (15) with k_E = 1 settles at |w_lambda| = w_max (the bound).
  */
 #ifndef ADSE_FORMATION_H
 #define ADSE_FORMATION_H
@@ -96,6 +104,7 @@ typedef struct {
     adse_real_t k_lambda; /* k'_lambda of (15) (paper: 2) */
     adse_real_t w_max;    /* |w_lambda| bound (a vehicle's yaw-rate limit) [rad/s] */
     adse_real_t w0;       /* w_lambda(t0), the same in every agent, |w0| <= w_max [rad/s] */
+    adse_real_t k_x;      /* excitation: |w_lambda| raised toward k_E w_max at this rate (0: (15) as printed) [1/s] */
 } adse_nullspace_params_t;
 
 /* ADSE_E_PARAM unless k_w, gamma, k_lambda, w_max are finite and > 0 and |w0| <= w_max. */
@@ -104,7 +113,8 @@ adse_status_t adse_nullspace_params_check(const adse_nullspace_params_t *prm);
 /*
  * One explicit Euler step of (15) from w_lambda with the sum (14) grad_w,
  * lambda-bar >= 0 and k_E in [0, 1]:
- *   w + dt (-k_w w + k_lambda k_E gamma/(gamma + lambda_bar) grad_w),
+ *   w + dt (-k_w w + k_lambda k_E gamma/(gamma + lambda_bar) grad_w)
+ *     + sgn(w) max(0, k_E w_max - |w|) (1 - exp(-k_x dt))   (the excitation, above),
  * bounded to +-w_max (*clamped, may be NULL, tells whether the bound acted).
  * Stable for dt k_w < 2 (the caller's parameter check). A non-finite
  * grad_w or lambda_bar contributes nothing (the damping still acts).

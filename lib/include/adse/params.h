@@ -98,7 +98,8 @@ typedef enum {
     X(nullspace, REAL, gamma,        "gamma",            0.05,   1e-9,  1e3,   "m^2/s^2",   "gamma of (15)") \
     X(nullspace, REAL, k_lambda,     "k_lambda_w",       2.0,      1e-9,  1e3,   "-",         "k'_lambda of (15)") \
     X(nullspace, REAL, w_max,        "w_lambda_max",     0.6,    1e-6,  100,   "rad/s",     "bound of |w_lambda| (not in the paper)") \
-    X(nullspace, REAL, w0,           "w_lambda0",        0.0,      -100,  100,   "rad/s",     "w_lambda(t0), |w0| <= w_lambda_max")
+    X(nullspace, REAL, w0,           "w_lambda0",        0.0,      -100,  100,   "rad/s",     "w_lambda(t0), |w0| <= w_lambda_max") \
+    X(nullspace, REAL, k_x,          "k_w_excite",       20.0,     0,     1e3,   "1/s",       "rate at which |w_lambda| is raised toward k_E w_lambda_max while (16) is open (not in the paper; 0: (15) as printed)")
 /* clang-format on */
 
 /* The C type of each table type. */
