@@ -154,7 +154,7 @@ check "... no log left of the interrupted run" sh -c "! ls -A '$T' | grep -q 'bi
 proj=$(sed -n 's/.*MiB (\([0-9]*\) bytes.*/\1/p' "$T/w.err"); real=$(wc -c < "$T/w.lcmlog")
 check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (within 2%)" \
     sh -c "[ -n '$proj' ] && awk 'BEGIN { d = $proj - $real; if (d < 0) d = -d; exit !(d <= 0.02 * $real) }'"
-check "a 0.2 s log under the default 1 GiB: no warning" sh -c "! grep -q warning '$T/s.err'"
+check "a 0.2 s log under the default 1 GiB: no size warning" sh -c "! grep -q 'will be about' '$T/s.err'"
 
 # ---------------------------------------------------------------- interrupted while reading a log (a FIFO that stalls)
 # before: adse_lcmlog2csv had no handler (its .tmp files stayed), adse_replay took the interrupted
