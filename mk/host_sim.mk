@@ -6,7 +6,7 @@ HS_DIRS := world lcm cli dyn
 # in every host_sim program: option parser, scenarios, output files and the signal cleanup, agent configurations,
 # message intake, the agent side of LCM
 HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c scenario_camera.c scenario_gen.c scenario_gen_graph.c builtins.c cleanup.c outfile.c) \
-               $(addprefix host_sim/world/,agents.c rx.c sparse_rigidity.c) \
+               $(addprefix host_sim/world/,agents.c rx.c clock.c sparse_rigidity.c) \
                $(addprefix host_sim/lcm/,lcm_conv.c node.c lcm_auth.c)
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
 HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_out.c run_watch.c summary.c) \

@@ -340,7 +340,7 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         if (hs_scenario_parse_camera(c, sc, v)) return -1;
     }
     if (bad) return -1;
-    if (hs_scenario_parse_randomize(c, sc, root)) return -1;
+    if (hs_scenario_parse_randomize(c, sc, root) || hs_scenario_parse_clocks(c, sc, root)) return -1;
     sc->link.latency_ticks = 1;
     if ((v = section(c, root, "link", link_keys, &bad)) != NULL) {
         ll = 1;
@@ -361,10 +361,10 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 
 static int parse_root(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
 {
-    static const char *const keys[] = {"name",    "description", "motion",    "duration_s", "seed",
-                                       "tick_us", "frame_us",    "log_every", "n_agents",   "agents",
-                                       "edges",   "formation",   "sensors",   "link",       "integrator",
-                                       "params",  "randomize",   "generate",  "metrics",    NULL};
+    static const char *const keys[] = {"name",     "description", "motion",     "duration_s", "seed",      "tick_us",
+                                       "frame_us", "log_every",   "n_agents",   "agents",     "edges",     "formation",
+                                       "sensors",  "link",        "integrator", "params",     "randomize", "generate",
+                                       "metrics",  "clocks",      NULL};
     if (!json_is_object(root)) return hs_json_fail(c, "(root)", "is %s, expected an object", hs_json_type_name(root));
     if (hs_json_check_keys(c, root, "", keys) || hs_gen_expand(c, root)) return -1;
     memset(sc, 0, sizeof *sc);

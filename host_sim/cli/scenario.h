@@ -68,7 +68,9 @@ typedef struct {
     /* seeded randomisation of the initial estimate (per agent, from the run's seed) */
     double p_hat0_sigma_m;     /* N(0, sigma^2) on each component of p_hat0 */
     double psi_hat0_sigma_rad; /* N(0, sigma^2) on psi_hat0 */
-    double rtol, atol;         /* CVODE tolerances */
+    /* every agent's own clock (scenario "clocks", host_sim/world/clock.h): spread of offset and drift */
+    double clock_offset_s, clock_drift_ppm;
+    double rtol, atol; /* CVODE tolerances */
     hs_link_t link;
     adse_params_t params; /* agent parameters (paper defaults + overrides) */
 } hs_scenario_t;

@@ -72,3 +72,14 @@ int hs_scenario_parse_randomize(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *roo
     sc->psi_hat0_sigma_rad = d * HS_DEG;
     return 0;
 }
+
+int hs_scenario_parse_clocks(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
+{
+    static const char *const keys[] = {"offset_s", "drift_ppm", NULL};
+    json_t *o = json_object_get(root, "clocks");
+    if (o == NULL) return 0;
+    if (!json_is_object(o)) return hs_json_fail(c, "clocks", "is %s, expected an object", hs_json_type_name(o));
+    if (hs_json_check_keys(c, o, "clocks", keys)) return -1;
+    if (hs_json_get_num(c, o, "offset_s", "clocks.offset_s", 0.0, 1000.0, &sc->clock_offset_s, false)) return -1;
+    return hs_json_get_num(c, o, "drift_ppm", "clocks.drift_ppm", 0.0, 1e4, &sc->clock_drift_ppm, false);
+}

@@ -16,6 +16,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "clock.h"
 #include "lcm_auth.h"
 #include "scenario.h"
 #include "adse_tick_output.h"
@@ -70,9 +71,10 @@ typedef struct {
     bool have_reply;
     adse_tick_output reply; /* the last reply, for a world that asks again */
     uint64_t rej[HS_NODE_N_REJECT];
-    uint64_t n_resent; /* inputs of the last tick again: answered from the cached reply */
-    hs_auth_t *auth;   /* the envelope check of its inputs (NULL or off: unsigned) */
-    char in_ch[24];    /* its input channel, ADSE_IN_<id> (the tag covers it) */
+    uint64_t n_resent;  /* inputs of the last tick again: answered from the cached reply */
+    hs_auth_t *auth;    /* the envelope check of its inputs (NULL or off: unsigned) */
+    char in_ch[24];     /* its input channel, ADSE_IN_<id> (the tag covers it) */
+    hs_clocks_t clocks; /* the agents' own clocks (for the message-age statistics) */
 } hs_node_t;
 
 /* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */

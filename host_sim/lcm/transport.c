@@ -88,7 +88,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == 0 && t->out == NULL) r = HS_REJ_FUTURE; /* no tick in flight */
     if (r == 0 && Lp->tick < t->tick) r = HS_REJ_STALE;
     if (r == 0 && Lp->tick > t->tick) r = HS_REJ_FUTURE;
-    if (r == 0 && Lp->t_us != t->t_us) r = HS_REJ_FIELD;
+    if (r == 0 && Lp->t_us != t->t_in[i]) r = HS_REJ_FIELD;
     if (r == 0 && Lp->status < 0) {
         /* the agent rejected an input of this tick: ours (reported at the timeout), or a forged one */
         if (!t->have[i]) t->refused[i] = Lp->status;
@@ -100,7 +100,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (r == 0 && hs_output_from_lcm(Lp, t->n, &out, &why) != 0)
         r = strstr(why, "finite") != NULL ? HS_REJ_NONFINITE : HS_REJ_FIELD;
     if (r == 0 && (adse_msg_validate(&out.msg, t->n, (adse_real_t)t->norm_tol) != ADSE_OK || out.msg.sender != i ||
-                   out.msg.t_us != t->t_us)) {
+                   out.msg.t_us != t->t_in[i])) {
         r = HS_REJ_MSG;
         why = "its message fails adse_msg_validate or is not its own";
     }
@@ -297,6 +297,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     int i;
     t->tick = tick;
     t->t_us = in[0].t_us;
+    for (i = 0; i < t->n && i < ADSE_MAX_AGENTS; ++i) t->t_in[i] = in[i].t_us;
     t->out = out;
     t->st = st;
     t->status = status;

@@ -46,6 +46,7 @@ struct hs_lcm_world {
     uint64_t agent_rej[ADSE_MAX_AGENTS][HS_NODE_N_REJECT];
     /* the tick in flight */
     int64_t tick, t_us;
+    int64_t t_in[ADSE_MAX_AGENTS]; /* each agent's own clock at this tick (its input's t_us) */
     bool have[ADSE_MAX_AGENTS];
     adse_agent_output_t *out;
     hs_rx_stats_t *st;

@@ -21,6 +21,7 @@ typedef struct {
     int n;
     hs_fleet_t *fleet;
     rng_t sensor_rng[ADSE_MAX_AGENTS];
+    hs_clocks_t clocks; /* each agent's own clock (clock.h) */
     hs_bus_t bus;
     hs_recorder_t rec;
 } live_t;
@@ -46,23 +47,29 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
     int i;
     read_truth(w, &io->truth);
     io->n_outliers = 0;
-    hs_recorder_begin(&w->rec, io->t_us);
+    hs_recorder_begin(&w->rec, hs_clock_agent(&w->clocks, w->rec.agent >= 0 ? w->rec.agent : 0, io->t_us));
     for (i = 0; i < w->n; ++i) {
         adse_agent_input_t *in = &io->in[i];
         adse_sensor_state_t st;
         adse_sensor_frame_t f;
-        in->t_us = io->t_us;
+        const int64_t t_i = hs_clock_agent(&w->clocks, i, io->t_us); /* what agent i's clock reads */
         if (hs_sense_motion(w->sc, &io->truth, i, hs_fleet_state(w->fleet, i), io->t_us, &w->sensor_rng[i], &st, in)) {
             snprintf(err, errlen,
                      "t = %.3f s: agent %d: attitude beyond the sensor adapter's range (|pitch| >= %.0f deg)",
                      (double)io->t_us * 1e-6, i, (double)ADSE_SENSOR_PITCH_MAX_RAD * 57.29577951308232);
             return -1;
         }
+        st.t_us = t_i; /* the agent reads its own clock */
+        in->t_us = t_i;
         in->has_frame = false;
         in->n_bearings = 0;
         {
             const bool frame = io->frame && !hs_sense_frame_lost(w->sc, &w->sensor_rng[i]);
-            if (frame) io->n_outliers += hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
+            if (frame) {
+                io->n_outliers += hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
+                f.t_us = t_i; /* the exposure, by the agent's clock */
+                in->frame_t_us = t_i;
+            }
             hs_recorder_sensed(&w->rec, i, &st, frame ? &f : NULL);
         }
         if (hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], err, errlen) != 0) return -1;
@@ -146,6 +153,7 @@ void *hs_live_open(const hs_scenario_t *sc, double duration_s, const char *recor
     w->sc = sc;
     w->n = sc->n_agents;
     for (i = 0; i < w->n; ++i) w->sensor_rng[i] = rng_stream(sc->seed, 1, (uint64_t)i, 0);
+    hs_clocks_init(&w->clocks, sc->clock_offset_s, sc->clock_drift_ppm, sc->seed, sc->n_agents);
     hs_bus_init(&w->bus, sc);
     hs_agent_config(sc, record_path != NULL ? record_agent : 0, &cfg);
     if (hs_recorder_open(&w->rec, record_path, record_agent, &sc->params, &cfg, err, errlen) != 0) {

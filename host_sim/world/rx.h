@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include "adse/agent.h"
 #include "adse_msg_lcm.h"
+#include "clock.h"
 
 /* Most messages due to one agent in one tick: every neighbour, duplicated. */
 #define HS_RX_MAX (2 * ADSE_MAX_NEIGHBORS)
@@ -18,16 +19,18 @@
 typedef struct {
     unsigned long long n_delivered;   /* handed to the step */
     unsigned long long n_rejected;    /* undecodable, rejected by adse_agent_check_msg, or a duplicate */
-    long long age_min_us, age_max_us; /* of the delivered ones (receive tick - send tick); valid if n_delivered > 0 */
+    long long age_min_us, age_max_us; /* of the delivered ones (receive - send, world time); valid if n_delivered > 0 */
 } hs_rx_stats_t;
 
 /*
  * Fill in->msg / in->n_msgs from the n wire messages bytes[0..n) due at t_us
- * (in delivery order), judged against the agent's current state. Adds to *st.
- * n <= HS_RX_MAX.
+ * (the agent's own clock; in delivery order), judged against the agent's
+ * current state. Adds to *st; clk maps the clocks back to world time for the
+ * ages (agent `self` received, the sender sent). n <= HS_RX_MAX.
  */
 void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t_us,
-                  const uint8_t (*bytes)[ADSE_MSG_WIRE_SIZE], int n, adse_agent_input_t *in, hs_rx_stats_t *st);
+                  const uint8_t (*bytes)[ADSE_MSG_WIRE_SIZE], int n, adse_agent_input_t *in, hs_rx_stats_t *st,
+                  const hs_clocks_t *clk, int self);
 
 /* acc += st (counts add, ages take min/max). */
 void hs_rx_stats_add(hs_rx_stats_t *acc, const hs_rx_stats_t *st);

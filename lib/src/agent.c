@@ -131,7 +131,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     t.u_i = in->u_b;
     t.w_i = in->w;
 
-    adse_agent_intake(self, in);                 /* 2. messages */
+    adse_agent_intake(self, prm, in);            /* 2. messages */
     adse_agent_take_bearings(self, prm, in, &t); /* 3. frame or (7) */
     adse_agent_edges(self, prm, in->t_us, &t);   /* 4. per neighbour: (7)-(11), terms of (6) */
     adse_agent_global(self, prm, &t);            /* 5. consensus [31], lambda-bar, (14) */

@@ -147,7 +147,9 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     v->has_beta_back = false;
     v->beta_back = adse_v3_zero();
     v->chi_back = ADSE_R(0.0);
-    v->fresh = n->have_msg && now_us - n->msg.t_us <= prm->max_msg_age_us;
+    /* the age from our clock only (adse/agent.h, 'Clocks') */
+    const int64_t age_us = now_us - (n->msg.t_us + n->off_us) + prm->link_latency_us;
+    v->fresh = n->have_msg && age_us <= prm->max_msg_age_us;
     if (!v->fresh) {
         v->age_s = ADSE_R(0.0);
         v->pose.p = adse_v3_zero();
@@ -157,7 +159,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
         return;
     }
     /* Latency compensation: every quantity travels with its rate. */
-    age_s = (adse_real_t)(now_us - n->msg.t_us) * ADSE_R(1e-6);
+    age_s = (adse_real_t)(age_us < 0 ? 0 : age_us) * ADSE_R(1e-6);
     v->age_s = age_s;
     v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
     v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);

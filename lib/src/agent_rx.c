@@ -75,8 +75,13 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
     if (!msg_in_range(m, prm)) return ADSE_E_MSG_RANGE;
     k = adse_agent_slot(self, m->sender);
     if (k < 0) return ADSE_E_UNKNOWN_ID;
-    if (!t_ok(m->t_us) || m->t_us > now_us) return ADSE_E_MSG_STALE;
-    if (self->nbr[k].have_msg && m->t_us <= self->nbr[k].msg.t_us) return ADSE_E_MSG_STALE;
+    if (!t_ok(m->t_us)) return ADSE_E_MSG_STALE;
+    /* ordered by the sender's clock; a held message taken in long ago (our
+     * clock) means the sender rebooted (adse/agent.h, 'Clocks') */
+    if (self->nbr[k].have_msg && m->t_us <= self->nbr[k].msg.t_us &&
+        !(now_us - self->nbr[k].rx_us > prm->max_msg_age_us)) {
+        return ADSE_E_MSG_STALE;
+    }
     return ADSE_OK;
 }
 
@@ -178,11 +183,31 @@ static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id)
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
 }
 
-void adse_agent_intake(adse_agent_t *self, const adse_agent_input_t *in)
+/* The minimum-delay clock-offset estimate (adse/agent.h, 'Clocks'): a new
+ * sender (or a rebooted one: its message is older than the held one) starts
+ * it; otherwise it drifts up by the drift bound since the last message and
+ * drops to the new difference when that is smaller. */
+static void track_offset(adse_nbr_state_t *n, const adse_params_t *prm, const adse_msg_t *m, int64_t now_us)
+{
+    const int64_t d = now_us - m->t_us;
+    if (n->have_msg && m->t_us > n->msg.t_us) {
+        const adse_real_t up = prm->clock_drift_ppm * ADSE_R(1e-6) * (adse_real_t)(now_us - n->rx_us);
+        int64_t up_us = (int64_t)up, off;
+        if ((adse_real_t)up_us < up) ++up_us; /* rounded up: a bound */
+        off = n->off_us + up_us;
+        n->off_us = d < off ? d : off;
+    } else {
+        n->off_us = d;
+    }
+    n->rx_us = now_us;
+}
+
+void adse_agent_intake(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in)
 {
     int k;
     for (k = 0; k < (int)in->n_msgs; ++k) {
         adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->msg[k].sender)];
+        track_offset(n, prm, &in->msg[k], in->t_us);
         keep_msg(&n->msg, &in->msg[k], self->cfg.id);
         n->have_msg = true;
         self->counters.n_msgs++;

@@ -69,7 +69,7 @@ static inline void adse_tick_note(adse_tick_t *t, adse_status_t st, adse_status_
 /* agent_rx.c */
 adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_params_t *prm,
                                         const adse_agent_input_t *in);
-void adse_agent_intake(adse_agent_t *self, const adse_agent_input_t *in);
+void adse_agent_intake(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in);
 adse_status_t adse_agent_check_bearing(adse_vec3_t b, const adse_params_t *prm);
 int adse_agent_slot(const adse_agent_t *self, uint8_t id);
 

@@ -699,8 +699,6 @@ static void test_reject_message(void **state)
         {"stale: t < last accepted", mm_t_last, -1.0, ADSE_E_MSG_STALE},
         {"stale: t long before last accepted", mm_t_last, -1e6, ADSE_E_MSG_STALE},
         {"stale: replay of the stored message", mm_replay, 0.0, ADSE_E_MSG_STALE},
-        {"from the future: t = now + 1 us", mm_t_now, 1.0, ADSE_E_MSG_STALE},
-        {"from the future: t = now + 1 s", mm_t_now, 1e6, ADSE_E_MSG_STALE},
         {"duplicate sender in the batch", mm_dup, 0.0, ADSE_E_DUPLICATE},
         {"duplicate sender, both copies newer than stored", mm_dup_newer, 0.0, ADSE_E_DUPLICATE},
         {"n_msgs = max + 1", mm_count, ADSE_MAX_NEIGHBORS + 1, ADSE_E_COUNT},
@@ -728,6 +726,9 @@ static void test_reject_message(void **state)
     };
     const bad_case_t good[] = {
         {"message at the tick time", mm_t_now, 0.0, ADSE_OK},
+        /* clocks are per agent (adse/agent.h, 'Clocks'): a sender's clock ahead of ours is no fault */
+        {"sender's clock 1 us ahead", mm_t_now, 1.0, ADSE_OK},
+        {"sender's clock 1 s ahead", mm_t_now, 1e6, ADSE_OK},
         {"1 us newer than the stored one", mm_t_last, 1.0, ADSE_OK},
         {"no messages", mm_count, 0.0, ADSE_OK},
     };

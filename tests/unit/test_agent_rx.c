@@ -113,7 +113,8 @@ static void test_rejects_leave_batch_unchanged(void **state)
     before = in;
     m = msg_from(4u, T_US - 2000); /* a team member, not a neighbour */
     assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_UNKNOWN_ID);
-    m = msg_from(2u, T_US + 2000); /* from the future */
+    m = msg_from(2u, INT64_C(1) << 62); /* beyond the time range */
+    m.t_us += 1;
     assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_E_MSG_STALE);
     m = msg_from(2u, T_US - 2000);
     m.pose.p.x = (adse_real_t)NAN;
@@ -162,6 +163,76 @@ static void test_older_than_accepted_is_stale(void **state)
     assert_int_equal(in.n_msgs, 0);
 }
 
+/* Per-agent clocks (adse/agent.h, 'Clocks'): neighbour 1's clock runs 5 s ahead
+ * of ours. Its messages are accepted, the offset estimate is the least
+ * (receive - send) seen, and the age it gives is the link latency. */
+static void test_clock_offset(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    const int64_t ahead = 5000000;
+    int k;
+    (void)state;
+    setup_agent(&a, &prm);
+    for (k = 0; k < 20; ++k) {
+        const int64_t now = T_US + 2000 * k;
+        /* sent a tick ago by its clock; every 5th one 2 ticks late on the link */
+        const int64_t late = k % 5 == 4 ? 4000 : 2000;
+        adse_msg_t m = msg_from(1u, now - late + ahead);
+        empty_input(&in);
+        in.t_us = now;
+        if (k % 5 != 3) assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, now), ADSE_OK);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        /* the least difference seen: 2000 - ahead; the late ones and the gaps do not
+         * raise it beyond the drift bound (400 ppm of 4 ms: 2 us) */
+        assert_true(a.nbr[0].off_us >= 2000 - ahead && a.nbr[0].off_us <= 2000 - ahead + 2);
+    }
+    assert_int_equal(a.counters.n_msgs_ignored, 0);
+    /* a sender whose clock is behind ours by more than the age bound: as good */
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    {
+        adse_msg_t m = msg_from(2u, 1000);
+        assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_OK);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        assert_true(a.nbr[1].off_us == T_US - 1000);
+        assert_int_equal(a.counters.n_msgs_ignored, 0);
+    }
+}
+
+/* A sender that reboots: its clock restarts near 0. Its messages are stale
+ * while the held one is recent by our clock, accepted once it is older than
+ * max_msg_age_us (the sender was silent through its reboot); the offset
+ * estimate starts again. */
+static void test_rebooted_sender(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    adse_msg_t m;
+    (void)state;
+    setup_agent(&a, &prm);
+    empty_input(&in);
+    m = msg_from(3u, 7000000);
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, T_US), ADSE_OK);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    empty_input(&in); /* a silent tick between (ticks stay within max_dt_us) */
+    in.t_us = T_US + prm.max_msg_age_us / 2;
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    m = msg_from(3u, 500);
+    empty_input(&in);
+    in.t_us = T_US + prm.max_msg_age_us; /* held message exactly max_msg_age_us old: still current */
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, in.t_us), ADSE_E_MSG_STALE);
+    in.t_us += 1;
+    assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, in.t_us), ADSE_OK);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    assert_true(a.nbr[2].off_us == in.t_us - 500);
+    assert_true(a.nbr[2].msg.t_us == 500);
+}
+
 /* Physical bounds (adse/params.h): a finite but impossible message or own velocity is rejected
  * with its status, nothing changed; at the bound it is accepted. */
 static void test_physical_bounds(void **state)
@@ -203,7 +274,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_keeps_newest_per_sender), cmocka_unit_test(test_rejects_leave_batch_unchanged),
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
-        cmocka_unit_test(test_physical_bounds),
+        cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
+        cmocka_unit_test(test_rebooted_sender),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

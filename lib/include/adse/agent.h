@@ -37,6 +37,26 @@
  * 1272 B (step -> adse_loc_step -> sincos). Both scale with ADSE_MAX_NEIGHBORS;
  * `make firmware-report` measures them (firmware/README.md: how).
  *
+ * Clocks: every time an agent reads is its own (monotonic, from its boot):
+ * in->t_us, in->frame_t_us, and the now_us of adse_agent_offer_msg. A
+ * message carries its sender's clock (t_us at its tick); nothing compares two
+ * agents' clocks. Per sender the messages are ordered by that clock (a
+ * message not newer than the held one is ADSE_E_MSG_STALE, unless the held one
+ * was taken in more than max_msg_age_us ago by our clock: the sender has
+ * rebooted, its clock restarted). The age of neighbour data, for (7)-style
+ * extrapolation and the max_msg_age_us test, comes from a clock-offset
+ * estimate, the least difference seen between our receive time and its send
+ * time (a minimum-delay filter):
+ *   off = min(off + drift, rx - t_sent),  drift = clock_drift_ppm x (our ticks)
+ *   age = now - (t_sent + off) + link_latency_us
+ * so the age is exact up to e = (true least one-way latency - link_latency_us)
+ * + (this message's latency - the least one seen) + drift since the least was
+ * seen: |e| <= jitter + |least latency - link_latency_us| + clock_drift_ppm x
+ * (time since the least-latency message). With the default link_latency_us of
+ * one tick and a one-tick link, as host_sim's default, the age equals the
+ * shared-clock age exactly. A message is taken in at the tick after it is
+ * offered (rx = that tick's t_us).
+ *
  * Errors: a negative status means the input was rejected and *self is
  * byte-for-byte unchanged (its counters too: the caller counts rejections by
  * status); *out is then unspecified. ADSE_W_* means the tick completed with a
@@ -179,6 +199,8 @@ typedef struct {
     bool reciprocal, owner;
     bool have_msg;
     adse_nbr_msg_t msg; /* latest accepted message */
+    int64_t rx_us;      /* our clock when it was taken in */
+    int64_t off_us;     /* clock offset estimate: least (our receive time - its send time) seen ('Clocks') */
     bool have_bearing;
     uint8_t gated_run;     /* consecutive detections the outlier gate refused */
     adse_vec3_t beta;      /* held/predicted bearing of this neighbour */

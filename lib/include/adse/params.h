@@ -55,6 +55,8 @@ typedef enum {
     X(top, I64,    tick_us,          "tick_us",          2000,   100,   1e6,   "us",        "nominal tick, dt of the first tick (paper: 2 ms)") \
     X(top, I64,    max_dt_us,        "max_dt_us",        100000, 100,   1e7,   "us",        "a tick later than this after the previous one is rejected") \
     X(top, I64,    max_msg_age_us,   "max_msg_age_us",   100000, 1,     1e7,   "us",        "neighbour data older than this is not used") \
+    X(top, I64,    link_latency_us,  "link_latency_us",  2000,   0,     1e7,   "us",        "stated least one-way latency of a message, added to the age the receiver measures (adse/agent.h, 'Clocks'; default: one tick)") \
+    X(top, REAL,   clock_drift_ppm,  "clock_drift_ppm",  400.0,  0,     1e5,   "ppm",       "bound on the drift of two agents' clocks against each other (2 x 200 ppm crystals)") \
     X(top, REAL,   bearing_norm_tol, "bearing_norm_tol", 1e-3,   1e-7,  0.25,  "-",         "| |beta| - 1 | accepted on input bearings") \
     X(top, REAL,   bearing_zero,     "bearing_zero",     1e-3,   1e-7,  0.25,  "-",         "|beta| below this is a zero bearing") \
     X(top, REAL,   max_speed_mps,    "max_speed_mps",    50.0,   0.1,   1e3,   "m/s",       "own and neighbours' measured speed above this is not physical: input rejected (racing quadrotors reach ~40 m/s)") \
