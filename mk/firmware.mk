@@ -5,12 +5,15 @@
 #   make firmware-report   flash / static RAM of lib + loop, worst-case tick stack,
 #                          instructions per tick under QEMU -icount (FW_STREAM=IN.adri to
 #                          measure a host_sim recording instead of the synthetic stream)
-#   make test-target       QEMU image vs host replay runner on the same stream (tests/target/)
+#   make test-target       QEMU images (mps2-an386; stm32f405 on netduinoplus2) vs host replay runner
+#                          on the same streams (tests/target/)
 
 FW_OUT := $(B)/firmware
-FW_BOARDS := qemu-mps2-an386 stm32f405
+FW_BOARDS := qemu-mps2-an386 stm32f405 stm32f405-replay
 QEMU_ARM ?= qemu-system-arm
 FW_QEMU := $(QEMU_ARM) -M mps2-an386 -nographic -semihosting-config enable=on,target=native
+# QEMU 7.2's netduinoplus2: an STM32F405RG (USART1 = the first serial port = stdout with -nographic)
+FW_QEMU_STM32 := $(QEMU_ARM) -M netduinoplus2 -nographic -semihosting-config enable=on,target=native
 
 FW_INC := -Ifirmware/include -Ifirmware/src $(CODEC_INC)
 FW_CROSS_CFLAGS := $(CROSS_CFLAGS) $(FW_INC) -Ifirmware/boards/common
@@ -28,19 +31,26 @@ $(FW_OUT)/m4f/%.o: firmware/src/%.c $(FW_HDR) $(B)/gen/.stamp
 	@mkdir -p $(@D)
 	$(CROSS_CC) $(FW_CROSS_CFLAGS) -c $< -o $@
 
-# $(call fw_board,board,board sources (basenames under firmware/boards/<board>/),core objs,num_irq)
-define fw_board
-$(FW_OUT)/$(1)/obj/%.o: firmware/boards/$(1)/%.c $(FW_HDR) $(wildcard firmware/boards/$(1)/*.h)
+# Board-shared sources (firmware/boards/common/), built once for the M4F.
+$(FW_OUT)/m4f/common/%.o: firmware/boards/common/%.c $(FW_HDR)
+	@mkdir -p $(@D)
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -c $< -o $@
+FW_REPLAY_OBJS := $(addprefix $(FW_OUT)/m4f/,$(addsuffix .o,$(FW_CORE))) \
+                  $(addprefix $(FW_OUT)/m4f/common/,replay_run.o semihost.o)
+
+# $(call fw_image,image,board (folder under firmware/boards/),board sources (basenames),
+#                 other objects,num_irq,linker script under the board's folder)
+define fw_image
+$(FW_OUT)/$(1)/obj/%.o: firmware/boards/$(2)/%.c $(FW_HDR) $(wildcard firmware/boards/$(2)/*.h)
 	@mkdir -p $$(@D)
-	$(CROSS_CC) $(FW_CROSS_CFLAGS) -Ifirmware/boards/$(1) -c $$< -o $$@
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -Ifirmware/boards/$(2) -c $$< -o $$@
 $(FW_OUT)/$(1)/obj/cm4_startup.o: firmware/boards/common/cm4_startup.c
 	@mkdir -p $$(@D)
-	$(CROSS_CC) $(FW_CROSS_CFLAGS) -DADSE_BOARD_NUM_IRQ=$(4) -c $$< -o $$@
-FW_OBJS_$(1) := $(FW_OUT)/$(1)/obj/cm4_startup.o $(addprefix $(FW_OUT)/$(1)/obj/,$(addsuffix .o,$(2))) \
-                $(addprefix $(FW_OUT)/m4f/,$(addsuffix .o,$(3)))
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -DADSE_BOARD_NUM_IRQ=$(5) -c $$< -o $$@
+FW_OBJS_$(1) := $(FW_OUT)/$(1)/obj/cm4_startup.o $(addprefix $(FW_OUT)/$(1)/obj/,$(addsuffix .o,$(3))) $(4)
 $(FW_OUT)/$(1)/adse-$(1).elf: $$(FW_OBJS_$(1)) $(B)/m4f/libadse.a $(B)/m4f/libadse_codec.a \
-        firmware/boards/$(1)/link.ld firmware/boards/common/cm4.ld.inc
-	$(CROSS_CC) $(FW_LDFLAGS) -T firmware/boards/$(1)/link.ld -Wl,-Map=$(FW_OUT)/$(1)/adse-$(1).map \
+        firmware/boards/$(2)/$(6) firmware/boards/common/cm4.ld.inc
+	$(CROSS_CC) $(FW_LDFLAGS) -T firmware/boards/$(2)/$(6) -Wl,-Map=$(FW_OUT)/$(1)/adse-$(1).map \
 	    $$(FW_OBJS_$(1)) $(FW_LIBS) -o $$@
 	@if arm-none-eabi-nm $$@ | grep -E $$(FW_ALLOC_RE); then \
 	    echo "error: $$@ contains allocator symbols (above)" >&2; rm -f $$@; exit 1; fi
@@ -48,8 +58,10 @@ $(FW_OUT)/$(1)/adse-$(1).elf: $$(FW_OBJS_$(1)) $(B)/m4f/libadse.a $(B)/m4f/libad
 	@$(CROSS_SIZE) $$@ >> $(FW_OUT)/$(1)/size.txt
 	@echo "== $(1): $$@ (no allocator symbol)"; $(CROSS_SIZE) $$@
 endef
-$(eval $(call fw_board,qemu-mps2-an386,main semihost,$(FW_CORE),32))
-$(eval $(call fw_board,stm32f405,board,loop,96))
+$(eval $(call fw_image,qemu-mps2-an386,qemu-mps2-an386,main,$(FW_REPLAY_OBJS),32,link.ld))
+# The flight image (HAL porting stubs; the budget figures) and the same board replaying under QEMU.
+$(eval $(call fw_image,stm32f405,stm32f405,board clock,$(FW_OUT)/m4f/loop.o,96,link.ld))
+$(eval $(call fw_image,stm32f405-replay,stm32f405,replay_main clock usart,$(FW_REPLAY_OBJS),96,link_replay.ld))
 
 FW_ELFS := $(foreach b,$(FW_BOARDS),$(FW_OUT)/$(b)/adse-$(b).elf)
 FW_QEMU_ELF := $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.elf
@@ -75,27 +87,29 @@ $(FW_T)/compare_replay: tests/target/compare_replay.c $(B)/host/libadse_codec.a 
         tests/support/adse_test.h
 	@mkdir -p $(@D)
 	$(CC) $(FW_HOST_CFLAGS) -Itests/support $< $(B)/host/libadse_codec.a $(B)/host/libadse.a -lcmocka -lm -o $@
-# The test program run-tests.sh runs: a wrapper with the paths baked in.
-# (rewritten every time: FW_STREAM may change between runs)
-$(FW_T)/target_replay: tests/target/run_replay.sh $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host \
-        $(FW_T)/make_stream $(FW_T)/compare_replay fw-force
-	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s %s\n' tests/target/run_replay.sh "$(FW_QEMU)" \
-	    $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_T)/run \
-	    "$(FW_STREAM)" > $@
-	@chmod +x $@
 # A recorded paper-1 stream of agent 0 (one of the agents with the most
 # neighbours: 4), 4 s simulated = 2000 ticks, through QEMU and the host runner.
 FW_PAPER1 := $(FW_T)/paper1/replay_agent_0.adri
 $(FW_PAPER1): $(B)/bin/host_sim
 	@$(B)/bin/host_sim run --scenario paper-1 --duration 4 --record-agent 0 --out $(FW_T)/paper1 > /dev/null
-$(FW_T)/target_paper1: tests/target/run_replay.sh $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host \
-        $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_PAPER1)
-	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s %s\n' tests/target/run_replay.sh "$(FW_QEMU)" \
-	    $(FW_QEMU_ELF) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_T)/run-paper1 \
-	    $(FW_PAPER1) > $@
-	@chmod +x $@
-test-target: $(FW_T)/target_replay $(FW_T)/target_paper1
-	@sh scripts/run-tests.sh target $(FW_T)/target_replay $(FW_T)/target_paper1
+# The test programs run-tests.sh runs: wrappers with the paths baked in (rewritten every time:
+# FW_STREAM may change between runs). An empty stream = the synthetic one of make_stream.
+# $(call fw_target_test,test name,variable holding the QEMU command,image,stream)
+define fw_target_test
+$(FW_T)/$(1): tests/target/run_replay.sh $(3) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay \
+        $(4) fw-force
+	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s %s\n' tests/target/run_replay.sh "$$($(2))" \
+	    $(3) $(FW_OUT)/host/replay_host $(FW_T)/make_stream $(FW_T)/compare_replay $(FW_T)/run-$(1) "$(4)" > $$@
+	@chmod +x $$@
+FW_TARGET_TESTS += $(FW_T)/$(1)
+endef
+FW_STM32_ELF := $(FW_OUT)/stm32f405-replay/adse-stm32f405-replay.elf
+$(eval $(call fw_target_test,target_replay,FW_QEMU,$(FW_QEMU_ELF),$(FW_STREAM)))
+$(eval $(call fw_target_test,target_paper1,FW_QEMU,$(FW_QEMU_ELF),$(FW_PAPER1)))
+$(eval $(call fw_target_test,target_stm32_replay,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_STREAM)))
+$(eval $(call fw_target_test,target_stm32_paper1,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_PAPER1)))
+test-target: $(FW_TARGET_TESTS)
+	@sh scripts/run-tests.sh target $(FW_TARGET_TESTS)
 .PHONY: test-target fw-force
 fw-force:
 TEST_EXTRA += test-target
@@ -108,13 +122,16 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	 else cp $(FW_PAPER1) $(FW_OUT)/report/in.adri; echo "== stream: paper-1, agent 0 (4 neighbours), 4 s"; fi
 	@$(FW_QEMU) -icount shift=0,sleep=off -kernel $(FW_QEMU_ELF) \
 	    -append "$(FW_OUT)/report/in.adri $(FW_OUT)/report/out.adro" > $(FW_OUT)/report/qemu.txt 2>&1
+	@$(FW_QEMU_STM32) -icount shift=0,sleep=off -kernel $(FW_STM32_ELF) \
+	    -append "$(FW_OUT)/report/in.adri $(FW_OUT)/report/out-stm32.adro" > $(FW_OUT)/report/qemu-stm32.txt 2>&1
 	@$(PYTHON) firmware/tools/size_report.py $(FW_OUT)/stm32f405/adse-stm32f405.map \
-	    $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
+	    $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map $(FW_OUT)/stm32f405-replay/adse-stm32f405-replay.map
 	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --json $(FW_OUT)/report/stack.json
-	@echo "== instructions per tick (QEMU mps2-an386, -icount shift=0; firmware/README.md)"
-	@grep -E 'ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/qemu.txt | sed 's/^adse-fw: /  /'
+	@for m in mps2-an386:qemu netduinoplus2:qemu-stm32; do \
+	    echo "== instructions per tick (QEMU $${m%%:*}, -icount shift=0; firmware/README.md)"; \
+	    grep -E 'clock|ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/$${m#*:}.txt | sed 's/^adse-fw: /  /'; done
 	@$(PYTHON) firmware/tools/size_report.py --summary $(FW_OUT)/stm32f405/adse-stm32f405.map \
-	    --qemu $(FW_OUT)/report/qemu.txt --stack $(FW_OUT)/report/stack.json \
+	    --qemu $(FW_OUT)/report/qemu.txt --qemu-stm32 $(FW_OUT)/report/qemu-stm32.txt --stack $(FW_OUT)/report/stack.json \
 	    --auth-map $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \

@@ -5,8 +5,8 @@ Every input section placed in the image is attributed to the object (or
 archive member) it came from, then to a component: lib (libadse.a), msg
 codec (libadse_codec.a: the LCM message), loop (loop.o, with codec/sensor's
 inline body -> yaw frame adapter), libm / libgcc / libc (what those pull in), replay +
-console (QEMU board only: semihosting, the stream format of libadse_codec.a,
-stream I/O) and board (startup, vectors, HAL stubs). "lib + loop" = lib +
+console (the replay images only: semihosting, USART, the stream format of
+libadse_codec.a, the replay run) and board (startup, vectors, clocks, HAL stubs). "lib + loop" = lib +
 msg codec + loop + the libm,
 libgcc and libc members in the image; for the stm32f405 image nothing else
 uses libc, so that figure is what the algorithm costs on a real target.
@@ -14,7 +14,8 @@ Flash = .isr_vector + .text + .rodata + .ARM.* + .data (load image); RAM =
 .data + .bss; the stack region (.stack) is listed separately.
 
 usage: size_report.py MAP [MAP...]
-       size_report.py --summary MAP --qemu QEMU.txt --stack STACK.json [--stack-alt STACK.json]
+       size_report.py --summary MAP --qemu QEMU.txt [--qemu-stm32 QEMU.txt] --stack STACK.json
+                      [--stack-alt STACK.json] [--auth-map MAP]
 """
 import argparse
 import json
@@ -47,9 +48,9 @@ def component(path):
         return 'libgcc'
     if b.startswith('libc'):
         return 'libc'
-    if b == 'replay_hal.o':
+    if b in ('replay_hal.o', 'replay_run.o'):
         return 'replay'
-    if b == 'semihost.o':
+    if b in ('semihost.o', 'usart.o'):
         return 'console'
     return 'board'
 
@@ -137,6 +138,17 @@ def qemu_figures(path):
     return d
 
 
+def insn_rows(q, machine, indent=''):
+    """Budget rows of one QEMU run's instructions per tick (none if it printed none)."""
+    if 'tick_insn_max' not in q:
+        return []
+    res = q.get('insn_per_1000_systick_counts', 40000) / 1000.0
+    return [(indent + 'instructions/tick, max', q['tick_insn_max'], TARGETS['insn'],
+             'QEMU %s -icount shift=0, tick %d of %d' % (machine, q.get('tick_insn_max_at', -1), q.get('ticks', 0))),
+            (indent + 'instructions/tick, mean', q['tick_insn_mean'], TARGETS['insn'],
+             'resolution %.3g instructions' % res)]
+
+
 def summary(a):
     sizes, _ = parse_map(a.summary)
     flash, ram = totals(sizes)
@@ -155,10 +167,13 @@ def summary(a):
     if 'stack_hwm_below_tick_entry_bytes' in q:
         rows.append(('tick stack, measured high-water [B]', q['stack_hwm_below_tick_entry_bytes'], TARGETS['stack'],
                      'QEMU, painted stack, this stream'))
-    if 'tick_insn_max' in q:
-        rows.append(('instructions/tick, max', q['tick_insn_max'], TARGETS['insn'],
-                     'QEMU -icount shift=0, tick %d of %d' % (q.get('tick_insn_max_at', -1), q.get('ticks', 0))))
-        rows.append(('instructions/tick, mean', q['tick_insn_mean'], TARGETS['insn'], 'resolution 40 instructions'))
+    rows += insn_rows(q, 'mps2-an386')
+    if a.qemu_stm32:
+        q2 = qemu_figures(a.qemu_stm32)
+        rows += insn_rows(q2, 'stm32f405 on netduinoplus2', '  ')
+        if 'stack_hwm_below_tick_entry_bytes' in q2:
+            rows.append(('  tick stack, measured high-water [B]', q2['stack_hwm_below_tick_entry_bytes'],
+                         TARGETS['stack'], 'QEMU netduinoplus2, painted stack, this stream'))
     if a.auth_map:
         fa = totals(parse_map(a.auth_map)[0])[0]['auth']
         rows.append(('  flash, SipHash-2-4 + envelope (codec/auth) [B]', fa, TARGETS['flash'],
@@ -183,6 +198,7 @@ def main():
     ap.add_argument('maps', nargs='*')
     ap.add_argument('--summary', metavar='MAP')
     ap.add_argument('--qemu')
+    ap.add_argument('--qemu-stm32')
     ap.add_argument('--stack')
     ap.add_argument('--stack-alt')
     ap.add_argument('--auth-map')

@@ -7,19 +7,23 @@
  * reports "no estimate", so the loop commands hover every tick and never
  * steps the agent: safe on a bench.
  *
- * Clock: the reset default (16 MHz HSI, no PLL). PORTING POINT: configure
- * the PLL for 168 MHz and set CORE_HZ accordingly.
+ * Clock: clock.c brings the chip to 168 MHz from the HSE crystal (or leaves
+ * it on the 16 MHz HSI if the crystal or the PLL fails; the tick stays 2 ms
+ * either way, SysTick is programmed from the clock actually running).
+ * replay_main.c is the same board running recorded inputs (the image that
+ * `make test` boots under QEMU's netduinoplus2).
  */
 #include <stdint.h>
 #include <string.h>
 #include "adse_hal.h"
 #include "cm4.h"
 #include "loop.h"
+#include "stm32f405.h"
 
-#define CORE_HZ 16000000u
 #define TICK_HZ 500u
-#define RELOAD (CORE_HZ / TICK_HZ - 1u)
 
+static uint32_t core_mhz = STM32_HSI_HZ / 1000000u; /* set in main from the clock tree */
+static uint32_t reload = STM32_HSI_HZ / TICK_HZ - 1u;
 static volatile uint32_t systicks;
 static volatile uint32_t tick_pending;
 
@@ -36,7 +40,7 @@ int64_t adse_hal_time_us(void)
         t = systicks;
         c = SYST_CVR;
     } while (t != systicks);
-    return (int64_t)t * (int64_t)(1000000u / TICK_HZ) + (int64_t)((RELOAD - c) / (CORE_HZ / 1000000u));
+    return (int64_t)t * (int64_t)(1000000u / TICK_HZ) + (int64_t)((reload - c) / core_mhz);
 }
 
 /* PORTING POINT: copy the autopilot's latest attitude/velocity estimate. */
@@ -113,13 +117,16 @@ int main(void)
 {
     static adse_params_t prm; /* static: keep main's stack small */
     static adse_agent_config_t cfg;
+    const stm32_clock_t clk = stm32_clock_init(); /* PORTING POINT: refuse to arm if clk.failed */
+    core_mhz = clk.sysclk_hz / 1000000u;
+    reload = clk.sysclk_hz / TICK_HZ - 1u;
     adse_params_default(&prm);
     prm.n_agents = 2;
     agent_config(&cfg);
     if (adse_loop_init(&prm, &cfg) != ADSE_OK) {
         for (;;) __asm volatile("bkpt #1"); /* configuration error: stop */
     }
-    SYST_RVR = RELOAD;
+    SYST_RVR = reload;
     SYST_CVR = 0u;
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
     for (;;) {

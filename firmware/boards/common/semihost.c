@@ -1,7 +1,5 @@
 /*
- * semihost.c - ARM semihosting, the minimal set (see semihost.h). The
- * console formats integers by hand: newlib's printf would pull in stdio and
- * its allocator.
+ * semihost.c - ARM semihosting, the minimal set (see semihost.h).
  */
 #include "semihost.h"
 
@@ -67,28 +65,6 @@ int sh_cmdline(char *buf, size_t cap)
 }
 
 void sh_puts(const char *s) { (void)sh_call(SYS_WRITE0, (void *)(uintptr_t)s); }
-
-void sh_put_u64(uint64_t v)
-{
-    char b[24];
-    int k = 23;
-    b[k] = '\0';
-    do {
-        b[--k] = (char)('0' + (int)(v % 10u));
-        v /= 10u;
-    } while (v != 0u && k > 0);
-    sh_puts(&b[k]);
-}
-
-void sh_put_i64(int64_t v)
-{
-    if (v < 0) {
-        sh_puts("-");
-        sh_put_u64((uint64_t)(-(v + 1)) + 1u);
-    } else {
-        sh_put_u64((uint64_t)v);
-    }
-}
 
 void sh_exit(int code)
 {

@@ -1,7 +1,7 @@
 /*
- * semihost.h - ARM semihosting (bkpt 0xAB) calls used by the QEMU board:
+ * semihost.h - ARM semihosting (bkpt 0xAB) calls used by the replay boards:
  * host files, the console and exit. Blocking (the debugger/QEMU services the
- * call); only the replay board uses them, never the loop.
+ * call); only the replay boards use them, never the loop.
  */
 #ifndef ADSE_SEMIHOST_H
 #define ADSE_SEMIHOST_H
@@ -21,8 +21,6 @@ size_t sh_write(int fd, const void *buf, size_t n);
 /* The command line given to QEMU (-append), NUL-terminated; 0 or -1. */
 int sh_cmdline(char *buf, size_t cap);
 void sh_puts(const char *s); /* console, no newline added */
-void sh_put_u64(uint64_t v);
-void sh_put_i64(int64_t v);
 void sh_exit(int code) __attribute__((noreturn));
 
 #endif /* ADSE_SEMIHOST_H */

@@ -1,0 +1,293 @@
+/*
+ * replay_run.c - the replay run of the boards that run under QEMU
+ * (replay_run.h): a recorded input stream through the firmware loop,
+ * SysTick-paced at 2 ms, the output stream written back (adse_replay.h),
+ * both host files through semihosting.
+ *
+ *   qemu-system-arm -M <machine> -nographic \
+ *       -semihosting-config enable=on,target=native -kernel adse.elf \
+ *       [-icount shift=0] -append "IN.adri OUT.adro"
+ * (without -append: replay_in.adri / replay_out.adro in QEMU's cwd).
+ *
+ * Measures, per tick, the SysTick counts spent inside adse_loop_tick. SysTick
+ * runs from the processor clock (CLKSOURCE=1), which QEMU derives from its
+ * virtual clock at the board's nominal rate (mps2-an386: 25 MHz; netduinoplus2:
+ * 168 MHz). Under -icount shift=0 the virtual clock advances exactly 1 ns per
+ * executed instruction, so one SysTick count = 1e9 / systick_hz instructions
+ * (40 and 5.95); a calibration loop of known length at boot checks that factor
+ * (printed with the value expected). Without -icount the figures are host-time
+ * noise.
+ *
+ * Stack: the unused stack is painted at boot; after the run the lowest
+ * overwritten word gives the measured high-water mark below the tick's entry.
+ *
+ * Exit status: 0 done, 1 I/O or format error, 2 loop init refused.
+ */
+#include <stdint.h>
+#include <string.h>
+#include "adse_auth.h"
+#include "adse_hal.h"
+#include "adse_msg_lcm.h"
+#include "adse_replay.h"
+#include "cm4.h"
+#include "loop.h"
+#include "replay_hal.h"
+#include "replay_run.h"
+#include "semihost.h"
+
+#define TICK_HZ 500u
+#define CAL_INSN 400000u
+#define PAINT 0xA5A5A5A5u
+
+extern uint32_t __stack_bottom[];
+
+static volatile uint32_t systicks;
+static uint32_t reload; /* SysTick counts per 2 ms tick, minus 1 */
+static uint32_t hz;     /* SysTick counts per second */
+static uint8_t inbuf[ADSE_REPLAY_IN_REC_SIZE];
+static uint8_t outbuf[ADSE_REPLAY_OUT_REC_SIZE];
+static adse_replay_in_t rec;
+static adse_replay_out_t orec;
+static char cmdline[256];
+
+void SysTick_Handler(void) { systicks++; }
+
+/* SysTick counts -> instructions (1 ns of virtual time each under -icount shift=0), rounded. */
+static uint64_t insn_of(uint64_t counts) { return (counts * 1000000000u + hz / 2u) / hz; }
+
+/*
+ * (interrupt count, counter) read consistently. QEMU reads CVR = 0 at the
+ * instant of the reload whose interrupt is already counted: that is the start
+ * of the new period, i.e. RELOAD + 1 counts before the next 0.
+ */
+static void snapshot(uint32_t *t, uint32_t *c)
+{
+    do {
+        *t = systicks;
+        *c = SYST_CVR;
+    } while (*t != systicks);
+    if (*c == 0u) *c = reload + 1u;
+}
+
+/* Elapsed SysTick counts since (t0, c0), wrap-safe across reloads. */
+static uint32_t counts_since(uint32_t t0, uint32_t c0)
+{
+    uint32_t t1, c1;
+    snapshot(&t1, &c1);
+    return (t1 - t0) * (reload + 1u) + c0 - c1;
+}
+
+/* Exactly 2 * n + small-constant instructions. */
+static void __attribute__((noinline)) spin(uint32_t n)
+{
+    __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+static void paint_stack(void)
+{
+    volatile uint32_t here;
+    uint32_t *p = __stack_bottom;
+    uint32_t *lim = (uint32_t *)((uintptr_t)&here - 256u);
+    while (p < lim) *p++ = PAINT;
+}
+
+static uintptr_t stack_low_water(void)
+{
+    const uint32_t *p = __stack_bottom;
+    while (*p == PAINT) ++p;
+    return (uintptr_t)p;
+}
+
+/* "k v\n" on the console; integers by hand (newlib's printf would pull in stdio and its allocator). */
+static void say(const char *k, uint64_t v)
+{
+    char b[24];
+    int n = 23;
+    b[n] = '\0';
+    do {
+        b[--n] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u && n > 0);
+    board_console_puts(k);
+    board_console_puts(&b[n]);
+    board_console_puts("\n");
+}
+
+/*
+ * The cost of message authentication (codec/auth): instructions per sign and
+ * per verify of one payload of len bytes with the board's key, the mean of
+ * AUTH_REPS calls (SysTick resolution 40 instructions / AUTH_REPS). The
+ * verifier's window is reset before each verify (a few instructions, counted).
+ */
+#define AUTH_REPS 64u
+static void auth_cost(size_t len, const char *sign_name, const char *verify_name)
+{
+    static uint8_t payload[ADSE_MSG_WIRE_SIZE], frame[ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD];
+    static adse_auth_signer_t sg;
+    static adse_auth_verifier_t v;
+    static const char ad[] = "adse";
+    uint8_t key[ADSE_AUTH_KEY_SIZE];
+    uint32_t t0, c0, k, n_ok = 0, c_sign, c_verify;
+    size_t flen = 0;
+    if (!adse_hal_team_key(key)) return;
+    for (k = 0; k < len; ++k) payload[k] = (uint8_t)(k * 7u);
+    (void)adse_auth_signer_init(&sg, key, 0, 1, 0);
+    (void)adse_auth_verifier_init(&v, key, 0, 0x2u, 0);
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    for (k = 0; k < AUTH_REPS; ++k) (void)adse_auth_sign(&sg, ad, 4, payload, len, frame, sizeof frame, &flen);
+    c_sign = counts_since(t0, c0);
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    for (k = 0; k < AUTH_REPS; ++k) {
+        v.win[1].top = 0;
+        v.win[1].bitmap = 0;
+        n_ok += adse_auth_verify(&v, ad, 4, frame, flen, NULL, NULL, NULL) == ADSE_AUTH_OK ? 1u : 0u;
+    }
+    c_verify = counts_since(t0, c0);
+    say(sign_name, (insn_of(c_sign) + AUTH_REPS / 2u) / AUTH_REPS);
+    say(verify_name, n_ok == AUTH_REPS ? (insn_of(c_verify) + AUTH_REPS / 2u) / AUTH_REPS : 0u);
+}
+
+/* Split the command line into at most 3 words (QEMU passes "KERNEL ARGS..."). */
+static int words(char *s, char **w, int max)
+{
+    int n = 0;
+    while (*s != '\0' && n < max) {
+        while (*s == ' ') *s++ = '\0';
+        if (*s == '\0') break;
+        w[n++] = s;
+        while (*s != '\0' && *s != ' ') ++s;
+    }
+    return n;
+}
+
+void adse_replay_run(uint32_t systick_hz)
+{
+    uint8_t hdr[ADSE_REPLAY_IN_HDR_SIZE];
+    uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE];
+    static adse_params_t prm; /* static: the stm32f405 image has a 4 KiB stack */
+    static adse_agent_config_t cfg;
+    const char *in_path = "replay_in.adri", *out_path = "replay_out.adro";
+    char *w[3];
+    int nw, fi, fo;
+    uint32_t n = 0, t0, c0, cal, cmin = UINT32_MAX, cmax = 0, imax = 0;
+    uint64_t csum = 0;
+    uintptr_t sp_entry;
+    adse_status_t s;
+
+    hz = systick_hz;
+    reload = systick_hz / TICK_HZ - 1u;
+    SYST_RVR = reload;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+
+    /* Calibration: CAL_INSN instructions of spin at tick start. */
+    __asm volatile("wfi");
+    snapshot(&t0, &c0);
+    spin(CAL_INSN / 2u);
+    cal = counts_since(t0, c0);
+
+    if (sh_cmdline(cmdline, sizeof cmdline) == 0) {
+        nw = words(cmdline, w, 3);
+        if (nw >= 3) {
+            in_path = w[1];
+            out_path = w[2];
+        } else if (nw == 2 && strstr(w[0], ".elf") == NULL) {
+            in_path = w[0];
+            out_path = w[1];
+        }
+    }
+    fi = sh_open(in_path, SH_MODE_RB);
+    if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u) {
+        board_console_puts("adse-fw: cannot read replay header from ");
+        board_console_puts(in_path);
+        board_console_puts("\n");
+        sh_exit(1);
+    }
+    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+        board_console_puts(
+            "adse-fw: not a replay input stream of this build's version (magic, sizes or LCM type differ): ");
+        board_console_puts(in_path);
+        board_console_puts("\n");
+        say("adse-fw: the file says version ", adse_replay_version(hdr));
+        say("adse-fw: this build reads version ", ADSE_REPLAY_VERSION);
+        sh_exit(1);
+    }
+    s = adse_loop_init(&prm, &cfg);
+    if (s != ADSE_OK) {
+        board_console_puts("adse-fw: adse_loop_init: ");
+        board_console_puts(adse_status_str(s));
+        board_console_puts("\n");
+        sh_exit(2);
+    }
+    fo = sh_open(out_path, SH_MODE_WB);
+    adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
+    if (fo < 0 || sh_write(fo, ohdr, sizeof ohdr) != 0u) {
+        board_console_puts("adse-fw: cannot write ");
+        board_console_puts(out_path);
+        board_console_puts("\n");
+        sh_exit(1);
+    }
+
+    paint_stack();
+    {
+        volatile uint32_t marker;
+        sp_entry = (uintptr_t)&marker;
+    }
+    for (;;) {
+        const size_t left = sh_read(fi, inbuf, sizeof inbuf);
+        uint32_t c;
+        if (left == sizeof inbuf) break; /* end of stream */
+        if (left != 0u || adse_replay_get_in(&rec, inbuf, n) != ADSE_REPLAY_OK) {
+            board_console_puts("adse-fw: bad or partial record\n");
+            sh_exit(1);
+        }
+        adse_replay_hal_feed(&rec);
+        __asm volatile("wfi"); /* the 2 ms tick */
+        snapshot(&t0, &c0);
+        (void)adse_loop_tick();
+        c = counts_since(t0, c0);
+        csum += c;
+        if (c < cmin) cmin = c;
+        if (c > cmax) {
+            cmax = c;
+            imax = n;
+        }
+        adse_replay_out_fill(&orec, n);
+        adse_replay_put_out(outbuf, &orec);
+        if (sh_write(fo, outbuf, sizeof outbuf) != 0u) {
+            board_console_puts("adse-fw: write failed\n");
+            sh_exit(1);
+        }
+        n++;
+    }
+    (void)sh_close(fi);
+    (void)sh_close(fo);
+    auth_cost(ADSE_MSG_WIRE_SIZE, "adse-fw: auth_sign_insn_292 ", "adse-fw: auth_verify_insn_292 ");
+    auth_cost(64u, "adse-fw: auth_sign_insn_64 ", "adse-fw: auth_verify_insn_64 ");
+
+    {
+        const adse_loop_counters_t *k = adse_loop_counters();
+        say("adse-fw: ticks ", n);
+        say("adse-fw: steps_ok ", k->n_steps_ok);
+        say("adse-fw: steps_warn ", k->n_steps_warn);
+        say("adse-fw: steps_rejected ", k->n_steps_rejected);
+        say("adse-fw: rx_frames ", k->n_rx);
+        say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
+        say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
+        /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
+        say("adse-fw: systick_hz ", hz);
+        say("adse-fw: calib_counts_per_400000_insn ", cal);
+        say("adse-fw: calib_expected ", ((uint64_t)CAL_INSN * hz + 500000000u) / 1000000000u);
+        say("adse-fw: insn_per_1000_systick_counts ", insn_of(1000u));
+        if (n > 0u) {
+            say("adse-fw: tick_insn_max ", insn_of(cmax));
+            say("adse-fw: tick_insn_max_at ", imax);
+            say("adse-fw: tick_insn_mean ", insn_of(csum) / n);
+            say("adse-fw: tick_insn_min ", insn_of(cmin));
+        }
+        say("adse-fw: stack_hwm_below_tick_entry_bytes ", (uint64_t)(sp_entry - stack_low_water()));
+    }
+    sh_exit(0);
+}
