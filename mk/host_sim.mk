@@ -53,10 +53,19 @@ test-scenario-gen: $(B)/host/tests-host/test_scenario_gen $(B)/san/tests-host/te
 .PHONY: test-scenario-gen
 TEST_EXTRA += test-scenario-gen
 
-$(B)/bin/bench_rigidity: tests/host/bench_rigidity.c $(call GEN_TEST_LIBS,host)
+$(B)/bin/bench_rigidity: tests/host/bench_rigidity.c tests/support/adse_bench.h $(call GEN_TEST_LIBS,host)
 	@mkdir -p $(@D)
-	$(CC) $(HS_CFLAGS) $< $(call GEN_TEST_LIBS,host) -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+	$(CC) $(HS_CFLAGS) -Itests/support $< $(call GEN_TEST_LIBS,host) -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 bench-rigidity: $(B)/bin/bench_rigidity
 	$(B)/bin/bench_rigidity
 .PHONY: bench-rigidity
 bench: bench-rigidity
+
+# the agent step alone (make bench prints it through scripts/bench.sh)
+$(B)/bin/bench_step: tests/host/bench_step.c tests/support/team.c tests/support/team.h tests/support/adse_bench.h $(call GEN_TEST_LIBS,host)
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -Itests/support $< tests/support/team.c $(call GEN_TEST_LIBS,host) \
+	    -lcmocka -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+bench-step: $(B)/bin/bench_step
+	$(B)/bin/bench_step
+.PHONY: bench-step

@@ -45,7 +45,8 @@ test-sweep: $(HOST_SIM)
 .PHONY: test-sweep
 TEST_EXTRA += test-sweep
 
-# make bench: real-time factor of paper-1 (6 agents, 20 s simulated), best of 3.
-bench: $(DEPS_STAMP) $(HOST_SIM) $(B)/bin/bench_fleet
-	@sh scripts/bench.sh $(HOST_SIM) $(B)/bin/bench_fleet
+# make bench: real-time factor of paper-1 (6 agents, 20 s simulated) in-process and over LCM, the
+# fleet alone, the agent step alone (scripts/bench.sh says how each is measured).
+bench: $(DEPS_STAMP) $(HOST_SIM) $(B)/bin/bench_fleet $(B)/bin/bench_step
+	@sh scripts/bench.sh $(HOST_SIM) $(B)/bin/bench_fleet $(B)/bin/bench_step
 .PHONY: bench

@@ -3,8 +3,11 @@
 #   - paper-1 real-time factor (6 agents, 20 s simulated, 500 Hz ticks, CVODE), best and median of 5
 #   - the same over LCM: 6 adse_agent processes, lockstep on simulated time (best and median of 3)
 #   - the fleet integration alone (bench_fleet)
+#   - the agent step alone (bench_step: ns per agent-tick, median of 7) and the swarm per-N
+#     table's place (issue 13; not measurable in this build, the line says why)
+# (make bench runs bench-rigidity first, as a prerequisite.)
 set -eu
-HS=$1; BF=$2
+HS=$1; BF=$2; BS=$3
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 echo "== bench: paper-1, 6 agents, 20 s simulated (in-process bus) =="
 for k in 1 2 3 4 5; do
@@ -22,3 +25,5 @@ sort -n "$T/rtf_lcm" | awk -v same="$same" '{w[NR]=$1; r[NR]=$2} END {printf "pa
 awk '{print "paper-1 in-process (for comparison): real-time factor " $(NF-3) " (best)"}' "$T/inproc"
 echo "== bench: fleet integration alone =="
 "$BF"
+echo "== bench: the agent step alone (no world, no bus) =="
+"$BS"

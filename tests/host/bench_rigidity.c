@@ -6,23 +6,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "adse_bench.h"
 #include "scenario_gen.h"
 #include "sparse_rigidity.h"
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int by_double(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int main(void)
 {
@@ -50,12 +37,12 @@ int main(void)
         }
         json_decref(g);
         for (k = 0; k < 5; ++k) {
-            const double t0 = now_s();
+            const double t0 = adse_bench_now_s();
             (void)hs_rigidity_check(&r, (const double(*)[3])team.p, team.psi_rad, team.n, team.edge, team.n_edges,
                                     HS_RIG_TOL_DEFAULT);
-            t[k] = now_s() - t0;
+            t[k] = adse_bench_now_s() - t0;
         }
-        qsort(t, 5, sizeof t[0], by_double);
+        qsort(t, 5, sizeof t[0], adse_bench_by_double);
         printf("N = %4d, %5d edges: %s; %.2f ms (median of 5; min %.2f, max %.2f)\n", n, team.n_edges,
                r.status == HS_RIG_RIGID ? "rigid" : r.msg, 1e3 * t[2], 1e3 * t[0], 1e3 * t[4]);
         hs_gen_free(&team);
