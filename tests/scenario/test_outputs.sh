@@ -59,9 +59,12 @@ check "SIGTERM: the earlier run's outputs in the folder untouched" same_files "$
 check "SIGTERM: no temporary file or lock left ($(ls -A "$T/c" | tr '\n' ' '))" \
     sh -c "[ \"\$(ls -A '$T/c' | tr '\n' ' ')\" = 'summary.json timeseries.csv trajectories.csv ' ]"
 check "SIGTERM: the message says so" grep -q 'by SIGTERM: no output written' "$T/long.err"
-"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --record-agent 2 --out "$T/c" > /dev/null 2> "$T/long.err" &
+# its own stderr file: waiting on the previous run's (which has a progress line already) would
+# signal the new process before it installed its handlers, while it still ignores SIGINT as a
+# background job of sh (seen once under load: exit 0 after the whole run)
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --record-agent 2 --out "$T/c" > /dev/null 2> "$T/long2.err" &
 LONG=$!
-wait_for has_line "$T/long.err" ' t = ' || ko "the long run never started"
+wait_for has_line "$T/long2.err" ' t = ' || ko "the long run never started"
 kill -INT "$LONG"; kill -INT "$LONG" 2> /dev/null; wait "$LONG"; rc=$?
 check "SIGINT (twice) mid-run with --record-agent: exit 130 (got $rc), outputs untouched, nothing left" \
     sh -c "[ $rc -eq 130 ] && [ \"\$(ls -A '$T/c' | tr '\n' ' ')\" = 'summary.json timeseries.csv trajectories.csv ' ]"
