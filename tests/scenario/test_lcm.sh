@@ -211,7 +211,11 @@ exec $AG "\$@"
 AGENT_EOF
 chmod +x "$T/hanging_agent"
 nu
-expect 1 "no reply from agent(s) 2 within 1.0 s" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/hanging_agent" --agent-timeout 1 --out "$T/hang"
+# agent 2 stops itself 0.3 s after it starts, which on a loaded machine can be before its READY
+# (measured: the other agents' READY took over 1 s under four parallel builds): the claim is that
+# the world names agent 2 alone, at the handshake ("no READY from agent(s) 2 on ...") or at a tick
+# ("no reply from agent(s) 2 within 3.0 s"), and exits 1; 3 s leaves the others time to start
+expect 1 "from agent(s) 2 " "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/hanging_agent" --agent-timeout 3 --out "$T/hang"
 no_agents_left "$U" "hung agent"
 
 # ---------------------------------------------------------------- usage and input errors (exit 2)
