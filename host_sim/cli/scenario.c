@@ -321,10 +321,11 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     static const char *const sensor_keys[] = {
         "bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", "outlier_fraction",
         "detect_all",        "frame_dropout",      "occlusions",         NULL};
-    static const char *const link_keys[] = {"latency_ticks", "loss", "duplicate", NULL};
+    static const char *const link_keys[] = {"latency_ticks", "latency_s",         "jitter_s", "loss",
+                                            "burst_loss",    "duplicate",         "bandwidth_Bps", "bandwidth_burst_B",
+                                            "outages",       "reboots",           NULL};
     static const char *const integ_keys[] = {"rtol", "atol", NULL};
     json_t *v;
-    long long ll;
     double d;
     int bad;
     if ((v = section(c, root, "sensors", sensor_keys, &bad)) != NULL) {
@@ -341,15 +342,8 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     }
     if (bad) return -1;
     if (hs_scenario_parse_randomize(c, sc, root)) return -1;
-    sc->link.latency_ticks = 1;
-    if ((v = section(c, root, "link", link_keys, &bad)) != NULL) {
-        ll = 1;
-        if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, 50, &ll, false)) return -1;
-        sc->link.latency_ticks = (int)ll;
-        if (hs_json_get_num(c, v, "loss", "link.loss", 0.0, 0.99, &sc->link.loss, false)) return -1;
-        if (hs_json_get_num(c, v, "duplicate", "link.duplicate", 0.0, 0.99, &sc->link.duplicate, false)) return -1;
-    }
-    if (bad) return -1;
+    v = section(c, root, "link", link_keys, &bad);
+    if (bad || hs_scenario_parse_link(c, sc, v)) return -1;
     sc->rtol = 1e-6;
     sc->atol = 1e-8;
     if ((v = section(c, root, "integrator", integ_keys, &bad)) != NULL) {

@@ -44,6 +44,9 @@ int hs_scenario_check_params(hs_json_ctx_t *c, const hs_scenario_t *sc);
  * root's "randomize" object (scenario_camera.c). */
 int hs_scenario_parse_camera(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *sensors);
 int hs_scenario_parse_randomize(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
+/* The "link" object (NULL: absent, the defaults) into sc->link (scenario_link.c); needs sc->tick_us
+ * and sc->n_agents. */
+int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *link);
 /* Rows a scenario sets through its own fields (n_agents, motion, tick_us), not in "params". */
 bool hs_param_is_scenario_level(adse_param_id_t id);
 

@@ -8,6 +8,31 @@
 
 static json_t *num_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
+/* The link model's counters (host_sim/README.md "summary.json"). */
+static json_t *link_counts(const hs_link_counts_t *c, int n)
+{
+    json_t *o = json_object(), *held = json_array();
+    int i;
+#define COUNT(key, v) json_object_set_new(o, key, json_integer((json_int_t)(v)))
+    COUNT("frames_offered", c->offered);
+    COUNT("frames_dropped_bandwidth", c->dropped_bw);
+    COUNT("frames_silenced", c->silenced);
+    COUNT("sent", c->sent);
+    COUNT("lost", c->lost);
+    COUNT("lost_outage", c->lost_outage);
+    COUNT("duplicated", c->duplicated);
+    COUNT("delivered", c->delivered);
+    COUNT("reordered", c->reordered);
+    COUNT("superseded", c->superseded);
+    COUNT("outages", c->outages);
+    COUNT("reboots", c->reboots);
+#undef COUNT
+    json_object_set_new(o, "max_delivered_age_s", json_real((double)c->max_age_us * 1e-6));
+    for (i = 0; i < n; ++i) json_array_append_new(held, json_real((double)c->held_age_max_us[i] * 1e-6));
+    json_object_set_new(o, "held_age_max_s", held);
+    return o;
+}
+
 int hs_write_summary(FILE *f, const hs_scenario_t *sc, uint64_t seed, const hs_result_t *r)
 {
     json_t *o = json_object(), *chi = json_object();
@@ -49,6 +74,7 @@ int hs_write_summary(FILE *f, const hs_scenario_t *sc, uint64_t seed, const hs_r
     json_object_set_new(o, "outliers_injected", json_integer((json_int_t)r->n_outliers_injected));
     json_object_set_new(o, "bearings_gated", json_integer((json_int_t)r->n_bearings_gated));
     json_object_set_new(o, "bearings_unknown", json_integer((json_int_t)r->n_bearings_unknown));
+    json_object_set_new(o, "link", link_counts(&r->link, sc->n_agents));
     rc = json_dumpf(o, f, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(9));
     json_decref(o);
     return rc;

@@ -175,8 +175,9 @@ int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent
 }
 
 int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3], double (*R_w_b)[9], double *psi,
-                    unsigned long long counters[3], char *err, size_t errlen)
+                    hs_link_counts_t *link, char *err, size_t errlen)
 {
+    int i;
     while (!(r->have_state && r->state.tick >= k)) {
         if (next_event(r) != 0) {
             char what[64];
@@ -193,9 +194,8 @@ int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3
     memcpy(v_w, r->state.v_w, sizeof(double) * 3 * (size_t)r->n);
     memcpy(R_w_b, r->state.R_w_b, sizeof(double) * 9 * (size_t)r->n);
     memcpy(psi, r->state.psi, sizeof(double) * (size_t)r->n);
-    counters[0] = (unsigned long long)r->state.msgs_sent;
-    counters[1] = (unsigned long long)r->state.msgs_lost;
-    counters[2] = (unsigned long long)r->state.msgs_duplicated;
+    hs_link_counts_unpack(link, r->state.link_counts);
+    for (i = 0; i < ADSE_MAX_AGENTS; ++i) link->held_age_max_us[i] = (unsigned long long)r->state.held_age_max_us[i];
     return 0;
 }
 
@@ -242,13 +242,8 @@ hs_runner_t hs_replay_runner(hs_replay_t *r)
 /* The logged truth of tick k, after the agents' step (log order: inputs, replies, then ADSE_WORLD). */
 static int truth_act(void *self, hs_tick_t *io, char *err, size_t errlen)
 {
-    unsigned long long c[3];
     hs_truth_t *tr = &io->truth;
-    if (hs_replay_state(self, io->k, tr->p_w, tr->v_w, tr->R_w_b, tr->psi, c, err, errlen) != 0) return -1;
-    io->link.sent = c[0];
-    io->link.lost = c[1];
-    io->link.duplicated = c[2];
-    return 0;
+    return hs_replay_state(self, io->k, tr->p_w, tr->v_w, tr->R_w_b, tr->psi, &io->link, err, errlen);
 }
 
 hs_truth_src_t hs_replay_truth(hs_replay_t *r)

@@ -35,9 +35,9 @@ int64_t hs_replay_n_ticks(const hs_replay_t *r);
 int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent_output_t *out, hs_rx_stats_t *st,
                    adse_status_t *status, char *err, size_t errlen);
 
-/* Read on to the world's state of tick k (after hs_replay_tick(k)); counters: sent, lost, duplicated. */
+/* Read on to the world's state of tick k (after hs_replay_tick(k)) and its link counters. */
 int hs_replay_state(hs_replay_t *r, int64_t k, double (*p_w)[3], double (*v_w)[3], double (*R_w_b)[9], double *psi,
-                    unsigned long long counters[3], char *err, size_t errlen);
+                    hs_link_counts_t *link, char *err, size_t errlen);
 
 /* Print what was rejected (per agent) to report (NULL: nothing) and free r. */
 void hs_replay_close(hs_replay_t *r, FILE *report);

@@ -21,8 +21,7 @@ static int runner_end_tick(void *self, const hs_tick_t *io, char *err, size_t er
 {
     const hs_truth_t *tr = &io->truth;
     if (hs_lcm_world_state(self, io->k, io->t_us, io->n, (const double(*)[3])tr->p_w, (const double(*)[3])tr->v_w,
-                           (const double(*)[9])tr->R_w_b, tr->psi, io->link.sent, io->link.lost,
-                           io->link.duplicated) != 0) {
+                           (const double(*)[9])tr->R_w_b, tr->psi, &io->link) != 0) {
         snprintf(err, errlen, "LCM publish of ADSE_WORLD failed");
         return -1;
     }

@@ -356,11 +356,15 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     return 0;
 }
 
+/* every link counter has its slot in the world state */
+typedef char link_counts_fit[sizeof ((adse_world_state *)0)->link_counts == HS_LINK_N_SCALARS * sizeof(int64_t) ? 1 : -1];
+
 int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, const double (*p_w)[3],
-                       const double (*v_w)[3], const double (*R_w_b)[9], const double *psi, unsigned long long sent,
-                       unsigned long long lost, unsigned long long dup)
+                       const double (*v_w)[3], const double (*R_w_b)[9], const double *psi,
+                       const hs_link_counts_t *link)
 {
     adse_world_state *const sp = &t->state_pkt;
+    int i;
     memset(sp, 0, sizeof *sp);
     sp->run_id = t->run_id;
     sp->tick = tick;
@@ -370,8 +374,10 @@ int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, con
     memcpy(sp->v_w, v_w, sizeof(double) * 3 * (size_t)n);
     memcpy(sp->R_w_b, R_w_b, sizeof(double) * 9 * (size_t)n);
     memcpy(sp->psi, psi, sizeof(double) * (size_t)n);
-    sp->msgs_sent = (int64_t)sent;
-    sp->msgs_lost = (int64_t)lost;
-    sp->msgs_duplicated = (int64_t)dup;
+    sp->msgs_sent = (int64_t)link->sent;
+    sp->msgs_lost = (int64_t)link->lost;
+    sp->msgs_duplicated = (int64_t)link->duplicated;
+    hs_link_counts_pack(link, sp->link_counts);
+    for (i = 0; i < ADSE_MAX_AGENTS; ++i) sp->held_age_max_us[i] = (int64_t)link->held_age_max_us[i];
     return hs_lcm_publish(t, "ADSE_WORLD", t->buf, adse_world_state_encode(t->buf, 0, (int)sizeof t->buf, sp));
 }

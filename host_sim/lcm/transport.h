@@ -56,10 +56,10 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
                       const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, adse_agent_output_t *out,
                       hs_rx_stats_t *st, adse_status_t *status, char *err, size_t errlen);
 
-/* Row-major R_w_b[i][9]; counters cumulative. */
+/* Row-major R_w_b[i][9]; the link counters (cumulative). */
 int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, const double (*p_w)[3],
-                       const double (*v_w)[3], const double (*R_w_b)[9], const double *psi, unsigned long long sent,
-                       unsigned long long lost, unsigned long long dup);
+                       const double (*v_w)[3], const double (*R_w_b)[9], const double *psi,
+                       const hs_link_counts_t *link);
 
 /*
  * End the run (ok: STOP after the last tick; else abort) and free t. Prints

@@ -65,7 +65,7 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
             if (frame) io->n_outliers += hs_sense_camera(w->sc, &io->truth, i, io->t_us, &w->sensor_rng[i], &f, in);
             hs_recorder_sensed(&w->rec, i, &st, frame ? &f : NULL);
         }
-        if (hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], err, errlen) != 0) return -1;
+        hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], &io->link);
         hs_recorder_rx(&w->rec, i, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->n_rx[i]);
     }
     return hs_recorder_tick(&w->rec, err, errlen);
@@ -108,6 +108,7 @@ static int live_close(void *self, bool ok, char *err, size_t errlen)
         rc = -1;
     }
     hs_fleet_destroy(w->fleet);
+    hs_bus_free(&w->bus);
     free(w);
     return rc;
 }
@@ -146,9 +147,13 @@ void *hs_live_open(const hs_scenario_t *sc, double duration_s, const char *recor
     w->sc = sc;
     w->n = sc->n_agents;
     for (i = 0; i < w->n; ++i) w->sensor_rng[i] = rng_stream(sc->seed, 1, (uint64_t)i, 0);
-    hs_bus_init(&w->bus, sc);
+    if (hs_bus_init(&w->bus, sc, err, errlen) != 0) {
+        free(w);
+        return NULL;
+    }
     hs_agent_config(sc, record_path != NULL ? record_agent : 0, &cfg);
     if (hs_recorder_open(&w->rec, record_path, record_agent, &sc->params, &cfg, err, errlen) != 0) {
+        hs_bus_free(&w->bus);
         free(w);
         return NULL;
     }

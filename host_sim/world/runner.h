@@ -23,6 +23,7 @@
 
 #include "adse/agent.h"
 #include "adse_msg_lcm.h"
+#include "link.h"
 #include "rx.h"
 #include "scenario.h"
 
@@ -31,10 +32,6 @@ typedef struct {
     double p_w[ADSE_MAX_AGENTS][3], v_w[ADSE_MAX_AGENTS][3], R_w_b[ADSE_MAX_AGENTS][9], psi[ADSE_MAX_AGENTS];
 } hs_truth_t;
 
-/* Link counters of the run so far (what the bus sent, lost, duplicated). */
-typedef struct {
-    unsigned long long sent, lost, duplicated;
-} hs_link_counts_t;
 
 /* Everything one tick exchanges between the seams; persists from tick to tick. */
 typedef struct {
@@ -43,7 +40,7 @@ typedef struct {
     bool frame;     /* a camera frame is due at t_us */
     int n_outliers; /* detections the simulated camera replaced by random directions this tick (live only) */
     hs_truth_t truth;
-    hs_link_counts_t link;
+    hs_link_counts_t link; /* the link model's counters of the run so far (link.h) */
     adse_agent_input_t in[ADSE_MAX_AGENTS];
     /* the wire messages due to each agent this tick, in delivery order */
     uint8_t rx[ADSE_MAX_AGENTS][HS_RX_MAX][ADSE_MSG_WIRE_SIZE];

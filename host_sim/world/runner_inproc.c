@@ -3,7 +3,11 @@
  */
 #include "runner_inproc.h"
 
+#include <stdio.h>
 #include <string.h>
+
+#include "agents.h"
+#include "link.h"
 
 static int inproc_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
 {
@@ -15,19 +19,48 @@ static int inproc_start(void *self, hs_team_t *team, int64_t n_ticks, char *err,
     return 0;
 }
 
+/* A reboot's end (link.reboots): agent i starts again from its configuration, as at t = 0. */
+static int reboot(hs_team_t *team, int i, int64_t t_us, char *err, size_t errlen)
+{
+    adse_agent_config_t cfg;
+    adse_status_t st;
+    hs_agent_config(team->sc, i, &cfg);
+    st = adse_agent_init(&team->agent[i], &team->sc->params, &cfg);
+    if (st != ADSE_OK) {
+        snprintf(err, errlen, "t = %.3f s: agent %d's reboot: adse_agent_init: %s", (double)t_us * 1e-6, i,
+                 adse_status_str(st));
+        return -1;
+    }
+    return 0;
+}
+
 static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
 {
     hs_inproc_t *r = self;
-    const adse_params_t *prm = &r->team->sc->params;
+    const hs_scenario_t *sc = r->team->sc;
+    const adse_params_t *prm = &sc->params;
+    bool down[ADSE_MAX_AGENTS];
     int i;
-    (void)err;
-    (void)errlen;
     for (i = 0; i < io->n; ++i) {
         memset(&io->rx_st[i], 0, sizeof io->rx_st[i]);
+        down[i] = hs_link_down(&sc->link, i, io->t_us);
+        if (down[i]) continue;
+        if (hs_link_reboot_due(&sc->link, i, io->t_us, sc->tick_us) && reboot(r->team, i, io->t_us, err, errlen) != 0)
+            return -1;
         hs_rx_filter(&r->team->agent[i], prm, io->t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->n_rx[i],
                      &io->in[i], &io->rx_st[i]);
     }
-    for (i = 0; i < io->n; ++i) io->status[i] = adse_agent_step(&r->team->agent[i], prm, &io->in[i], &io->out[i]);
+    for (i = 0; i < io->n; ++i) {
+        if (!down[i]) {
+            io->status[i] = adse_agent_step(&r->team->agent[i], prm, &io->in[i], &io->out[i]);
+            continue;
+        }
+        /* down: not stepped; the autopilot holds the vehicle (zero velocity and yaw rate), the
+         * last output's estimate and telemetry stay as they were */
+        io->status[i] = ADSE_OK;
+        io->out[i].u_cmd_b = adse_v3_zero();
+        io->out[i].w_cmd = ADSE_R(0.0);
+    }
     return 0;
 }
 

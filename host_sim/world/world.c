@@ -125,6 +125,7 @@ static int run_loop(world_t *w, const hs_run_opts_t *opt, hs_result_t *res, char
     res->n_msgs_sent = w->io.link.sent;
     res->n_msgs_lost = w->io.link.lost;
     res->n_msgs_duplicated = w->io.link.duplicated;
+    res->link = w->io.link;
     hs_metrics_finish(&w->metrics, &w->io, n_ticks, res);
     res->rhs_evals = 0;
     return 0;

@@ -59,6 +59,7 @@ typedef struct {
     unsigned long long n_msgs_delivered;
     long long msg_age_min_us, msg_age_max_us; /* age (receive tick - send tick) of delivered messages */
     unsigned long long rhs_evals;
+    hs_link_counts_t link; /* the link model's counters at the end (link.h; summary.json "link") */
 } hs_result_t;
 
 typedef struct {

@@ -1,0 +1,120 @@
+/*
+ * scenario_link.c - a scenario's "link" object (scenario_json.h; host_sim/README.md
+ * "Link model"): delays, losses, the bandwidth budget, outages and reboots.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "scenario_json.h"
+
+static int64_t to_us(double s) { return (int64_t)llround(s * 1e6); }
+
+/* "outages" (kind 0) or "reboots" (kind 1): their entries' agent and two times. */
+static int parse_event(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *o, int kind, size_t k)
+{
+    static const char *const outage_keys[] = {"agent", "from_s", "duration_s", NULL};
+    static const char *const reboot_keys[] = {"agent", "at_s", "down_s", NULL};
+    const char *const *keys = kind == 0 ? outage_keys : reboot_keys;
+    char where[64], f[96];
+    long long agent;
+    double t0 = 0.0, d = 0.0;
+    snprintf(where, sizeof where, "link.%s[%zu]", kind == 0 ? "outages" : "reboots", k);
+    if (!json_is_object(o)) return hs_json_fail(c, where, "is %s, expected an object", hs_json_type_name(o));
+    if (hs_json_check_keys(c, o, where, keys)) return -1;
+    snprintf(f, sizeof f, "%s.agent", where);
+    if (hs_json_get_int(c, o, "agent", f, 0, sc->n_agents - 1, &agent, true)) return -1;
+    snprintf(f, sizeof f, "%s.%s", where, keys[1]);
+    /* a reboot at 0 would be the start itself */
+    if (hs_json_get_num(c, o, keys[1], f, kind == 0 ? 0.0 : 1e-6, 1e6, &t0, true)) return -1;
+    snprintf(f, sizeof f, "%s.%s", where, keys[2]);
+    if (hs_json_get_num(c, o, keys[2], f, kind == 0 ? 1e-6 : 0.0, 1e6, &d, true)) return -1;
+    if (kind == 0) {
+        sc->link.outage[k].agent = (int)agent;
+        sc->link.outage[k].from_us = to_us(t0);
+        sc->link.outage[k].until_us = to_us(t0 + d);
+    } else {
+        sc->link.reboot[k].agent = (int)agent;
+        sc->link.reboot[k].at_us = to_us(t0);
+        sc->link.reboot[k].up_us = to_us(t0 + d);
+    }
+    return 0;
+}
+
+static int parse_events(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *link, int kind)
+{
+    const char *name = kind == 0 ? "outages" : "reboots";
+    json_t *a = json_object_get(link, name);
+    char where[32];
+    size_t k;
+    snprintf(where, sizeof where, "link.%s", name);
+    if (a == NULL) return 0;
+    if (!json_is_array(a)) return hs_json_fail(c, where, "is %s, expected an array", hs_json_type_name(a));
+    if (json_array_size(a) > HS_MAX_LINK_EVENTS)
+        return hs_json_fail(c, where, "has %zu entries, at most %d are supported", json_array_size(a),
+                            HS_MAX_LINK_EVENTS);
+    for (k = 0; k < json_array_size(a); ++k)
+        if (parse_event(c, sc, json_array_get(a, k), kind, k)) return -1;
+    if (kind == 0)
+        sc->link.n_outages = (int)json_array_size(a);
+    else
+        sc->link.n_reboots = (int)json_array_size(a);
+    return 0;
+}
+
+/* latency_ticks (the first model's key) or latency_s, and jitter_s */
+static int parse_delay(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
+{
+    hs_link_t *lk = &sc->link;
+    long long ll = 1;
+    double lat = 0.0, jit = 0.0;
+    if (json_object_get(v, "latency_ticks") != NULL && json_object_get(v, "latency_s") != NULL)
+        return hs_json_fail(c, "link.latency_s", "is given with link.latency_ticks: expected one of the two");
+    if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, 50, &ll, false)) return -1;
+    lk->latency_ticks = (int)ll;
+    lk->latency_us = ll * sc->tick_us;
+    if (json_object_get(v, "latency_s") != NULL) {
+        if (hs_json_get_num(c, v, "latency_s", "link.latency_s", 0.0, 1.0, &lat, true)) return -1;
+        lk->latency_ticks = 0;
+        lk->latency_us = to_us(lat);
+    }
+    if (hs_json_get_num(c, v, "jitter_s", "link.jitter_s", 0.0, 1.0, &jit, false)) return -1;
+    lk->jitter_us = to_us(jit);
+    if (lk->jitter_us > lk->latency_us)
+        return hs_json_fail(c, "link.jitter_s",
+                            "%g is more than the latency %g s: expected at most the latency (the delay is uniform "
+                            "in [latency - jitter, latency + jitter] and cannot be negative)",
+                            jit, (double)lk->latency_us * 1e-6);
+    return 0;
+}
+
+static int parse_losses(hs_json_ctx_t *c, hs_link_t *lk, json_t *v)
+{
+    if (hs_json_get_num(c, v, "loss", "link.loss", 0.0, 0.99, &lk->loss, false)) return -1;
+    if (hs_json_get_num(c, v, "duplicate", "link.duplicate", 0.0, 0.99, &lk->duplicate, false)) return -1;
+    if (hs_json_get_num(c, v, "burst_loss", "link.burst_loss", 0.0, 1e6, &lk->burst_loss, false)) return -1;
+    if (lk->burst_loss > 0.0 && lk->burst_loss < 1.0)
+        return hs_json_fail(c, "link.burst_loss", "%g: expected 0 (independent losses) or a mean burst of >= 1 frame",
+                            lk->burst_loss);
+    /* p(good -> bad) = loss / (1 - loss) / burst <= 1 */
+    if (lk->burst_loss > 0.0 && lk->loss / (1.0 - lk->loss) > lk->burst_loss)
+        return hs_json_fail(c, "link.burst_loss",
+                            "%g: with loss %g the mean burst must be at least loss / (1 - loss) = %g frames",
+                            lk->burst_loss, lk->loss, lk->loss / (1.0 - lk->loss));
+    return 0;
+}
+
+int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
+{
+    long long bw = 0, burst = 0;
+    memset(&sc->link, 0, sizeof sc->link);
+    sc->link.latency_ticks = 1;
+    sc->link.latency_us = sc->tick_us;
+    if (v == NULL) return 0;
+    if (parse_delay(c, sc, v) || parse_losses(c, &sc->link, v)) return -1;
+    if (hs_json_get_int(c, v, "bandwidth_Bps", "link.bandwidth_Bps", 0, 1000000000, &bw, false)) return -1;
+    if (hs_json_get_int(c, v, "bandwidth_burst_B", "link.bandwidth_burst_B", 0, 1000000000, &burst, false)) return -1;
+    sc->link.bandwidth_Bps = bw;
+    sc->link.bandwidth_burst_B = burst;
+    return parse_events(c, sc, v, 0) || parse_events(c, sc, v, 1);
+}
