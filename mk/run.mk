@@ -26,6 +26,7 @@ test-scenario: $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@sh scripts/run-tests.sh cmd scenario-paper -- sh tests/scenario/test_paper.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-formation -- sh tests/scenario/test_formation.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-camera -- sh tests/scenario/test_camera.sh $(HOST_SIM) $(PYTHON)
+	@sh scripts/run-tests.sh cmd scenario-link -- sh tests/scenario/test_link.sh $(HOST_SIM) $(PYTHON) $(B)/bin/adse_agent
 	@sh scripts/run-tests.sh cmd scenario-generate -- sh tests/scenario/test_generate.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-noise -- sh tests/scenario/test_noise.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-golden -- $(PYTHON) tools/golden.py --check $(HOST_SIM)

@@ -15,6 +15,7 @@ static json_t *link_counts(const hs_link_counts_t *c, int n)
     int i;
 #define COUNT(key, v) json_object_set_new(o, key, json_integer((json_int_t)(v)))
     COUNT("frames_offered", c->offered);
+    COUNT("bytes_sent", c->bytes_sent);
     COUNT("frames_dropped_bandwidth", c->dropped_bw);
     COUNT("frames_silenced", c->silenced);
     COUNT("sent", c->sent);

@@ -206,6 +206,7 @@ int hs_bus_send(hs_bus_t *bus, int i, int64_t t_us, const adse_msg_t *msg, hs_li
         cnt->dropped_bw++;
         on_air = false;
     }
+    if (on_air) cnt->bytes_sent += (unsigned long long)n_bytes;
     for (j = 0; j < bus->n; ++j) {
         if ((bus->comm[i] & (1u << j)) == 0u) continue;
         if (to_link(bus, i, j, t_us, bytes, on_air, cnt, err, errlen) != 0) return -1;

@@ -30,6 +30,7 @@
  * of the LCM world state's link_counts (host_sim/lcm/adse_transport.lcm):
  *   sent, lost, duplicated  per directed link (one frame to k neighbours: k sent)
  *   offered      frames the agents gave the bus (one per agent per tick)
+ *   bytes_sent   bytes of the frames put on the air (once per frame, whatever its neighbours)
  *   dropped_bw   frames the sender's bandwidth budget refused (none of its links got them)
  *   silenced     frames of an agent in an outage or down for a reboot (not sent)
  *   lost_outage  link copies due to a receiver in an outage or down (not delivered)
@@ -41,9 +42,9 @@
  *   max_age_us   largest age (delivery tick - send time) of a delivered copy
  */
 #define HS_LINK_SCALARS(X)                                                                                             \
-    X(sent) X(lost) X(duplicated) X(offered) X(dropped_bw) X(silenced) X(lost_outage) X(delivered) X(reordered)       \
+    X(sent) X(lost) X(duplicated) X(offered) X(bytes_sent) X(dropped_bw) X(silenced) X(lost_outage) X(delivered) X(reordered)       \
         X(superseded) X(outages) X(reboots) X(max_age_us)
-#define HS_LINK_N_SCALARS 13
+#define HS_LINK_N_SCALARS 14
 
 typedef struct {
 #define HS_LINK_MEMBER(name) unsigned long long name;
