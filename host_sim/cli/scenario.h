@@ -31,12 +31,12 @@ typedef struct {
 
 /* The link model (world/link.h; host_sim/README.md "Link model"). */
 typedef struct {
-    int latency_ticks;  /* the scenario's latency_ticks (>= 1), 0 when latency_s was given */
-    int64_t latency_us; /* mean one-way delay: latency_ticks * tick_us, or latency_s */
-    int64_t jitter_us;  /* delay uniform in [latency - jitter, latency + jitter], jitter <= latency */
-    double loss;        /* probability a frame is dropped on a link, [0, 1) (the long-run rate under bursts) */
-    double burst_loss;  /* mean loss burst length in frames (Gilbert-Elliott), 0: independent losses */
-    double duplicate;   /* probability a frame is delivered twice, [0, 1) */
+    int latency_ticks;         /* the scenario's latency_ticks (>= 1), 0 when latency_s was given */
+    int64_t latency_us;        /* mean one-way delay: latency_ticks * tick_us, or latency_s */
+    int64_t jitter_us;         /* delay uniform in [latency - jitter, latency + jitter], jitter <= latency */
+    double loss;               /* probability a frame is dropped on a link, [0, 1) (the long-run rate under bursts) */
+    double burst_loss;         /* mean loss burst length in frames (Gilbert-Elliott), 0: independent losses */
+    double duplicate;          /* probability a frame is delivered twice, [0, 1) */
     int64_t bandwidth_Bps;     /* per sending agent, 0: unlimited */
     int64_t bandwidth_burst_B; /* token bucket depth, 0: two frames */
     int n_outages;

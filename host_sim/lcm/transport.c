@@ -357,7 +357,8 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
 }
 
 /* every link counter has its slot in the world state */
-typedef char link_counts_fit[sizeof ((adse_world_state *)0)->link_counts == HS_LINK_N_SCALARS * sizeof(int64_t) ? 1 : -1];
+typedef char
+    link_counts_fit[sizeof((adse_world_state *)0)->link_counts == HS_LINK_N_SCALARS * sizeof(int64_t) ? 1 : -1];
 
 int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, const double (*p_w)[3],
                        const double (*v_w)[3], const double (*R_w_b)[9], const double *psi,

@@ -31,9 +31,9 @@ typedef struct {
     bool wait_agents;      /* false: start the N agents as child processes; true: wait for them */
     const char *agent_bin; /* NULL: adse_agent next to the running program */
     const char *const
-        *agent_args;  /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
-    double timeout_s; /* handshake and every tick */
-    FILE *log;        /* LCM event log of every channel (the caller's stream), NULL: none */
+        *agent_args;    /* how the children select the scenario (--scenario X --seed N ...), NULL-terminated */
+    double timeout_s;   /* handshake and every tick */
+    FILE *log;          /* LCM event log of every channel (the caller's stream), NULL: none */
     const uint8_t *key; /* the team key (lcm_auth.h; 16 bytes), NULL: unsigned packets */
 } hs_lcm_opts_t;
 

@@ -115,8 +115,7 @@ static void note_tick(hs_bus_t *bus, int i, int64_t t_us, bool silent, hs_link_c
     }
 }
 
-void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int *n_rx,
-                hs_link_counts_t *cnt)
+void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int *n_rx, hs_link_counts_t *cnt)
 {
     const bool silent = hs_link_silent(&bus->sc->link, i, t_us);
     int k, m = 0, n_due = 0;
@@ -136,7 +135,8 @@ void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_
         const hs_bus_msg_t *b = &bus->due[k];
         int64_t *newest = &bus->newest_us[i][b->from];
         cnt->delivered++;
-        if ((unsigned long long)(t_us - b->sent_us) > cnt->max_age_us) cnt->max_age_us = (unsigned long long)(t_us - b->sent_us);
+        if ((unsigned long long)(t_us - b->sent_us) > cnt->max_age_us)
+            cnt->max_age_us = (unsigned long long)(t_us - b->sent_us);
         if (b->sent_us < *newest) cnt->reordered++;
         if (b->sent_us > *newest) *newest = b->sent_us;
         memcpy(rx[k], b->bytes, sizeof b->bytes);

@@ -33,8 +33,8 @@ typedef struct {
 typedef struct {
     const hs_scenario_t *sc;
     int n;
-    int cap;                        /* in-flight frames per receiver (from the longest delay) */
-    uint32_t comm[ADSE_MAX_AGENTS]; /* bit j: i and j communicate */
+    int cap;                                           /* in-flight frames per receiver (from the longest delay) */
+    uint32_t comm[ADSE_MAX_AGENTS];                    /* bit j: i and j communicate */
     rng_t link_rng[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];  /* loss, duplication */
     rng_t delay_rng[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS]; /* jitter, one draw per copy */
     hs_burst_t burst[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];

@@ -42,7 +42,10 @@ bool hs_link_down(const hs_link_t *lk, int i, int64_t t_us)
     return false;
 }
 
-bool hs_link_silent(const hs_link_t *lk, int i, int64_t t_us) { return in_outage(lk, i, t_us) || hs_link_down(lk, i, t_us); }
+bool hs_link_silent(const hs_link_t *lk, int i, int64_t t_us)
+{
+    return in_outage(lk, i, t_us) || hs_link_down(lk, i, t_us);
+}
 
 /* t is the first tick at or after t_event: t_event in (t - tick, t] */
 static bool first_tick_at(int64_t t_event_us, int64_t t_us, int64_t tick_us)

@@ -32,7 +32,6 @@ typedef struct {
     double p_w[ADSE_MAX_AGENTS][3], v_w[ADSE_MAX_AGENTS][3], R_w_b[ADSE_MAX_AGENTS][9], psi[ADSE_MAX_AGENTS];
 } hs_truth_t;
 
-
 /* Everything one tick exchanges between the seams; persists from tick to tick. */
 typedef struct {
     int n;
