@@ -24,7 +24,7 @@ typedef struct {
     double duration;       /* 0: the scenario's */
     const char *transport; /* "inproc" or "lcm" */
     const char *lcm_url, *lcm_log, *agent_bin, *replay_log;
-    const char *key_file; /* the team key (--key-file), NULL: unsigned LCM packets */
+    const char *key_file;            /* the team key (--key-file), NULL: unsigned LCM packets */
     unsigned long long log_warn_mib; /* warn before an --lcm-log projected over this [MiB] (0: never) */
     bool spawn_flag, wait_flag;
     double agent_timeout;

@@ -43,7 +43,8 @@
  */
 #define HS_LINK_SCALARS(X)                                                                                             \
     X(sent)                                                                                                            \
-    X(lost) X(duplicated) X(offered) X(bytes_sent) X(dropped_bw) X(silenced) X(lost_outage) X(delivered) X(reordered)  \
+    X(lost)                                                                                                            \
+    X(duplicated) X(offered) X(bytes_sent) X(dropped_bw) X(silenced) X(lost_outage) X(delivered) X(reordered)          \
         X(superseded) X(outages) X(reboots) X(max_age_us)
 #define HS_LINK_N_SCALARS 14
 
