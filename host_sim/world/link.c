@@ -6,9 +6,10 @@
 #include <math.h>
 
 /* HS_LINK_N_SCALARS is the length of HS_LINK_SCALARS */
-#define COUNT_ONE(name) +1
-typedef char n_scalars_right[(0 HS_LINK_SCALARS(COUNT_ONE)) == HS_LINK_N_SCALARS ? 1 : -1];
-#undef COUNT_ONE
+#define SLOT(name) SLOT_##name,
+enum { HS_LINK_SCALARS(SLOT) N_SLOTS };
+#undef SLOT
+typedef char n_scalars_right[N_SLOTS == HS_LINK_N_SCALARS ? 1 : -1];
 
 void hs_link_counts_pack(const hs_link_counts_t *c, int64_t *flat)
 {

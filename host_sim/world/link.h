@@ -41,11 +41,23 @@
  *   outages, reboots  outages begun, reboots completed (state re-initialised)
  *   max_age_us   largest age (delivery tick - send time) of a delivered copy
  */
-#define HS_LINK_SCALARS(X)                                                                                             \
-    X(sent)                                                                                                            \
-    X(lost)                                                                                                            \
-    X(duplicated) X(offered) X(bytes_sent) X(dropped_bw) X(silenced) X(lost_outage) X(delivered) X(reordered)          \
-        X(superseded) X(outages) X(reboots) X(max_age_us)
+/* clang-format off */
+#define HS_LINK_SCALARS(X) \
+    X(sent) \
+    X(lost) \
+    X(duplicated) \
+    X(offered) \
+    X(bytes_sent) \
+    X(dropped_bw) \
+    X(silenced) \
+    X(lost_outage) \
+    X(delivered) \
+    X(reordered) \
+    X(superseded) \
+    X(outages) \
+    X(reboots) \
+    X(max_age_us)
+/* clang-format on */
 #define HS_LINK_N_SCALARS 14
 
 typedef struct {
