@@ -46,6 +46,9 @@ int hs_scenario_parse_camera(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *sensor
 int hs_scenario_parse_randomize(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
 /* "clocks": every agent's own clock, offset and drift drawn per seed (host_sim/world/clock.h). */
 int hs_scenario_parse_clocks(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root);
+/* The "link" object (NULL: absent, the defaults) into sc->link (scenario_link.c); needs sc->tick_us
+ * and sc->n_agents. */
+int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *link);
 /* Rows a scenario sets through its own fields (n_agents, motion, tick_us), not in "params". */
 bool hs_param_is_scenario_level(adse_param_id_t id);
 
