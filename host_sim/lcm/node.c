@@ -75,7 +75,7 @@ int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, 
     }
     n->run_id = run_id;
     snprintf(n->in_ch, sizeof n->in_ch, "ADSE_IN_%d", id);
-    hs_clocks_init(&n->clocks, sc->clock_offset_s, sc->clock_drift_ppm, sc->seed, sc->n_agents);
+    hs_clocks_init(&n->clocks, sc); /* no reboots over LCM (refused at load) */
     return 0;
 }
 
@@ -107,7 +107,7 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
     }
     memset(&st, 0, sizeof st);
     hs_rx_filter(&n->agent, &n->prm, in.t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])L.rx, L.n_rx, &in, &st, &n->clocks,
-                 n->id);
+                 n->id, INT64_MAX);
     out = n->out;
     s = adse_agent_step(&n->agent, &n->prm, &in, &out);
     memset(reply, 0, sizeof *reply);

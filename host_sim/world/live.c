@@ -154,7 +154,7 @@ void *hs_live_open(const hs_scenario_t *sc, double duration_s, const char *recor
     w->sc = sc;
     w->n = sc->n_agents;
     for (i = 0; i < w->n; ++i) w->sensor_rng[i] = rng_stream(sc->seed, 1, (uint64_t)i, 0);
-    hs_clocks_init(&w->clocks, sc->clock_offset_s, sc->clock_drift_ppm, sc->seed, sc->n_agents);
+    hs_clocks_init(&w->clocks, sc);
     if (hs_bus_init(&w->bus, sc, err, errlen) != 0) {
         free(w);
         return NULL;

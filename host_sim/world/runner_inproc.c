@@ -16,7 +16,7 @@ static int inproc_start(void *self, hs_team_t *team, int64_t n_ticks, char *err,
     (void)err;
     (void)errlen;
     r->team = team;
-    hs_clocks_init(&r->clocks, team->sc->clock_offset_s, team->sc->clock_drift_ppm, team->sc->seed, team->sc->n_agents);
+    hs_clocks_init(&r->clocks, team->sc);
     return 0;
 }
 
@@ -49,7 +49,7 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
         if (hs_link_reboot_due(&sc->link, i, io->t_us, sc->tick_us) && reboot(r->team, i, io->t_us, err, errlen) != 0)
             return -1;
         hs_rx_filter(&r->team->agent[i], prm, io->in[i].t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i],
-                     io->n_rx[i], &io->in[i], &io->rx_st[i], &r->clocks, i);
+                     io->n_rx[i], &io->in[i], &io->rx_st[i], &r->clocks, i, io->t_us);
     }
     for (i = 0; i < io->n; ++i) {
         if (!down[i]) {

@@ -11,9 +11,9 @@ static void note_age(hs_rx_stats_t *st, long long age)
 
 void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t_us,
                   const uint8_t (*bytes)[ADSE_MSG_WIRE_SIZE], int n, adse_agent_input_t *in, hs_rx_stats_t *st,
-                  const hs_clocks_t *clk, int self)
+                  const hs_clocks_t *clk, int self, int64_t world_us)
 {
-    const int64_t now_w = hs_clock_world(clk, self, t_us);
+    const int64_t now_w = hs_clock_world(clk, self, t_us, world_us);
     int k;
     in->n_msgs = 0;
     for (k = 0; k < n; ++k) {
@@ -26,7 +26,7 @@ void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t
             st->n_rejected++;
             continue;
         }
-        note_age(st, (long long)(now_w - hs_clock_world(clk, m->sender, m->t_us)));
+        note_age(st, (long long)(now_w - hs_clock_world(clk, m->sender, m->t_us, now_w)));
         st->n_delivered++;
     }
 }

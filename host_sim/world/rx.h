@@ -26,11 +26,11 @@ typedef struct {
  * Fill in->msg / in->n_msgs from the n wire messages bytes[0..n) due at t_us
  * (the agent's own clock; in delivery order), judged against the agent's
  * current state. Adds to *st; clk maps the clocks back to world time for the
- * ages (agent `self` received, the sender sent). n <= HS_RX_MAX.
+ * ages (agent `self` received at world time world_us, the sender sent). n <= HS_RX_MAX.
  */
 void hs_rx_filter(const adse_agent_t *agent, const adse_params_t *prm, int64_t t_us,
                   const uint8_t (*bytes)[ADSE_MSG_WIRE_SIZE], int n, adse_agent_input_t *in, hs_rx_stats_t *st,
-                  const hs_clocks_t *clk, int self);
+                  const hs_clocks_t *clk, int self, int64_t world_us);
 
 /* acc += st (counts add, ages take min/max). */
 void hs_rx_stats_add(hs_rx_stats_t *acc, const hs_rx_stats_t *st);

@@ -24,6 +24,11 @@ d = json.load(open(t + "/p1.json"))
 d["name"] = "clocks"
 d["clocks"] = {"offset_s": 1.0, "drift_ppm": 200.0}
 json.dump(d, open(t + "/clk.json", "w"))
+r = json.loads(json.dumps(d))
+r["name"] = "clocks-reboot"
+r.setdefault("link", {})["reboots"] = [{"agent": 2, "at_s": 4.0, "down_s": 0.5}]
+r["duration_s"] = 12.0
+json.dump(r, open(t + "/reboot.json", "w"))
 d["duration_s"] = 3.0
 json.dump(d, open(t + "/clk3.json", "w"))
 PYEOF
@@ -32,6 +37,23 @@ for s in 1 2 3; do
     "$HS" run --scenario-file "$T/clk.json" --seed $s --out "$T/clk$s" > /dev/null || ko "clocks seed $s"
 done
 "$HS" run --scenario-file "$T/clk.json" --seed 1 --out "$T/clk1b" > /dev/null || ko "clocks seed 1 again"
+"$HS" run --scenario-file "$T/reboot.json" --out "$T/reboot" > /dev/null || ko "clocks with a reboot"
+"$PY" - "$T" <<'PYEOF' && ok "a rebooted agent's clock restarts; its messages are taken again, the team re-converges" || ko "reboot with per-agent clocks"
+import csv, json, sys
+t = sys.argv[1]
+s = json.load(open(t + "/reboot/summary.json"))
+rows = list(csv.DictReader(open(t + "/reboot/timeseries.csv")))
+# the restarted sender's first message is older by its clock than the held one: accepted because
+# the held one is older than max_msg_age_us by the receiver's clock (adse/agent.h, 'Clocks')
+assert s["link"]["reboots"] == 1 and s["msgs_rejected"] == 0, (s["link"], s["msgs_rejected"])
+peak = max(float(r["scale_err"]) for r in rows if float(r["t_s"]) > 4.0)
+last_bad = max(float(r["t_s"]) for r in rows if float(r["scale_err"]) > 0.01)
+# measured: peak 2.07 (agent 2 restarts from its p_hat0), back under 1% for good 1.85 s after it
+# rejoins at 4.5 s (1.90 s on one shared clock), 0.08% at 12 s
+assert peak > 0.5, peak
+assert last_bad - 4.5 < 5.0 and s["scale_err_final"] <= 0.01, (last_bad, s["scale_err_final"])
+print("recovery %.2f s after the rejoin, final scale error %.4f" % (last_bad - 4.5, s["scale_err_final"]))
+PYEOF
 "$PY" - "$T" <<'PYEOF' && ok "per-agent clocks: t_conv_s within 5% of the shared clock, ages one tick" || ko "per-agent clocks"
 import json, sys
 t = sys.argv[1]
