@@ -344,7 +344,7 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     sc->link.latency_ticks = 1;
     if ((v = section(c, root, "link", link_keys, &bad)) != NULL) {
         ll = 1;
-        if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, 50, &ll, false)) return -1;
+        if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, HS_LINK_LATENCY_MAX, &ll, false)) return -1;
         sc->link.latency_ticks = (int)ll;
         if (hs_json_get_num(c, v, "loss", "link.loss", 0.0, 0.99, &sc->link.loss, false)) return -1;
         if (hs_json_get_num(c, v, "duplicate", "link.duplicate", 0.0, 0.99, &sc->link.duplicate, false)) return -1;

@@ -17,6 +17,7 @@
 #include "adse/rigidity.h"
 
 #define HS_MAX_EDGES (ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS)
+#define HS_LINK_LATENCY_MAX 50 /* link.latency_ticks: the bus holds this many ticks in flight (world/bus.h) */
 
 typedef struct {
     double p_w[3];    /* true initial position [m] */
@@ -28,7 +29,7 @@ typedef struct {
 } hs_agent_init_t;
 
 typedef struct {
-    int latency_ticks; /* >= 1: sent at tick k, delivered at k + latency */
+    int latency_ticks; /* in [1, HS_LINK_LATENCY_MAX]: sent at tick k, delivered at k + latency */
     double loss;       /* probability a message is dropped, [0, 1) */
     double duplicate;  /* probability a message is delivered twice, [0, 1) */
 } hs_link_t;

@@ -4,6 +4,7 @@
  * Keys, types, ranges and units all come from the table: a new parameter
  * needs no edit here.
  */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -35,6 +36,16 @@ static int unknown_key(hs_json_ctx_t *c, const char *key)
                         keys);
 }
 
+/* x as the row stores it: a REAL row holds adse_real_t, whose rounding of a documented end (0.1,
+ * 1e-7 in float) may lie on either side of the double x; the range check compares what the
+ * agent will see, so both ends printed by `host_sim params` are accepted (before: the min of 9
+ * rows, e.g. bearing_norm_tol 1e-07, was refused as outside [1e-07, 0.25]). */
+static double stored(const adse_param_info_t *r, double x)
+{
+    if (r->type != ADSE_PT_REAL || !(fabs(x) <= (double)FLT_MAX)) return x;
+    return (double)(adse_real_t)x;
+}
+
 /* One value v of row id into *p, checked against the row's type and range. */
 static int set_row(hs_json_ctx_t *c, adse_params_t *p, adse_param_id_t id, json_t *v)
 {
@@ -50,7 +61,7 @@ static int set_row(hs_json_ctx_t *c, adse_params_t *p, adse_param_id_t id, json_
     }
     if (!json_is_number(v)) return hs_json_fail(c, field, "is %s, expected a number", hs_json_type_name(v));
     x = json_number_value(v);
-    if (!isfinite(x) || x < (double)r->min || x > (double)r->max) {
+    if (!isfinite(x) || stored(r, x) < (double)r->min || stored(r, x) > (double)r->max) {
         return hs_json_fail(c, field, "value %g is outside [%g, %g] %s (%s)", x, (double)r->min, (double)r->max,
                             d->unit, d->doc);
     }

@@ -17,7 +17,10 @@
 #include "runner.h"
 #include "scenario.h"
 
-#define HS_BUS_SLOTS 64 /* in-flight messages per receiver (latency <= 50 ticks, duplication) */
+/* In-flight messages per receiver: at most ADSE_MAX_AGENTS - 1 senders, each sending one message
+ * per tick that may arrive twice (duplication), each held for latency_ticks ticks. (Before: 64
+ * slots, which a receiver with 4 senders overflowed from a latency of 17 ticks.) */
+#define HS_BUS_SLOTS ((ADSE_MAX_AGENTS - 1) * 2 * HS_LINK_LATENCY_MAX)
 
 typedef struct {
     int64_t deliver_us;

@@ -86,6 +86,16 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
     if (!euler_ok(&prm->cons_outer, prm)) return ADSE_PARAM_cons_outer_k_i;
     /* explicit Euler of (15) at the longest accepted tick */
     if (!(prm->nullspace.k_w * max_dt_s < ADSE_R(2.0))) return ADSE_PARAM_nullspace_k_w;
+    /* explicit Euler of (8) at the nominal tick: xi's modes orthogonal to v decay as (1 - h dt)^k
+     * (the mode along v, 2 sqrt(alpha lambda), depends on the motion and is not checked here) */
+    if (!(prm->sfm.h * (adse_real_t)prm->tick_us * ADSE_R(1e-6) < ADSE_R(2.0))) return ADSE_PARAM_sfm_h;
+    /* the physical bounds must let the team fly what its motion laws command, with a margin for
+     * the autopilot's overshoot (measured: paper-4 needs 3 m/s at u_F_max = 2, 1.5 rad/s at w_max 0.6) */
+    if (!(prm->max_speed_mps >= ADSE_R(2.0) * ADSE_SQRT(ADSE_R(2.0) * prm->active.nu_star) &&
+          prm->max_speed_mps >= ADSE_R(2.0) * prm->u_F_max)) {
+        return ADSE_PARAM_top_max_speed_mps;
+    }
+    if (!(prm->max_rate_rad_s >= ADSE_R(3.0) * prm->nullspace.w_max)) return ADSE_PARAM_top_max_rate_rad_s;
     return ADSE_PARAM_COUNT;
 }
 

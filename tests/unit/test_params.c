@@ -126,6 +126,26 @@ static void test_cross_field_named(void **state)
     adse_params_default(&p);
     p.nullspace.k_w = ADSE_R(25.0); /* k_w max_dt = 2.5: (15)'s Euler unstable at the longest tick */
     expect_rejected(&p, ADSE_PARAM_nullspace_k_w, "k_w max_dt >= 2");
+    /* issue 16: accepted values that failed mid-run (host_sim paper-1 exit 1 from h = 1200 at 2 ms;
+     * every input rejected at max_speed_mps 0.1, max_rate_rad_s 0.1) */
+    adse_params_default(&p);
+    p.sfm.h = ADSE_R(1000.0); /* h dt = 2: (8)'s Euler marginal at 2 ms */
+    expect_rejected(&p, ADSE_PARAM_sfm_h, "h tick >= 2");
+    p.tick_us = 1000; /* h dt = 1 */
+    assert_int_equal(adse_params_check(&p), ADSE_OK);
+    adse_params_default(&p);
+    p.max_speed_mps = ADSE_R(3.9); /* below 2 u_F_max = 4 */
+    expect_rejected(&p, ADSE_PARAM_top_max_speed_mps, "max_speed_mps < 2 u_F_max");
+    adse_params_default(&p);
+    p.active.nu_star = ADSE_R(100.0); /* commands |u| = sqrt(200) = 14.1 m/s */
+    p.max_speed_mps = ADSE_R(28.0);
+    expect_rejected(&p, ADSE_PARAM_top_max_speed_mps, "max_speed_mps < 2 sqrt(2 nu_star)");
+    p.max_speed_mps = ADSE_R(28.5);
+    assert_int_equal(adse_params_check(&p), ADSE_OK);
+    adse_params_default(&p);
+    p.nullspace.w_max = ADSE_R(1.0);
+    p.max_rate_rad_s = ADSE_R(2.9);
+    expect_rejected(&p, ADSE_PARAM_top_max_rate_rad_s, "max_rate_rad_s < 3 w_max");
 }
 
 /* Bytes of the leaf struct at prefix covered by rows (each byte at most once). */

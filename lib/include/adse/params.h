@@ -21,7 +21,8 @@
  *   default  the paper's value (Sect. V) where the paper has one, else adse's choice (the
  *            comment above the row says why)
  *   min,max  the accepted range, both ends included; cross-field conditions (max_dt_us >=
- *            tick_us, chi_min < chi_max, E_lo < E_hi, Euler stability) are in adse_params_check
+ *            tick_us, chi_min < chi_max, E_lo < E_hi, Euler stability, the physical bounds
+ *            above the commanded motion) are in adse_params_check
  *   unit     SI unit ("-" for none)
  *
  * Reentrant, no allocation. adse_params_check costs one pass over the rows
@@ -57,8 +58,8 @@ typedef enum {
     X(top, I64,    max_msg_age_us,   "max_msg_age_us",   100000, 1,     1e7,   "us",        "neighbour data older than this is not used") \
     X(top, REAL,   bearing_norm_tol, "bearing_norm_tol", 1e-3,   1e-7,  0.25,  "-",         "| |beta| - 1 | accepted on input bearings") \
     X(top, REAL,   bearing_zero,     "bearing_zero",     1e-3,   1e-7,  0.25,  "-",         "|beta| below this is a zero bearing") \
-    X(top, REAL,   max_speed_mps,    "max_speed_mps",    50.0,   0.1,   1e3,   "m/s",       "own and neighbours' measured speed above this is not physical: input rejected (racing quadrotors reach ~40 m/s)") \
-    X(top, REAL,   max_rate_rad_s,   "max_rate_rad_s",   50.0,   0.1,   1e3,   "rad/s",     "own and neighbours' measured yaw rate above this is not physical: input rejected") \
+    X(top, REAL,   max_speed_mps,    "max_speed_mps",    50.0,   0.1,   1e3,   "m/s",       "own and neighbours' measured speed above this is not physical: input rejected (racing quadrotors reach ~40 m/s); at least twice the speed the motion laws command, max(sqrt(2 nu_star), u_F_max)") \
+    X(top, REAL,   max_rate_rad_s,   "max_rate_rad_s",   50.0,   2,     1e3,   "rad/s",     "own and neighbours' measured yaw rate above this is not physical: input rejected; at least 2 (the airframe's own yaw reaches 0.5 rad/s in paper-1, 1.5 in paper-4, with commands below 0.6) and 3 w_lambda_max") \
     X(top, REAL,   max_pos_m,        "max_pos_m",        1e5,    1.0,   1e7,   "m",         "a neighbour's estimated position beyond this in any axis is rejected (radio range)") \
     X(top, REAL,   max_est_rate,     "max_est_rate",     1e4,    1.0,   1e6,   "m/s",       "a neighbour's estimate or bearing rate beyond this is rejected (the filter's k_L/d_min per edge is 1e3)") \
     X(top, REAL,   relyaw_min_xy,    "relyaw_min_xy",    0.05,   1e-4,  0.99,  "-",         "least horizontal norm of a bearing for the relative yaw (Sect. III-C)") \
@@ -78,7 +79,7 @@ typedef enum {
     X(loc, REAL,   d_min,            "d_min",            0.1,    1e-3,  100,   "m",         "estimated distances are floored here in 1/d") \
     X(loc, INT,    max_substeps,     "loc_max_substeps", 16,     1,     1000,  "-",         "most automatic sub-steps of one step of (6)") \
     X(sfm, REAL,   alpha,            "alpha",            10.0,     1e-6,  1e4,   "-",         "gain alpha of the SfM observer (8)") \
-    X(sfm, REAL,   h,                "h",                10.0,     1e-6,  1e4,   "1/s",       "the two free eigenvalues of H in (8)") \
+    X(sfm, REAL,   h,                "h",                10.0,     1e-6,  1e4,   "1/s",       "the two free eigenvalues of H in (8); h * tick_us below 2 (explicit Euler of (8); paper-1 diverges from h = 1200 at 2 ms)") \
     X(sfm, REAL,   chi_min,          "chi_min",          0.01,   1e-6,  100,   "1/m",       "lower bound of chi_hat (100 m: beyond any camera's range)") \
     X(sfm, REAL,   chi_max,          "chi_max",          10.0,     1e-6,  1e3,   "1/m",       "upper bound of chi_hat (0.1 m: closer than two airframes can be)") \
     X(sfm, REAL,   lambda_floor,     "sfm_lambda_floor", 1e-6,   1e-12, 1,     "m^2/s^2",   "lambda at or below this: H = h I in (8)") \
