@@ -71,6 +71,10 @@ FW_T := $(FW_OUT)/test
 $(FW_T)/make_stream: tests/target/make_stream.c $(B)/host/libadse_codec.a $(B)/host/libadse.a $(FW_HDR)
 	@mkdir -p $(@D)
 	$(CC) $(FW_HOST_CFLAGS) $< $(B)/host/libadse_codec.a $(B)/host/libadse.a -lm -o $@
+# faults injected into a recorded stream (tests/scenario/test_faults.sh)
+$(FW_T)/fault_stream: tests/target/fault_stream.c $(B)/host/libadse_codec.a $(B)/host/libadse.a $(FW_HDR)
+	@mkdir -p $(@D)
+	$(CC) $(FW_HOST_CFLAGS) $< $(B)/host/libadse_codec.a $(B)/host/libadse.a -lm -o $@
 $(FW_T)/compare_replay: tests/target/compare_replay.c $(B)/host/libadse_codec.a $(FW_HDR) \
         tests/support/adse_test.h
 	@mkdir -p $(@D)

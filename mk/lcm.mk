@@ -98,6 +98,12 @@ test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
 .PHONY: test-lcm
 TEST_EXTRA += test-lcm
 
+# the fault table (issue 16): each fault injected, its expected and observed outcome (needs root)
+test-faults: $(LCM_BINS) $(B)/bin/host_sim $(B)/san/bin/lcm_hostile $(FW_OUT)/host/replay_host $(FW_T)/fault_stream
+	@sh scripts/run-tests.sh cmd faults -- sh tests/scenario/test_faults.sh $(B)/bin $(B)/san/bin $(FW_OUT)
+.PHONY: test-faults
+TEST_EXTRA += test-faults
+
 # corrupt, cut, foreign and forged logs: exit 2 with the reason, nothing written (plain and ASan+UBSan)
 test-logs: $(LCM_BINS) $(B)/bin/host_sim $(SAN_LOG_BINS)
 	@sh scripts/run-tests.sh cmd logs -- sh tests/scenario/test_logs.sh $(B)/bin $(B)/san/bin

@@ -71,3 +71,5 @@ int hs_evlog_close(hs_evlog_t *l)
     l->on = false;
     return rc;
 }
+
+const char *hs_evlog_error(const hs_evlog_t *l) { return l->w.error != 0 ? strerror(l->w.error) : "write error"; }

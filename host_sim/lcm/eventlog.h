@@ -40,6 +40,9 @@ void hs_evlog_received(hs_evlog_t *l, const lcm_recv_buf_t *rb, const char *chan
 /* Write the integrity record and flush (the stream stays open): 0, or -1 when any write failed. */
 int hs_evlog_close(hs_evlog_t *l);
 
+/* Why a write failed (strerror of its errno), for the run's error message. */
+const char *hs_evlog_error(const hs_evlog_t *l);
+
 /* Wall-clock time [us since the epoch], as LCM stamps events. */
 int64_t hs_utime_now(void);
 

@@ -228,7 +228,10 @@ void hs_lcmlog_wopen(hs_lcmlog_writer_t *w, FILE *f)
 static void wbytes(hs_lcmlog_writer_t *w, const void *p, size_t n)
 {
     if (w->failed) return;
-    if (fwrite(p, 1, n, w->f) != n) w->failed = true;
+    if (fwrite(p, 1, n, w->f) != n) {
+        w->failed = true;
+        w->error = errno;
+    }
     w->digest = hs_fnv1a(w->digest, p, n);
     w->n_bytes += n;
 }
@@ -270,7 +273,10 @@ int hs_lcmlog_wclose(hs_lcmlog_writer_t *w, int64_t utime)
     put64(d + 16, w->n_bytes);
     put64(d + 24, w->digest);
     put_event(w, HS_LCMLOG_DIGEST_CHANNEL, d, sizeof d, utime);
-    if (fflush(w->f) != 0 || ferror(w->f)) w->failed = true;
+    if (fflush(w->f) != 0 || ferror(w->f)) {
+        if (!w->failed) w->error = errno;
+        w->failed = true;
+    }
     w->f = NULL; /* the caller's to close */
     return w->failed ? -1 : 0;
 }

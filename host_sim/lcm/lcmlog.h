@@ -77,6 +77,7 @@ typedef struct {
     uint64_t n_bytes, n_events, digest;
     unsigned long long n_skipped; /* events over the reader's limits, not written */
     bool failed;                  /* a write failed: nothing more is written */
+    int error;                    /* errno of the first failed write (0: none set) */
 } hs_lcmlog_writer_t;
 
 /* Write a log to f (the caller's: it opens and closes it, see outfile.h). */

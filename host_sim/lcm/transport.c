@@ -350,7 +350,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     t->out = NULL;
     t->last_tick = tick;
     if (t->log.failed) {
-        snprintf(err, errlen, "writing the LCM log failed");
+        snprintf(err, errlen, "writing the LCM log failed (%s)", hs_evlog_error(&t->log));
         return -1;
     }
     return 0;

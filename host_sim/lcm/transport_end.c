@@ -60,7 +60,7 @@ int hs_lcm_world_close(hs_lcm_world_t *t, bool ok, FILE *report, char *err, size
         }
     }
     if (hs_evlog_close(&t->log) != 0 && ok && rc == 0) {
-        snprintf(err, errlen, "writing the LCM log failed");
+        snprintf(err, errlen, "writing the LCM log failed (%s)", hs_evlog_error(&t->log));
         rc = -1;
     }
     lcm_destroy(t->lcm);
