@@ -86,7 +86,10 @@ same "$T/signed/timeseries.csv" "$T/hostile/timeseries.csv" "forged, replayed an
 /usr/bin/python3 - "$T/hostile.err" "$T/hostile.out" <<'PYEOF' && ok "every kind sent, and rejected and counted by the world and every agent" || ko "hostile counts"
 import re, sys
 w, agents, sent = {}, {}, {}
+resent = 0
 for line in open(sys.argv[1]):
+    r = re.match(r"lcm: world: \d+ duplicate replies, (\d+) inputs sent again", line)
+    if r: resent = int(r.group(1))
     m = re.match(r"lcm: (world|agent \d+) rejected (\d+) packet\(s\)(.*)", line)
     if not m: continue
     d = w if m.group(1) == "world" else agents.setdefault(m.group(1), {})
@@ -105,7 +108,10 @@ for name, d in sorted(agents.items()):
     miss += [(name, k) for k in ["unsigned", "bad-tag", "replayed", "unknown-sender", "unknown-key"] if d.get(k, 0) == 0]
     # nothing forged gets past the envelope: no reason a decoded packet is rejected for
     miss += [(name, "decoded " + k) for k in ["size", "fingerprint", "foreign-run", "future-tick", "rejected-input", "bad-ctrl"] if d.get(k, 0)]
-miss += [("world", "decoded " + k) for k in ["size", "fingerprint", "foreign-run", "wrong-id", "stale-tick", "future-tick", "non-finite", "bad-msg"] if w.get(k, 0)]
+miss += [("world", "decoded " + k) for k in ["size", "fingerprint", "foreign-run", "wrong-id", "future-tick", "non-finite", "bad-msg"] if w.get(k, 0)]
+# a loaded machine: the world sends a tick's input again when no reply came in time, and the
+# agent's second reply then arrives after the tick moved on (stale-tick; test_lcm.sh allows the same)
+if w.get("stale-tick", 0) > resent: miss.append(("world", "decoded stale-tick %d > %d inputs sent again" % (w["stale-tick"], resent)))
 if miss: print("     missing or unexpected:", miss)
 sys.exit(1 if miss else 0)
 PYEOF

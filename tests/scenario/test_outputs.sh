@@ -152,9 +152,13 @@ check "... no log left of the interrupted run" sh -c "! ls -A '$T' | grep -q 'bi
 "$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" --lcm-log "$T/w.lcmlog" --lcm-log-warn 1 \
     --out "$T/wl" > /dev/null 2> "$T/w.err"
 proj=$(sed -n 's/.*MiB (\([0-9]*\) bytes.*/\1/p' "$T/w.err"); real=$(wc -c < "$T/w.lcmlog")
-check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (within 2%)" \
-    sh -c "[ -n '$proj' ] && awk 'BEGIN { d = $proj - $real; if (d < 0) d = -d; exit !(d <= 0.02 * $real) }'"
-check "a 0.2 s log under the default 1 GiB: no warning" sh -c "! grep -q warning '$T/s.err'"
+# the projection leaves out what a loaded machine adds: inputs the world sent again (no reply in
+# time) and the late duplicate replies, each at most one tick input (< 5000 B: 14 messages of 292 B)
+extra=$(sed -n 's/^lcm: world: \([0-9]*\) duplicate replies, \([0-9]*\) inputs sent again.*/\1 \2/p' "$T/w.err" | awk '{print $1 + $2}')
+check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (within 2% + ${extra:-?} resent events)" \
+    sh -c "[ -n '$proj' ] && [ -n '$extra' ] && awk 'BEGIN { d = $proj - $real; if (d < 0) d = -d; exit !(d <= 0.02 * $real + 5000 * $extra) }'"
+# (before: any "warning" matched, and the unsigned-packets warning of every unsigned LCM run is one)
+check "a 0.2 s log under the default 1 GiB: no size warning" sh -c "! grep -q 'will be about' '$T/s.err'"
 
 # ---------------------------------------------------------------- interrupted while reading a log (a FIFO that stalls)
 # before: adse_lcmlog2csv had no handler (its .tmp files stayed), adse_replay took the interrupted

@@ -84,9 +84,12 @@ static void rx_fault(adse_replay_in_t *r, const char *kind)
 static int inject(adse_replay_in_t *r, const char *kind, int64_t prev_t_us)
 {
     const float huge = 1e30f;
-    if (strcmp(kind, "nan-vel") == 0) r->state.v_b[0] = NAN;
-    else if (strcmp(kind, "huge-vel") == 0) r->state.v_b[0] = huge;
-    else if (strcmp(kind, "nan-att") == 0) r->state.roll_rad = NAN;
+    if (strcmp(kind, "nan-vel") == 0)
+        r->state.v_b[0] = NAN;
+    else if (strcmp(kind, "huge-vel") == 0)
+        r->state.v_b[0] = huge;
+    else if (strcmp(kind, "nan-att") == 0)
+        r->state.roll_rad = NAN;
     else if (strcmp(kind, "nan-bearing") == 0 || strcmp(kind, "huge-bearing") == 0) {
         if (r->has_frame && r->frame.n > 0) r->frame.b[0].beta_b[0] = kind[0] == 'n' ? NAN : huge;
     } else if (strcmp(kind, "camera-off") == 0) {
