@@ -4,7 +4,8 @@ actually run, or are narrowed").
 
     param_sweep.py HOST_SIM [--duration S] [--scenario NAME] [--only KEY,...] [--jobs N]
 
-For each row of lib's parameter table (`host_sim params`) and for link.latency_ticks, one run of
+For each row of lib's parameter table (`host_sim params`) and each of host_sim's own ranged
+scenario keys (link, sensors, randomize, integrator, frame_us, log_every: EXTRA), one run of
 the scenario (default paper-1) at the row's min and one at its max, every other value at its
 default. A run passes when either
   - the load refuses it (exit 2) and the message names the field ("params.KEY" or the key), or
@@ -29,7 +30,12 @@ import tempfile
 SCENARIO_LEVEL = {"n_agents": "n_agents", "motion": "motion", "tick_us": "tick_us"}
 MOTIONS = ["hold", "active", "random", "formation", "formation-active"]
 # host_sim's own ranges that are not rows of the table: (section, key, min, max)
-EXTRA = [("link", "latency_ticks", 1, 50)]
+EXTRA = [("link", "latency_ticks", 1, 50), ("link", "loss", 0.0, 0.99), ("link", "duplicate", 0.0, 0.99),
+         ("sensors", "bearing_noise_deg", 0.0, 10.0), ("sensors", "velocity_noise_mps", 0.0, 1.0),
+         ("sensors", "fov_half_angle_deg", 0.0, 180.0), ("sensors", "outlier_fraction", 0.0, 0.5),
+         ("sensors", "frame_dropout", 0.0, 0.9), ("randomize", "p_hat0_sigma_m", 0.0, 10.0),
+         ("randomize", "psi_hat0_sigma_deg", 0.0, 180.0), ("integrator", "rtol", 1e-12, 1e-2),
+         ("integrator", "atol", 1e-14, 1e-2), ("", "frame_us", 100, 1000000), ("", "log_every", 1, 100000)]
 
 
 def rows(hs):
@@ -46,14 +52,14 @@ def rows(hs):
 def scenario_with(base, key, value):
     """The base scenario with one value changed; None when it cannot be expressed."""
     d = json.loads(json.dumps(base))
-    if key in SCENARIO_LEVEL:
+    if key in SCENARIO_LEVEL or key in ("frame_us", "log_every"):
         if key == "motion":
             d["motion"] = MOTIONS[int(value)]
         elif key == "n_agents":
             d["n_agents"] = int(value)  # disagrees with the agents list: the load must say so
         else:
             d[key] = int(value)
-    elif "." in key:
+    elif "." in key:  # a host_sim section's key
         sec, k = key.split(".", 1)
         d.setdefault(sec, {})[k] = int(value) if float(value).is_integer() else value
     else:
@@ -148,8 +154,9 @@ def main():
         cases.append((key, "min", jsonable(lo, default_text)))
         cases.append((key, "max", jsonable(hi, default_text)))
     for sec, k, lo, hi in EXTRA:
-        cases.append(("%s.%s" % (sec, k), "min", lo))
-        cases.append(("%s.%s" % (sec, k), "max", hi))
+        key = "%s.%s" % (sec, k) if sec else k
+        cases.append((key, "min", lo))
+        cases.append((key, "max", hi))
     if a.only:
         want = set(a.only.split(","))
         cases = [c for c in cases if c[0] in want]

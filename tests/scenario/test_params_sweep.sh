@@ -1,5 +1,5 @@
 #!/bin/sh
-# Ranges that are accepted actually run (issue 16): every parameter row (and link.latency_ticks)
+# Ranges that are accepted actually run (issue 16): every parameter row (and host_sim's ranged keys)
 # at its min and at its max, one at a time, either refused at load with the field named or run to
 # the end with finite outputs (tools/param_sweep.py, at a reduced duration); and the defects the
 # issue measured: k_L at its maximum converged to a scale error of 30 (now: the exchange bound of
@@ -23,7 +23,7 @@ cat "$T/sweep.txt"
 line=$(tail -n 1 "$T/sweep.txt")
 np=$(echo "$line" | sed -n 's/^param-sweep: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p')
 nf=$(echo "$line" | sed -n 's/^param-sweep: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p')
-if [ "$rc" -eq 0 ] && [ "${nf:-1}" -eq 0 ] && [ "${np:-0}" -ge 100 ]; then ok "sweep: $np row ends, none failed"
+if [ "$rc" -eq 0 ] && [ "${nf:-1}" -eq 0 ] && [ "${np:-0}" -ge 120 ]; then ok "sweep: $np row ends, none failed"
 else ko "sweep: exit $rc, $line"; fi
 
 # k_L at its maximum (1e4): converges, scale error below 1% after 4 s (before: 30 after 20 s)
