@@ -203,15 +203,26 @@ nu
 expect 1 "exited with status 1" "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --agent-bin /bin/false --out "$T/false"
 grep -qE "agent [0-5] \(pid [0-9]+\) exited with status 1" "$T/err" && ok "the error names an agent and its pid" || ko "error: $(cat "$T/err")"
 
-# an agent hangs (stopped): the tick times out, the children are killed and reaped
-cat > "$T/hanging_agent" <<AGENT_EOF
-#!/bin/sh
-case " \$* " in *" --id 2 "*) (sleep 0.3; kill -STOP \$\$) & ;; esac
-exec $AG "\$@"
-AGENT_EOF
-chmod +x "$T/hanging_agent"
+# an agent hangs (stopped once the run is seen stepping: its progress line; before, a guessed 0.3 s
+# after the agent started, which on a loaded machine came before its READY and gave "no READY"):
+# the tick times out, the children are killed and reaped
 nu
-expect 1 "no reply from agent(s) 2 within 1.0 s" "$HS" run --scenario paper-1 --transport lcm --lcm-url "$U" --agent-bin "$T/hanging_agent" --agent-timeout 1 --out "$T/hang"
+printf '%s\n' "$U" > "$T/pat"
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --transport lcm --lcm-url "$U" --agent-timeout 1 \
+    --out "$T/hang" > /dev/null 2> "$T/err" &
+HR=$!; BG="$BG $HR"
+a2=""; w=0
+while [ -z "$a2" ] && [ $w -lt 3000 ]; do
+    if grep -q ' t = ' "$T/err" 2>/dev/null; then
+        a2=$(grep -alFf "$T/pat" /proc/[0-9]*/cmdline 2>/dev/null | while read -r c; do
+            tr '\0' ' ' < "$c" 2>/dev/null | grep -qF -- "--id 2 " && { p=${c#/proc/}; echo "${p%/cmdline}"; }; done | head -n 1)
+    fi
+    [ -n "$a2" ] || { sleep 0.02; w=$((w + 1)); }
+done
+[ -n "$a2" ] && kill -STOP "$a2"
+wait "$HR"; got=$?
+if [ "$got" -eq 1 ] && grep -qF "no reply from agent(s) 2 within 1.0 s" "$T/err"; then ok "exit 1: agent 2 stopped mid-run: no reply within 1.0 s"
+else ko "hung agent: exit $got (want 1, 'no reply from agent(s) 2 within 1.0 s'; agent pid '${a2:-not found}')"; sed 's/^/     | /' "$T/err" | tail -5; fi
 no_agents_left "$U" "hung agent"
 
 # ---------------------------------------------------------------- usage and input errors (exit 2)
