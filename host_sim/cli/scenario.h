@@ -17,6 +17,7 @@
 #include "adse/rigidity.h"
 
 #define HS_MAX_EDGES (ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS)
+#define HS_LINK_LATENCY_MAX 50 /* link.latency_ticks (the bus sizes its inbox from the longest delay: world/bus.c) */
 
 typedef struct {
     double p_w[3];    /* true initial position [m] */

@@ -70,7 +70,7 @@ static int parse_delay(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
     double lat = 0.0, jit = 0.0;
     if (json_object_get(v, "latency_ticks") != NULL && json_object_get(v, "latency_s") != NULL)
         return hs_json_fail(c, "link.latency_s", "is given with link.latency_ticks: expected one of the two");
-    if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, 50, &ll, false)) return -1;
+    if (hs_json_get_int(c, v, "latency_ticks", "link.latency_ticks", 1, HS_LINK_LATENCY_MAX, &ll, false)) return -1;
     lk->latency_ticks = (int)ll;
     lk->latency_us = ll * sc->tick_us;
     if (json_object_get(v, "latency_s") != NULL) {
