@@ -220,14 +220,14 @@ else
 fi
 # interrupted: SIGTERM / SIGINT once the run is seen stepping
 for sig in TERM INT; do
-    "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --out "$T/int$sig" > /dev/null 2> "$T/int.err" &
+    "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --out "$T/int$sig" > /dev/null 2> "$T/int$sig.err" &
     RUN=$!
-    wait_for has_line "$T/int.err" ' t = '
+    wait_for has_line "$T/int$sig.err" ' t = '
     kill -$sig "$RUN"; wait "$RUN"; rc=$?
     want=$([ $sig = TERM ] && echo 143 || echo 130)
     row "interrupted run (SIG$sig)" "SIG$sig to a paper-1 run once it is stepping" \
         "exit $want; no output and no temporary file left (the folder empty)" \
-        "exit $rc; folder: $(ls -A "$T/int$sig" 2>/dev/null | wc -l) file(s); $(grep -o 'by SIG[A-Z]*: .*' "$T/int.err" | head -1 | cut -c1-60)" \
+        "exit $rc; folder: $(ls -A "$T/int$sig" 2>/dev/null | wc -l) file(s); $(grep -o 'by SIG[A-Z]*: .*' "$T/int$sig.err" | head -1 | cut -c1-60)" \
         "$(verdict [ "$rc" -eq "$want" ] && empty_dir "$T/int$sig")"
 done
 

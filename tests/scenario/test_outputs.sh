@@ -59,6 +59,10 @@ check "SIGTERM: the earlier run's outputs in the folder untouched" same_files "$
 check "SIGTERM: no temporary file or lock left ($(ls -A "$T/c" | tr '\n' ' '))" \
     sh -c "[ \"\$(ls -A '$T/c' | tr '\n' ' ')\" = 'summary.json timeseries.csv trajectories.csv ' ]"
 check "SIGTERM: the message says so" grep -q 'by SIGTERM: no output written' "$T/long.err"
+# (a new file: the previous run's progress line in it made the wait below return before this run
+# had its handlers, under load: SIGINT then went to a shell child that ignores it, and the 600 s run
+# ran to its end and replaced the outputs: test-under-load round 3)
+rm -f "$T/long.err"
 "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --record-agent 2 --out "$T/c" > /dev/null 2> "$T/long.err" &
 LONG=$!
 wait_for has_line "$T/long.err" ' t = ' || ko "the long run never started"
