@@ -61,7 +61,7 @@ check "SIGTERM: no temporary file or lock left ($(ls -A "$T/c" | tr '\n' ' '))" 
 check "SIGTERM: the message says so" grep -q 'by SIGTERM: no output written' "$T/long.err"
 # (a new file: the previous run's progress line in it made the wait below return before this run
 # had its handlers, under load: SIGINT then went to a shell child that ignores it, and the 600 s run
-# ran to its end and replaced the outputs: test-under-load round 3)
+# ran to its end and replaced the outputs: scripts/test-under-load.sh)
 rm -f "$T/long.err"
 "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --record-agent 2 --out "$T/c" > /dev/null 2> "$T/long.err" &
 LONG=$!
