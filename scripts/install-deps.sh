@@ -7,7 +7,7 @@ set -eu
 PKGS="make gcc libc6-dev pkg-config
 libsundials-dev libsuitesparse-dev libcmocka-dev liblcm-dev liblcm-bin libglib2.0-dev libjansson-dev
 gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm
-cppcheck clang-tidy clang-format iproute2 libsodium-dev
+cppcheck clang-tidy clang-format iproute2 procps util-linux libsodium-dev
 clang-14 libfuzzer-14-dev libclang-rt-14-dev
 python3 python3-numpy python3-matplotlib python3-dask python3-distributed"
 

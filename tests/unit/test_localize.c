@@ -589,7 +589,20 @@ static void test_hostile_inputs(void **state)
     assert_int_equal(adse_loc_step(&q, &rate, &prm, adse_v3_zero(), ADSE_R(0.0), out, 1, NULL, 0, NULL, 0, DT),
                      ADSE_W_DEGENERATE);
     ADSE_ASSERT_V3_NEAR(q.p, self.p, 0.0);
+}
 
+/* Sub-steps and the exchange bound of the bearing terms (adse/localize.h). */
+static void test_substeps_and_exchange_bound(void **state)
+{
+    adse_loc_params_t prm = paper_params();
+    adse_pose_t self, q;
+    adse_loc_bearing_t out[1];
+    adse_loc_rate_t rate;
+    (void)state;
+    self.p = adse_v3(ADSE_R(0.1), ADSE_R(0.2), ADSE_R(0.3));
+    self.psi = ADSE_R(3.1);
+    out[0].nbr.psi = ADSE_R(0.0);
+    out[0].age_s = ADSE_R(0.0);
     /* Sub-step count. One out edge at 0.1 m (d_min 0.05), b along x: stiffness
      * s = 1/d^2 + |b_xy|^2 = 101 /m^2, and k_L s dt = 20.2 > ADSE_LOC_EXCHANGE_C, so
      * the exchange bound sets k_e = C/(dt s): rho = C/dt = 250 /s, one sub-step. */
@@ -689,10 +702,10 @@ static void test_long_edge_exchange_stable(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bearing_term_is_gradient),  cmocka_unit_test(test_distance_term_descends),
-        cmocka_unit_test(test_static_team_converges),     cmocka_unit_test(test_short_distances_need_substeps),
-        cmocka_unit_test(test_moving_team_converges),     cmocka_unit_test(test_hostile_inputs),
-        cmocka_unit_test(test_long_edge_exchange_stable),
+        cmocka_unit_test(test_bearing_term_is_gradient),    cmocka_unit_test(test_distance_term_descends),
+        cmocka_unit_test(test_static_team_converges),       cmocka_unit_test(test_short_distances_need_substeps),
+        cmocka_unit_test(test_moving_team_converges),       cmocka_unit_test(test_hostile_inputs),
+        cmocka_unit_test(test_substeps_and_exchange_bound), cmocka_unit_test(test_long_edge_exchange_stable),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -45,8 +45,8 @@
  * was taken in more than max_msg_age_us ago by our clock: the sender has
  * rebooted, its clock restarted). The age of neighbour data, for (7)-style
  * extrapolation and the max_msg_age_us test, comes from a clock-offset
- * estimate, the least difference seen between our receive time and its send
- * time (a minimum-delay filter):
+ * estimate, the least difference seen between our receive instant and its
+ * send stamp (a minimum-delay filter):
  *   off = min(off + drift, rx - t_sent),  drift = clock_drift_ppm x (our ticks)
  *   age = now - (t_sent + off) + link_latency_us
  * so the age is exact up to e = (true least one-way latency - link_latency_us)
