@@ -107,11 +107,22 @@ static void move(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
     if (st != ADSE_OK) t->result = st;
 }
 
+/* A tick after a gap beyond max_dt_us: one nominal tick; the neighbours' held
+ * messages (and with them their clock offsets) dropped. */
+static void resume(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
+{
+    int k;
+    t->dt_us = prm->tick_us;
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) self->nbr[k].have_msg = false;
+    self->counters.n_resumed++;
+}
+
 adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,
                               adse_agent_output_t *out)
 {
     adse_tick_t t;
     adse_status_t st;
+    bool resumed;
 
     ADSE_ASSERT(self != NULL && prm != NULL && in != NULL && out != NULL);
     st = adse_agent_validate_input(self, prm, in); /* 1. reject => nothing changed */
@@ -125,6 +136,8 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     t.energy_sum = ADSE_R(0.0);
     t.n_out = t.n_in = t.n_dist = 0;
     t.dt_us = self->started ? in->t_us - self->t_prev_us : prm->tick_us;
+    resumed = t.dt_us > prm->max_dt_us;
+    if (resumed) resume(self, prm, &t); /* adse/agent.h, 'Time gaps' */
     t.mv.dt_s = (adse_real_t)t.dt_us * ADSE_R(1e-6);
     t.mv.u_F = adse_v3_zero();
     t.mv.w_F = ADSE_R(0.0);
@@ -143,5 +156,5 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     self->seq++;
     self->counters.n_ticks++;
     adse_agent_emit(self, prm, &t, in->t_us, out); /* 8. message, telemetry */
-    return t.result;
+    return resumed ? ADSE_W_RESUMED : t.result;    /* the resume first: its warning names the others' cause */
 }

@@ -138,7 +138,7 @@ adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_par
     if (!t_ok(in->t_us)) return ADSE_E_DT;
     if (self->started) {
         const int64_t dt_us = in->t_us - self->t_prev_us;
-        if (dt_us <= 0 || dt_us > prm->max_dt_us) return ADSE_E_DT;
+        if (dt_us <= 0) return ADSE_E_DT; /* beyond max_dt_us: a resume (adse_agent_step) */
     }
     if (!adse_v3_isfinite(in->u_b) || !isfinite(in->w)) return ADSE_E_VEL_NONFINITE;
     if (!within(in->u_b, prm->max_speed_mps) || !(ADSE_FABS(in->w) <= prm->max_rate_rad_s)) return ADSE_E_VEL_RANGE;

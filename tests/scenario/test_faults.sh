@@ -127,9 +127,30 @@ stream radio-off 1000 500
 row "radio outage (the loop)" "no frame received for 1 s (ticks 1000-1499)" \
     "no tick refused: neighbour data ages out (max_msg_age_us); outputs finite" "$(obs)" \
     "$(verdict refused_then_resumed 0 ADSE_OK)"
-row "radio outage (team, in time)" "-" "links down for a time in a host_sim run" \
-    "the link model has loss, latency and duplication but no outage in time (being built on another branch)" \
-    "not injectable yet"
+# the team's radio and a team agent's reboot, in time (the link model, host_sim/world/link.h): paper-1
+# 12 s, agent 2 silent 2 s from t = 4 s / rebooted at 4 s (0.5 s down, its state lost); the team must
+# re-converge without a restart: scale error below 1% for good before the end (t_scale_1pct_s)
+team_fault() { # NAME LINK-JSON
+    "$HS" show paper-1 | python3 -c 'import json,sys; d=json.load(sys.stdin); d["name"]=sys.argv[1]; d["duration_s"]=12.0
+d["link"]=json.loads(sys.argv[2]); json.dump(d, sys.stdout)' "$1" "$2" > "$T/$1.json" &&
+        "$HS" run --scenario-file "$T/$1.json" --out "$T/$1" --quiet > /dev/null 2> "$T/$1.err"; rc=$?
+    tf=$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); L=s["link"]; t=s["t_scale_1pct_s"]
+ok = t is not None and t < 12.0 and s["scale_err_final"] < 0.01 and L["outages"] + L["reboots"] == 1
+print("%s %s %.4f %d %d" % ("ok" if ok else "no", "-" if t is None else "%.2f" % t, s["scale_err_final"], L["outages"], L["reboots"]))' \
+        "$T/$1/summary.json" 2>/dev/null || echo "no - - - -")
+}
+team_fault outage '{"outages": [{"agent": 2, "from_s": 4.0, "duration_s": 2.0}]}'
+set -- $tf
+row "radio outage (team, in time)" "paper-1, agent 2 sends and receives nothing for 2 s from t = 4 s (link.outages)" \
+    "the run goes on (exit 0); the team re-converges: scale error < 1% for good before the end, no restart" \
+    "exit $rc; outages $4; scale error below 1% for good from t = $2 s (the outage ended at 6 s), final $3" \
+    "$(verdict [ "$rc" -eq 0 ] && [ "$1" = ok ])"
+team_fault reboot '{"reboots": [{"agent": 2, "at_s": 4.0, "down_s": 0.5}]}'
+set -- $tf
+row "agent rebooted (team, in-process)" "paper-1, agent 2 re-initialised at t = 4 s after 0.5 s down (link.reboots)" \
+    "the run goes on (exit 0); the team re-converges: scale error < 1% for good before the end, no restart" \
+    "exit $rc; reboots $5; scale error below 1% for good from t = $2 s (rejoined at 4.5 s), final $3" \
+    "$(verdict [ "$rc" -eq 0 ] && [ "$1" = ok ])"
 stream drop-rx 1000 500
 for k in rx-truncated rx-fingerprint rx-nan; do
     stream $k 1000 500
@@ -158,9 +179,8 @@ row "clock jump (back 1 s)" "the loop's clock (tick, state, exposure) 1 s back f
     "$(obs); resumed at tick $resumed" "$(verdict back_ok)"
 stream clock-fwd 1000 1
 row "clock jump (forward 10 s)" "the loop's clock 10 s ahead from tick 1000 on" \
-    "the jump refused (ADSE_E_DT: beyond max_dt_us), then the agent steps again from the new time" \
-    "$(obs); resumed at tick $resumed: every later tick is refused (dt stays > max_dt_us; only a re-init recovers)" \
-    "$(if [ "$resumed" = -1 ] && [ "$st" = ADSE_E_DT ]; then echo open; else verdict [ "$aft_ref" = 0 ]; fi)"
+    "the jump stepped as a resume (ADSE_W_RESUMED: one nominal tick, neighbour data dropped, adse/agent.h), every later tick steps; finite" \
+    "$(obs); resumed at tick $resumed" "$(verdict refused_then_resumed 0 ADSE_W_RESUMED)"
 stream cut 1000 0
 reboot_ok() { [ "$aft_ref" = 0 ] && [ "$resumed" = 0 ] && [ "$nonfin" = 0 ]; }
 row "agent rebooted (the loop)" "the loop initialised at tick 1000 of the stream (its state lost)" \

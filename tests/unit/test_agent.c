@@ -757,9 +757,9 @@ static void test_reject_dt(void **state)
     fixture_t *x = fixture_new();
     const double max_dt = (double)x->f->prm.max_dt_us;
     const bad_case_t cases[] = {
-        {"dt = 0 (same t_us)", md_t, 0.0, ADSE_E_DT}, {"dt = -1 us", md_t, -1.0, ADSE_E_DT},
-        {"dt = -1 s", md_t, -1e6, ADSE_E_DT},         {"dt = max_dt + 1 us", md_t, max_dt + 1.0, ADSE_E_DT},
-        {"dt = 1000 s", md_t, 1e9, ADSE_E_DT},
+        {"dt = 0 (same t_us)", md_t, 0.0, ADSE_E_DT},
+        {"dt = -1 us", md_t, -1.0, ADSE_E_DT},
+        {"dt = -1 s", md_t, -1e6, ADSE_E_DT},
     };
     const bad_case_t good[] = {
         {"dt = 1 us", md_t, 1.0, ADSE_OK},
@@ -772,6 +772,57 @@ static void test_reject_dt(void **state)
     base.n_msgs = 0u;
     run_good_cases(x, &base, good, NCASES(good));
     run_bad_cases(x, &base, cases, NCASES(cases));
+    fixture_free(x);
+}
+
+/*
+ * A tick beyond max_dt_us (our clock jumped 10 s ahead, or the board stalled;
+ * the senders' clocks did not): a resume (adse/agent.h, 'Time gaps'). It must
+ * be exactly one nominal tick with the held messages dropped: the same step,
+ * bit for bit, as a copy whose held messages are cleared stepping the same
+ * input one tick later; the offsets are learnt again, so the next tick's
+ * messages are fresh; and every later tick steps (before, every one was
+ * refused: dt stays beyond max_dt_us after a jump).
+ */
+static void test_resume_after_gap(void **state)
+{
+    fixture_t *x = fixture_new();
+    const adse_params_t *prm = &x->f->prm;
+    const int64_t jumps[] = {prm->max_dt_us + 1, 10000000, 1000000000};
+    adse_agent_output_t ref;
+    int j, k;
+    (void)state;
+    for (j = 0; j < (int)NCASES(jumps); ++j) {
+        const int64_t jump = jumps[j] - prm->tick_us; /* dt = jumps[j] */
+        adse_agent_input_t in = x->base;
+        uint64_t ignored;
+        memcpy(x->copy, x->a, sizeof *x->a);
+        for (k = 0; k < (int)x->copy->cfg.n_nbrs; ++k) x->copy->nbr[k].have_msg = false;
+        assert_true(adse_agent_step(x->copy, prm, &x->base, &ref) >= 0);
+        memcpy(x->before, x->a, sizeof *x->a);
+        in.t_us += jump;
+        in.frame_t_us += jump;
+        assert_int_equal(adse_agent_step(x->before, prm, &in, &x->out), ADSE_W_RESUMED);
+        assert_int_equal(x->before->counters.n_resumed, x->a->counters.n_resumed + 1u);
+        assert_memory_equal(&x->out.u_cmd_b, &ref.u_cmd_b, sizeof ref.u_cmd_b);
+        assert_memory_equal(&x->out.w_cmd, &ref.w_cmd, sizeof ref.w_cmd);
+        assert_memory_equal(&x->out.msg.pose, &ref.msg.pose, sizeof ref.msg.pose);
+        assert_memory_equal(x->out.msg.chi_hat, ref.msg.chi_hat, sizeof ref.msg.chi_hat);
+        assert_true(x->out.msg.t_us == ref.msg.t_us + jump);
+        for (k = 0; k < (int)in.n_msgs; ++k) {
+            const adse_nbr_state_t *n = &x->before->nbr[slot(x->before, in.msg[k].sender)];
+            assert_true(n->have_msg);
+            assert_true(n->off_us == in.t_us - in.msg[k].t_us); /* learnt again, jump included */
+        }
+        /* the next tick: its messages (the senders' clocks one tick on) are fresh, and it steps */
+        ignored = x->before->counters.n_msgs_ignored;
+        in.t_us += prm->tick_us;
+        in.has_frame = false;
+        in.n_bearings = 0u;
+        for (k = 0; k < (int)in.n_msgs; ++k) in.msg[k].t_us += prm->tick_us;
+        assert_int_equal(adse_agent_step(x->before, prm, &in, &x->out), ADSE_OK);
+        assert_true(x->before->counters.n_msgs_ignored == ignored); /* senders fresh, the others dropped */
+    }
     fixture_free(x);
 }
 
@@ -1014,6 +1065,7 @@ int main(void)
         cmocka_unit_test(test_reject_frame_time),
         cmocka_unit_test(test_reject_message),
         cmocka_unit_test(test_reject_dt),
+        cmocka_unit_test(test_resume_after_gap),
         cmocka_unit_test(test_reject_uninitialised),
         cmocka_unit_test(test_bearing_prediction_between_frames),
         cmocka_unit_test(test_closed_loop_active),

@@ -57,6 +57,19 @@
  * shared-clock age exactly. A message is taken in at the tick after it is
  * offered (rx = that tick's t_us).
  *
+ * Time gaps: in->t_us must advance (dt <= 0 is ADSE_E_DT: a repeated call or
+ * a clock that went back, which a monotonic clock never does). A tick more
+ * than max_dt_us after the previous one (the board stalled, or its clock
+ * jumped forward) is a resume, ADSE_W_RESUMED, counted in n_resumed: it is
+ * integrated as one nominal tick (tick_us), not over the gap, since (7) and
+ * the motion extrapolated over seconds mean nothing; every neighbour's held
+ * message is dropped, so its clock offset is learnt again from its next one
+ * (the least-delay estimate would otherwise keep the pre-jump offset and age
+ * every later message by the jump). The estimates (pose, chi_hat, consensus)
+ * are kept: the observers re-converge from them. Rejecting such a tick, as
+ * before, refused every later one too (dt stays beyond max_dt_us after a
+ * jump), so one stall of the board stopped the agent for good.
+ *
  * Errors: a negative status means the input was rejected and *self is
  * byte-for-byte unchanged (its counters too: the caller counts rejections by
  * status); *out is then unspecified. ADSE_W_* means the tick completed with a
@@ -141,6 +154,7 @@ typedef struct {
     uint64_t n_grad_capped;
     uint64_t n_loc_substep_limited;
     uint64_t n_loc_degenerate;
+    uint64_t n_resumed;            /* ticks after a gap beyond max_dt_us (ADSE_W_RESUMED) */
     adse_motion_counters_t motion; /* the motion mode's fallbacks */
 } adse_agent_counters_t;
 

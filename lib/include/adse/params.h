@@ -54,7 +54,7 @@ typedef enum {
     X(top, U8,     n_agents,         "n_agents",         6,      2,     ADSE_MAX_AGENTS, "-",       "team size N") \
     X(top, MOTION, motion,           "motion",           1,      0,     4,     "-",         "motion mode (adse_motion_t; scenario: active, random, formation, formation-active, hold)") \
     X(top, I64,    tick_us,          "tick_us",          2000,   100,   1e6,   "us",        "nominal tick, dt of the first tick (paper: 2 ms)") \
-    X(top, I64,    max_dt_us,        "max_dt_us",        100000, 100,   1e7,   "us",        "a tick later than this after the previous one is rejected") \
+    X(top, I64,    max_dt_us,        "max_dt_us",        100000, 100,   1e7,   "us",        "a tick later than this after the previous one resumes (ADSE_W_RESUMED)") \
     X(top, I64,    max_msg_age_us,   "max_msg_age_us",   100000, 1,     1e7,   "us",        "neighbour data older than this is not used") \
     X(top, I64,    link_latency_us,  "link_latency_us",  2000,   0,     1e7,   "us",        "stated least one-way latency of a message, added to the age the receiver measures (adse/agent.h, 'Clocks'; default: one tick)") \
     X(top, REAL,   clock_drift_ppm,  "clock_drift_ppm",  400.0,  0,     1e5,   "ppm",       "bound on the drift of two agents' clocks against each other (2 x 200 ppm crystals)") \

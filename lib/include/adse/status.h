@@ -15,7 +15,7 @@ typedef enum {
 
     /* --- rejected input: nothing was changed --- */
     ADSE_E_PARAM = -1,             /* a parameter is out of its documented range */
-    ADSE_E_DT = -2,                /* time did not advance (dt <= 0) or jumped too far */
+    ADSE_E_DT = -2,                /* time did not advance (dt <= 0) */
     ADSE_E_VEL_NONFINITE = -3,     /* own velocity or yaw rate is NaN or +-Inf */
     ADSE_E_BEARING_NONFINITE = -4, /* a camera bearing has a NaN or +-Inf component */
     ADSE_E_BEARING_ZERO = -5,      /* a camera bearing is (close to) the zero vector */
@@ -34,7 +34,8 @@ typedef enum {
 
     /* --- completed with a documented fallback; see the per-instance counters --- */
     ADSE_W_DEGENERATE = 1, /* a quantity was undefined (bearing along +-z, lambda ~ 0) */
-    ADSE_W_CLAMPED = 2     /* a state was bounded to its physical range */
+    ADSE_W_CLAMPED = 2,    /* a state was bounded to its physical range */
+    ADSE_W_RESUMED = 3     /* time jumped beyond max_dt_us: stepped as one tick, neighbour data dropped */
 } adse_status_t;
 
 /* Human-readable name of a status ("ADSE_E_DT", ...). Never NULL. */
