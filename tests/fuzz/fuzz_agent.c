@@ -9,9 +9,10 @@
  * status) leaves the agent byte-for-byte unchanged; an accepted one gives
  * finite commands, message and telemetry.
  * ADSE_FUZZ_AGENT_FINITE=0 in the environment turns the finiteness check off
- * (lib/ breaks it today, issue 16: a few accepted ticks with large time steps
- * drive the estimate to 1e37 and the commands to inf/NaN; make test-fuzz sets
- * it until lib is fixed). ADSE_FUZZ_TRACE=1 prints every tick.
+ * (it found accepted ticks that drove the estimate to 1e37 and the commands to
+ * inf/NaN until lib bounded its inputs physically, issue 16; tests/fuzz/known/
+ * keeps them). A tick beyond max_dt_us is a resume (ADSE_W_RESUMED), stepped
+ * as one nominal tick. ADSE_FUZZ_TRACE=1 prints every tick.
  */
 #include <math.h>
 #include <string.h>
