@@ -10,6 +10,7 @@
 
 #include "cleanup.h"
 #include "lcm_conv.h"
+#include "lcm_auth.h"
 #include "lcmlog.h"
 #include "node.h"
 #include "outfile.h"
@@ -31,6 +32,7 @@ typedef struct {
     adse_tick_output out;
     adse_world_state ws;
     bool made_dir;
+    hs_auth_t auth; /* on: every packet verified (lcm_auth.h) before it is classified */
 } conv_t;
 
 static const char *classify(const hs_lcmlog_event_t *ev, int64_t hash, int size, const char *name)
@@ -118,23 +120,54 @@ static void csv_field(FILE *f, const char *s)
     fputc('"', f);
 }
 
-/* One event: its row in events.csv, and in the file of its type when it decodes. */
-static void convert(conv_t *c, const hs_lcmlog_event_t *ev)
+/* A signed log's packet (c->auth on): its payload in *pl, or why it is rejected. */
+static const char *open_signed(conv_t *c, const hs_lcmlog_event_t *ev, hs_lcmlog_event_t *pl)
 {
-    const char *what = "other";
+    const void *d;
+    size_t n;
+    const int r = hs_auth_open(&c->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL);
+    if (r != 0) return hs_reject_name(r);
+    *pl = *ev;
+    pl->data = d;
+    pl->datalen = (uint32_t)n; /* n < ev->datalen */
+    return NULL;
+}
+
+/* What an event's (payload) bytes are: the adse type of its channel (its row written), or why not. */
+static const char *classify_any(conv_t *c, const hs_lcmlog_event_t *ev)
+{
     if (strcmp(ev->channel, "ADSE_CTRL") == 0)
-        what = classify(ev, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl), "adse.sim_ctrl");
-    else if (strncmp(ev->channel, "ADSE_STATUS_", 12) == 0)
-        what = classify(ev, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status), "adse.agent_status");
-    else if (strncmp(ev->channel, "ADSE_IN_", 8) == 0)
-        what = input_row(c, ev);
-    else if (strncmp(ev->channel, "ADSE_OUT_", 9) == 0)
-        what = output_row(c, ev);
-    else if (strcmp(ev->channel, "ADSE_WORLD") == 0)
-        what = world_row(c, ev);
-    fprintf(c->f[F_EVENTS], "%lld,%lld,", (long long)ev->eventnum, (long long)ev->timestamp);
-    csv_field(c->f[F_EVENTS], ev->channel);
-    fprintf(c->f[F_EVENTS], ",%lu,%s\n", (unsigned long)ev->datalen, what);
+        return classify(ev, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl), "adse.sim_ctrl");
+    if (strncmp(ev->channel, "ADSE_STATUS_", 12) == 0)
+        return classify(ev, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status), "adse.agent_status");
+    if (strncmp(ev->channel, "ADSE_IN_", 8) == 0) return input_row(c, ev);
+    if (strncmp(ev->channel, "ADSE_OUT_", 9) == 0) return output_row(c, ev);
+    if (strcmp(ev->channel, "ADSE_WORLD") == 0) return world_row(c, ev);
+    return "other";
+}
+
+/*
+ * One event: its row in events.csv, and in the file of its type when it
+ * decodes. With the key every adse packet is verified first (a rejected one
+ * is listed by its reason: unsigned, bad-tag, replayed, ...); without it, a
+ * signed packet is listed as such.
+ */
+static void convert(conv_t *c, const hs_lcmlog_event_t *raw)
+{
+    hs_lcmlog_event_t payload;
+    const char *what;
+    const bool ours = strncmp(raw->channel, "ADSE_", 5) == 0;
+    if (c->auth.on && ours) {
+        what = open_signed(c, raw, &payload);
+        if (what == NULL) what = classify_any(c, &payload);
+    } else {
+        what = classify_any(c, raw);
+        if (ours && strncmp(what, "bad-", 4) == 0 && adse_auth_peek(raw->data, raw->datalen, NULL, NULL, NULL))
+            what = "signed";
+    }
+    fprintf(c->f[F_EVENTS], "%lld,%lld,", (long long)raw->eventnum, (long long)raw->timestamp);
+    csv_field(c->f[F_EVENTS], raw->channel);
+    fprintf(c->f[F_EVENTS], ",%lu,%s\n", (unsigned long)raw->datalen, what);
 }
 
 /* DIR (made if missing), its lock and the temporary files; 2 with the message printed. */
@@ -194,7 +227,25 @@ static int convert_all(conv_t *c, hs_lcmlog_reader_t *log, hs_lcmlog_event_t *ev
     return 2;
 }
 
-int hs_log2csv(const char *log_path, const char *dir, bool unverified)
+/* Does the log's first event fit the key (signed with one, plain without)? 0, or 2 with the message. */
+static int signing_fits(const hs_lcmlog_event_t *ev, const char *log_path, const uint8_t *key)
+{
+    const bool env = strncmp(ev->channel, "ADSE_", 5) == 0 && adse_auth_peek(ev->data, ev->datalen, NULL, NULL, NULL) &&
+                     hs_lcm_check(ev->data, ev->datalen, __adse_sim_ctrl_get_hash(), HS_LCM_SIZE(adse_sim_ctrl)) != 0;
+    if (env && key == NULL) {
+        fprintf(stderr, "adse_lcmlog2csv: %s: its packets are signed (lcm_auth.h): give the run's --key-file\n",
+                log_path);
+        return 2;
+    }
+    if (!env && key != NULL) {
+        fprintf(stderr, "adse_lcmlog2csv: %s: its first packet (%s) is not signed: --key-file is for a signed log\n",
+                log_path, ev->channel);
+        return 2;
+    }
+    return 0;
+}
+
+int hs_log2csv(const char *log_path, const char *dir, bool unverified, const uint8_t *key)
 {
     conv_t *c = calloc(1, sizeof *c);
     hs_lcmlog_reader_t log;
@@ -207,6 +258,7 @@ int hs_log2csv(const char *log_path, const char *dir, bool unverified)
         return 1;
     }
     for (k = 0; k < F_N; ++k) c->file[k].slot = -1;
+    hs_auth_init_offline(&c->auth, key, 0xFFFFu); /* every sender: the world and each agent (lcm_auth.h) */
     c->lock.fd = c->lock.slot = c->dir_slot = -1;
     /* the first event is read before anything is created: a file that is no log writes nothing */
     if (hs_lcmlog_open(&log, log_path, !unverified, err, sizeof err) != 0) {
@@ -215,7 +267,10 @@ int hs_log2csv(const char *log_path, const char *dir, bool unverified)
         return 2;
     }
     switch (hs_lcmlog_next(&log, &ev, err, sizeof err)) {
-    case 1: rc = open_files(c, dir); break;
+    case 1:
+        rc = signing_fits(&ev, log_path, key);
+        if (rc == 0) rc = open_files(c, dir);
+        break;
     case 0: fprintf(stderr, "adse_lcmlog2csv: %s: no events in it\n", log_path); break;
     default: fprintf(stderr, "adse_lcmlog2csv: %s\n", err); break;
     }

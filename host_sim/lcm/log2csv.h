@@ -20,12 +20,17 @@
 #define HS_LOG2CSV_H
 
 #include <stdbool.h>
+#include <stdint.h>
 
 /*
  * Returns the exit code: 0 ok, 1 writing failed, 2 bad input (log unreadable
  * or corrupt, folder not creatable). unverified: accept a log that has no
  * integrity record (one of lcm-logger); a record that is there is checked.
+ * key (16 bytes, lcm_auth.h): the log of a signed run; every adse packet is
+ * verified before it is decoded, a rejected one is listed in events.csv by
+ * its reason (bad-tag, replayed, unknown-key, ...) and goes in no other file.
+ * A signed log without the key, or an unsigned one with it, is refused (2).
  */
-int hs_log2csv(const char *log_path, const char *dir, bool unverified);
+int hs_log2csv(const char *log_path, const char *dir, bool unverified, const uint8_t *key);
 
 #endif /* HS_LOG2CSV_H */

@@ -191,7 +191,9 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     }
     if (o->log != NULL) {
         hs_evlog_open(&t->log, o->log);
-        lcm_subscribe(t->lcm, ".*", on_any, t);
+        /* the log keeps every packet the world sees: no queue limit (LCM's default of 30 per
+         * subscription dropped packets from the log under a flood that the world still took) */
+        lcm_subscription_set_queue_capacity(lcm_subscribe(t->lcm, ".*", on_any, t), 0);
     }
     lcm_subscribe(t->lcm, "ADSE_STATUS_[0-9]+", on_status, t);
     lcm_subscribe(t->lcm, "ADSE_OUT_[0-9]+", on_output, t);

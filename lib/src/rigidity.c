@@ -164,6 +164,12 @@ adse_status_t adse_rigidity_analyze(adse_rigidity_info_t *info, const adse_vec3_
     BtB = B + (size_t)rows * (size_t)n;
     eig = BtB + (size_t)n * (size_t)n;
     st = adse_rigidity_matrix_world(B, p_w, psi_rad, n_agents, edges, n_edges);
+    if (st == ADSE_W_DEGENERATE) {
+        /* coincident agents: their bearing is undefined, the framework not rigid */
+        info->rank = 0;
+        info->ibr = false;
+        info->lambda6 = ADSE_R(0.0);
+    }
     if (st != ADSE_OK) return st;
 
     /*

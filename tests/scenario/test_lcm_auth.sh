@@ -62,7 +62,7 @@ expect 2 "--key-file '$T/short'" "$AG" --id 0 --lcm-url "$U" --scenario paper-1 
 [ -z "$(ls -A "$T/u" 2>/dev/null)" ] && ok "key errors: nothing written" || ko "key errors left: $(ls -A "$T/u")"
 
 # ---------------------------------------------------------------- signing changes no result
-X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --out "$T/plain" > /dev/null 2> "$T/plain.err" \
+X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --lcm-log "$T/p.lcmlog" --out "$T/plain" > /dev/null 2> "$T/plain.err" \
     || { ko "unsigned run"; cat "$T/plain.err"; }
 grep -q "warning: LCM packets unsigned (no --key-file)" "$T/plain.err" && ok "an unsigned run says so" || ko "no warning: $(cat "$T/plain.err")"
 X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key-file "$T/key.hex" --out "$T/signed" \
@@ -121,6 +121,37 @@ same "$T/signed/timeseries.csv" "$T/hrep/timeseries.csv" "adse_replay --key-file
 expect 2 "its packets are signed (lcm_auth.h): give the run's --key-file" "$RP" --log "$T/h.lcmlog" --scenario paper-1 --out "$T/u2"
 "$RP" --log "$T/h.lcmlog" --scenario paper-1 --key-file "$T/wrong" --out "$T/u3" > /dev/null 2>&1; rc=$?
 [ "$rc" -eq 2 ] && [ ! -e "$T/u3/timeseries.csv" ] && ok "replay with the wrong key: exit 2, nothing written" || ko "replay with the wrong key: exit $rc"
+
+# the signed log as CSV files: with the key, the same rows as the unsigned run's log (the hostile
+# sender's packets listed in events.csv by why they were rejected, in no other file); without the key,
+# or a key for an unsigned log, refused
+L2C=$B/adse_lcmlog2csv
+"$L2C" "$T/p.lcmlog" "$T/pcsv" 2> "$T/pcsv.err" || { ko "adse_lcmlog2csv of the unsigned log"; cat "$T/pcsv.err"; }
+"$L2C" --key-file "$T/key" "$T/h.lcmlog" "$T/hcsv" 2> "$T/hcsv.err" || { ko "adse_lcmlog2csv --key-file of the signed log"; cat "$T/hcsv.err"; }
+/usr/bin/python3 - "$T/pcsv" "$T/hcsv" <<'PYEOF' && ok "adse_lcmlog2csv --key-file of the signed hostile log: the unsigned run's inputs, outputs and world rows; forgeries listed as rejected" || ko "adse_lcmlog2csv of the signed log"
+import csv, sys, collections
+def rows(d, f):
+    # run_id differs between runs; a tick's packet sent again under load is the same row twice
+    out = {}
+    for r in csv.DictReader(open("%s/%s" % (d, f))):
+        r.pop("run_id"); out[(r["tick"], r.get("agent", ""))] = r
+    return out
+bad = []
+for f in ["inputs.csv", "outputs.csv", "world.csv"]:
+    a, b = rows(sys.argv[1], f), rows(sys.argv[2], f)
+    if not a or a != b:
+        diff = sorted(set(a) ^ set(b))[:4] + [k for k in a if k in b and a[k] != b[k]][:4]
+        bad.append("%s: %d rows vs %d, first differences %s" % (f, len(a), len(b), diff))
+ev = collections.Counter(r["decoded_as"] for r in csv.DictReader(open(sys.argv[2] + "/events.csv")))
+rej = sum(ev[k] for k in ["unsigned", "bad-tag", "replayed", "unknown-sender", "unknown-key"])
+print("     signed log: %d events, %d rejected (%s)" % (sum(ev.values()), rej, dict(ev)))
+if rej == 0: bad.append("no rejected packet listed")
+if bad: print("     ", bad)
+sys.exit(1 if bad else 0)
+PYEOF
+expect 2 "its packets are signed (lcm_auth.h): give the run's --key-file" "$L2C" "$T/h.lcmlog" "$T/u4"
+expect 2 "is not signed: --key-file is for a signed log" "$L2C" --key-file "$T/key" "$T/p.lcmlog" "$T/u5"
+[ ! -e "$T/u4" ] && [ ! -e "$T/u5" ] && ok "adse_lcmlog2csv refusals: nothing written" || ko "adse_lcmlog2csv refusals left files"
 
 echo "lcm-auth: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

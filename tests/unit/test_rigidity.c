@@ -490,10 +490,15 @@ static void analyze_rejects(void **state)
                      ADSE_E_PARAM);
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, len - 1),
                      ADSE_E_PARAM);
+    assert_memory_equal(&info, &before, sizeof info); /* ADSE_E_PARAM: untouched */
+    /* coincident agents: a warning, and info filled (it was left as it was: host_sim's lambda_6^B read
+     * it uninitialised, issue 16) */
     p[4] = p[3];
     assert_int_equal(adse_rigidity_analyze(&info, p, psi, NA, ibr_edges, IBR_NE, RANK_TOL, work, len),
                      ADSE_W_DEGENERATE);
-    assert_memory_equal(&info, &before, sizeof info);
+    assert_int_equal(info.rank, 0);
+    assert_false(info.ibr);
+    assert_true(info.lambda6 == ADSE_R(0.0));
 }
 
 int main(void)

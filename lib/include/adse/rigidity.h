@@ -88,9 +88,10 @@ typedef struct {
  * Cost O(E N^2) to form B^T B plus O((4N)^3) per Jacobi sweep.
  * ADSE_E_PARAM (info untouched) on n_agents < 2, tol_rel outside (0, 1), a
  * short workspace or any rejection of adse_rigidity_matrix_world;
- * ADSE_W_DEGENERATE with info untouched on coincident agents, or with info
- * filled from the unconverged diagonal if Jacobi did not converge (never
- * observed; 50 sweeps).
+ * ADSE_W_DEGENERATE on coincident agents with info = {rank 0, not IBR,
+ * lambda6 0} (their bearing is undefined: not rigid; every status but
+ * ADSE_E_PARAM fills info), or with info filled from the unconverged
+ * diagonal if Jacobi did not converge (never observed; 50 sweeps).
  */
 adse_status_t adse_rigidity_analyze(adse_rigidity_info_t *info, const adse_vec3_t *p_w, const adse_real_t *psi_rad,
                                     int n_agents, const adse_edge_t *edges, int n_edges, adse_real_t tol_rel,
