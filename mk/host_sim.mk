@@ -53,6 +53,18 @@ test-scenario-gen: $(B)/host/tests-host/test_scenario_gen $(B)/san/tests-host/te
 .PHONY: test-scenario-gen
 TEST_EXTRA += test-scenario-gen
 
+# the temporary output files against a planted link (open(2) wrapped: the test plants it mid-call)
+$(B)/host/tests-host/test_outfile: tests/host/test_outfile.c $(call GEN_TEST_LIBS,host) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) -Itests/support $< $(call GEN_TEST_LIBS,host) -Wl,--wrap=open -lcmocka -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+$(B)/san/tests-host/test_outfile: tests/host/test_outfile.c $(call GEN_TEST_LIBS,san) tests/support/adse_test.h
+	@mkdir -p $(@D)
+	$(CC) $(HS_CFLAGS) $(SAN) -O1 -Itests/support $< $(call GEN_TEST_LIBS,san) -Wl,--wrap=open -lcmocka -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+test-outfile: $(B)/host/tests-host/test_outfile $(B)/san/tests-host/test_outfile
+	@sh scripts/run-tests.sh host $^
+.PHONY: test-outfile
+TEST_EXTRA += test-outfile
+
 $(B)/bin/bench_rigidity: tests/host/bench_rigidity.c tests/support/adse_bench.h $(call GEN_TEST_LIBS,host)
 	@mkdir -p $(@D)
 	$(CC) $(HS_CFLAGS) -Itests/support $< $(call GEN_TEST_LIBS,host) -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
