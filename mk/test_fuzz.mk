@@ -6,11 +6,11 @@
 #                      (new inputs go to build/fuzz/corpus/<t>/, crashes to build/fuzz/crash-<t>-*)
 #   make test-fuzz     (part of make test) replay every committed corpus, then fuzz each target
 #                      FUZZ_TEST_SECONDS (4)
-#   FUZZ_TARGETS=...   a subset (msg agent scenario replay lcmlog)
+#   FUZZ_TARGETS=...   a subset (msg agent scenario replay lcmlog lcmpkt)
 FUZZ_CC ?= $(or $(shell command -v clang-14 2>/dev/null),clang)
 FUZZ_SECONDS ?= 60
 FUZZ_TEST_SECONDS ?= 4
-FUZZ_TARGETS ?= msg agent scenario replay lcmlog
+FUZZ_TARGETS ?= msg agent scenario replay lcmlog lcmpkt
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS := $(WARN) -O1 -g -fno-fast-math -Ilib/include -I$(B)/gen -fsanitize=fuzzer-no-link $(FUZZ_SAN)
 FUZZ_HS_CFLAGS := $(FUZZ_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC) $(SPARSE_CFLAGS)
@@ -32,15 +32,21 @@ $(FZ)/libadse_tp.a: $(patsubst $(GEN_DIR)/%.c,$(FZ)/tp/%.o,$(TP_GEN_C))
 $(FZ)/hs/%.o: host_sim/%.c $(HS_HDR) $(LIB_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_HS_CFLAGS) -c $< -o $@
-$(FZ)/t/%.o: tests/fuzz/%.c tests/fuzz/fuzz.h $(HS_HDR) $(LIB_HDR) $(CODEC_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
+$(FZ)/t/%.o: tests/fuzz/%.c $(wildcard tests/fuzz/*.h) $(HS_HDR) $(LIB_HDR) $(CODEC_HDR) $(GEN_STAMP) $(TP_STAMP) | $(DEPS_STAMP)
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_HS_CFLAGS) -Itests/fuzz -c $< -o $@
 
 FUZZ_HS_OBJ := $(patsubst host_sim/%.c,$(FZ)/hs/%.o,$(HS_CORE_SRC) host_sim/lcm/lcmlog.c)
 FUZZ_LIBS := $(FZ)/libadse_tp.a $(FZ)/libadse_codec.a $(FZ)/libadse.a
+FUZZ_LINK = @mkdir -p $(@D); $(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
 $(FZ)/bin/fuzz_%: $(FZ)/t/fuzz_%.o $(FUZZ_HS_OBJ) $(FUZZ_LIBS)
-	@mkdir -p $(@D)
-	$(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) $^ -ljansson $(SPARSE_LDLIBS) $(LCM_LDLIBS) -lm -o $@
+	$(FUZZ_LINK)
+# lcmpkt: its agent side, world side and shared parts, and the world's reply handlers (host_sim/lcm/transport.c
+# with what it links: the event log, the child supervision, the link counters)
+FUZZ_LCMPKT_OBJ := $(addprefix $(FZ)/t/,fuzz_lcmpkt.o lcmpkt_world.o lcmpkt_util.o) \
+                   $(patsubst host_sim/%.c,$(FZ)/hs/%.o,$(addprefix host_sim/lcm/,transport.c eventlog.c supervise.c) host_sim/world/link.c)
+$(FZ)/bin/fuzz_lcmpkt: $(FUZZ_LCMPKT_OBJ) $(FUZZ_HS_OBJ) $(FUZZ_LIBS)
+	$(FUZZ_LINK)
 FUZZ_BINS := $(addprefix $(FZ)/bin/fuzz_,$(FUZZ_TARGETS))
 fuzz-build: $(FUZZ_BINS)
 
@@ -56,4 +62,4 @@ test-fuzz: $(FUZZ_BINS)
 .PHONY: fuzz fuzz-build test-fuzz
 TEST_EXTRA += test-fuzz
 # the objects are pattern-rule intermediates: keep them
-.SECONDARY: $(FUZZ_HS_OBJ) $(patsubst %,$(FZ)/t/fuzz_%.o,$(FUZZ_TARGETS))
+.SECONDARY: $(FUZZ_HS_OBJ) $(FUZZ_LCMPKT_OBJ) $(patsubst %,$(FZ)/t/fuzz_%.o,$(FUZZ_TARGETS))

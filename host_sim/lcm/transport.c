@@ -34,15 +34,14 @@ static void on_any(const lcm_recv_buf_t *rb, const char *channel, void *user)
     hs_evlog_received(&t->log, rb, channel);
 }
 
-static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
+void hs_lcm_on_status_packet(hs_lcm_world_t *t, const char *channel, const void *data, size_t size)
 {
-    hs_lcm_world_t *t = user;
     adse_agent_status s;
     const int i = hs_chan_index(channel, "ADSE_STATUS_", t->n);
     const void *d;
     size_t n;
     int k, from;
-    int r = hs_auth_open(&t->auth, channel, rb->data, rb->data_size, &d, &n, &from);
+    int r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
     if (i < 0) return; /* not a channel of this run's size: not ours to judge */
     if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER; /* agent j signing on agent i's channel */
     if (r == 0) r = hs_lcm_check(d, n, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
@@ -68,9 +67,8 @@ static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
     }
 }
 
-static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
+void hs_lcm_on_output_packet(hs_lcm_world_t *t, const char *channel, const void *data, size_t size)
 {
-    hs_lcm_world_t *t = user;
     adse_tick_output *const Lp = &t->out_pkt;
     adse_agent_output_t out;
     const char *why = "";
@@ -78,7 +76,7 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     const void *d;
     size_t n;
     int from;
-    int r = hs_auth_open(&t->auth, channel, rb->data, rb->data_size, &d, &n, &from);
+    int r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
     if (i < 0) return;
     if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER;
     if (r == 0) r = hs_lcm_check(d, n, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
@@ -121,6 +119,16 @@ static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
     t->st[i].age_max_us = Lp->rx_age_max_us;
     t->status[i] = (adse_status_t)Lp->status;
     t->have[i] = true;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hs_lcm_on_status_packet(user, channel, rb->data, rb->data_size);
+}
+
+static void on_output(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hs_lcm_on_output_packet(user, channel, rb->data, rb->data_size);
 }
 
 int hs_lcm_publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len)

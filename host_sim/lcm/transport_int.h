@@ -8,6 +8,7 @@
 
 #include <lcm/lcm.h>
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <time.h>
 
@@ -78,6 +79,14 @@ static inline double now_s(void)
 int hs_lcm_publish(hs_lcm_world_t *t, const char *ch, const void *buf, int len);
 /* One ADSE_CTRL command (HELLO, STOP) with the run's parameters. */
 int hs_lcm_publish_ctrl(hs_lcm_world_t *t, int8_t cmd);
+/*
+ * The world's handlers of its agents' replies (the bodies of its LCM callbacks on
+ * ADSE_STATUS_<i> and ADSE_OUT_<i>): one packet of size bytes received on channel,
+ * verified (signed runs), judged, counted in t->rej[] when rejected. A channel that
+ * is not PREFIX<i> with i < t->n is not this run's and is left alone.
+ */
+void hs_lcm_on_status_packet(hs_lcm_world_t *t, const char *channel, const void *data, size_t size);
+void hs_lcm_on_output_packet(hs_lcm_world_t *t, const char *channel, const void *data, size_t size);
 /* "0, 3" : the agents i < t->n with !have[i], into s[0..n). */
 void hs_lcm_list_missing(const hs_lcm_world_t *t, const bool *have, char *s, size_t n);
 
