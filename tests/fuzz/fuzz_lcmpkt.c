@@ -114,8 +114,8 @@ static void check_stepped_reply(const hs_node_t *n, int64_t tick, int64_t t_us)
     adse_agent_output_t o;
     const char *why = "";
     const int len = adse_tick_output_encode(enc, 0, PKT_CAP, &reply);
-    FUZZ_CHECK(len > 0 && hs_lcm_check(enc, (size_t)len, __adse_tick_output_get_hash(),
-                                       HS_LCM_SIZE(adse_tick_output)) == 0,
+    FUZZ_CHECK(len > 0 &&
+                   hs_lcm_check(enc, (size_t)len, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output)) == 0,
                "stepped: the reply encodes to one whole adse_tick_output");
     FUZZ_CHECK(adse_tick_output_decode(enc, 0, len, &dec) == len, "stepped: the reply decodes");
     FUZZ_CHECK(dec.tick == tick && dec.t_us == t_us && dec.run_id == RUN && dec.agent_id == n->id && dec.status >= 0,
@@ -178,9 +178,9 @@ static void agent_side(src_t *s, int si, int id, int sign, int trace)
         memcpy(&before, &node.agent, sizeof before);
         r = hs_node_input(&node, p, len, &reply);
         if (trace)
-            fprintf(stderr, "agent %d packet %d: %s %zu bytes -> %s (next tick %lld)\n", id, k,
-                    kind >= 224 ? "raw" : "input", len, node_result_name(r, node.rej, b.rej),
-                    (long long)node.next_tick);
+            fprintf(stderr, "agent %d packet %d: %s %zu bytes -> %s (next tick %lld, messages %d delivered)\n", id, k,
+                    kind >= 224 ? "raw" : "input", len, node_result_name(r, node.rej, b.rej), (long long)node.next_tick,
+                    r == HS_NODE_STEPPED ? (int)reply.rx_delivered : 0);
         check_node(&node, &b, r, node.in.t_us);
         if (r == HS_NODE_STEPPED) t_last = node.in.t_us;
     }

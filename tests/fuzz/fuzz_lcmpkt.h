@@ -28,9 +28,9 @@ extern const uint8_t fz_key[ADSE_AUTH_KEY_SIZE]; /* the team key of the signed r
 typedef struct {
     bool loaded;
     hs_scenario_t sc[N_SCEN];
-    adse_tick_output reply[N_SCEN][ADSE_MAX_AGENTS];            /* agent i's reply to a plausible tick-0 input */
+    adse_tick_output reply[N_SCEN][ADSE_MAX_AGENTS];          /* agent i's reply to a plausible tick-0 input */
     uint8_t msg[N_SCEN][ADSE_MAX_AGENTS][ADSE_MSG_WIRE_SIZE]; /* its message of that tick, wire bytes */
-    uint64_t digest[N_SCEN][ADSE_MAX_AGENTS];                   /* its configuration digest */
+    uint64_t digest[N_SCEN][ADSE_MAX_AGENTS];                 /* its configuration digest */
 } fixture_t;
 
 /* The built-in scenarios and their agents' genuine tick-0 replies (aborts if one does not step). */

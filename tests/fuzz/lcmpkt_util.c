@@ -118,7 +118,7 @@ size_t seal(src_t *s, sealer_t *z, int self, const char *ch, const uint8_t *p, s
     x = z->good[who];
     if (how >= 212 && how < 224) memcpy(x.key, wrong_key, sizeof x.key); /* another key, same key id */
     if (how >= 224 && how < 230) x.key_id ^= 0x5a;                       /* another key id */
-    if (how >= 240) {                                                     /* for another channel */
+    if (how >= 240) {                                                    /* for another channel */
         snprintf(other, sizeof other, "%s%c", ch, 'x');
         ad = other;
     }

@@ -221,11 +221,11 @@ static void world_trace(int k, const char *ch, int raw, size_t len, const snap_t
     for (i = 0; i < ADSE_MAX_AGENTS; ++i)
         if (W.have[i] && !b->have[i]) taken = i;
     fprintf(stderr, "world packet %d on '%s': %s %zu bytes -> %s%s\n", k, ch, raw ? "raw" : "structured", len,
-            r > 0                       ? "rejected "
-            : taken >= 0                ? "reply taken"
-            : W.n_dup_replies > b->dup  ? "duplicate reply"
+            r > 0                                             ? "rejected "
+            : taken >= 0                                      ? "reply taken"
+            : W.n_dup_replies > b->dup                        ? "duplicate reply"
             : memcmp(b->ready, W.ready, sizeof b->ready) != 0 ? "status taken (ready)"
-                                        : "taken or left alone",
+                                                              : "taken or left alone",
             r > 0 ? hs_reject_name(r) : "");
 }
 
@@ -266,7 +266,7 @@ void world_side(const fixture_t *fx, src_t *s, int si, int sign, int idle, int t
         const char *ch = channel(s, &kind, &i);
         const uint8_t body = u8(s);
         const int j = i % W.n, raw = body >= 224;
-        size_t len = raw ? take(s, pay, u16(s) % (PKT_CAP / 2))
+        size_t len = raw              ? take(s, pay, u16(s) % (PKT_CAP / 2))
                      : kind == STATUS ? make_status(s, fx, si, j)
                                       : make_output(s, fx, si, j);
         const uint8_t *p = pay;
