@@ -126,6 +126,14 @@ static void check_stepped_reply(const hs_node_t *n, int64_t tick, int64_t t_us)
                "stepped: its message validates, is its own, at the input's time");
 }
 
+/* Two replies encode to the same bytes (their padding aside). */
+static int same_encoding(const adse_tick_output *a, const adse_tick_output *b)
+{
+    static uint8_t eb[PKT_CAP];
+    const int la = adse_tick_output_encode(enc, 0, PKT_CAP, a), lb = adse_tick_output_encode(eb, 0, PKT_CAP, b);
+    return la > 0 && la == lb && memcmp(enc, eb, (size_t)la) == 0;
+}
+
 /* hs_node_input's contract for one packet (b: the node before it). */
 static void check_node(const hs_node_t *n, const hs_node_t *b, hs_node_result_t r, int64_t t_us)
 {
@@ -141,7 +149,7 @@ static void check_node(const hs_node_t *n, const hs_node_t *b, hs_node_result_t 
         break;
     case HS_NODE_RESENT:
         FUZZ_CHECK(which == 0 && b->have_reply && n->n_resent == b->n_resent + 1, "resent: one resend counted");
-        FUZZ_CHECK(memcmp(&reply, &b->reply, sizeof reply) == 0, "resent: the cached reply");
+        FUZZ_CHECK(same_encoding(&reply, &b->reply), "resent: the cached reply");
         break;
     case HS_NODE_REFUSED:
         FUZZ_CHECK(which == HS_REJ_INPUT && n->n_resent == b->n_resent && reply.status < 0 &&

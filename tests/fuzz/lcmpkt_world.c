@@ -101,10 +101,10 @@ static size_t make_status(src_t *s, const fixture_t *fx, int si, int j)
     memset(&st, 0, sizeof st);
     st.run_id = (how & 0xf0) == 0xa0 ? RUN + 1 : RUN;
     st.agent_id = (int8_t)((how & 0xf0) == 0xb0 ? j + 1 : j);
-    st.state = state < 160   ? ADSE_AGENT_STATUS_READY
-               : state < 200 ? ADSE_AGENT_STATUS_DONE
-               : state < 240 ? ADSE_AGENT_STATUS_MISMATCH
-                             : (int8_t)state;
+    st.state = (int8_t)(state < 160   ? ADSE_AGENT_STATUS_READY
+                        : state < 200 ? ADSE_AGENT_STATUS_DONE
+                        : state < 240 ? ADSE_AGENT_STATUS_MISMATCH
+                                      : (int8_t)state);
     st.cfg_digest = (int64_t)(fx->digest[si][j] ^ ((how & 0xf0) == 0xc0 ? 1u + u16(s) : 0u));
     st.last_tick = W.tick + (int8_t)u8(s);
     n_rej = u8(s) % 4;
