@@ -40,7 +40,6 @@
 
 static fixture_t fx;
 static hs_node_t node;
-static adse_agent_t before;
 static adse_tick_input L;
 static adse_tick_output reply, dec;
 static uint8_t pay[PKT_CAP], pkt[PKT_CAP + ADSE_AUTH_OVERHEAD], enc[PKT_CAP];
@@ -139,7 +138,8 @@ static void check_node(const hs_node_t *n, const hs_node_t *b, hs_node_result_t 
 {
     const int which = one_more(n->rej, b->rej, HS_NODE_N_REJECT);
     if (r != HS_NODE_STEPPED) {
-        FUZZ_CHECK(memcmp(&n->agent, &before, sizeof before) == 0, "not stepped: the agent byte-for-byte unchanged");
+        FUZZ_CHECK(memcmp(&n->agent, &b->agent, sizeof b->agent) == 0,
+                   "not stepped: the agent byte-for-byte unchanged");
         FUZZ_CHECK(n->next_tick == b->next_tick, "not stepped: the expected tick unchanged");
     }
     switch (r) {
@@ -183,7 +183,6 @@ static void agent_side(src_t *s, int si, int id, int sign, int trace)
         len = mutate(s, pay, len, PKT_CAP);
         if (sign) len = mutate(s, pkt, seal(s, &z, HS_AUTH_WORLD, node.in_ch, pay, len, pkt), sizeof pkt), p = pkt;
         memcpy(&b, &node, sizeof node);
-        memcpy(&before, &node.agent, sizeof before);
         r = hs_node_input(&node, p, len, &reply);
         if (trace)
             fprintf(stderr, "agent %d packet %d: %s %zu bytes -> %s (next tick %lld, messages %d delivered)\n", id, k,
