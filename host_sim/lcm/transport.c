@@ -40,9 +40,9 @@ void hs_lcm_on_status_packet(hs_lcm_world_t *t, const char *channel, const void 
     const int i = hs_chan_index(channel, "ADSE_STATUS_", t->n);
     const void *d;
     size_t n;
-    int k, from;
-    int r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
-    if (i < 0) return; /* not a channel of this run's size: not ours to judge */
+    int k, from, r;
+    if (i < 0) return; /* not a channel of this run's size: not ours to judge (nor its sender's window) */
+    r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
     if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER; /* agent j signing on agent i's channel */
     if (r == 0) r = hs_lcm_check(d, n, __adse_agent_status_get_hash(), HS_LCM_SIZE(adse_agent_status));
     if (r == 0 && adse_agent_status_decode(d, 0, (int)n, &s) != (int)n) r = HS_REJ_SIZE;
@@ -75,9 +75,9 @@ void hs_lcm_on_output_packet(hs_lcm_world_t *t, const char *channel, const void 
     const int i = hs_chan_index(channel, "ADSE_OUT_", t->n);
     const void *d;
     size_t n;
-    int from;
-    int r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
-    if (i < 0) return;
+    int from, r;
+    if (i < 0) return; /* as on_status */
+    r = hs_auth_open(&t->auth, channel, data, size, &d, &n, &from);
     if (r == 0 && from >= 0 && from != i) r = HS_REJ_UNKNOWN_SENDER;
     if (r == 0) r = hs_lcm_check(d, n, __adse_tick_output_get_hash(), HS_LCM_SIZE(adse_tick_output));
     if (r == 0 && adse_tick_output_decode(d, 0, (int)n, Lp) != (int)n) r = HS_REJ_SIZE;
