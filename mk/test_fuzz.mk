@@ -2,13 +2,14 @@
 # libFuzzer targets (tests/fuzz/, clang + Debian libfuzzer-14-dev): every source they reach is built
 # with clang -fsanitize=fuzzer-no-link,address,undefined into build/fuzz/, the targets linked with
 # -fsanitize=fuzzer,address,undefined.
-#   make fuzz          each target FUZZ_SECONDS (60) from its committed corpus tests/fuzz/corpus/<t>/
+#   make fuzz          each target FUZZ_SECONDS (60), or FUZZ_RUNS executions, from its committed corpus tests/fuzz/corpus/<t>/
 #                      (new inputs go to build/fuzz/corpus/<t>/, crashes to build/fuzz/crash-<t>-*)
 #   make test-fuzz     (part of make test) replay every committed corpus, then fuzz each target
 #                      FUZZ_TEST_SECONDS (4)
 #   FUZZ_TARGETS=...   a subset (msg agent scenario replay lcmlog lcmpkt)
 FUZZ_CC ?= $(or $(shell command -v clang-14 2>/dev/null),clang)
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
 FUZZ_TEST_SECONDS ?= 4
 FUZZ_TARGETS ?= msg agent scenario replay lcmlog lcmpkt
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -52,7 +53,7 @@ fuzz-build: $(FUZZ_BINS)
 
 fuzz: $(FUZZ_BINS)
 	@echo "fuzz: ADSE_FUZZ_AGENT_FINITE=$${ADSE_FUZZ_AGENT_FINITE:-1} (0: the agent target does not check finiteness, tests/fuzz/README.md)"
-	@sh scripts/run-fuzz.sh $(FZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@FUZZ_RUNS=$(FUZZ_RUNS) sh scripts/run-fuzz.sh $(FZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 # FUZZ_AGENT_FINITE=1: the agent target checks that accepted inputs keep the outputs finite (the
 # inputs of tests/fuzz/known/ broke it until lib bounded its inputs physically: max_speed_mps etc.)
 FUZZ_AGENT_FINITE ?= 1

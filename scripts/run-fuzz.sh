@@ -20,11 +20,13 @@ for t in "$@"; do
         if "$bin" "$k" > "$log.known" 2>&1; then pass=$((pass + 1)); echo "ok   $t: $(basename "$k") holds"
         else fail=$((fail + 1)); echo "FAIL $t: $(basename "$k")"; tail -20 "$log.known"; fi
     done
-    if "$bin" -max_total_time="$SECS" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
+    # FUZZ_RUNS (environment): that many executions instead of SECONDS (the full run, tests/fuzz/README.md)
+    if [ -n "${FUZZ_RUNS:-}" ]; then limit="-runs=$FUZZ_RUNS"; how="$FUZZ_RUNS runs"; else limit="-max_total_time=$SECS"; how="$SECS s"; fi
+    if "$bin" "$limit" -print_final_stats=1 -timeout=10 -rss_limit_mb=2048 \
         -artifact_prefix="$D/crash-$t-" "$work" "$seeds" > "$log" 2>&1; then st=ok; else st=FAIL; fi
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-    if [ "$st" = ok ]; then pass=$((pass + 1)); echo "ok   $t: ${SECS} s, ${execs:-?} executions (${rate:-?}/s), no crash"
+    if [ "$st" = ok ]; then pass=$((pass + 1)); echo "ok   $t: $how, ${execs:-?} executions (${rate:-?}/s), no crash"
     else fail=$((fail + 1)); echo "FAIL $t: crash or sanitizer report after ${execs:-?} executions (input: $D/crash-$t-*)"
         grep -E 'ERROR|runtime error|contract broken|SUMMARY|^    #[0-9]' "$log" | head -30; fi
 done
