@@ -26,7 +26,7 @@ FW_ALLOC_RE := ' (malloc|free|calloc|realloc|reallocf|memalign|valloc|pvalloc|al
 
 # ---------------------------------------------------------------- cross objects
 # Board-independent firmware sources, built once for the M4F.
-FW_CORE := loop replay_hal
+FW_CORE := loop replay_hal replay_auth
 $(FW_OUT)/m4f/%.o: firmware/src/%.c $(FW_HDR) $(B)/gen/.stamp
 	@mkdir -p $(@D)
 	$(CROSS_CC) $(FW_CROSS_CFLAGS) -c $< -o $@
@@ -67,7 +67,7 @@ FW_ELFS := $(foreach b,$(FW_BOARDS),$(FW_OUT)/$(b)/adse-$(b).elf)
 FW_QEMU_ELF := $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.elf
 
 # ---------------------------------------------------------------- host side
-FW_HOST_SRC := firmware/src/loop.c firmware/src/replay_hal.c
+FW_HOST_SRC := firmware/src/loop.c firmware/src/replay_hal.c firmware/src/replay_auth.c
 FW_HOST_CFLAGS := $(HOST_CFLAGS) $(FW_INC)
 $(FW_OUT)/host/replay_host: firmware/replay/replay_host.c $(FW_HOST_SRC) $(FW_HDR) \
         $(B)/host/libadse.a $(B)/host/libadse_codec.a

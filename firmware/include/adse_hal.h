@@ -78,4 +78,41 @@ void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s);
  */
 bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE]);
 
+/*
+ * Sequence numbers across reboots. Every neighbour keeps, per sender, the
+ * highest sequence it accepted (adse_auth.h's replay window), for as long as
+ * it runs. A board that rebooted and started again at sequence 1 would be
+ * rejected as a replay by every neighbour until it passed its old sequence:
+ * for ever, in practice. MAVLink 2 starts each link from a timestamp for this
+ * reason; a flight controller often has no trustworthy wall clock at boot
+ * (no RTC battery, no GNSS fix yet), so the board keeps a boot counter
+ * instead.
+ *
+ * Design: a persistent boot session number, incremented once per boot and
+ * never repeated for one team key. The loop signs frame k of session s with
+ * sequence (s << ADSE_HAL_SESSION_SHIFT) + k, so every frame of a later boot
+ * is above every frame of an earlier one whatever the earlier boot sent; the
+ * 48-bit sequence holds 2^16 - 1 sessions of 2^32 frames (99 days at 500 Hz:
+ * when a session's sequences are used up the loop stops sending, counted in
+ * n_tx_fail, until the board reboots). Session 0 is not valid (an erased
+ * counter must not look like a fresh one); after session ADSE_HAL_SESSION_MAX
+ * a new team key is needed. Neighbours need no state across their own
+ * reboots: a verifier starts with an empty window (floor 0) and accepts the
+ * first frame of each sender, so right after a receiver boots one frame
+ * recorded earlier could be taken once (MAVLink 2 has the same first-frame
+ * rule); lib's own message checks (age against the receiver's clock) bound
+ * what such a frame can do.
+ *
+ * Returns true with *session in 1 .. ADSE_HAL_SESSION_MAX, the value of this
+ * boot (the same on every call within one boot); false when the board cannot
+ * provide one. The loop asks for it only when a team key is present and then
+ * refuses to start without it (adse_loop_init: ADSE_E_STATE). The board
+ * increments the stored counter before it returns the new value for the first
+ * time (write, then use: a power loss in between skips a number, never
+ * repeats one).
+ */
+#define ADSE_HAL_SESSION_SHIFT 32
+#define ADSE_HAL_SESSION_MAX 0xFFFFu
+bool adse_hal_boot_session(uint32_t *session);
+
 #endif /* ADSE_HAL_H */

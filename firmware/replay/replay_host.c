@@ -3,7 +3,11 @@
  * host (float libadse.a) and write the output stream, byte-compatible with
  * what the QEMU image writes.
  *
- *   replay_host IN.adri OUT.adro
+ *   replay_host IN.adri OUT.adro [AUTH]
+ *
+ * AUTH: "signed" or "signed:KIND:FROM:N" (replay_hal.h, adse_replay_hal_auth);
+ * none = unsigned. Prints the loop's counters, then one line of the signing
+ * figures (the signed-replay test reads both).
  *
  * Exit 0 on success, 1 on a usage/format/I-O error, 2 when the loop failed to
  * initialise.
@@ -16,6 +20,16 @@
 
 static uint8_t inbuf[ADSE_REPLAY_IN_REC_SIZE];
 static adse_replay_in_t rec;
+
+static void print_auth(const adse_loop_counters_t *c)
+{
+    const adse_replay_auth_stats_t *a = adse_replay_hal_auth_stats();
+    printf("replay_host: signing %d unsigned %llu bad-tag %llu replayed %llu unknown %llu tx-verified %u tx-bad %u "
+           "tx-digest %016llx\n",
+           adse_loop_signing() ? 1 : 0, (unsigned long long)c->n_rx_unsigned, (unsigned long long)c->n_rx_bad_tag,
+           (unsigned long long)c->n_rx_replayed, (unsigned long long)c->n_rx_unknown, (unsigned)a->n_tx_ok,
+           (unsigned)a->n_tx_bad, (unsigned long long)a->tx_digest);
+}
 
 int main(int argc, char **argv)
 {
@@ -30,8 +44,13 @@ int main(int argc, char **argv)
     uint32_t n = 0;
     size_t got;
 
-    if (argc != 3) {
-        fprintf(stderr, "usage: %s IN.adri OUT.adro\n", argv[0]);
+    if (argc != 3 && argc != 4) {
+        fprintf(stderr, "usage: %s IN.adri OUT.adro [signed[:KIND:FROM:N]]\n", argv[0]);
+        return 1;
+    }
+    if (adse_replay_hal_auth(argc == 4 ? argv[3] : NULL) != 0) {
+        fprintf(stderr, "replay_host: signing option '%s': expected signed or signed:KIND:FROM:N (replay_hal.h)\n",
+                argv[3]);
         return 1;
     }
     fi = fopen(argv[1], "rb");
@@ -84,6 +103,7 @@ int main(int argc, char **argv)
                (unsigned long long)c->n_steps_rejected, (unsigned long long)c->n_rx,
                (unsigned long long)c->n_rx_size + (unsigned long long)c->n_rx_decode +
                    (unsigned long long)c->n_rx_invalid + (unsigned long long)c->n_rx_superseded);
+        print_auth(c);
     }
     return 0;
 }

@@ -13,6 +13,25 @@
 #include "adse_msg_lcm.h"
 #include "adse_sensor.h"
 
+#if ADSE_LOOP_AUTH
+#if ADSE_MAX_AGENTS > ADSE_AUTH_MAX_SENDERS
+#error "agent ids must fit the signing envelope's sender ids (ADSE_AUTH_MAX_SENDERS)"
+#endif
+/*
+ * Associated data of every radio frame: a fixed short tag, not the empty
+ * string. The team key may also sign other links (host_sim's LCM channels use
+ * their channel name, ADSE_IN_<i>, ADSE_OUT_<i>, ADSE_CTRL, as ad); a tag that
+ * is none of those names separates the domains, so a frame captured on one
+ * link never verifies on another. It costs at most one SipHash block
+ * (9 + 1 + 10 + 292 bytes hashed = 39 blocks, 38 with no ad).
+ */
+static const char radio_ad[] = "ADSE_RADIO";
+#define RADIO_AD_LEN (sizeof radio_ad - 1u)
+#define FRAME_CAP (ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD)
+#else
+#define FRAME_CAP ADSE_MSG_WIRE_SIZE
+#endif
+
 typedef struct {
     adse_params_t prm;
     adse_agent_t agent;
@@ -21,15 +40,94 @@ typedef struct {
     adse_msg_t rx_msg;
     adse_hal_state_t st;
     adse_hal_frame_t frame;
-    uint8_t rx_buf[ADSE_MSG_WIRE_SIZE + 1]; /* one spare byte: a longer frame is detected, not truncated */
-    uint8_t tx_buf[ADSE_MSG_WIRE_SIZE];
+    uint8_t rx_buf[FRAME_CAP + 1]; /* one spare byte: a longer frame is detected, not truncated */
+    uint8_t tx_buf[FRAME_CAP];
     uint32_t hal_frames_dropped;
     adse_loop_counters_t cnt;
     adse_loop_report_t rep;
     bool ready;
+#if ADSE_LOOP_AUTH
+    bool signing;
+    uint64_t seq_end; /* the first sequence of the next boot session: never signed in this one */
+    adse_auth_signer_t sg;
+    adse_auth_verifier_t ver;
+#endif
 } loop_t;
 
 static loop_t L;
+
+#if ADSE_LOOP_AUTH
+/*
+ * Signing on when the board holds a team key (adse_hal.h): a signer as
+ * cfg->id, a verifier that knows the configured neighbours. A key without a
+ * boot session is refused (ADSE_E_STATE): restarting at sequence 1 would make
+ * every neighbour reject this board as a replay until it passed its old
+ * sequence, and running unsigned on a keyed team would be dropped anyway.
+ */
+static adse_status_t auth_init(const adse_agent_config_t *cfg)
+{
+    uint8_t key[ADSE_AUTH_KEY_SIZE];
+    uint16_t known = 0;
+    uint32_t session = 0;
+    int k;
+    if (!adse_hal_team_key(key)) return ADSE_OK; /* no key: unsigned, as before */
+    if (!adse_hal_boot_session(&session) || session == 0u || session > ADSE_HAL_SESSION_MAX) {
+        memset(key, 0, sizeof key);
+        return ADSE_E_STATE;
+    }
+    for (k = 0; k < cfg->n_nbrs; ++k) known = (uint16_t)(known | (1u << cfg->nbr[k].id)); /* ids < 8 */
+    L.seq_end = ((uint64_t)session + 1u) << ADSE_HAL_SESSION_SHIFT;
+    L.signing = adse_auth_signer_init(&L.sg, key, 0, cfg->id, (uint64_t)session << ADSE_HAL_SESSION_SHIFT) ==
+                    ADSE_AUTH_OK &&
+                adse_auth_verifier_init(&L.ver, key, 0, known, 0) == ADSE_AUTH_OK;
+    memset(key, 0, sizeof key);
+    return L.signing ? ADSE_OK : ADSE_E_PARAM;
+}
+
+/* Verify rx_buf[0..*n): 0 with *p, *n the payload, or -1 (the rejection counted by reason). */
+static int auth_open(const uint8_t **p, size_t *n)
+{
+    if (!L.signing) return 0;
+    switch (adse_auth_verify(&L.ver, radio_ad, RADIO_AD_LEN, L.rx_buf, *n, p, n, NULL)) {
+    case ADSE_AUTH_OK: return 0;
+    case ADSE_AUTH_E_UNSIGNED: L.cnt.n_rx_unsigned++; break;
+    case ADSE_AUTH_E_TAG: L.cnt.n_rx_bad_tag++; break;
+    case ADSE_AUTH_E_REPLAY: L.cnt.n_rx_replayed++; break;
+    default: L.cnt.n_rx_unknown++; break; /* unknown key id or sender */
+    }
+    return -1;
+}
+
+/* The encoded message in tx_buf, signed when signing: the frame's length, or 0. */
+static size_t auth_seal(int enc)
+{
+    size_t n = 0;
+    if (enc != ADSE_MSG_WIRE_SIZE) return 0;
+    if (!L.signing) return ADSE_MSG_WIRE_SIZE;
+    if (L.sg.seq + 1u >= L.seq_end) return 0; /* this session's sequences are used up: reboot */
+    if (adse_auth_sign(&L.sg, radio_ad, RADIO_AD_LEN, L.tx_buf + ADSE_AUTH_HDR_SIZE, ADSE_MSG_WIRE_SIZE, L.tx_buf,
+                       sizeof L.tx_buf, &n) != ADSE_AUTH_OK)
+        return 0;
+    return n;
+}
+#define TX_PAYLOAD (L.signing ? L.tx_buf + ADSE_AUTH_HDR_SIZE : L.tx_buf)
+#define SENDER_OK(m, p) (!L.signing || (m)->sender == L.rx_buf[2]) /* the envelope's sender byte */
+#else
+static adse_status_t auth_init(const adse_agent_config_t *cfg)
+{
+    (void)cfg;
+    return ADSE_OK;
+}
+static int auth_open(const uint8_t **p, size_t *n)
+{
+    (void)p;
+    (void)n;
+    return 0;
+}
+static size_t auth_seal(int enc) { return enc == ADSE_MSG_WIRE_SIZE ? ADSE_MSG_WIRE_SIZE : 0u; }
+#define TX_PAYLOAD L.tx_buf
+#define SENDER_OK(m, p) true
+#endif
 
 adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t *cfg)
 {
@@ -38,6 +136,7 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
     if (prm == NULL || cfg == NULL) return ADSE_E_PARAM;
     L.prm = *prm;
     s = adse_agent_init(&L.agent, &L.prm, cfg);
+    if (s == ADSE_OK) s = auth_init(cfg);
     L.ready = (s == ADSE_OK);
     L.rep.status = ADSE_E_STATE;
     L.rep.out = &L.out;
@@ -55,17 +154,24 @@ static void receive(int64_t now_us)
     int k;
     L.in.n_msgs = 0;
     for (k = 0; k < ADSE_LOOP_MAX_RX; ++k) {
-        int n = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
+        const int got = adse_hal_radio_recv(L.rx_buf, sizeof L.rx_buf);
         adse_msg_t *m = L.in.n_msgs < ADSE_MAX_NEIGHBORS ? &L.in.msg[L.in.n_msgs] : &L.rx_msg;
+        const uint8_t *p = L.rx_buf;
+        size_t n = got > 0 ? (size_t)got : 0u;
         adse_status_t st;
-        if (n == 0) break;
+        if (got == 0) break;
         L.cnt.n_rx++;
-        if (n != ADSE_MSG_WIRE_SIZE) {
+        if (got > 0 && auth_open(&p, &n) != 0) continue;
+        if (got < 0 || n != ADSE_MSG_WIRE_SIZE) {
             L.cnt.n_rx_size++;
             continue;
         }
-        if (adse_msg_decode(m, L.rx_buf, (size_t)n) != ADSE_WIRE_OK) {
+        if (adse_msg_decode(m, p, n) != ADSE_WIRE_OK) {
             L.cnt.n_rx_decode++;
+            continue;
+        }
+        if (!SENDER_OK(m, p)) { /* a team member signing as one id and speaking as another */
+            L.cnt.n_rx_unknown++;
             continue;
         }
         /* lib's intake rule: one message per sender, the newest */
@@ -103,6 +209,7 @@ adse_status_t adse_loop_tick(void)
     static const float hover[3] = {0.0f, 0.0f, 0.0f};
     const int64_t now_us = adse_hal_time_us();
     adse_status_t s;
+    size_t n_tx;
     float u[3];
 
     L.cnt.n_ticks++;
@@ -138,13 +245,16 @@ adse_status_t adse_loop_tick(void)
     u[1] = (float)L.out.u_cmd_b.y;
     u[2] = (float)L.out.u_cmd_b.z;
     command(u, (float)L.out.w_cmd);
-    if (adse_msg_encode(L.tx_buf, sizeof L.tx_buf, &L.out.msg) != ADSE_MSG_WIRE_SIZE ||
-        adse_hal_radio_send(L.tx_buf, ADSE_MSG_WIRE_SIZE) != 0) {
-        L.cnt.n_tx_fail++;
-    }
+    n_tx = auth_seal(adse_msg_encode(TX_PAYLOAD, ADSE_MSG_WIRE_SIZE, &L.out.msg));
+    if (n_tx == 0 || adse_hal_radio_send(L.tx_buf, n_tx) != 0) L.cnt.n_tx_fail++;
     return s;
 }
 
 const adse_loop_report_t *adse_loop_report(void) { return &L.rep; }
 const adse_loop_counters_t *adse_loop_counters(void) { return &L.cnt; }
 const adse_agent_t *adse_loop_agent(void) { return &L.agent; }
+#if ADSE_LOOP_AUTH
+bool adse_loop_signing(void) { return L.signing; }
+#else
+bool adse_loop_signing(void) { return false; }
+#endif

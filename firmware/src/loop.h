@@ -14,12 +14,27 @@
  *
  * Cost per tick: one adse_agent_step, up to ADSE_LOOP_MAX_RX decodes, one
  * encode; see `make firmware-report` for measured figures.
+ *
+ * Message authentication (codec/auth/adse_auth.h): when adse_hal_team_key
+ * gives a key at adse_loop_init, every frame sent is the encoded message in a
+ * signing envelope (sender = cfg->id, sequences from the board's boot session,
+ * adse_hal.h) and every frame received is verified before it is decoded: an
+ * unsigned, forged, tampered, replayed or unknown-sender frame is dropped and
+ * counted by reason (n_rx_unsigned ... below), and a verified frame whose
+ * message names another sender than its envelope is dropped too. Without a key
+ * the loop sends and accepts plain LCM frames exactly as before. Build with
+ * -DADSE_LOOP_AUTH=0 to leave the signing code out of the image (no key is
+ * then asked for; the flash figure of `make firmware-report` without it).
  */
 #ifndef ADSE_LOOP_H
 #define ADSE_LOOP_H
 
 #include <stdint.h>
 #include "adse/agent.h"
+
+#ifndef ADSE_LOOP_AUTH
+#define ADSE_LOOP_AUTH 1
+#endif
 
 /* Received frames handled per tick at most (the rest wait for the next tick). */
 #define ADSE_LOOP_MAX_RX 16
@@ -37,7 +52,12 @@ typedef struct {
     uint64_t n_rx_superseded;  /* dropped: a newer message from the same sender in the same tick */
     uint64_t n_frames_dropped; /* camera frames dropped by the HAL (overrun) */
     uint64_t n_frame_bad;      /* camera frames with too many detections or a bad attitude (dropped) */
-    uint64_t n_tx_fail;        /* adse_hal_radio_send refused */
+    uint64_t n_tx_fail;        /* adse_hal_radio_send refused, or signing refused (session used up) */
+    /* signing on only (adse_loop_signing): frames dropped before decode, by reason */
+    uint64_t n_rx_unsigned; /* no envelope (too short for one, or not its magic) */
+    uint64_t n_rx_bad_tag;  /* tag mismatch: forged, tampered, another key */
+    uint64_t n_rx_replayed; /* sequence already accepted or below the sender's window */
+    uint64_t n_rx_unknown;  /* unknown key id or sender id, or the message's sender is not the envelope's */
 } adse_loop_counters_t;
 
 /* What the last tick did (a view for telemetry/replay; valid until the next tick). */
@@ -63,5 +83,7 @@ const adse_loop_report_t *adse_loop_report(void);
 const adse_loop_counters_t *adse_loop_counters(void);
 /* The agent (read-only: telemetry, debugging). */
 const adse_agent_t *adse_loop_agent(void);
+/* Whether the frames are signed and verified (a team key was given at init). */
+bool adse_loop_signing(void);
 
 #endif /* ADSE_LOOP_H */

@@ -20,15 +20,26 @@ void adse_replay_hal_feed(const adse_replay_in_t *rec)
     H.next_rx = 0;
     H.frame_taken = false;
     H.last_t_us = rec->t_us;
+    adse_replay_auth_feed(rec);
 }
 
 int64_t adse_hal_time_us(void) { return H.last_t_us; }
 
-/* A fixed test key, 00 01 .. 0f (SipHash's reference key): a replay is a test, never a flight. */
+/*
+ * A signed replay (adse_replay_hal_auth): a fixed test key, 00 01 .. 0f
+ * (SipHash's reference key; a replay is a test, never a flight), boot session 1.
+ */
 bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE])
 {
     uint8_t k;
+    if (!adse_replay_auth_on()) return false;
     for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) key[k] = k;
+    return true;
+}
+
+bool adse_hal_boot_session(uint32_t *session)
+{
+    *session = 1u;
     return true;
 }
 
@@ -51,6 +62,7 @@ bool adse_hal_camera_poll(adse_hal_frame_t *out, uint32_t *n_dropped)
 int adse_hal_radio_recv(uint8_t *buf, size_t cap)
 {
     size_t len;
+    if (adse_replay_auth_on()) return adse_replay_auth_recv(buf, cap);
     if (H.rec == NULL || H.next_rx >= H.rec->n_rx) return 0;
     len = H.rec->rx_len[H.next_rx];
     if (len > cap) {
@@ -64,8 +76,7 @@ int adse_hal_radio_recv(uint8_t *buf, size_t cap)
 
 int adse_hal_radio_send(const uint8_t *buf, size_t len)
 {
-    (void)buf;
-    (void)len;
+    adse_replay_auth_sent(buf, len);
     H.n_sent++;
     return 0;
 }

@@ -48,7 +48,7 @@ def component(path):
         return 'libgcc'
     if b.startswith('libc'):
         return 'libc'
-    if b in ('replay_hal.o', 'replay_run.o'):
+    if b in ('replay_hal.o', 'replay_auth.o', 'replay_run.o'):
         return 'replay'
     if b in ('semihost.o', 'usart.o'):
         return 'console'

@@ -6,8 +6,10 @@
  *
  *   qemu-system-arm -M <machine> -nographic \
  *       -semihosting-config enable=on,target=native -kernel adse.elf \
- *       [-icount shift=0] -append "IN.adri OUT.adro"
- * (without -append: replay_in.adri / replay_out.adro in QEMU's cwd).
+ *       [-icount shift=0] -append "IN.adri OUT.adro [AUTH]"
+ * (without -append: replay_in.adri / replay_out.adro in QEMU's cwd). AUTH:
+ * "signed" or "signed:KIND:FROM:N", the replay HAL's signing option
+ * (replay_hal.h, adse_replay_hal_auth); none = unsigned.
  *
  * Measures, per tick, the SysTick counts spent inside adse_loop_tick. SysTick
  * runs from the processor clock (CLKSOURCE=1), which QEMU derives from its
@@ -129,7 +131,7 @@ static void auth_cost(size_t len, const char *sign_name, const char *verify_name
     uint8_t key[ADSE_AUTH_KEY_SIZE];
     uint32_t t0, c0, k, n_ok = 0, c_sign, c_verify;
     size_t flen = 0;
-    if (!adse_hal_team_key(key)) return;
+    for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) key[k] = (uint8_t)k; /* the replay HAL's test key */
     for (k = 0; k < len; ++k) payload[k] = (uint8_t)(k * 7u);
     (void)adse_auth_signer_init(&sg, key, 0, 1, 0);
     (void)adse_auth_verifier_init(&v, key, 0, 0x2u, 0);
@@ -149,7 +151,21 @@ static void auth_cost(size_t len, const char *sign_name, const char *verify_name
     say(verify_name, n_ok == AUTH_REPS ? (insn_of(c_verify) + AUTH_REPS / 2u) / AUTH_REPS : 0u);
 }
 
-/* Split the command line into at most 3 words (QEMU passes "KERNEL ARGS..."). */
+/* The signing figures of the run (the signed-replay test reads them). */
+static void auth_report(const adse_loop_counters_t *k)
+{
+    const adse_replay_auth_stats_t *a = adse_replay_hal_auth_stats();
+    say("adse-fw: signing ", adse_loop_signing() ? 1u : 0u);
+    say("adse-fw: rx_unsigned ", k->n_rx_unsigned);
+    say("adse-fw: rx_bad_tag ", k->n_rx_bad_tag);
+    say("adse-fw: rx_replayed ", k->n_rx_replayed);
+    say("adse-fw: rx_unknown ", k->n_rx_unknown);
+    say("adse-fw: tx_verified ", a->n_tx_ok);
+    say("adse-fw: tx_bad ", a->n_tx_bad);
+    say("adse-fw: tx_digest ", a->tx_digest);
+}
+
+/* Split the command line into at most max words (QEMU passes "KERNEL ARGS..."). */
 static int words(char *s, char **w, int max)
 {
     int n = 0;
@@ -169,8 +185,9 @@ void adse_replay_run(uint32_t systick_hz)
     static adse_params_t prm; /* static: the stm32f405 image has a 4 KiB stack */
     static adse_agent_config_t cfg;
     const char *in_path = "replay_in.adri", *out_path = "replay_out.adro";
-    char *w[3];
-    int nw, fi, fo;
+    const char *auth = NULL;
+    char *w[4];
+    int nw, a0, fi, fo;
     uint32_t n = 0, t0, c0, cal, cmin = UINT32_MAX, cmax = 0, imax = 0;
     uint64_t csum = 0;
     uintptr_t sp_entry;
@@ -189,14 +206,19 @@ void adse_replay_run(uint32_t systick_hz)
     cal = counts_since(t0, c0);
 
     if (sh_cmdline(cmdline, sizeof cmdline) == 0) {
-        nw = words(cmdline, w, 3);
-        if (nw >= 3) {
-            in_path = w[1];
-            out_path = w[2];
-        } else if (nw == 2 && strstr(w[0], ".elf") == NULL) {
-            in_path = w[0];
-            out_path = w[1];
+        nw = words(cmdline, w, 4);
+        a0 = nw > 0 && strstr(w[0], ".elf") != NULL ? 1 : 0; /* the kernel's name first, or not */
+        if (nw - a0 >= 2) {
+            in_path = w[a0];
+            out_path = w[a0 + 1];
         }
+        if (nw - a0 >= 3) auth = w[a0 + 2];
+    }
+    if (adse_replay_hal_auth(auth) != 0) {
+        board_console_puts("adse-fw: unknown signing option (replay_hal.h): ");
+        board_console_puts(auth);
+        board_console_puts("\n");
+        sh_exit(1);
     }
     fi = sh_open(in_path, SH_MODE_RB);
     if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u) {
@@ -276,6 +298,7 @@ void adse_replay_run(uint32_t systick_hz)
         say("adse-fw: rx_frames ", k->n_rx);
         say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
         say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
+        auth_report(k);
         /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
         say("adse-fw: systick_hz ", hz);
         say("adse-fw: calib_counts_per_400000_insn ", cal);

@@ -91,6 +91,52 @@ bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE])
     return true;
 }
 
+/*
+ * The boot session (adse_hal.h): flash sector 4 (64 KiB at 0x08010000, kept
+ * out of the image by link.ld) is a unary counter, one byte per boot: the
+ * session is the number of bytes programmed to 0x00 after this boot's own.
+ * At the first call the first erased (0xFF) byte is programmed, then read
+ * back (write, then use); 65,536 bytes = sessions 1 .. 65,535 plus one spare,
+ * which matches ADSE_HAL_SESSION_MAX. Erasing the sector is only allowed
+ * together with a new team key (a repeated session under one key would make
+ * the neighbours take this board's frames as replays). A full sector, a
+ * programming error or a byte that does not read back: no session (the loop
+ * then refuses to start with a key). Runs once at boot, before the tick
+ * starts: programming one byte stalls the flash for ~16 us.
+ */
+#define SESSION_BASE ((volatile uint8_t *)0x08010000u)
+#define SESSION_BYTES 65536u
+static uint32_t boot_session;
+
+static bool flash_program_byte(volatile uint8_t *p)
+{
+    bool ok;
+    if ((FLASH_CR & FLASH_CR_LOCK) != 0u) {
+        FLASH_KEYR = FLASH_KEY1;
+        FLASH_KEYR = FLASH_KEY2;
+    }
+    FLASH_SR = FLASH_SR_ERRORS; /* clear stale error flags (write 1 to clear) */
+    FLASH_CR = FLASH_CR_PG;     /* PSIZE = x8 */
+    *p = 0x00u;
+    while ((FLASH_SR & FLASH_SR_BSY) != 0u) {}
+    ok = (FLASH_SR & FLASH_SR_ERRORS) == 0u && *p == 0x00u;
+    FLASH_CR = FLASH_CR_LOCK;
+    return ok;
+}
+
+bool adse_hal_boot_session(uint32_t *session)
+{
+    uint32_t k = 0;
+    if (boot_session == 0u) {
+        while (k < SESSION_BYTES && SESSION_BASE[k] == 0x00u) ++k;
+        if (k >= SESSION_BYTES - 1u || SESSION_BASE[k] != 0xFFu || !flash_program_byte(&SESSION_BASE[k]))
+            return false;
+        boot_session = k + 1u;
+    }
+    *session = boot_session;
+    return true;
+}
+
 /* PORTING POINT: forward to the low-level velocity/yaw-rate controller. */
 void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s)
 {
