@@ -9,7 +9,7 @@
 #                          on the same streams (tests/target/)
 
 FW_OUT := $(B)/firmware
-FW_BOARDS := qemu-mps2-an386 stm32f405 stm32f405-replay
+FW_BOARDS := qemu-mps2-an386 stm32f405 stm32f405-noauth stm32f405-replay
 QEMU_ARM ?= qemu-system-arm
 FW_QEMU := $(QEMU_ARM) -M mps2-an386 -nographic -semihosting-config enable=on,target=native
 # QEMU 7.2's netduinoplus2: an STM32F405RG (USART1 = the first serial port = stdout with -nographic)
@@ -61,6 +61,12 @@ endef
 $(eval $(call fw_image,qemu-mps2-an386,qemu-mps2-an386,main,$(FW_REPLAY_OBJS),32,link.ld))
 # The flight image (HAL porting stubs; the budget figures) and the same board replaying under QEMU.
 $(eval $(call fw_image,stm32f405,stm32f405,board clock,$(FW_OUT)/m4f/loop.o,96,link.ld))
+# The flight image built without the signing code (loop.h: -DADSE_LOOP_AUTH=0): the report's
+# "signing off" flash, RAM and stack figures.
+$(FW_OUT)/m4f-noauth/loop.o: firmware/src/loop.c $(FW_HDR) $(B)/gen/.stamp
+	@mkdir -p $(@D)
+	$(CROSS_CC) $(FW_CROSS_CFLAGS) -DADSE_LOOP_AUTH=0 -c $< -o $@
+$(eval $(call fw_image,stm32f405-noauth,stm32f405,board clock,$(FW_OUT)/m4f-noauth/loop.o,96,link.ld))
 $(eval $(call fw_image,stm32f405-replay,stm32f405,replay_main clock usart,$(FW_REPLAY_OBJS),96,link_replay.ld))
 
 FW_ELFS := $(foreach b,$(FW_BOARDS),$(FW_OUT)/$(b)/adse-$(b).elf)
@@ -112,6 +118,18 @@ $(eval $(call fw_target_test,target_replay,FW_QEMU,$(FW_QEMU_ELF),$(FW_STREAM)))
 $(eval $(call fw_target_test,target_paper1,FW_QEMU,$(FW_QEMU_ELF),$(FW_PAPER1)))
 $(eval $(call fw_target_test,target_stm32_replay,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_STREAM)))
 $(eval $(call fw_target_test,target_stm32_paper1,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_PAPER1)))
+# Signed replays of the paper-1 stream (tests/target/run_signed.sh): signed == unsigned on the host
+# and on the image, faults of the signed link dropped and counted by reason.
+# $(call fw_signed_test,test name,variable holding the QEMU command,image)
+define fw_signed_test
+$(FW_T)/$(1): tests/target/run_signed.sh $(3) $(FW_OUT)/host/replay_host $(FW_T)/fault_stream $(FW_PAPER1) fw-force
+	@printf '#!/bin/sh\nexec sh %s "%s" %s %s %s %s %s\n' tests/target/run_signed.sh "$$($(2))" \
+	    $(3) $(FW_OUT)/host/replay_host $(FW_T)/fault_stream $(FW_T)/run-$(1) $(FW_PAPER1) > $$@
+	@chmod +x $$@
+FW_TARGET_TESTS += $(FW_T)/$(1)
+endef
+$(eval $(call fw_signed_test,target_signed_paper1,FW_QEMU,$(FW_QEMU_ELF)))
+$(eval $(call fw_signed_test,target_stm32_signed_paper1,FW_QEMU_STM32,$(FW_STM32_ELF)))
 test-target: $(FW_TARGET_TESTS)
 	@sh scripts/run-tests.sh target $(FW_TARGET_TESTS)
 .PHONY: test-target fw-force
@@ -120,23 +138,34 @@ TEST_EXTRA += test-target
 
 # ---------------------------------------------------------------- report
 FW_STREAM ?=
+FW_REPORT_QEMU = $(FW_QEMU) -icount shift=0,sleep=off -kernel $(FW_QEMU_ELF)
+FW_REPORT_QEMU_STM32 = $(FW_QEMU_STM32) -icount shift=0,sleep=off -kernel $(FW_STM32_ELF)
 firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	@mkdir -p $(FW_OUT)/report
 	@if [ -n "$(FW_STREAM)" ]; then cp "$(FW_STREAM)" $(FW_OUT)/report/in.adri; \
 	 else cp $(FW_PAPER1) $(FW_OUT)/report/in.adri; echo "== stream: paper-1, agent 0 (4 neighbours), 4 s"; fi
-	@$(FW_QEMU) -icount shift=0,sleep=off -kernel $(FW_QEMU_ELF) \
-	    -append "$(FW_OUT)/report/in.adri $(FW_OUT)/report/out.adro" > $(FW_OUT)/report/qemu.txt 2>&1
-	@$(FW_QEMU_STM32) -icount shift=0,sleep=off -kernel $(FW_STM32_ELF) \
-	    -append "$(FW_OUT)/report/in.adri $(FW_OUT)/report/out-stm32.adro" > $(FW_OUT)/report/qemu-stm32.txt 2>&1
+	@r=$(FW_OUT)/report; for a in :"" -signed:signed; do \
+	    $(FW_REPORT_QEMU) -append "$$r/in.adri $$r/out$${a%%:*}.adro $${a#*:}" > $$r/qemu$${a%%:*}.txt 2>&1 && \
+	    $(FW_REPORT_QEMU_STM32) -append "$$r/in.adri $$r/out-stm32$${a%%:*}.adro $${a#*:}" \
+	        > $$r/qemu-stm32$${a%%:*}.txt 2>&1 || { echo "firmware-report: a QEMU run failed ($$r/qemu*$${a%%:*}.txt)"; exit 1; }; \
+	done
 	@$(PYTHON) firmware/tools/size_report.py $(FW_OUT)/stm32f405/adse-stm32f405.map \
+	    $(FW_OUT)/stm32f405-noauth/adse-stm32f405-noauth.map \
 	    $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map $(FW_OUT)/stm32f405-replay/adse-stm32f405-replay.map
 	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS) --json $(FW_OUT)/report/stack.json
-	@for m in mps2-an386:qemu netduinoplus2:qemu-stm32; do \
+	@$(PYTHON) firmware/tools/stack_report.py $(FW_STACK_ARGS_NOAUTH) --json $(FW_OUT)/report/stack-noauth.json
+	@for m in mps2-an386:qemu mps2-an386,signed:qemu-signed netduinoplus2:qemu-stm32 \
+	    netduinoplus2,signed:qemu-stm32-signed; do \
 	    echo "== instructions per tick (QEMU $${m%%:*}, -icount shift=0; firmware/README.md)"; \
-	    grep -E 'clock|ticks|steps_|rx_|calib|insn|stack_hwm' $(FW_OUT)/report/$${m#*:}.txt | sed 's/^adse-fw: /  /'; done
+	    grep -E 'clock|ticks|steps_|rx_|tx_|signing|calib|insn|stack_hwm' $(FW_OUT)/report/$${m#*:}.txt | \
+	    sed 's/^adse-fw: /  /'; done
 	@$(PYTHON) firmware/tools/size_report.py --summary $(FW_OUT)/stm32f405/adse-stm32f405.map \
-	    --qemu $(FW_OUT)/report/qemu.txt --qemu-stm32 $(FW_OUT)/report/qemu-stm32.txt --stack $(FW_OUT)/report/stack.json \
-	    --auth-map $(FW_OUT)/qemu-mps2-an386/adse-qemu-mps2-an386.map
+	    --noauth-map $(FW_OUT)/stm32f405-noauth/adse-stm32f405-noauth.map \
+	    --qemu $(FW_OUT)/report/qemu.txt --qemu-stm32 $(FW_OUT)/report/qemu-stm32.txt \
+	    --qemu-signed $(FW_OUT)/report/qemu-signed.txt --qemu-stm32-signed $(FW_OUT)/report/qemu-stm32-signed.txt \
+	    --stack $(FW_OUT)/report/stack.json --stack-noauth $(FW_OUT)/report/stack-noauth.json
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
     --su-dir $(B)/m4f/codec --root adse_loop_tick
+FW_STACK_ARGS_NOAUTH = --elf $(FW_OUT)/stm32f405-noauth/adse-stm32f405-noauth.elf --su-dir $(B)/m4f/lib \
+    --su-dir $(FW_OUT)/m4f-noauth --su-dir $(B)/m4f/codec --root adse_loop_tick

@@ -17,15 +17,7 @@
 #if ADSE_MAX_AGENTS > ADSE_AUTH_MAX_SENDERS
 #error "agent ids must fit the signing envelope's sender ids (ADSE_AUTH_MAX_SENDERS)"
 #endif
-/*
- * Associated data of every radio frame: a fixed short tag, not the empty
- * string. The team key may also sign other links (host_sim's LCM channels use
- * their channel name, ADSE_IN_<i>, ADSE_OUT_<i>, ADSE_CTRL, as ad); a tag that
- * is none of those names separates the domains, so a frame captured on one
- * link never verifies on another. It costs at most one SipHash block
- * (9 + 1 + 10 + 292 bytes hashed = 39 blocks, 38 with no ad).
- */
-static const char radio_ad[] = "ADSE_RADIO";
+static const char radio_ad[] = ADSE_LOOP_RADIO_AD;
 #define RADIO_AD_LEN (sizeof radio_ad - 1u)
 #define FRAME_CAP (ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD)
 #else

@@ -36,6 +36,17 @@
 #define ADSE_LOOP_AUTH 1
 #endif
 
+/*
+ * Associated data of every signed radio frame (adse_auth.h's ad): a fixed
+ * short tag, not the empty string. The team key may also sign other links
+ * (host_sim's LCM channels put their channel name there: ADSE_IN_<i>,
+ * ADSE_OUT_<i>, ADSE_CTRL); a tag that is none of those names separates the
+ * domains, so a frame captured on one link never verifies on another. Its
+ * 14 bytes make header + ad_len + ad exactly 3 SipHash blocks, so the
+ * payload is hashed in whole blocks (no byte-wise tail per frame).
+ */
+#define ADSE_LOOP_RADIO_AD "ADSE_RADIO_MSG"
+
 /* Received frames handled per tick at most (the rest wait for the next tick). */
 #define ADSE_LOOP_MAX_RX 16
 

@@ -19,7 +19,7 @@
 #define SESSION(s) ((uint64_t)(s) << ADSE_HAL_SESSION_SHIFT)
 #define ALIEN_SENDER (ADSE_AUTH_MAX_SENDERS - 1) /* no configured neighbour: ids are < ADSE_MAX_AGENTS */
 
-static const char radio_ad[] = "ADSE_RADIO"; /* as loop.c signs */
+static const char radio_ad[] = ADSE_LOOP_RADIO_AD; /* as loop.c signs */
 
 typedef enum { F_NONE, F_TAMPER, F_FORGED, F_REPLAY, F_UNSIGNED, F_SENDER, F_REBOOT, F_REBOOT_SAME } fault_t;
 
@@ -60,7 +60,8 @@ static int parse_u32(const char **s, uint32_t *v)
 
 static fault_t fault_of(const char *s, size_t len)
 {
-    static const char *const names[] = {"", "tamper", "forged", "replay", "unsigned", "sender", "reboot", "reboot-same"};
+    static const char *const names[] = {"",         "tamper", "forged", "replay",
+                                        "unsigned", "sender", "reboot", "reboot-same"};
     size_t k;
     for (k = 1; k < sizeof names / sizeof names[0]; ++k)
         if (strlen(names[k]) == len && strncmp(s, names[k], len) == 0) return (fault_t)k;

@@ -14,8 +14,12 @@ Flash = .isr_vector + .text + .rodata + .ARM.* + .data (load image); RAM =
 .data + .bss; the stack region (.stack) is listed separately.
 
 usage: size_report.py MAP [MAP...]
-       size_report.py --summary MAP --qemu QEMU.txt [--qemu-stm32 QEMU.txt] --stack STACK.json
-                      [--stack-alt STACK.json] [--auth-map MAP]
+       size_report.py --summary MAP --noauth-map MAP --qemu QEMU.txt --qemu-signed QEMU.txt
+                      --qemu-stm32 QEMU.txt --qemu-stm32-signed QEMU.txt --stack STACK.json
+                      --stack-noauth STACK.json
+The summary's budget table has two columns: signing off (the flight image built with
+-DADSE_LOOP_AUTH=0; the replays without a key) and on (the default image; the replays
+with the test key).
 """
 import argparse
 import json
@@ -149,47 +153,60 @@ def insn_rows(q, machine, indent=''):
              'resolution %.3g instructions' % res)]
 
 
-def summary(a):
-    sizes, _ = parse_map(a.summary)
-    flash, ram = totals(sizes)
-    cf, cr = sum(flash[c] for c in CORE), sum(ram[c] for c in CORE)
-    q = qemu_figures(a.qemu)
+def core_of(path, with_auth):
+    """flash, RAM of lib + loop (+ the auth code) in the image of this map."""
+    flash, ram = totals(parse_map(path)[0])
+    comps = CORE + (('auth',) if with_auth else ())
+    return sum(flash[c] for c in comps), sum(ram[c] for c in comps), flash['auth']
+
+
+def budget_rows(a):
+    """(name, signing off, signing on, target, how) per budget line."""
+    off_f, off_r, off_auth = core_of(a.noauth_map, True)
+    on_f, on_r, on_auth = core_of(a.summary, True)
     with open(a.stack) as fh:
-        st = json.load(fh)
-    rows = [('flash, lib + loop [B]', cf, TARGETS['flash'], os.path.basename(a.summary)),
-            ('static RAM, lib + loop [B]', cr, TARGETS['ram'], os.path.basename(a.summary)),
-            ('tick stack, static worst case [B]', st['bytes'], TARGETS['stack'], 'stack_report.py, .su + call graph')]
-    if a.stack_alt:
-        with open(a.stack_alt) as fh:
-            alt = json.load(fh)
-        rows.append(('  same, without libm huge-angle reduction [B]', alt['bytes'], TARGETS['stack'],
-                     'what-if: |angle| < 2^7 pi/2'))
-    if 'stack_hwm_below_tick_entry_bytes' in q:
-        rows.append(('tick stack, measured high-water [B]', q['stack_hwm_below_tick_entry_bytes'], TARGETS['stack'],
-                     'QEMU, painted stack, this stream'))
-    rows += insn_rows(q, 'mps2-an386')
-    if a.qemu_stm32:
-        q2 = qemu_figures(a.qemu_stm32)
-        rows += insn_rows(q2, 'stm32f405 on netduinoplus2', '  ')
-        if 'stack_hwm_below_tick_entry_bytes' in q2:
-            rows.append(('  tick stack, measured high-water [B]', q2['stack_hwm_below_tick_entry_bytes'],
-                         TARGETS['stack'], 'QEMU netduinoplus2, painted stack, this stream'))
-    if a.auth_map:
-        fa = totals(parse_map(a.auth_map)[0])[0]['auth']
-        rows.append(('  flash, SipHash-2-4 + envelope (codec/auth) [B]', fa, TARGETS['flash'],
-                     os.path.basename(a.auth_map) + ', -Os; not in the loop yet'))
+        st_on = json.load(fh)['bytes']
+    with open(a.stack_noauth) as fh:
+        st_off = json.load(fh)['bytes']
+    q = {k: qemu_figures(getattr(a, k)) for k in ('qemu', 'qemu_signed', 'qemu_stm32', 'qemu_stm32_signed')}
+    off_name = os.path.basename(a.noauth_map).replace('.map', '')
+    rows = [('flash, lib + loop (+ auth) [B]', off_f, on_f, TARGETS['flash'],
+             'off: %s (-DADSE_LOOP_AUTH=0, auth %d B); on: auth %d B' % (off_name, off_auth, on_auth)),
+            ('static RAM, lib + loop (+ auth) [B]', off_r, on_r, TARGETS['ram'], 'the same two images'),
+            ('tick stack, static worst case [B]', st_off, st_on, TARGETS['stack'], 'stack_report.py, same images')]
+    for key, label in (('', 'mps2-an386'), ('_stm32', 'stm32f405 on netduinoplus2')):
+        off, on = q['qemu' + key], q['qemu' + key + '_signed']
+        if 'tick_insn_max' not in off or 'tick_insn_max' not in on:
+            continue
+        rows.append(('instructions/tick, max (%s)' % label.split()[0], off['tick_insn_max'], on['tick_insn_max'],
+                     TARGETS['insn'], 'QEMU %s -icount shift=0, %d ticks' % (label, off.get('ticks', 0))))
+        rows.append(('instructions/tick, mean (%s)' % label.split()[0], off['tick_insn_mean'], on['tick_insn_mean'],
+                     TARGETS['insn'], 'resolution %.3g instructions' % (off.get('insn_per_1000_systick_counts',
+                                                                                    40000) / 1000.0)))
+        if 'stack_hwm_below_tick_entry_bytes' in on:
+            rows.append(('tick stack, measured high-water (%s) [B]' % label.split()[0],
+                         off['stack_hwm_below_tick_entry_bytes'], on['stack_hwm_below_tick_entry_bytes'],
+                         TARGETS['stack'], 'painted stack, this stream'))
+    return rows, q['qemu']
+
+
+def summary(a):
+    rows, q = budget_rows(a)
+    print('== budget, signing off | on (firmware/README.md explains each measurement)')
+    print('  %-44s %8s %8s  %-15s %s' % ('', 'off', 'on', 'target', ''))
+    for name, off, on, lim, how in rows:
+        print('  %-44s %8d %8d  <= %-6d %-4s  %s' % (name, off, on, lim,
+                                                    'ok' if max(off, on) <= lim else
+                                                    ('OVER' if off <= lim else 'OVER*'), how))
+    print('  (OVER: signing on exceeds the target; OVER*: both do)')
+    print('== MAC cost per message (codec/auth, SipHash-2-4, -Os; QEMU mps2-an386, mean of 64 calls)')
     for n in (292, 64):
         if 'auth_sign_insn_%d' % n in q:
-            rows.append(('  instructions, sign + verify of %d B' % n,
-                         q['auth_sign_insn_%d' % n] + q['auth_verify_insn_%d' % n], TARGETS['insn'],
-                         'sign %d + verify %d (QEMU, mean of 64)' % (q['auth_sign_insn_%d' % n],
-                                                                     q['auth_verify_insn_%d' % n])))
-    print('== budget (firmware/README.md explains each measurement)')
-    bad = 0
-    for name, v, lim, how in rows:
-        ok = v <= lim
-        bad += 0 if ok or name.startswith('  ') else 1
-        print('  %-46s %8d  target <= %-6d %-4s  %s' % (name, v, lim, 'ok' if ok else 'OVER', how))
+            print('  %3d B payload: sign %5d + verify %5d instructions (in place, ad "ADSE_RADIO_MSG")' %
+                  (n, q['auth_sign_insn_%d' % n], q['auth_verify_insn_%d' % n]))
+    if 'auth_sign_insn_292' in q:
+        print('  per tick with 4 neighbours: 1 sign + 4 verifies = %d instructions' %
+              (q['auth_sign_insn_292'] + 4 * q['auth_verify_insn_292']))
     return 0
 
 
@@ -200,8 +217,10 @@ def main():
     ap.add_argument('--qemu')
     ap.add_argument('--qemu-stm32')
     ap.add_argument('--stack')
-    ap.add_argument('--stack-alt')
-    ap.add_argument('--auth-map')
+    ap.add_argument('--noauth-map')
+    ap.add_argument('--qemu-signed')
+    ap.add_argument('--qemu-stm32-signed')
+    ap.add_argument('--stack-noauth')
     a = ap.parse_args()
     if a.summary:
         return summary(a)

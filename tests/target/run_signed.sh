@@ -14,7 +14,7 @@
 #   - a neighbour that reboots into the same session is rejected from then on
 #     (why adse_hal_boot_session exists)
 #   - the same tamper fault counted alike under QEMU
-# Prints "N passed, N failed".
+# Prints "N passed, N failed" and the cmocka-style totals scripts/run-tests.sh reads.
 set -u
 qemu=$1; elf=$2; rh=$3; fs=$4; dir=$5; in=$6
 FROM=1000; N=10
@@ -94,4 +94,7 @@ else
     bad "QEMU image failed (see $dir/t*.txt)"
 fi
 echo "$pass passed, $failn failed"
+# the lines scripts/run-tests.sh counts (cmocka's)
+echo "[  PASSED  ] $pass test(s)."
+[ "$failn" -eq 0 ] || echo "[  FAILED  ] $failn test(s), listed below:"
 [ "$failn" -eq 0 ]

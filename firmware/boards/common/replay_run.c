@@ -116,35 +116,38 @@ static void say(const char *k, uint64_t v)
 }
 
 /*
- * The cost of message authentication (codec/auth): instructions per sign and
- * per verify of one payload of len bytes with the board's key, the mean of
- * AUTH_REPS calls (SysTick resolution 40 instructions / AUTH_REPS). The
- * verifier's window is reset before each verify (a few instructions, counted).
+ * The cost of message authentication (codec/auth) as the loop pays it:
+ * instructions per sign (in place: the payload already at frame +
+ * ADSE_AUTH_HDR_SIZE, as the loop encodes it) and per verify of one payload of
+ * len bytes with the loop's associated data, the mean of AUTH_REPS calls
+ * (SysTick resolution 40 instructions / AUTH_REPS). The verifier's window is
+ * reset before each verify (a few instructions, counted).
  */
 #define AUTH_REPS 64u
 static void auth_cost(size_t len, const char *sign_name, const char *verify_name)
 {
-    static uint8_t payload[ADSE_MSG_WIRE_SIZE], frame[ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD];
+    static uint8_t frame[ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD];
     static adse_auth_signer_t sg;
     static adse_auth_verifier_t v;
-    static const char ad[] = "adse";
+    static const char ad[] = ADSE_LOOP_RADIO_AD;
     uint8_t key[ADSE_AUTH_KEY_SIZE];
     uint32_t t0, c0, k, n_ok = 0, c_sign, c_verify;
     size_t flen = 0;
     for (k = 0; k < ADSE_AUTH_KEY_SIZE; ++k) key[k] = (uint8_t)k; /* the replay HAL's test key */
-    for (k = 0; k < len; ++k) payload[k] = (uint8_t)(k * 7u);
+    for (k = 0; k < len; ++k) frame[ADSE_AUTH_HDR_SIZE + k] = (uint8_t)(k * 7u);
     (void)adse_auth_signer_init(&sg, key, 0, 1, 0);
     (void)adse_auth_verifier_init(&v, key, 0, 0x2u, 0);
     __asm volatile("wfi");
     snapshot(&t0, &c0);
-    for (k = 0; k < AUTH_REPS; ++k) (void)adse_auth_sign(&sg, ad, 4, payload, len, frame, sizeof frame, &flen);
+    for (k = 0; k < AUTH_REPS; ++k)
+        (void)adse_auth_sign(&sg, ad, sizeof ad - 1u, frame + ADSE_AUTH_HDR_SIZE, len, frame, sizeof frame, &flen);
     c_sign = counts_since(t0, c0);
     __asm volatile("wfi");
     snapshot(&t0, &c0);
     for (k = 0; k < AUTH_REPS; ++k) {
         v.win[1].top = 0;
         v.win[1].bitmap = 0;
-        n_ok += adse_auth_verify(&v, ad, 4, frame, flen, NULL, NULL, NULL) == ADSE_AUTH_OK ? 1u : 0u;
+        n_ok += adse_auth_verify(&v, ad, sizeof ad - 1u, frame, flen, NULL, NULL, NULL) == ADSE_AUTH_OK ? 1u : 0u;
     }
     c_verify = counts_since(t0, c0);
     say(sign_name, (insn_of(c_sign) + AUTH_REPS / 2u) / AUTH_REPS);
@@ -178,7 +181,25 @@ static int words(char *s, char **w, int max)
     return n;
 }
 
-void adse_replay_run(uint32_t systick_hz)
+/* Per-tick instruction statistics of the run. */
+static struct {
+    uint32_t n, cal, cmin, cmax, imax;
+    uint64_t csum;
+    uintptr_t sp_entry;
+} R = {0, 0, UINT32_MAX, 0, 0, 0, 0};
+
+/* Exit through semihosting with status after "adse-fw: what name\n" (name may be NULL). */
+static void __attribute__((noreturn)) die(int status, const char *what, const char *name)
+{
+    board_console_puts("adse-fw: ");
+    board_console_puts(what);
+    if (name != NULL) board_console_puts(name);
+    board_console_puts("\n");
+    sh_exit(status);
+}
+
+/* The command line, the input header, adse_loop_init and the output header; exits on any error. */
+static void start(int *fi, int *fo)
 {
     uint8_t hdr[ADSE_REPLAY_IN_HDR_SIZE];
     uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE];
@@ -187,11 +208,63 @@ void adse_replay_run(uint32_t systick_hz)
     const char *in_path = "replay_in.adri", *out_path = "replay_out.adro";
     const char *auth = NULL;
     char *w[4];
-    int nw, a0, fi, fo;
-    uint32_t n = 0, t0, c0, cal, cmin = UINT32_MAX, cmax = 0, imax = 0;
-    uint64_t csum = 0;
-    uintptr_t sp_entry;
+    int nw, a0;
     adse_status_t s;
+
+    if (sh_cmdline(cmdline, sizeof cmdline) == 0) {
+        nw = words(cmdline, w, 4);
+        a0 = nw > 0 && strstr(w[0], ".elf") != NULL ? 1 : 0; /* the kernel's name first, or not */
+        if (nw - a0 >= 2) {
+            in_path = w[a0];
+            out_path = w[a0 + 1];
+        }
+        if (nw - a0 >= 3) auth = w[a0 + 2];
+    }
+    if (adse_replay_hal_auth(auth) != 0) die(1, "unknown signing option (replay_hal.h): ", auth);
+    *fi = sh_open(in_path, SH_MODE_RB);
+    if (*fi < 0 || sh_read(*fi, hdr, sizeof hdr) != 0u) die(1, "cannot read replay header from ", in_path);
+    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
+        say("adse-fw: the file says version ", adse_replay_version(hdr));
+        say("adse-fw: this build reads version ", ADSE_REPLAY_VERSION);
+        die(1, "not a replay input stream of this build's version (magic, sizes or LCM type differ): ", in_path);
+    }
+    s = adse_loop_init(&prm, &cfg);
+    if (s != ADSE_OK) die(2, "adse_loop_init: ", adse_status_str(s));
+    *fo = sh_open(out_path, SH_MODE_WB);
+    adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
+    if (*fo < 0 || sh_write(*fo, ohdr, sizeof ohdr) != 0u) die(1, "cannot write ", out_path);
+}
+
+/* The figures of the run on the console (firmware/README.md; make firmware-report reads them). */
+static void report(void)
+{
+    const adse_loop_counters_t *k = adse_loop_counters();
+    say("adse-fw: ticks ", R.n);
+    say("adse-fw: steps_ok ", k->n_steps_ok);
+    say("adse-fw: steps_warn ", k->n_steps_warn);
+    say("adse-fw: steps_rejected ", k->n_steps_rejected);
+    say("adse-fw: rx_frames ", k->n_rx);
+    say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
+    say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
+    auth_report(k);
+    /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
+    say("adse-fw: systick_hz ", hz);
+    say("adse-fw: calib_counts_per_400000_insn ", R.cal);
+    say("adse-fw: calib_expected ", ((uint64_t)CAL_INSN * hz + 500000000u) / 1000000000u);
+    say("adse-fw: insn_per_1000_systick_counts ", insn_of(1000u));
+    if (R.n > 0u) {
+        say("adse-fw: tick_insn_max ", insn_of(R.cmax));
+        say("adse-fw: tick_insn_max_at ", R.imax);
+        say("adse-fw: tick_insn_mean ", insn_of(R.csum) / R.n);
+        say("adse-fw: tick_insn_min ", insn_of(R.cmin));
+    }
+    say("adse-fw: stack_hwm_below_tick_entry_bytes ", (uint64_t)(R.sp_entry - stack_low_water()));
+}
+
+void adse_replay_run(uint32_t systick_hz)
+{
+    int fi, fo;
+    uint32_t t0, c0;
 
     hz = systick_hz;
     reload = systick_hz / TICK_HZ - 1u;
@@ -203,114 +276,39 @@ void adse_replay_run(uint32_t systick_hz)
     __asm volatile("wfi");
     snapshot(&t0, &c0);
     spin(CAL_INSN / 2u);
-    cal = counts_since(t0, c0);
+    R.cal = counts_since(t0, c0);
 
-    if (sh_cmdline(cmdline, sizeof cmdline) == 0) {
-        nw = words(cmdline, w, 4);
-        a0 = nw > 0 && strstr(w[0], ".elf") != NULL ? 1 : 0; /* the kernel's name first, or not */
-        if (nw - a0 >= 2) {
-            in_path = w[a0];
-            out_path = w[a0 + 1];
-        }
-        if (nw - a0 >= 3) auth = w[a0 + 2];
-    }
-    if (adse_replay_hal_auth(auth) != 0) {
-        board_console_puts("adse-fw: unknown signing option (replay_hal.h): ");
-        board_console_puts(auth);
-        board_console_puts("\n");
-        sh_exit(1);
-    }
-    fi = sh_open(in_path, SH_MODE_RB);
-    if (fi < 0 || sh_read(fi, hdr, sizeof hdr) != 0u) {
-        board_console_puts("adse-fw: cannot read replay header from ");
-        board_console_puts(in_path);
-        board_console_puts("\n");
-        sh_exit(1);
-    }
-    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
-        board_console_puts(
-            "adse-fw: not a replay input stream of this build's version (magic, sizes or LCM type differ): ");
-        board_console_puts(in_path);
-        board_console_puts("\n");
-        say("adse-fw: the file says version ", adse_replay_version(hdr));
-        say("adse-fw: this build reads version ", ADSE_REPLAY_VERSION);
-        sh_exit(1);
-    }
-    s = adse_loop_init(&prm, &cfg);
-    if (s != ADSE_OK) {
-        board_console_puts("adse-fw: adse_loop_init: ");
-        board_console_puts(adse_status_str(s));
-        board_console_puts("\n");
-        sh_exit(2);
-    }
-    fo = sh_open(out_path, SH_MODE_WB);
-    adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
-    if (fo < 0 || sh_write(fo, ohdr, sizeof ohdr) != 0u) {
-        board_console_puts("adse-fw: cannot write ");
-        board_console_puts(out_path);
-        board_console_puts("\n");
-        sh_exit(1);
-    }
-
+    start(&fi, &fo);
     paint_stack();
     {
         volatile uint32_t marker;
-        sp_entry = (uintptr_t)&marker;
+        R.sp_entry = (uintptr_t)&marker;
     }
     for (;;) {
         const size_t left = sh_read(fi, inbuf, sizeof inbuf);
         uint32_t c;
         if (left == sizeof inbuf) break; /* end of stream */
-        if (left != 0u || adse_replay_get_in(&rec, inbuf, n) != ADSE_REPLAY_OK) {
-            board_console_puts("adse-fw: bad or partial record\n");
-            sh_exit(1);
-        }
+        if (left != 0u || adse_replay_get_in(&rec, inbuf, R.n) != ADSE_REPLAY_OK) die(1, "bad or partial record", NULL);
         adse_replay_hal_feed(&rec);
         __asm volatile("wfi"); /* the 2 ms tick */
         snapshot(&t0, &c0);
         (void)adse_loop_tick();
         c = counts_since(t0, c0);
-        csum += c;
-        if (c < cmin) cmin = c;
-        if (c > cmax) {
-            cmax = c;
-            imax = n;
+        R.csum += c;
+        if (c < R.cmin) R.cmin = c;
+        if (c > R.cmax) {
+            R.cmax = c;
+            R.imax = R.n;
         }
-        adse_replay_out_fill(&orec, n);
+        adse_replay_out_fill(&orec, R.n);
         adse_replay_put_out(outbuf, &orec);
-        if (sh_write(fo, outbuf, sizeof outbuf) != 0u) {
-            board_console_puts("adse-fw: write failed\n");
-            sh_exit(1);
-        }
-        n++;
+        if (sh_write(fo, outbuf, sizeof outbuf) != 0u) die(1, "write failed", NULL);
+        R.n++;
     }
     (void)sh_close(fi);
     (void)sh_close(fo);
     auth_cost(ADSE_MSG_WIRE_SIZE, "adse-fw: auth_sign_insn_292 ", "adse-fw: auth_verify_insn_292 ");
     auth_cost(64u, "adse-fw: auth_sign_insn_64 ", "adse-fw: auth_verify_insn_64 ");
-
-    {
-        const adse_loop_counters_t *k = adse_loop_counters();
-        say("adse-fw: ticks ", n);
-        say("adse-fw: steps_ok ", k->n_steps_ok);
-        say("adse-fw: steps_warn ", k->n_steps_warn);
-        say("adse-fw: steps_rejected ", k->n_steps_rejected);
-        say("adse-fw: rx_frames ", k->n_rx);
-        say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
-        say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
-        auth_report(k);
-        /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
-        say("adse-fw: systick_hz ", hz);
-        say("adse-fw: calib_counts_per_400000_insn ", cal);
-        say("adse-fw: calib_expected ", ((uint64_t)CAL_INSN * hz + 500000000u) / 1000000000u);
-        say("adse-fw: insn_per_1000_systick_counts ", insn_of(1000u));
-        if (n > 0u) {
-            say("adse-fw: tick_insn_max ", insn_of(cmax));
-            say("adse-fw: tick_insn_max_at ", imax);
-            say("adse-fw: tick_insn_mean ", insn_of(csum) / n);
-            say("adse-fw: tick_insn_min ", insn_of(cmin));
-        }
-        say("adse-fw: stack_hwm_below_tick_entry_bytes ", (uint64_t)(sp_entry - stack_low_water()));
-    }
+    report();
     sh_exit(0);
 }

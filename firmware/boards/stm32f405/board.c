@@ -93,11 +93,11 @@ bool adse_hal_team_key(uint8_t key[ADSE_AUTH_KEY_SIZE])
 
 /*
  * The boot session (adse_hal.h): flash sector 4 (64 KiB at 0x08010000, kept
- * out of the image by link.ld) is a unary counter, one byte per boot: the
- * session is the number of bytes programmed to 0x00 after this boot's own.
- * At the first call the first erased (0xFF) byte is programmed, then read
- * back (write, then use); 65,536 bytes = sessions 1 .. 65,535 plus one spare,
- * which matches ADSE_HAL_SESSION_MAX. Erasing the sector is only allowed
+ * out of the image by link.ld) is a unary counter, one byte per boot: at the
+ * first call the first erased (0xFF) byte is programmed to 0x00 and read back
+ * (write, then use), and the session is the number of programmed bytes, this
+ * boot's included. 65,536 bytes = sessions 1 .. 65,535 plus one spare, which
+ * matches ADSE_HAL_SESSION_MAX. Erasing the sector is only allowed
  * together with a new team key (a repeated session under one key would make
  * the neighbours take this board's frames as replays). A full sector, a
  * programming error or a byte that does not read back: no session (the loop
@@ -129,8 +129,7 @@ bool adse_hal_boot_session(uint32_t *session)
     uint32_t k = 0;
     if (boot_session == 0u) {
         while (k < SESSION_BYTES && SESSION_BASE[k] == 0x00u) ++k;
-        if (k >= SESSION_BYTES - 1u || SESSION_BASE[k] != 0xFFu || !flash_program_byte(&SESSION_BASE[k]))
-            return false;
+        if (k >= SESSION_BYTES - 1u || SESSION_BASE[k] != 0xFFu || !flash_program_byte(&SESSION_BASE[k])) return false;
         boot_session = k + 1u;
     }
     *session = boot_session;
