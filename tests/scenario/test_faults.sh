@@ -152,12 +152,13 @@ row "agent rebooted (team, in-process)" "paper-1, agent 2 re-initialised at t = 
     "exit $rc; reboots $5; scale error below 1% for good from t = $2 s (rejoined at 4.5 s), final $3" \
     "$(verdict [ "$rc" -eq 0 ] && [ "$1" = ok ])"
 stream drop-rx 1000 500
-for k in rx-truncated rx-fingerprint rx-nan; do
+for k in rx-truncated rx-fingerprint rx-nan rx-huge; do
     stream $k 1000 500
     "$FS" same "$T/drop-rx.adro" "$T/$k.adro" > "$T/same.txt" 2>&1; same_rc=$?
     case $k in
     rx-truncated) what="corrupted frames (length)"; how="every received frame one byte short" ;;
     rx-fingerprint) what="corrupted frames (type)"; how="a fingerprint byte of every received frame flipped" ;;
+    rx-huge) what="huge message values"; how="a velocity field of every received frame 1e20 m/s (finite: it passed validation and made the scale NaN, issue 16)" ;;
     *) what="corrupted frames (content)"; how="a velocity field of every received frame NaN" ;;
     esac
     row "$what" "$how, ticks 1000-1499" \

@@ -17,7 +17,8 @@
  * KIND: nan-vel, huge-vel (1e30 m/s), nan-att (roll), nan-bearing,
  * huge-bearing (1e30), camera-off (no frame), radio-off (no frame received),
  * drop-rx (same as radio-off: the reference of the rx faults), rx-truncated
- * (one byte short), rx-fingerprint (a fingerprint byte flipped), rx-nan (a
+ * (one byte short), rx-fingerprint (a fingerprint byte flipped), rx-huge (a
+ * velocity field 1e20 m/s, finite, re-encoded), rx-nan (a
  * velocity field NaN, re-encoded), rx-replayed (after each frame, the same
  * sender's frame of 25 ticks before, verbatim, which the loop took then), clock-stall (t_us repeats the
  * previous record's), clock-back (-1 s), clock-fwd (+10 s), cut.
@@ -69,8 +70,8 @@ static void rx_fault(adse_replay_in_t *r, const char *kind)
         } else if (strcmp(kind, "rx-fingerprint") == 0) {
             r->rx[k][3] ^= 0x10u;
         } else if (adse_msg_decode(&m, r->rx[k], r->rx_len[k]) == ADSE_WIRE_OK) {
-            if (strcmp(kind, "rx-nan") == 0) {
-                m.u_b.x = (adse_real_t)NAN;
+            if (strcmp(kind, "rx-nan") == 0 || strcmp(kind, "rx-huge") == 0) {
+                m.u_b.x = kind[3] == 'n' ? (adse_real_t)NAN : (adse_real_t)1e20f; /* huge: finite, issue 16 */
                 (void)adse_msg_encode(r->rx[k], ADSE_REPLAY_RX_CAP, &m);
             } else if (r->n_rx < ADSE_REPLAY_MAX_RX) { /* rx-replayed: the old frame again, after the new */
                 const int n = old_frame_of(r->index, (int)m.sender, r->rx[r->n_rx]);
