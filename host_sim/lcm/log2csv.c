@@ -120,17 +120,17 @@ static void csv_field(FILE *f, const char *s)
     fputc('"', f);
 }
 
-/* A signed log's packet (c->auth on): its payload in *pl, or why it is rejected. */
-static const char *open_signed(conv_t *c, const hs_lcmlog_event_t *ev, hs_lcmlog_event_t *pl)
+/* A signed log's packet (c->auth on): 0 and its payload in *pl, or the HS_REJ_* reason. */
+static int open_signed(conv_t *c, const hs_lcmlog_event_t *ev, hs_lcmlog_event_t *pl)
 {
     const void *d;
     size_t n;
     const int r = hs_auth_open(&c->auth, ev->channel, ev->data, ev->datalen, &d, &n, NULL);
-    if (r != 0) return hs_reject_name(r);
     *pl = *ev;
+    if (r != 0) return r;
     pl->data = d;
     pl->datalen = (uint32_t)n; /* n < ev->datalen */
-    return NULL;
+    return 0;
 }
 
 /* What an event's (payload) bytes are: the adse type of its channel (its row written), or why not. */
@@ -158,8 +158,8 @@ static void convert(conv_t *c, const hs_lcmlog_event_t *raw)
     const char *what;
     const bool ours = strncmp(raw->channel, "ADSE_", 5) == 0;
     if (c->auth.on && ours) {
-        what = open_signed(c, raw, &payload);
-        if (what == NULL) what = classify_any(c, &payload);
+        const int r = open_signed(c, raw, &payload);
+        what = r != 0 ? hs_reject_name(r) : classify_any(c, &payload);
     } else {
         what = classify_any(c, raw);
         if (ours && strncmp(what, "bad-", 4) == 0 && adse_auth_peek(raw->data, raw->datalen, NULL, NULL, NULL))
