@@ -19,15 +19,7 @@ F=$(cd "${3:?usage: test_faults.sh BIN_DIR SAN_BIN_DIR FW_DIR}" && pwd)
 HS=$B/host_sim; RH=$F/host/replay_host; FS=$F/test/fault_stream
 T=$(mktemp -d)
 NS=adse-faults-$$
-BG=""
-cleanup() {
-    for p in $BG; do kill "$p" 2>/dev/null; done
-    for p in $BG; do wait "$p" 2>/dev/null; done
-    ip netns del "$NS" 2>/dev/null
-    rm -rf "$T"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM HUP
+. "$(dirname "$0")/../support/bg_cleanup.sh" # BG, cleanup and the traps
 pass=0; fail=0; other=0
 TAB=$T/table
 # row FAULT HOW EXPECTED OBSERVED VERDICT (pass | FAIL | open | not injectable yet)

@@ -21,15 +21,7 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 T=$(mktemp -d)
 NS=adse-auth-$$
-BG=""
-cleanup() {
-    for p in $BG; do kill "$p" 2>/dev/null; done
-    for p in $BG; do wait "$p" 2>/dev/null; done
-    ip netns del "$NS" 2>/dev/null
-    rm -rf "$T"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM HUP
+. "$(dirname "$0")/../support/bg_cleanup.sh" # BG, cleanup and the traps
 ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
     ip -n "$NS" route add 224.0.0.0/4 dev lo || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
 X() { ip netns exec "$NS" "$@"; }

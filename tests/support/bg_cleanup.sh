@@ -1,0 +1,13 @@
+# Sourced by the scenario scripts that start background processes in a network namespace of their
+# own (test_faults.sh, test_lcm_auth.sh). Before sourcing: T (the temporary folder), NS (the
+# namespace's name). BG holds the background pids; on exit they are stopped and reaped, the
+# namespace removed and T deleted; INT/TERM/HUP exit 1 through the same cleanup.
+BG=""
+cleanup() {
+    for p in $BG; do kill "$p" 2>/dev/null; done
+    for p in $BG; do wait "$p" 2>/dev/null; done
+    ip netns del "$NS" 2>/dev/null
+    rm -rf "$T"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
