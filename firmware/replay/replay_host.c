@@ -68,7 +68,12 @@ int main(int argc, char **argv)
     }
     s = adse_loop_init(&prm, &cfg);
     if (s != ADSE_OK) {
-        fprintf(stderr, "replay_host: adse_loop_init: %s\n", adse_status_str(s));
+        adse_param_id_t id;
+        if (s == ADSE_E_PARAM && adse_params_check_field(&prm, &id) != ADSE_OK)
+            fprintf(stderr, "replay_host: %s: the stream's parameter %s is out of its range (adse/params.h): %s\n",
+                    argv[1], adse_param_desc(id)->key, adse_params_relation(id));
+        else
+            fprintf(stderr, "replay_host: adse_loop_init: %s\n", adse_status_str(s));
         return 2;
     }
     fo = fopen(argv[2], "wb");

@@ -174,6 +174,13 @@ stream clock-fwd 1000 1
 row "clock jump (forward 10 s)" "the loop's clock 10 s ahead from tick 1000 on" \
     "the jump stepped as a resume (ADSE_W_RESUMED: one nominal tick, neighbour data dropped, adse/agent.h), every later tick steps; finite" \
     "$(obs); resumed at tick $resumed" "$(verdict refused_then_resumed 0 ADSE_W_RESUMED)"
+# a parameter beyond its range in the stream's header (issue 16: nu_star 3e38 gave NaN commands from tick 0)
+"$FS" apply "$IN" "$T/bad-param.adri" bad-param 0 0 && "$RH" "$T/bad-param.adri" "$T/bad-param.adro" > "$T/bp.txt" 2>&1
+rc=$?
+row "huge parameter (stream header)" "the recorded stream's nu_star set to 3e38" \
+    "the loop refuses to start (exit 2), naming the parameter and its range; nothing stepped, no output" \
+    "exit $rc: $(first "$T/bp.txt" 110)" \
+    "$(verdict [ "$rc" -eq 2 ] && grep -q "parameter nu_star is out of its range" "$T/bp.txt" && [ ! -e "$T/bad-param.adro" ])"
 stream cut 1000 0
 reboot_ok() { [ "$aft_ref" = 0 ] && [ "$resumed" = 0 ] && [ "$nonfin" = 0 ]; }
 row "agent rebooted (the loop)" "the loop initialised at tick 1000 of the stream (its state lost)" \

@@ -21,7 +21,8 @@
  * velocity field 1e20 m/s, finite, re-encoded), rx-nan (a
  * velocity field NaN, re-encoded), rx-replayed (after each frame, the same
  * sender's frame of 25 ticks before, verbatim, which the loop took then), clock-stall (t_us repeats the
- * previous record's), clock-back (-1 s), clock-fwd (+10 s), cut.
+ * previous record's), clock-back (-1 s), clock-fwd (+10 s), cut, bad-param (the header's nu_star
+ * 3e38: the loop must refuse to start, naming it).
  * Exit 0 on success, 1 on a usage, format or I/O error.
  */
 #include <math.h>
@@ -104,7 +105,8 @@ static int inject(adse_replay_in_t *r, const char *kind, int64_t prev_t_us)
         rx_fault(r, kind);
     } else if (strcmp(kind, "clock-stall") == 0) {
         r->t_us = prev_t_us;
-    } else if (strcmp(kind, "clock-back") != 0 && strcmp(kind, "clock-fwd") != 0 && strcmp(kind, "cut") != 0) {
+    } else if (strcmp(kind, "clock-back") != 0 && strcmp(kind, "clock-fwd") != 0 && strcmp(kind, "cut") != 0 &&
+               strcmp(kind, "bad-param") != 0) {
         return -1;
     }
     return 0;
@@ -129,6 +131,10 @@ static int apply(const char *in, const char *out, const char *kind, uint32_t fro
     const int64_t shift = strcmp(kind, "clock-back") == 0 ? -1000000 : strcmp(kind, "clock-fwd") == 0 ? 10000000 : 0;
     if (fi == NULL || fread(hdr, 1, sizeof hdr, fi) != sizeof hdr) return fail("cannot read a replay header", in);
     if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) return fail("not a replay input stream", in);
+    if (strcmp(kind, "bad-param") == 0) { /* issue 16: header parameters of 3e38 gave NaN commands from tick 0 */
+        prm.active.nu_star = (adse_real_t)3e38f;
+        adse_replay_put_in_header(hdr, &prm, &cfg);
+    }
     fo = fopen(out, "wb");
     if (fo == NULL || fwrite(hdr, 1, sizeof hdr, fo) != sizeof hdr) return fail("cannot write", out);
     while (fread(ibuf, 1, sizeof ibuf, fi) == sizeof ibuf) {

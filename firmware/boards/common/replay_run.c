@@ -229,6 +229,11 @@ static void start(int *fi, int *fo)
         die(1, "not a replay input stream of this build's version (magic, sizes or LCM type differ): ", in_path);
     }
     s = adse_loop_init(&prm, &cfg);
+    if (s == ADSE_E_PARAM) {
+        adse_param_id_t id;
+        if (adse_params_check_field(&prm, &id) != ADSE_OK)
+            die(2, "adse_loop_init: ADSE_E_PARAM: the stream's parameter out of its range: ", adse_param_desc(id)->key);
+    }
     if (s != ADSE_OK) die(2, "adse_loop_init: ", adse_status_str(s));
     *fo = sh_open(out_path, SH_MODE_WB);
     adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
