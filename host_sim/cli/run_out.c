@@ -68,6 +68,19 @@ static int refuse(const hs_run_args_t *a, const char *opt, const char *path, con
     return HS_EXIT_USAGE;
 }
 
+/* A file written through a temporary beside it (outfile.c: PATH.<pid>.<16 hex>.tmp, made in a PATH_MAX
+ * buffer): PATH must leave room for that suffix, or the temporary's name is cut short (before: an --out
+ * of 4,078 characters ran with temporaries named ".timeseries.csv." and ".trajectories.cs"). */
+static int tmp_room(const char *path, char *err)
+{
+    char s[HS_PATH_MAX];
+    const size_t len = strlen(path);
+    if (len + HS_TMP_EXTRA < HS_PATH_MAX) return 0;
+    snprintf(err, ERR_MAX, "'%s': the path is %zu characters long, the most is %d (PATH_MAX - 1, less room for "
+             "the temporary name's suffix)", hs_path_show(path, s, sizeof s), len, HS_PATH_MAX - 1 - HS_TMP_EXTRA);
+    return -1;
+}
+
 /* The folder's files (their paths checked before anything is made). */
 static int plan(hs_run_out_t *o, const hs_run_args_t *a, const char *name, char (*path)[HS_PATH_MAX], char *err)
 {
@@ -82,7 +95,8 @@ static int plan(hs_run_out_t *o, const hs_run_args_t *a, const char *name, char 
     snprintf(rec, sizeof rec, "replay_agent_%llu.adri", a->rec);
     for (k = 0; k < 4; ++k)
         if ((k < 3 || a->have_rec) &&
-            hs_path_join(path[k], HS_PATH_MAX, o->dir, k < 3 ? files[k] : rec, HS_TMP_EXTRA, err, ERR_MAX) != 0)
+            (hs_path_join(path[k], HS_PATH_MAX, o->dir, k < 3 ? files[k] : rec, HS_TMP_EXTRA, err, ERR_MAX) != 0 ||
+             tmp_room(path[k], err) != 0))
             return -1;
     return 0;
 }
@@ -113,7 +127,8 @@ int hs_run_out_open(hs_run_out_t *o, const hs_run_args_t *a, const char *name, i
     int rc;
     init(o);
     if (plan(o, a, name, path, err) != 0) return refuse(a, "--out", NULL, err);
-    if (a->lcm_log != NULL && hs_path_check(a->lcm_log, HS_TMP_EXTRA, err, sizeof err) != 0)
+    if (a->lcm_log != NULL &&
+        (hs_path_check(a->lcm_log, HS_TMP_EXTRA, err, sizeof err) != 0 || tmp_room(a->lcm_log, err) != 0))
         return refuse(a, "--lcm-log", NULL, err);
     if (hs_dir_ready(o->dir, true, &made, err, sizeof err) != 0) return refuse(a, "--out", NULL, err);
     rc = hs_dirlock_take(&o->lock, o->dir, err, sizeof err);

@@ -175,10 +175,15 @@ static int open_files(conv_t *c, const char *dir)
 {
     char err[2 * HS_PATH_MAX], path[F_N][HS_PATH_MAX], tail[HS_PATH_MAX + 96];
     int k;
+    /* each with room for its temporary's suffix (outfile.c makes "DIR/.NAME.<pid>.<16 hex>.tmp" in a PATH_MAX
+     * buffer: before, a DIR of 4,078 characters ran with temporaries named ".events.csv." and ".world.csv.7") */
     for (k = 0; k < F_N; ++k)
-        if (hs_path_join(path[k], sizeof path[k], dir, fname[k], HS_TMP_EXTRA, err, sizeof err) != 0) break;
+        if (hs_path_join(path[k], sizeof path[k] - HS_TMP_EXTRA, dir, fname[k], HS_TMP_EXTRA, err, sizeof err) != 0)
+            break;
     if (k < F_N || hs_dir_ready(dir, false, &c->made_dir, err, sizeof err) != 0) {
-        fprintf(stderr, "adse_lcmlog2csv: %s\n", err);
+        const bool room = k < F_N && strlen(dir) + 1 + strlen(fname[k]) + HS_TMP_EXTRA >= HS_PATH_MAX;
+        fprintf(stderr, "adse_lcmlog2csv: %s%s\n", err,
+                room ? " (PATH_MAX - 1, less room for the temporary name's suffix)" : "");
         return 2;
     }
     if (c->made_dir) c->dir_slot = hs_cleanup_add(dir, true);

@@ -36,6 +36,16 @@ U="udpm://239.255.76.67:$((55000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
 agents_gone() { ! pgrep -f -- "--lcm-url $U" > /dev/null 2>&1; }
 echo precious > "$T/victim"
 victim_ok() { [ "$(cat "$T/victim")" = precious ]; }
+# fifo_log: $T/fifo holds the first 60,000 bytes of the clean log and stays open for writing (fd 3):
+# a program reading it stalls after them, its temporaries made; stalled DIR ERR CMD...: CMD runs in the
+# background (pid P, stderr in ERR) until DIR holds a temporary file (fails if it never does)
+fifo_log() { exec 3>&-; rm -f "$T/fifo"; mkfifo "$T/fifo"; exec 3<> "$T/fifo"; head -c 60000 "$T/clean.lcmlog" >&3; }
+stalled() { d=$1; e=$2; shift 2; "$@" > /dev/null 2> "$e" & P=$!; wait_for has_tmp "$d"; }
+# tmp_names DIR N: DIR holds N temporaries, each named in full: .NAME.<pid>.<16 hex>.tmp
+tmp_names() {
+    [ "$(ls -A "$1" | grep -c '\.tmp$')" -eq "$2" ] &&
+        ! ls -A "$1" | grep '\.tmp$' | grep -qvE '^\.[a-z0-9_]+\.(csv|json|lcmlog)\.[0-9]+\.[0-9a-f]{16}\.tmp$'
+}
 
 # a log (0.2 s over LCM) for the programs that read one
 "$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" --lcm-log "$T/clean.lcmlog" --out "$T/cl" \
@@ -117,13 +127,54 @@ check "traversal names: nothing written outside out/ (no $T/x), nor in out/" \
 (cd "$T/w" && "$HS" run --scenario-file good.json --duration 0.2 > /dev/null 2>&1)
 check "a safe name: out/my_run-2.b" [ -s "$T/w/out/my_run-2.b/timeseries.csv" ]
 # before: an --out of ~4,090 characters ran (adse_lcmlog2csv: exit 0, files named "worl", "even"...)
-long="$T/L"; while [ ${#long} -lt 3890 ]; do long="$long/$(printf '%0200d' 0)"; done
+# (long: 3,840 to 4,040 characters, a folder; of_len N: a path of N characters in it, not made)
+long="$T/L"; while [ ${#long} -lt 3840 ]; do long="$long/$(printf '%0200d' 0)"; done
 mkdir -p "$long"
-deep="$long/$(printf '%0*d' $((4090 - ${#long} - 1)) 0)"
+of_len() { printf '%s/%0*d' "$long" $(($1 - ${#long} - 1)) 0; }
+# none_made PATH...: none of them exists, and no file anywhere under $T/L (no truncated name)
+none_made() { for p in "$@"; do [ ! -e "$p" ] || return 1; done; [ -z "$(find "$T/L" -type f)" ]; }
+deep=$(of_len 4090)
 expect 2 "the most is" "$HS" run --scenario paper-1 --duration 0.2 --out "$deep"
-check "overlong --out: nothing created" sh -c "[ ! -e '$deep' ] && [ -z \"\$(find '$T/L' -type f)\" ]"
+check "overlong --out: nothing created" none_made "$deep"
 expect 2 "the most is" "$L2C" "$T/clean.lcmlog" "$deep"
-check "adse_lcmlog2csv, overlong DIR: no file (no truncated name)" sh -c "[ -z \"\$(find '$T/L' -type f)\" ]"
+check "adse_lcmlog2csv, overlong DIR: no file (no truncated name)" none_made "$deep"
+expect 2 "the most is" "$RP" --log "$T/clean.lcmlog" --scenario paper-1 --out "$deep"
+check "adse_replay, overlong --out: nothing created (no truncated name)" none_made "$deep"
+check "... refused before the log is read (no 'events read')" sh -c "! grep -q 'events read' '$T/err'"
+# the final names fit but not their temporaries beside them (DIR/.NAME.<pid>.<16 hex>.tmp, 30 characters
+# more): a path of DIR/NAME may have 4,063 (PATH_MAX - 1 - 32). Before: these ran, exit 0, and their
+# temporaries were cut short (".timeseries.csv.", ".trajectories.cs", ".events.csv.", ".x.lcmlog.7480.2")
+expect 2 "the most is 4063" "$HS" run --scenario paper-1 --duration 0.2 --out "$(of_len 4047)"
+expect 2 "the most is 4063" "$RP" --log "$T/clean.lcmlog" --scenario paper-1 --out "$(of_len 4047)"
+expect 2 "the most is 4063" "$L2C" "$T/clean.lcmlog" "$(of_len 4052)"
+expect 2 "the most is 4063" "$HS" run --scenario paper-1 --duration 0.2 --transport lcm --lcm-url "$U" \
+    --lcm-log "$(of_len 4064)" --out "$T/lg"
+check "... the --lcm-log refused before the run (no agent started, no --out made)" \
+    sh -c "! grep -q 'lcm: world' '$T/err' && [ ! -e '$T/lg' ]"
+check "paths 1 character too long for their temporaries: nothing created" none_made "$(of_len 4047)" "$(of_len 4052)" "$(of_len 4064)"
+# the longest accepted: DIR of 4,046 (DIR/trajectories.csv: 4,063) and 4,051 for adse_lcmlog2csv
+# (DIR/outputs.csv), an --lcm-log of 4,063: run, their temporaries named in full
+fifo_log
+stalled "$(of_len 4046)" "$T/rp_l.err" "$RP" --log "$T/fifo" --scenario paper-1 --out "$(of_len 4046)" || ko "adse_replay at 4,046 never started"
+check "adse_replay, the longest --out (4,046 characters): 3 temporaries named in full" tmp_names "$(of_len 4046)" 3
+kill -INT "$P"; wait "$P"; rc=$?
+check "... SIGINT: exit 130 (got $rc), nothing left" sh -c "[ $rc -eq 130 ] && [ -z \"\$(ls -A '$(of_len 4046)')\" ]"
+fifo_log
+stalled "$(of_len 4051)" "$T/l2c_l.err" "$L2C" --unverified "$T/fifo" "$(of_len 4051)" || ko "adse_lcmlog2csv at 4,051 never started"
+check "adse_lcmlog2csv, the longest DIR (4,051 characters): 4 temporaries named in full" tmp_names "$(of_len 4051)" 4
+kill -TERM "$P"; wait "$P"; rc=$?
+check "... SIGTERM: exit 143 (got $rc), the folder it made removed" sh -c "[ $rc -eq 143 ] && [ ! -e '$(of_len 4051)' ]"
+exec 3>&-
+lg="$(of_len 4056).lcmlog" # 4,063 characters
+no_log_l() { ! ls -A "$long" | grep -q 'lcmlog'; }
+"$HS" run --scenario paper-1 --duration 600 --progress 0.02 --transport lcm --lcm-url "$U" --lcm-log "$lg" \
+    --out "$T/lg" > /dev/null 2> "$T/lg.err" &
+LONG=$!
+wait_for has_line "$T/lg.err" ' t = ' || ko "the LCM run with the longest --lcm-log never started"
+check "the longest --lcm-log (4,063 characters): its temporary named in full" tmp_names "$long" 1
+kill -TERM "$LONG"; wait "$LONG"; rc=$?
+check "... SIGTERM: exit 143 (got $rc)" [ "$rc" -eq 143 ]
+check "... no log, no temporary left" no_log_l
 expect 2 "NAME_MAX" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/$(printf '%0256d' 0)"
 expect 2 "less room for the temporary name" "$HS" run --scenario paper-1 --duration 0.2 --transport lcm \
     --lcm-url "$U" --lcm-log "$T/$(printf '%0240d' 0)" --out "$T/nm"
@@ -166,22 +217,13 @@ check "a 0.2 s log under the default 1 GiB: no size warning" sh -c "! grep -q 'w
 # ---------------------------------------------------------------- interrupted while reading a log (a FIFO that stalls)
 # before: adse_lcmlog2csv had no handler (its .tmp files stayed), adse_replay took the interrupted
 # read for a cut log (exit 2)
-mkfifo "$T/fifo"
-exec 3<> "$T/fifo"
-head -c 60000 "$T/clean.lcmlog" >&3
-"$L2C" --unverified "$T/fifo" "$T/csv_i" > /dev/null 2> "$T/l2c.err" &
-P=$!
-wait_for has_tmp "$T/csv_i" || ko "adse_lcmlog2csv never started writing"
+fifo_log
+stalled "$T/csv_i" "$T/l2c.err" "$L2C" --unverified "$T/fifo" "$T/csv_i" || ko "adse_lcmlog2csv never started writing"
 kill -TERM "$P"; wait "$P"; rc=$?
 check "adse_lcmlog2csv, SIGTERM mid-log: exit 143 (got $rc), no .tmp, the folder it made removed" \
     sh -c "[ $rc -eq 143 ] && [ ! -e '$T/csv_i' ]"
-exec 3>&-
-rm -f "$T/fifo"; mkfifo "$T/fifo"
-exec 3<> "$T/fifo"
-head -c 60000 "$T/clean.lcmlog" >&3
-"$RP" --log "$T/fifo" --scenario paper-1 --out "$T/rp_i" > /dev/null 2> "$T/rp.err" &
-P=$!
-wait_for has_tmp "$T/rp_i" || ko "adse_replay never created its outputs"
+fifo_log
+stalled "$T/rp_i" "$T/rp.err" "$RP" --log "$T/fifo" --scenario paper-1 --out "$T/rp_i" || ko "adse_replay never created its outputs"
 kill -INT "$P"; wait "$P"; rc=$?
 check "adse_replay, SIGINT while it reads the log: exit 130 (got $rc), no .tmp, no lock" \
     sh -c "[ $rc -eq 130 ] && [ -z \"\$(ls -A '$T/rp_i')\" ]"
