@@ -76,8 +76,10 @@ static int tmp_room(const char *path, char *err)
     char s[HS_PATH_MAX];
     const size_t len = strlen(path);
     if (len + HS_TMP_EXTRA < HS_PATH_MAX) return 0;
-    snprintf(err, ERR_MAX, "'%s': the path is %zu characters long, the most is %d (PATH_MAX - 1, less room for "
-             "the temporary name's suffix)", hs_path_show(path, s, sizeof s), len, HS_PATH_MAX - 1 - HS_TMP_EXTRA);
+    snprintf(err, ERR_MAX,
+             "'%s': the path is %zu characters long, the most is %d (PATH_MAX - 1, less room for "
+             "the temporary name's suffix)",
+             hs_path_show(path, s, sizeof s), len, HS_PATH_MAX - 1 - HS_TMP_EXTRA);
     return -1;
 }
 

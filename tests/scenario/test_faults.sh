@@ -182,8 +182,7 @@ row "agent rebooted (the loop)" "the loop initialised at tick 1000 of the stream
     "$(verdict reboot_ok)"
 
 # ---------------------------------------------------------------- forged, replayed, tampered packets (signed LCM)
-if [ "$(id -u)" -eq 0 ] && ip netns add "$NS" 2>/dev/null && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
-    ip -n "$NS" route add 224.0.0.0/4 dev lo; then
+if [ "$(id -u)" -eq 0 ] && ns_up; then
     X() { ip netns exec "$NS" "$@"; }
     U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
     (umask 077; head -c 16 /dev/urandom > "$T/key"; head -c 16 /dev/urandom > "$T/wrong")

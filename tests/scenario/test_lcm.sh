@@ -12,13 +12,8 @@ B=${1:?usage: test_lcm.sh BIN_DIR SAN_BIN_DIR}
 S=${2:?usage: test_lcm.sh BIN_DIR SAN_BIN_DIR}
 HS=$B/host_sim; AG=$B/adse_agent; RP=$B/adse_replay; L2C=$B/adse_lcmlog2csv
 T=$(mktemp -d)
-BG=""   # pids of background processes this script started
-cleanup() {
-    for p in $BG; do kill "$p" 2>/dev/null; done
-    for p in $BG; do wait "$p" 2>/dev/null; done
-    rm -rf "$T"
-}
-trap cleanup EXIT
+NS=adse-lcm-$$ # the logger round trip's own network namespace (where root)
+. "$(dirname "$0")/../support/bg_cleanup.sh" # BG (pids of background processes), cleanup and the traps
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $*"; }
 ko() { fail=$((fail + 1)); echo "FAIL $*"; }
@@ -89,36 +84,67 @@ n_out=$(($(wc -l < "$T/csv/outputs.csv") - 1)); n_in=$(($(wc -l < "$T/csv/inputs
     || ko "lcmlog2csv rows: outputs $n_out inputs $n_in world $n_w (want 6006 6006 1001)"
 grep -q ',bad-' "$T/csv/events.csv" && ko "clean log has undecodable events" || ok "lcmlog2csv: every event of a clean log decodes"
 head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries the whole telemetry" || ko "outputs.csv header: $(head -c 300 "$T/csv/outputs.csv")"
-# lcm-logplayer publishes the log again; lcm-logger records it: the same events
-# (Debian 1.3.1 lcm-logger rejects the short -l its help lists: --lcm-url=)
+# lcm-logplayer publishes the log again; lcm-logger records it: the same events, in order, byte for byte
+# (Debian 1.3.1 lcm-logger rejects the short -l its help lists: --lcm-url=; -v -c: all but the integrity
+# record, which the player plays too and which is not the new log's).
 nu
 "$HS" run --scenario paper-1 --duration 0.1 --transport lcm --lcm-url "$U" --lcm-log "$T/small.lcmlog" --out "$T/small" > /dev/null 2>&1
-nu
-# (-v -c: all but the integrity record the player plays too, which is not the new log's)
 "$L2C" "$T/small.lcmlog" "$T/c1" > /dev/null 2>&1 || ko "lcmlog2csv of the small log"
 tail -n +2 "$T/c1/events.csv" | cut -d, -f3- > "$T/e1"; n_ev=$(wc -l < "$T/e1")
-# No guess of when the logger has subscribed (its file appears a little before): a logger that
-# missed the first events records a shorter log, and the round trip is tried again with a new one
-# (it flushes every 10 ms; its file is complete once it has stopped).
-got=no; try=0
-while [ $try -lt 10 ] && [ $got = no ]; do
-    try=$((try + 1)); rm -rf "$T/relog.lcmlog" "$T/c2"
-    lcm-logger -q -f -v -c ADSE_LOG_DIGEST --flush-interval=10 --lcm-url="$U" "$T/relog.lcmlog" > /dev/null 2>&1 &
-    LG=$!
-    w=0; while [ ! -e "$T/relog.lcmlog" ] && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
-    lcm-logplayer -s 0.5 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || ko "lcm-logplayer"
-    # the last events are in flight: until the logger's file holds as many (5 s at most)
-    w=0; while [ $w -lt 100 ]; do
-        rm -rf "$T/c2"
-        "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 &&
-            [ "$(($(wc -l < "$T/c2/events.csv") - 1))" -ge "$n_ev" ] && break
-        sleep 0.05; w=$((w + 1))
+# UDP may lose a datagram, so an attempt may miss events (each a drop, counted and listed) and is then
+# tried again, at most 10 times; an event altered, reordered, duplicated or never played fails at once.
+# Where the drops came from (lcm-logger and liblcm 1.3.1; the kernel counted no UDP receive error, so
+# recv_buf_size is not the limit): liblcm queues at most 30 received messages per subscription
+# (lcm.c: default_max_num_queued_messages) and drops the rest silently, and lcm-logger keeps that
+# default: a logger not scheduled while ~31 events arrive loses them. Measured under a parallel
+# make -j2 (load 8-11 on 2 cores), attempts with drops: 9 of 20 as this test was (-s 0.5; 1 to 176
+# events each); with the probes below, 5 of 8 at -s 2 (nice -10), 6 of 8 at -s 1, 7 of 28 at -s 0.5
+# (3 of 8 at nice -10), 0 of 8 at -s 0.2; the logger at SCHED_FIFO 1 (chrt, where allowed; it sleeps on its socket otherwise): 0 of 12 at
+# -s 2 and 1, 2 of 40 at -s 0.5, 0 of 20 at -s 0.2 (this test: 4.4 s a play).
+# - lcm-logger creates its file before it subscribes, and liblcm discards all but its self-test while
+#   it starts: a probe event is played until the logger's file holds one, then the log.
+# - lcm-logger flushes only when it writes an event (--flush-interval after the last flush): the
+#   log's last events may wait unwritten; a tail probe is played until the file holds one, so every
+#   event before it is written, then the logger is stopped (it drops its queue when stopped).
+# In a namespace of its own where root, so no other run's traffic can reach the logger.
+if [ "$(id -u)" -eq 0 ] && ns_up; then X="ip netns exec $NS"; where="namespace $NS"; else X=""; where="host namespace"; fi
+if $X chrt -f 1 true 2> /dev/null; then RT="chrt -f 1"; else RT=""; fi
+ED="/usr/bin/python3 $(dirname "$0")/lcmlog_edit.py"
+$ED write "$T/ready.lcmlog" ADSE_PROBE_READY 00; $ED write "$T/tail.lcmlog" ADSE_PROBE_TAIL 00
+# probe LOG CHANNEL: play LOG (one event on CHANNEL) until the logger's file holds CHANNEL (10 s at most)
+probe() {
+    n_pr=0
+    while ! grep -qaF "$2" "$T/relog.lcmlog" 2> /dev/null; do
+        [ $n_pr -lt 500 ] || return 1
+        $X lcm-logplayer --lcm-url="$U" "$1" > /dev/null 2>&1; n_pr=$((n_pr + 1)); sleep 0.02
     done
-    kill -INT "$LG"; wait "$LG" 2>/dev/null; rm -rf "$T/c2"
-    "$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && tail -n +2 "$T/c2/events.csv" | cut -d, -f3- > "$T/e2"
-    cmp -s "$T/e1" "$T/e2" && got=yes
+}
+# one attempt: the subseq line of lcmlog_edit.py; 0 complete, 3 drops only, other: a mismatch or no probe
+roundtrip() {
+    rm -f "$T/relog.lcmlog"
+    $X $RT lcm-logger -q -f -v -c ADSE_LOG_DIGEST --flush-interval=10 --lcm-url="$U" "$T/relog.lcmlog" > "$T/lg.err" 2>&1 &
+    LG=$!; BG="$BG $LG"
+    if probe "$T/ready.lcmlog" ADSE_PROBE_READY; then
+        $X lcm-logplayer -s 0.2 --lcm-url="$U" "$T/small.lcmlog" > /dev/null 2>&1 || echo "lcm-logplayer failed;"
+        probe "$T/tail.lcmlog" ADSE_PROBE_TAIL || echo "no tail probe recorded in 10 s;"
+    else echo "the logger recorded no probe in 10 s ($(head -c 200 "$T/lg.err"));"; fi
+    kill -INT "$LG"; wait "$LG"; BG=$(echo "$BG" | sed "s/ $LG\$//")
+    $ED subseq "$T/small.lcmlog" "$T/relog.lcmlog" ADSE_PROBE_READY ADSE_PROBE_TAIL
+}
+nu
+echo "     round trip in the $where, lcm-logger ${RT:-at normal priority (no chrt)}"
+att=0; drops=""; rt=3
+while [ $att -lt 10 ] && [ $rt -eq 3 ]; do
+    att=$((att + 1))
+    roundtrip > "$T/rt.out"; rt=$?; line=$(cat "$T/rt.out")
+    printf '     attempt %d: %s\n' $att "$(echo "$line" | tr '\n' ' ')"
+    drops="$drops $(echo "$line" | sed -n 's/.* \([0-9]*\) dropped.*/\1/p;s/^complete.*/0/p' | tail -n 1)"
 done
-same "$T/e1" "$T/e2" "lcm-logplayer plays the log, lcm-logger records the same $n_ev events (play $try)"
+if [ $rt -eq 0 ]; then ok "lcm-logplayer plays the log, lcm-logger records the same $n_ev events in order, byte-identical (attempt $att; drops per attempt:$drops)"
+elif [ $rt -eq 3 ]; then ko "lcm-logger never recorded the whole log in 10 attempts (drops per attempt:$drops)"
+else ko "lcm-logger's log is not the played one (attempt $att, no retry): $line"; fi
+"$L2C" --unverified "$T/relog.lcmlog" "$T/c2" > /dev/null 2>&1 && tail -n +2 "$T/c2/events.csv" | cut -d, -f3- | grep -v '^ADSE_PROBE_' > "$T/e2"
+same "$T/e1" "$T/e2" "adse_lcmlog2csv --unverified reads lcm-logger's log: the $n_ev events decoded as the original's"
 
 # ---------------------------------------------------------------- link model: loss, latency, duplication
 "$HS" show paper-1 | sed -e 's/"latency_ticks": 1/"latency_ticks": 2/' -e 's/"loss": 0.0/"loss": 0.1/' \

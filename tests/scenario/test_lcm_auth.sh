@@ -22,8 +22,7 @@ fi
 T=$(mktemp -d)
 NS=adse-auth-$$
 . "$(dirname "$0")/../support/bg_cleanup.sh" # BG, cleanup and the traps
-ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
-    ip -n "$NS" route add 224.0.0.0/4 dev lo || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
+ns_up || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
 X() { ip netns exec "$NS" "$@"; }
 U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 same() { if cmp -s "$1" "$2"; then ok "$3"; else ko "$3 ($(cmp "$1" "$2" 2>&1))"; fi; }

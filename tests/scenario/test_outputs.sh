@@ -121,6 +121,9 @@ for name in '../../../../x' 'a/b' '..' '.hidden' '-rf' 'sp ace'; do
     "$HS" show paper-1 | sed "s#\"name\": \"paper-1\"#\"name\": \"$name\"#" > "$T/w/a/b/bad.json"
     expect 2 "expected 1 to 63 of A-Z a-z 0-9 . _ -" sh -c "cd '$T/w/a/b' && exec '$HS' run --scenario-file bad.json --duration 0.2"
 done
+# adse_replay's default out/NAME too
+"$HS" show paper-1 | sed 's#"name": "paper-1"#"name": "../../../../x"#' > "$T/w/a/b/bad.json"
+expect 2 "expected 1 to 63 of A-Z a-z 0-9 . _ -" sh -c "cd '$T/w/a/b' && exec '$RP' --log '$T/clean.lcmlog' --scenario-file bad.json"
 check "traversal names: nothing written outside out/ (no $T/x), nor in out/" \
     sh -c "[ ! -e '$T/x' ] && [ ! -e '$T/w/a/b/out' ]"
 "$HS" show paper-1 | sed 's#"name": "paper-1"#"name": "my_run-2.b"#' > "$T/w/good.json"
@@ -190,6 +193,13 @@ expect 2 "does not exist" "$HS" run --scenario paper-1 --duration 0.2 --transpor
 expect 2 "not a folder" "$HS" run --scenario paper-1 --duration 0.2 --out "$T/victim"
 check "--out a file: the file untouched" victim_ok
 expect 2 "not a folder" "$L2C" "$T/clean.lcmlog" "$T/victim"
+# ... before the log is read through: over a FIFO that stalls after 60,000 bytes, a bad output folder
+# is refused at once (timeout: a bound if it waited for the rest, 124)
+fifo_log
+expect 2 "--out '$T/victim': not a folder" timeout 30 "$RP" --log "$T/fifo" --scenario paper-1 --out "$T/victim"
+expect 2 "'$T/victim': not a folder" timeout 30 "$L2C" --unverified "$T/fifo" "$T/victim"
+exec 3>&-
+check "... the file given as the folder untouched" victim_ok
 
 # ---------------------------------------------------------------- the size warning, before the log is written
 # before: a 3,600 s LCM run would write ~52 GB of log without a word
