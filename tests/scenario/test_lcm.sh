@@ -79,9 +79,14 @@ same_summary "$T/lcm2/summary.json" "$T/rep/summary.json" "adse_replay: summary.
 "$RP" --log "$T/run.lcmlog" --scenario paper-1 --out "$T/rep2" > /dev/null 2>&1
 same "$T/rep/timeseries.csv" "$T/rep2/timeseries.csv" "adse_replay twice: same bytes"
 "$L2C" "$T/run.lcmlog" "$T/csv" || ko "adse_lcmlog2csv"
-n_out=$(($(wc -l < "$T/csv/outputs.csv") - 1)); n_in=$(($(wc -l < "$T/csv/inputs.csv") - 1)); n_w=$(($(wc -l < "$T/csv/world.csv") - 1))
-[ "$n_out" -eq 6006 ] && [ "$n_in" -eq 6006 ] && [ "$n_w" -eq 1001 ] && ok "lcmlog2csv: 6006 outputs, 6006 inputs, 1001 world states" \
-    || ko "lcmlog2csv rows: outputs $n_out inputs $n_in world $n_w (want 6006 6006 1001)"
+# distinct (tick, agent) of inputs and outputs: on a loaded machine the world sends an input again
+# (no reply in time) and the log holds it and the agent's second reply too (seen: 6036 rows of each)
+pairs() { tail -n +2 "$T/csv/$1.csv" | cut -d, -f2,4 | sort -u | wc -l; }
+rows() { echo $(($(wc -l < "$T/csv/$1.csv") - 1)); }
+n_out=$(pairs outputs); n_in=$(pairs inputs); n_w=$(rows world)
+[ "$n_out" -eq 6006 ] && [ "$n_in" -eq 6006 ] && [ "$n_w" -eq 1001 ] &&
+    ok "lcmlog2csv: 6006 outputs, 6006 inputs (each tick and agent; $(rows outputs) and $(rows inputs) rows), 1001 world states" \
+    || ko "lcmlog2csv: distinct outputs $n_out inputs $n_in, world rows $n_w (want 6006 6006 1001)"
 grep -q ',bad-' "$T/csv/events.csv" && ko "clean log has undecodable events" || ok "lcmlog2csv: every event of a clean log decodes"
 head -1 "$T/csv/outputs.csv" | grep -q 'nbr5_psi_ij' && ok "outputs.csv carries the whole telemetry" || ko "outputs.csv header: $(head -c 300 "$T/csv/outputs.csv")"
 # lcm-logplayer publishes the log again; lcm-logger records it: the same events, in order, byte for byte
