@@ -13,7 +13,6 @@ FNV-1a-64 of those bytes (u64).
   lcmlog_edit.py flip IN OUT OFFSET BIT          one bit flipped
   lcmlog_edit.py cut IN OUT NBYTES               the first NBYTES only
   lcmlog_edit.py strip IN OUT                    without its last event (the integrity record)
-  lcmlog_edit.py append IN OUT CHANNEL HEXDATA   IN and one more event after its last (time + 1 us)
   lcmlog_edit.py subseq PLAYED RECORDED [HEAD [TAIL]]   RECORDED (lcm-logger's log of PLAYED
       played by lcm-logplayer) against PLAYED: leading events on channel HEAD and trailing ones on
       TAIL (probes sent before and after) passed over, ADSE_LOG_DIGEST not expected; every other
@@ -46,7 +45,7 @@ def events(buf):
 
 
 def pairs_of(buf):
-    """(channel, data) of every event, and whether the file ends inside an event."""
+    """(channel, data) of every event, and whether something else follows them (cut short, no sync word)."""
     out, at = [], 0
     while at + HEADER <= len(buf):
         sync, _, _, cl, dl = struct.unpack_from(">IqqII", buf, at)
@@ -102,7 +101,7 @@ def subseq(played_path, recorded_path, head, tail):
         dropped += range(i, j)
         i = j + 1
     if cut:
-        print("mismatch: the recorded log ends inside an event (after %d whole events)" % len(recorded))
+        print("mismatch: the recorded log is cut short or corrupt after its %d whole events" % len(recorded))
         return 1
     dropped += range(i, len(played))
     got, probes = end - n_head, "(probes: %d before, %d after)" % (n_head, len(recorded) - end)
@@ -152,10 +151,6 @@ def main(argv):
         buf = buf[:int(argv[4])]
     elif cmd == "strip":
         buf = buf[:events(buf)[-1][0]]
-    elif cmd == "append":
-        last = events(buf)[-1][0]
-        num, utime = struct.unpack_from(">qq", buf, last + 4)
-        buf += event(num + 1, utime + 1, argv[4].encode("latin-1"), bytes.fromhex(argv[5]))
     else:
         print(__doc__, file=sys.stderr)
         return 2
