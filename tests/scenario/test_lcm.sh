@@ -14,7 +14,6 @@ HS=$B/host_sim; AG=$B/adse_agent; RP=$B/adse_replay; L2C=$B/adse_lcmlog2csv
 T=$(mktemp -d)
 NS=adse-lcm-$$ # the logger round trip's own network namespace (where root)
 . "$(dirname "$0")/../support/bg_cleanup.sh" # BG (pids of background processes), cleanup and the traps
-. "$(dirname "$0")/../support/lcm_rejects.sh" # world_clean
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $*"; }
 ko() { fail=$((fail + 1)); echo "FAIL $*"; }
@@ -56,8 +55,14 @@ nu
 same "$T/ref/timeseries.csv" "$T/lcm/timeseries.csv" "paper-1 (20 s): --transport lcm timeseries.csv byte-identical to in-process"
 same_summary "$T/ref/summary.json" "$T/lcm/summary.json" "paper-1: summary.json identical but for wall_s/rtf"
 grep -h wall_s "$T/lcm/summary.json" | sed "s/^/     (over LCM) /"
-# a clean run rejects nothing but late duplicates of inputs sent again (tests/support/lcm_rejects.sh)
-if world_clean "$T/lcm.err"; then ok "clean run: the world rejected nothing but late duplicates of inputs sent again ($REJ_SEEN)"
+# A clean run rejects nothing, except this: on a loaded machine the world may send a tick's input
+# again (no reply within RESEND_MS), and the agent's second reply then arrives after the tick moved
+# on: a stale-tick rejection, one per input sent again at most. Anything else is a defect.
+rej=$(sed -n 's/^lcm: world rejected \([0-9]*\) packet(s)\(.*\)$/\1 \2/p' "$T/lcm.err" | head -1)
+resent=$(sed -n 's/^lcm: world: [0-9]* duplicate replies, \([0-9]*\) inputs sent again.*/\1/p' "$T/lcm.err" | head -1)
+n_rej=${rej%% *}; kinds=$(echo "${rej#* }" | sed 's/ *stale-tick=[0-9]*//')
+if [ "${n_rej:-x}" = 0 ] || { [ -n "$n_rej" ] && [ -z "$(echo "$kinds" | tr -d ' ')" ] && [ "$n_rej" -le "${resent:-0}" ]; }; then
+    ok "clean run: the world rejected nothing but late duplicates of inputs sent again ($n_rej of $resent)"
 else ko "clean run rejections: $(grep '^lcm:' "$T/lcm.err")"; fi
 no_agents_left "$U" "paper-1 over LCM"
 

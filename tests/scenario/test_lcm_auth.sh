@@ -22,8 +22,8 @@ fi
 T=$(mktemp -d)
 NS=adse-auth-$$
 . "$(dirname "$0")/../support/bg_cleanup.sh" # BG, cleanup and the traps
-. "$(dirname "$0")/../support/lcm_rejects.sh" # world_clean
-ns_up || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
+ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
+    ip -n "$NS" route add 224.0.0.0/4 dev lo || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
 X() { ip netns exec "$NS" "$@"; }
 U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 same() { if cmp -s "$1" "$2"; then ok "$3"; else ko "$3 ($(cmp "$1" "$2" 2>&1))"; fi; }
@@ -62,9 +62,8 @@ X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key
 same "$T/plain/timeseries.csv" "$T/signed/timeseries.csv" "signed run (hex key file): timeseries.csv byte-identical to the unsigned run"
 grep -vE '"(wall_s|rtf)"' "$T/plain/summary.json" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$T/signed/summary.json" > "$T/sb"
 same "$T/sa" "$T/sb" "signed run: summary.json identical but for wall_s/rtf"
-world_clean "$T/signed.err" && [ "$(grep -c '^lcm: agent [0-5] rejected 0 packet(s)' "$T/signed.err")" -eq 6 ] \
-    && ok "clean signed run: nothing rejected but late duplicates of inputs sent again ($REJ_SEEN)" \
-    || ko "clean signed run rejections: $(grep '^lcm:' "$T/signed.err")"
+grep -q "^lcm: world rejected 0 packet(s)" "$T/signed.err" && [ "$(grep -c '^lcm: agent [0-5] rejected 0 packet(s)' "$T/signed.err")" -eq 6 ] \
+    && ok "clean signed run: nothing rejected" || ko "clean signed run rejections: $(grep '^lcm:' "$T/signed.err")"
 
 # ---------------------------------------------------------------- hostile sender with a wrong key, ASan+UBSan
 X "$S/lcm_hostile" --lcm-url "$U" --max 120 --wrong-key-file "$T/wrong" > "$T/hostile.out" 2>&1 & HP=$!; BG="$BG $HP"
