@@ -122,17 +122,24 @@ static void on_input(const lcm_recv_buf_t *rb, const char *channel, void *user)
     publish(a, a->out_ch, n);
 }
 
+/* Its counts, as one line written at once: the agents of a run share the world's stderr, and a line
+ * printed in pieces interleaved with the others' ("adse_agent 0: rejected 2 packet(s)adse_agent 1: ..."). */
 static void print_counts(const agent_t *a)
 {
-    char who[32];
+    char who[32], line[1024]; /* 19 reasons of at most 38 characters, and the rest */
     uint64_t tot = 0;
+    FILE *f;
     int k;
     for (k = 0; k < HS_NODE_N_REJECT; ++k) tot += a->node.rej[k];
     if (tot == 0 && a->node.n_resent == 0) return;
+    f = fmemopen(line, sizeof line - 1, "w");
+    if (f == NULL) return;
     snprintf(who, sizeof who, "adse_agent %d:", a->node.id);
-    (void)hs_print_rejects(stderr, who, a->node.rej);
-    fprintf(stderr, " in %lld ticks, %llu repeated input(s) answered again\n", (long long)a->node.next_tick,
+    (void)hs_print_rejects(f, who, a->node.rej);
+    fprintf(f, " in %lld ticks, %llu repeated input(s) answered again\n", (long long)a->node.next_tick,
             (unsigned long long)a->node.n_resent);
+    line[sizeof line - 1] = '\0';
+    if (fclose(f) == 0) (void)fputs(line, stderr); /* stderr is unbuffered: one write */
 }
 
 /* Until the run ends: 0 it ended, 1 it failed, 2 the world runs another configuration. */

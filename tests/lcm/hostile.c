@@ -1,7 +1,7 @@
 /*
  * hostile.c - hostile traffic on a live adse LCM run (tests/scenario/test_lcm.sh).
  *
- *   lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH]
+ *   lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH] [--late-abort]
  *
  * Listens to the run (ADSE_CTRL for the run id, ADSE_IN_<i> / ADSE_OUT_<i>
  * for captured packets and the current tick) and, for every input the world
@@ -26,6 +26,12 @@
  * with one bit flipped, a genuine input moved to another agent's channel,
  * unknown sender and key ids, the valid next tick with other velocities,
  * a valid reply with another command, and a forged abort (STOP, last tick -1).
+ *
+ * --late-abort: none of the above; only one forged abort (STOP, last tick -1,
+ * the run's id: valid in every field), sent once every agent has reported DONE
+ * on ADSE_STATUS_<i> (the run is over for them; they linger to answer a
+ * repeated STOP). Unsigned, and with --wrong-key-file also signed with the
+ * wrong key. Ends once it is sent: "hostile: late abort: sent N packet(s) ...".
  */
 #include <lcm/lcm.h>
 #include <math.h>
@@ -74,7 +80,8 @@ enum {
     K_S_ABORT,
     K_S_REPLAY_OUT,
     K_S_VALID_OUT,
-    K_N
+    K_N,
+    K_LATE = K_N /* --late-abort (counted apart: not one of the kinds above) */
 };
 static const char *const kname[K_N] = {"in-truncated",
                                        "in-overlong",
@@ -116,8 +123,9 @@ typedef struct {
     int n;
     bool bound, stopped;
     int64_t n_ticks;
+    bool late, done[ADSE_MAX_AGENTS]; /* --late-abort: the agents that reported DONE */
     int next_kind[ADSE_MAX_AGENTS]; /* per agent: every agent gets every kind in turn */
-    unsigned long long sent[K_N];
+    unsigned long long sent[K_N + 1];
     adse_tick_input in_hist[ADSE_MAX_AGENTS][HIST]; /* captured inputs by tick % HIST */
     bool have_in[ADSE_MAX_AGENTS][HIST];
     adse_tick_output last_out[ADSE_MAX_AGENTS];
@@ -167,7 +175,7 @@ static void pub(hostile_t *h, const char *ch, const void *data, int len, int kin
     size_t n = 0;
     const int who = h->sender_override >= 0 ? h->sender_override : sender_of(ch);
     if (len <= 0) return;
-    if (kind < K_BASE) pub_raw(h, ch, data, (size_t)len, kind);
+    if (kind < K_BASE || kind == K_LATE) pub_raw(h, ch, data, (size_t)len, kind);
     if (!h->sign) return;
     h->wrong.sender = (uint8_t)who;
     h->wrong.key_id = (uint8_t)(h->key_id + h->keyid_delta);
@@ -237,6 +245,34 @@ static void on_out(const lcm_recv_buf_t *rb, const char *channel, void *user)
     }
 }
 
+/* A forged abort of this run: STOP, last tick -1, the run's id (what the world sends when a run fails). */
+static void pub_abort(hostile_t *h, int kind)
+{
+    adse_sim_ctrl c;
+    memset(&c, 0, sizeof c);
+    c.run_id = h->run_id;
+    c.cmd = ADSE_SIM_CTRL_STOP;
+    c.n_agents = (int8_t)h->n;
+    c.last_tick = -1;
+    pub(h, "ADSE_CTRL", h->buf, adse_sim_ctrl_encode(h->buf, 0, (int)sizeof h->buf, &c), kind);
+}
+
+/* --late-abort: an agent's DONE for this run; once every agent has said it, the forged abort. */
+static void on_status(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    hostile_t *h = user;
+    adse_agent_status s;
+    int len, i, all = 1;
+    const uint8_t *d;
+    (void)channel;
+    if (h->sent[K_LATE] > 0 || is_mine(h, rb->data, rb->data_size) || (d = payload(h, rb, &len)) == NULL) return;
+    if (adse_agent_status_decode(d, 0, len, &s) != len) return;
+    if (!h->bound || s.run_id != h->run_id || s.agent_id < 0 || s.agent_id >= h->n) return;
+    if (s.state == ADSE_AGENT_STATUS_DONE) h->done[s.agent_id] = true;
+    for (i = 0; i < h->n; ++i) all &= h->done[i];
+    if (all) pub_abort(h, K_LATE);
+}
+
 /* The kinds only a signed run meets (see the top), reacting to the genuine input G. */
 static void attack_signed(hostile_t *h, const adse_tick_input *G, int kind)
 {
@@ -244,7 +280,6 @@ static void attack_signed(hostile_t *h, const adse_tick_input *G, int kind)
     const int old = (int)((G->tick + HIST - 5) % HIST);
     adse_tick_input L = *G;
     adse_tick_output O = h->last_out[i];
-    adse_sim_ctrl c;
     char ch[32], jch[32], och[32];
     static uint8_t f[4200];
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
@@ -281,14 +316,7 @@ static void attack_signed(hostile_t *h, const adse_tick_input *G, int kind)
         L.n_rx = 0;
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
-    case K_S_ABORT:
-        memset(&c, 0, sizeof c);
-        c.run_id = h->run_id;
-        c.cmd = ADSE_SIM_CTRL_STOP;
-        c.n_agents = (int8_t)h->n;
-        c.last_tick = -1;
-        pub(h, "ADSE_CTRL", h->buf, adse_sim_ctrl_encode(h->buf, 0, (int)sizeof h->buf, &c), kind);
-        break;
+    case K_S_ABORT: pub_abort(h, kind); break;
     case K_S_REPLAY_OUT:
         if (h->raw_out_len[i] > 0) pub_raw(h, och, h->raw_out[i], h->raw_out_len[i], kind);
         break;
@@ -461,8 +489,8 @@ static void on_in(const lcm_recv_buf_t *rb, const char *channel, void *user)
     if (is_mine(h, rb->data, rb->data_size) || (d = payload(h, rb, &len)) == NULL) return;
     if (adse_tick_input_decode(d, 0, len, &L) != len) return;
     if (!h->bound || L.run_id != h->run_id || L.agent_id < 0 || L.agent_id >= h->n || L.tick < 0) return;
-    if (h->have_in[L.agent_id][L.tick % HIST] && h->in_hist[L.agent_id][L.tick % HIST].tick == L.tick)
-        return; /* a repeat */
+    if (h->late || (h->have_in[L.agent_id][L.tick % HIST] && h->in_hist[L.agent_id][L.tick % HIST].tick == L.tick))
+        return; /* --late-abort sends nothing during the run; or a repeat */
     h->in_hist[L.agent_id][L.tick % HIST] = L;
     h->have_in[L.agent_id][L.tick % HIST] = true;
     if (rb->data_size <= sizeof h->raw_in[0][0]) {
@@ -480,16 +508,18 @@ int main(int argc, char **argv)
     struct timespec t0, t;
     unsigned long long tot = 0;
     int k;
-    for (k = 1; k + 1 < argc; k += 2) {
-        if (strcmp(argv[k], "--lcm-url") == 0)
-            url = argv[k + 1];
-        else if (strcmp(argv[k], "--max") == 0)
-            max_s = atof(argv[k + 1]);
-        else if (strcmp(argv[k], "--wrong-key-file") == 0)
-            wrong_key = argv[k + 1];
+    for (k = 1; k < argc; ++k) {
+        if (strcmp(argv[k], "--late-abort") == 0)
+            h.late = true;
+        else if (k + 1 < argc && strcmp(argv[k], "--lcm-url") == 0)
+            url = argv[++k];
+        else if (k + 1 < argc && strcmp(argv[k], "--max") == 0)
+            max_s = atof(argv[++k]);
+        else if (k + 1 < argc && strcmp(argv[k], "--wrong-key-file") == 0)
+            wrong_key = argv[++k];
     }
     if (url == NULL) {
-        fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH]\n");
+        fprintf(stderr, "usage: lcm_hostile --lcm-url URL [--max S] [--wrong-key-file PATH] [--late-abort]\n");
         return 2;
     }
     h.sender_override = -1;
@@ -512,13 +542,20 @@ int main(int argc, char **argv)
     lcm_subscribe(h.lcm, "ADSE_CTRL", on_ctrl, &h);
     lcm_subscribe(h.lcm, "ADSE_IN_[0-9]+", on_in, &h);
     lcm_subscribe(h.lcm, "ADSE_OUT_[0-9]+", on_out, &h);
+    if (h.late) lcm_subscribe(h.lcm, "ADSE_STATUS_[0-9]+", on_status, &h);
     printf("hostile: listening on %s\n", url);
     fflush(stdout);
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    while (!h.stopped) {
+    while (h.late ? h.sent[K_LATE] == 0 : !h.stopped) {
         (void)lcm_handle_timeout(h.lcm, 100);
         clock_gettime(CLOCK_MONOTONIC, &t);
         if ((double)(t.tv_sec - t0.tv_sec) > max_s) break;
+    }
+    if (h.late) {
+        printf("hostile: late abort: sent %llu packet(s) after DONE from all %d agents (run %s)\n", h.sent[K_LATE], h.n,
+               h.stopped ? "stopped" : "not seen to stop");
+        lcm_destroy(h.lcm);
+        return h.stopped && h.sent[K_LATE] > 0 ? 0 : 1;
     }
     for (k = 0; k < K_N; ++k) {
         printf("hostile: sent %llu %s\n", h.sent[k], kname[k]);

@@ -4,7 +4,9 @@
 # lcm_hostile, unsigned and signed, verbatim replays, flipped bits, other channels, unknown
 # sender and key ids, valid next ticks and replies, forged aborts) the run ends, everything is
 # rejected and counted, and timeseries.csv is byte-identical to the clean signed run; the
-# signed log replays with the key and is refused without it.
+# signed log replays with the key and is refused without it. A forged abort that arrives once the
+# run is over for the agents (every one reported DONE) is rejected and counted, unsigned or signed:
+# exit 0, outputs byte-identical, every agent exits 0.
 # Runs in a network namespace of its own (loopback only): no other test's multicast reaches it.
 # Needs root (CI runs as root): without it, this test FAILS.
 # Usage: test_lcm_auth.sh BIN_DIR SAN_BIN_DIR
@@ -33,6 +35,8 @@ expect() { # expect CODE 'substring of stderr' CMD ARGS...
     if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got: $want"
     else ko "exit $got (want $code, stderr should contain '$want'): $*"; sed 's/^/     | /' "$T/err"; fi
 }
+# wait_line FILE TEXT: until FILE holds a line with TEXT (every 50 ms, at most 10 s)
+wait_line() { w=0; while ! grep -qF -- "$2" "$1" 2>/dev/null && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done; }
 
 umask 077
 head -c 16 /dev/urandom > "$T/key"; head -c 16 /dev/urandom > "$T/wrong"
@@ -67,7 +71,7 @@ grep -q "^lcm: world rejected 0 packet(s)" "$T/signed.err" && [ "$(grep -c '^lcm
 
 # ---------------------------------------------------------------- hostile sender with a wrong key, ASan+UBSan
 X "$S/lcm_hostile" --lcm-url "$U" --max 120 --wrong-key-file "$T/wrong" > "$T/hostile.out" 2>&1 & HP=$!; BG="$BG $HP"
-w=0; while ! grep -q "hostile: listening" "$T/hostile.out" 2>/dev/null && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done
+wait_line "$T/hostile.out" "hostile: listening"
 X "$S/host_sim" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key-file "$T/key" --lcm-log "$T/h.lcmlog" \
     --out "$T/hostile" > /dev/null 2> "$T/hostile.err"; hrc=$?
 wait "$HP"; hp=$?
@@ -144,6 +148,40 @@ PYEOF
 expect 2 "its packets are signed (lcm_auth.h): give the run's --key-file" "$L2C" "$T/h.lcmlog" "$T/u4"
 expect 2 "is not signed: --key-file is for a signed log" "$L2C" --key-file "$T/key" "$T/p.lcmlog" "$T/u5"
 [ ! -e "$T/u4" ] && [ ! -e "$T/u5" ] && ok "adse_lcmlog2csv refusals: nothing written" || ko "adse_lcmlog2csv refusals left files"
+
+# ---------------------------------------------------------------- a forged abort after the run ended
+# Issue 16: "one forged abort packet kills a run, even after it finished" (before: an agent took
+# STOP with last tick -1 after its DONE, exited 1, and the world failed the finished run with
+# "agent N did not exit cleanly after STOP"; now agent_proc.c honours it only before DONE).
+# lcm_hostile --late-abort sends one abort valid in every field (this run's id, ADSE_CTRL) once every
+# agent has reported DONE on ADSE_STATUS_<i>; the agents linger to answer a repeated STOP and count
+# it as they leave (their own "adse_agent I: rejected" line; at least one must have seen it, or
+# nothing was tried). Unsigned run: bad-ctrl (decoded, not a STOP of this run where it is); signed
+# run: unsigned and bad-tag (the wrong key), before anything is decoded.
+late_abort() { # late_abort NAME CLEAN_RUN_DIR 'what each agent rejected' [KEY WRONG_KEY]: the run signed with KEY
+    la=$1; lref=$2; lwhy=$3; lkey=${4:-}; lwrong=${5:-}
+    X "$S/lcm_hostile" --lcm-url "$U" --max 60 --late-abort ${lwrong:+--wrong-key-file "$lwrong"} > "$T/$la.hout" 2>&1 & HP=$!; BG="$BG $HP"
+    wait_line "$T/$la.hout" "hostile: listening"
+    X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" ${lkey:+--key-file "$lkey"} --lcm-log "$T/$la.lcmlog" \
+        --out "$T/$la" > /dev/null 2> "$T/$la.err"; lrc=$?
+    wait "$HP"; hp=$?
+    sed -n 's/^hostile: late abort: /     /p' "$T/$la.hout"
+    [ "$lrc" -eq 0 ] && [ "$hp" -eq 0 ] && ! grep -qE "aborted the run|did not exit cleanly" "$T/$la.err" \
+        && ok "$la: a forged abort after every agent's DONE: exit 0, every agent exited 0" \
+        || { ko "$la: run exit $lrc, hostile sender exit $hp"; grep -vE '^(lcm: agent|adse_agent)' "$T/$la.err" | sed 's/^/     | /'; cat "$T/$la.hout"; }
+    same "$lref/timeseries.csv" "$T/$la/timeseries.csv" "$la: timeseries.csv byte-identical to the clean run"
+    grep -vE '"(wall_s|rtf)"' "$lref/summary.json" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$T/$la/summary.json" > "$T/sb" 2>/dev/null
+    same "$T/sa" "$T/sb" "$la: summary.json identical but for wall_s/rtf"
+    grep -E "^adse_agent [0-5]: rejected " "$T/$la.err" > "$T/$la.rej"
+    seen=$(grep -cF "rejected $lwhy in " "$T/$la.rej"); other=$(grep -vcF "rejected $lwhy in " "$T/$la.rej")
+    [ "$seen" -ge 1 ] && [ "$other" -eq 0 ] && ok "$la: the late abort rejected and counted ('$lwhy') by $seen of 6 agents, nothing else rejected" \
+        || { ko "$la: agents counting '$lwhy': $seen, other rejections: $other"; grep -E '^adse_agent' "$T/$la.err" | sed 's/^/     | /'; }
+    "$RP" --log "$T/$la.lcmlog" --scenario paper-1 ${lkey:+--key-file "$lkey"} --out "$T/$la.rep" > /dev/null 2> "$T/$la.rep.err" \
+        || { ko "$la: adse_replay of its log"; cat "$T/$la.rep.err"; }
+    same "$lref/timeseries.csv" "$T/$la.rep/timeseries.csv" "$la: adse_replay of its log (the forged abort in it): identical"
+}
+late_abort late-unsigned "$T/plain" "1 packet(s) bad-ctrl=1"
+late_abort late-signed "$T/signed" "2 packet(s) unsigned=1 bad-tag=1" "$T/key" "$T/wrong"
 
 echo "lcm-auth: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
