@@ -124,7 +124,7 @@ typedef struct {
     bool bound, stopped;
     int64_t n_ticks;
     bool late, done[ADSE_MAX_AGENTS]; /* --late-abort: the agents that reported DONE */
-    int next_kind[ADSE_MAX_AGENTS]; /* per agent: every agent gets every kind in turn */
+    int next_kind[ADSE_MAX_AGENTS];   /* per agent: every agent gets every kind in turn */
     unsigned long long sent[K_N + 1];
     adse_tick_input in_hist[ADSE_MAX_AGENTS][HIST]; /* captured inputs by tick % HIST */
     bool have_in[ADSE_MAX_AGENTS][HIST];
