@@ -163,6 +163,91 @@ check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (with
 # (before: any "warning" matched, and the unsigned-packets warning of every unsigned LCM run is one)
 check "a 0.2 s log under the default 1 GiB: no size warning" sh -c "! grep -q 'will be about' '$T/s.err'"
 
+# ---------------------------------------------------------------- two runs given one --lcm-log
+# before: every run's log went to NAME.tmp, opened with truncation: two runs given one --lcm-log
+# wrote into one file, and the one that ended last found its temporary renamed away. Now each run
+# has its own (.NAME.PID.RANDOM.tmp, created exclusively), renamed into place as it ends. What a user
+# can rely on, whichever run ends first: NAME is then one run's whole log (adse_lcmlog2csv verifies
+# it, with the event count that run reported; a run that succeeded replays from it to its own
+# timeseries.csv), no temporary is left, and each run exits 0 with its outputs, or non-zero with its
+# error and no output. Each run has an LCM URL of its own. To be sure the two overlap, run A is held
+# with its temporary log open (--wait-agents: until agents started by hand say READY) while run B
+# runs from start to end; then A ends (its agents come), is interrupted, or fails. Last, both at once.
+LG="$T/lg"; mkdir -p "$LG"; SAME="$LG/same.lcmlog"
+UA="udpm://239.255.76.67:$((50000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
+UB="udpm://239.255.76.67:$((45000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
+has_tmp_of() { ls -A "$LG" | grep -q "^\.same\.lcmlog\.$1\.[0-9a-f]*\.tmp$"; }
+only_log() { [ "$(ls -A "$LG")" = same.lcmlog ]; }
+# log_of NAME: $SAME is the whole log of run NAME (its stderr $T/NAME.err, its --out $T/NAME)
+log_of() {
+    rm -rf "$T/lc" "$T/lr"
+    "$L2C" "$SAME" "$T/lc" > /dev/null 2>&1 || return 1
+    ev=$(sed -n 's/^lcm: world: .*, \([0-9]*\) events logged$/\1/p' "$T/$1.err")
+    [ "$(($(wc -l < "$T/lc/events.csv") - 1))" = "${ev:-none}" ] || return 1
+    [ ! -e "$T/$1/timeseries.csv" ] && return 0
+    "$RP" --log "$SAME" --scenario paper-1 --out "$T/lr" > /dev/null 2>&1 && cmp -s "$T/lr/timeseries.csv" "$T/$1/timeseries.csv"
+}
+# run_ends NAME RC: exit 0 and its outputs (no temporary), or its error and nothing in its folder
+run_ends() {
+    if [ "$2" -eq 0 ]; then [ -s "$T/$1/timeseries.csv" ] && no_tmp "$T/$1"
+    else grep -q '^host_sim: ' "$T/$1.err" && [ -z "$(ls -A "$T/$1" 2>/dev/null)" ]; fi
+}
+# settled 'what' A RC_A B RC_B: the guarantee above
+settled() {
+    who=""; if log_of "$2"; then who=$2; elif log_of "$4"; then who=$4; fi
+    if [ -n "$who" ] && only_log && run_ends "$2" "$3" && run_ends "$4" "$5"; then
+        ok "$1: exit $3 and $5; same.lcmlog is run $who's whole log ($ev events, verified), no temporary left"
+    else
+        ko "$1: exit $3 and $5; same.lcmlog is ${who:-no run}'s log; in its folder: $(ls -A "$LG" | tr '\n' ' ')"
+        grep -h '^host_sim: ' "$T/$2.err" "$T/$4.err" | sed 's/^/     | /'
+    fi
+}
+lrun() { # (lrun NAME DURATION URL [OPTION...]): host_sim run over LCM with --lcm-log $SAME, in a subshell it replaces
+    n=$1; d=$2; u=$3; shift 3
+    exec "$HS" run --scenario paper-1 --duration "$d" --transport lcm --lcm-url "$u" --lcm-log "$SAME" --out "$T/$n" "$@" > /dev/null 2> "$T/$n.err"
+}
+hold() { # hold NAME: run NAME (0.4 s on UA) started, waiting for its agents, once its temporary log exists
+    (lrun "$1" 0.4 "$UA" --wait-agents --agent-timeout 60) &
+    HELD=$! # host_sim's pid: the one in its temporary's name
+    wait_for has_tmp_of "$HELD" || ko "run $1 never created its temporary log"
+}
+agents() { # agents SEED: the held run's 6 agents, agent 5 with SEED (1: the run's); their exit codes in ARC
+    AP=""; for i in 0 1 2 3 4 5; do
+        "$B/adse_agent" --id $i --lcm-url "$UA" --scenario paper-1 --seed "$([ $i = 5 ] && echo "$1" || echo 1)" --wait 30 2> /dev/null &
+        AP="$AP $!"
+    done
+}
+agents_end() { ARC=""; for p in $AP; do wait "$p" 2> /dev/null; ARC="$ARC$?"; done; }
+hold a1
+(lrun b1 0.6 "$UB"); rb=$?
+if [ $rb -eq 0 ] && log_of b1 && has_tmp_of "$HELD"; then ok "run B (0.6 s) from start to end while run A (0.4 s) holds its temporary log: exit 0, B's whole log in place, A's temporary there still"
+else ko "run B while A holds its temporary log: exit $rb; in the log's folder: $(ls -A "$LG" | tr '\n' ' ')"; fi
+agents 1; wait "$HELD"; ra=$?; agents_end
+# (B exited 0 with its log in place; A, ending later, replaces it: nothing locks an --lcm-log)
+settled "then A's agents come (they exit $ARC) and A ends last" a1 "$ra" b1 "$rb"
+# (A a long run of its own agents here: a --wait-agents run takes a signal only once its wait for READY
+# has timed out, --agent-timeout later)
+(lrun a2 600 "$UA" --progress 0.02) & HELD=$!
+wait_for has_tmp_of "$HELD" || ko "run a2 never created its temporary log"
+(lrun b2 0.6 "$UB"); rb=$?
+wait_for has_line "$T/a2.err" ' t = ' || ko "run a2 never stepped"
+kill -TERM "$HELD"; wait "$HELD"; ra=$?
+check "A (600 s) running while B ran from start to end, then interrupted: exit 143 (got $ra)" [ "$ra" -eq 143 ]
+settled "A running while B ran, then A interrupted" a2 "$ra" b2 "$rb"
+hold a3
+(lrun b3 0.6 "$UB"); rb=$?
+agents 7; wait "$HELD"; ra=$?
+for p in $AP; do kill "$p" 2> /dev/null; done; agents_end # (those the world's abort did not reach wait for a HELLO)
+check "A with a mismatched agent: exit 1 (got $ra), the error names it, the log said kept for inspection" \
+    sh -c "[ $ra -eq 1 ] && grep -q 'agent 5 runs another configuration' '$T/a3.err' && grep -qF 'its LCM log is kept for inspection: $SAME' '$T/a3.err'"
+settled "A held while B ran, then A fails" a3 "$ra" b3 "$rb"
+for k in 1 2; do # the shorter run on UA, then on UB
+    (lrun c$k "0.$((2 + 2 * k))" "$UA") & PA=$!
+    (lrun d$k "0.$((8 - 2 * k))" "$UB"); rd=$?
+    wait "$PA"; rc=$?
+    settled "both started at once (0.$((2 + 2 * k)) s and 0.$((8 - 2 * k)) s)" c$k "$rc" d$k "$rd"
+done
+
 # ---------------------------------------------------------------- interrupted while reading a log (a FIFO that stalls)
 # before: adse_lcmlog2csv had no handler (its .tmp files stayed), adse_replay took the interrupted
 # read for a cut log (exit 2)
