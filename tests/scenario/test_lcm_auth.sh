@@ -173,7 +173,8 @@ late_abort() { # late_abort NAME CLEAN_RUN_DIR 'what each agent rejected' [KEY W
     grep -vE '"(wall_s|rtf)"' "$lref/summary.json" > "$T/sa"; grep -vE '"(wall_s|rtf)"' "$T/$la/summary.json" > "$T/sb" 2>/dev/null
     same "$T/sa" "$T/sb" "$la: summary.json identical but for wall_s/rtf"
     grep -E "^adse_agent [0-5]: rejected " "$T/$la.err" > "$T/$la.rej"
-    seen=$(grep -cF "rejected $lwhy in " "$T/$la.rej"); other=$(grep -vcF "rejected $lwhy in " "$T/$la.rej")
+    seen=$(grep -cF "rejected $lwhy in " "$T/$la.rej") # (0 packet(s): an agent that answered a repeated input, left first)
+    other=$(grep -vF "rejected $lwhy in " "$T/$la.rej" | grep -vcF "rejected 0 packet(s) in ")
     [ "$seen" -ge 1 ] && [ "$other" -eq 0 ] && ok "$la: the late abort rejected and counted ('$lwhy') by $seen of 6 agents, nothing else rejected" \
         || { ko "$la: agents counting '$lwhy': $seen, other rejections: $other"; grep -E '^adse_agent' "$T/$la.err" | sed 's/^/     | /'; }
     "$RP" --log "$T/$la.lcmlog" --scenario paper-1 ${lkey:+--key-file "$lkey"} --out "$T/$la.rep" > /dev/null 2> "$T/$la.rep.err" \

@@ -176,7 +176,6 @@ check "a 0.2 s log under the default 1 GiB: no size warning" sh -c "! grep -q 'w
 LG="$T/lg"; mkdir -p "$LG"; SAME="$LG/same.lcmlog"
 UA="udpm://239.255.76.67:$((50000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
 UB="udpm://239.255.76.67:$((45000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
-has_tmp_of() { ls -A "$LG" | grep -q "^\.same\.lcmlog\.$1\.[0-9a-f]*\.tmp$"; }
 only_log() { [ "$(ls -A "$LG")" = same.lcmlog ]; }
 # log_of NAME: $SAME is the whole log of run NAME (its stderr $T/NAME.err, its --out $T/NAME)
 log_of() {
@@ -199,7 +198,7 @@ settled() {
         ok "$1: exit $3 and $5; same.lcmlog is run $who's whole log ($ev events, verified), no temporary left"
     else
         ko "$1: exit $3 and $5; same.lcmlog is ${who:-no run}'s log; in its folder: $(ls -A "$LG" | tr '\n' ' ')"
-        grep -h '^host_sim: ' "$T/$2.err" "$T/$4.err" | sed 's/^/     | /'
+        grep -hE '^host_sim: (paper-1: |the run failed)' "$T/$2.err" "$T/$4.err" | sed 's/^/     | /'
     fi
 }
 lrun() { # (lrun NAME DURATION URL [OPTION...]): host_sim run over LCM with --lcm-log $SAME, in a subshell it replaces
@@ -208,8 +207,8 @@ lrun() { # (lrun NAME DURATION URL [OPTION...]): host_sim run over LCM with --lc
 }
 hold() { # hold NAME: run NAME (0.4 s on UA) started, waiting for its agents, once its temporary log exists
     (lrun "$1" 0.4 "$UA" --wait-agents --agent-timeout 60) &
-    HELD=$! # host_sim's pid: the one in its temporary's name
-    wait_for has_tmp_of "$HELD" || ko "run $1 never created its temporary log"
+    HELD=$! # host_sim's pid
+    wait_for has_tmp "$LG" || ko "run $1 never created its temporary log"
 }
 agents() { # agents SEED: the held run's 6 agents, agent 5 with SEED (1: the run's); their exit codes in ARC
     AP=""; for i in 0 1 2 3 4 5; do
@@ -220,7 +219,7 @@ agents() { # agents SEED: the held run's 6 agents, agent 5 with SEED (1: the run
 agents_end() { ARC=""; for p in $AP; do wait "$p" 2> /dev/null; ARC="$ARC$?"; done; }
 hold a1
 (lrun b1 0.6 "$UB"); rb=$?
-if [ $rb -eq 0 ] && log_of b1 && has_tmp_of "$HELD"; then ok "run B (0.6 s) from start to end while run A (0.4 s) holds its temporary log: exit 0, B's whole log in place, A's temporary there still"
+if [ $rb -eq 0 ] && log_of b1 && has_tmp "$LG"; then ok "run B (0.6 s) from start to end while run A (0.4 s) holds its temporary log: exit 0, B's whole log in place, A's temporary there still"
 else ko "run B while A holds its temporary log: exit $rb; in the log's folder: $(ls -A "$LG" | tr '\n' ' ')"; fi
 agents 1; wait "$HELD"; ra=$?; agents_end
 # (B exited 0 with its log in place; A, ending later, replaces it: nothing locks an --lcm-log)
@@ -228,7 +227,7 @@ settled "then A's agents come (they exit $ARC) and A ends last" a1 "$ra" b1 "$rb
 # (A a long run of its own agents here: a --wait-agents run takes a signal only once its wait for READY
 # has timed out, --agent-timeout later)
 (lrun a2 600 "$UA" --progress 0.02) & HELD=$!
-wait_for has_tmp_of "$HELD" || ko "run a2 never created its temporary log"
+wait_for has_tmp "$LG" || ko "run a2 never created its temporary log"
 (lrun b2 0.6 "$UB"); rb=$?
 wait_for has_line "$T/a2.err" ' t = ' || ko "run a2 never stepped"
 kill -TERM "$HELD"; wait "$HELD"; ra=$?
