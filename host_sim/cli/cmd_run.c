@@ -137,6 +137,7 @@ static hs_lcm_world_t *open_lcm(run_t *r)
     lo.agent_args = r->agent_args;
     lo.timeout_s = a->agent_timeout;
     lo.log = r->out.have_log ? r->out.log.f : NULL;
+    lo.stop = hs_cleanup_stop_flag(); /* a signal ends the READY and reply waits too, not only between ticks */
     t = hs_lcm_world_open(&lo, r->err, sizeof r->err);
     if (t != NULL && a->wait_flag)
         fprintf(stderr, "host_sim: waiting for %d agents on %s (adse_agent --id I --lcm-url '%s' %s %s --seed %s)\n",
@@ -214,12 +215,13 @@ static int fail_once(run_t *r, int rc, const char *msg)
  * stderr); removed after bad usage. */
 static int place_lcm_log(run_t *r, int rc)
 {
-    char m[HS_ERR_MAX - 64];
+    char m[HS_ERR_MAX - 64], where[HS_PATH_MAX];
     if (!r->out.have_log) return rc;
-    if (hs_run_out_log(&r->out, r->have_runner && rc != HS_EXIT_USAGE, m, sizeof m) != 0) {
+    if (rc != 0 && rc != HS_EXIT_USAGE && r->have_runner) { /* a failed run's log never replaces a file */
+        if (hs_run_out_log_failed(&r->out, where, sizeof where, m, sizeof m) != 0) return fail_once(r, rc, m);
+        fprintf(stderr, "%s: the run failed; its LCM log is kept for inspection: %s\n", r->a->prog, where);
+    } else if (hs_run_out_log(&r->out, r->have_runner && rc != HS_EXIT_USAGE, m, sizeof m) != 0) {
         rc = fail_once(r, rc, m);
-    } else if (rc != 0 && rc != HS_EXIT_USAGE && r->have_runner) {
-        fprintf(stderr, "%s: the run failed; its LCM log is kept for inspection: %s\n", r->a->prog, r->a->lcm_log);
     }
     return rc;
 }

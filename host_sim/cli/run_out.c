@@ -3,6 +3,7 @@
  */
 #include "run_out.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/statvfs.h>
@@ -159,6 +160,31 @@ int hs_run_out_log(hs_run_out_t *o, bool keep, char *err, size_t errlen)
     if (keep) return hs_outfiles_commit(f, 1, err, errlen);
     hs_outfile_discard(&o->log);
     return 0;
+}
+
+/* link(2) never replaces: tmp under to, or EEXIST */
+static int place_new(const hs_outfile_t *f, const char *to) { return link(f->tmp, to) == 0 ? 0 : errno; }
+
+int hs_run_out_log_failed(hs_run_out_t *o, char *where, size_t wn, char *err, size_t errlen)
+{
+    char alt[HS_PATH_MAX];
+    int e;
+    if (!o->have_log) return 0;
+    o->have_log = false;
+    if (hs_outfile_finish(&o->log, err, errlen) != 0) {
+        hs_outfile_discard(&o->log);
+        return -1;
+    }
+    e = place_new(&o->log, o->log.path);
+    snprintf(where, wn, "%s", o->log.path);
+    if (e == EEXIST) {
+        const int n = snprintf(alt, sizeof alt, "%s.failed-%ld", o->log.path, (long)getpid());
+        e = n > 0 && (size_t)n < sizeof alt ? place_new(&o->log, alt) : ENAMETOOLONG;
+        snprintf(where, wn, "%s", alt);
+    }
+    if (e != 0) snprintf(err, errlen, "keeping the failed run's LCM log at '%s' failed (%s)", where, strerror(e));
+    hs_outfile_discard(&o->log); /* the temporary name; the log stays under its new one */
+    return e == 0 ? 0 : -1;
 }
 
 int hs_run_out_close(hs_run_out_t *o, bool ok, char *err, size_t errlen)

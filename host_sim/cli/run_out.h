@@ -36,6 +36,10 @@ int hs_run_out_open(hs_run_out_t *o, const hs_run_args_t *a, const char *name, i
 
 /* The LCM log: into place (keep) or removed. 0, or -1 with the reason. */
 int hs_run_out_log(hs_run_out_t *o, bool keep, char *err, size_t errlen);
+/* A failed run's LCM log, kept for inspection without replacing anything: at its path when
+ * nothing is there, else beside it as PATH.failed-PID (another run's log there stays whole).
+ * where: the path it went to. 0, or -1 with the reason (then removed). */
+int hs_run_out_log_failed(hs_run_out_t *o, char *where, size_t wn, char *err, size_t errlen);
 /* The run's files: into place (ok; the summary written already) or removed; then the lock let go.
  * 0, or -1 with the reason (then none is left but those placed before the failure). */
 int hs_run_out_close(hs_run_out_t *o, bool ok, char *err, size_t errlen);

@@ -167,6 +167,7 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
     }
     t->wait_agents = o->wait_agents;
     t->timeout_s = o->timeout_s > 0.0 ? o->timeout_s : 10.0;
+    t->stop = o->stop;
     t->last_tick = -1;
     hs_auth_init(&t->auth, o->key, HS_AUTH_WORLD, 0); /* the agents it accepts: hs_lcm_world_start */
     /* run id: distinguishes this run's packets from any other on the same group */
@@ -236,6 +237,14 @@ void hs_lcm_list_missing(const hs_lcm_world_t *t, const bool *have, char *s, siz
     }
 }
 
+/* A signal asked the run to stop (the caller ends it as interrupted: cli/cleanup.h). */
+static bool stopped(const hs_lcm_world_t *t, const char *what, char *err, size_t errlen)
+{
+    if (t->stop == NULL || *t->stop == 0) return false;
+    snprintf(err, errlen, "interrupted while %s", what);
+    return true;
+}
+
 int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double bearing_norm_tol, int64_t tick_us,
                        int64_t n_ticks, char *err, size_t errlen)
 {
@@ -268,6 +277,7 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
         }
         if (all) break;
         if (hs_procs_check(&t->procs, err, errlen) != 0) return -1;
+        if (stopped(t, "waiting for the agents' READY", err, errlen)) return -1;
         if (now - t0 > t->timeout_s) {
             char miss[64];
             hs_lcm_list_missing(t, t->ready, miss, sizeof miss);
@@ -331,6 +341,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
         if (all) break;
         now = now_s();
         if (hs_procs_check(&t->procs, err, errlen) != 0) return -1;
+        if (stopped(t, "waiting for the agents' replies", err, errlen)) return -1;
         if (now - t0 > t->timeout_s) {
             char miss[64];
             size_t len;

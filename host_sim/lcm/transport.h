@@ -16,6 +16,7 @@
 #ifndef HS_TRANSPORT_H
 #define HS_TRANSPORT_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stddef.h>
@@ -35,6 +36,7 @@ typedef struct {
     double timeout_s;   /* handshake and every tick */
     FILE *log;          /* LCM event log of every channel (the caller's stream), NULL: none */
     const uint8_t *key; /* the team key (lcm_auth.h; 16 bytes), NULL: unsigned packets */
+    const volatile sig_atomic_t *stop; /* set by a signal (cli/cleanup.h): waits end at once; NULL: none */
 } hs_lcm_opts_t;
 
 typedef struct hs_lcm_world hs_lcm_world_t;

@@ -7,6 +7,7 @@
 #define HS_TRANSPORT_INT_H
 
 #include <lcm/lcm.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -37,6 +38,7 @@ struct hs_lcm_world {
     hs_procs_t procs; /* the children, when it spawns them */
     bool wait_agents;
     double timeout_s;
+    const volatile sig_atomic_t *stop; /* hs_lcm_opts_t.stop */
     int64_t run_id;
     int n;
     double norm_tol;

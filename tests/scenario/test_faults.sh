@@ -28,6 +28,8 @@ row() {
     printf '| %s | %s | %s | %s | %s |\n' "$1" "$2" "$3" "$4" "$5" >> "$TAB"
 }
 verdict() { if "$@"; then echo pass; else echo FAIL; fi; }
+# (a verdict of several conditions is written out: "$(if A && B; then echo pass; else echo FAIL; fi)";
+# "$(verdict A && B)" would judge A alone)
 # wait_for CMD...: poll until CMD succeeds (every 20 ms, at most 60 s)
 wait_for() { n=0; while ! "$@"; do n=$((n + 1)); [ $n -gt 3000 ] && return 1; sleep 0.02; done; return 0; }
 has_line() { grep -q -- "$2" "$1" 2>/dev/null; }
@@ -136,13 +138,13 @@ set -- $tf
 row "radio outage (team, in time)" "paper-1, agent 2 sends and receives nothing for 2 s from t = 4 s (link.outages)" \
     "the run goes on (exit 0); the team re-converges: scale error < 1% for good before the end, no restart" \
     "exit $rc; outages $4; scale error below 1% for good from t = $2 s (the outage ended at 6 s), final $3" \
-    "$(verdict [ "$rc" -eq 0 ] && [ "$1" = ok ])"
+    "$(if [ "$rc" -eq 0 ] && [ "$1" = ok ]; then echo pass; else echo FAIL; fi)"
 team_fault reboot '{"reboots": [{"agent": 2, "at_s": 4.0, "down_s": 0.5}]}'
 set -- $tf
 row "agent rebooted (team, in-process)" "paper-1, agent 2 re-initialised at t = 4 s after 0.5 s down (link.reboots)" \
     "the run goes on (exit 0); the team re-converges: scale error < 1% for good before the end, no restart" \
     "exit $rc; reboots $5; scale error below 1% for good from t = $2 s (rejoined at 4.5 s), final $3" \
-    "$(verdict [ "$rc" -eq 0 ] && [ "$1" = ok ])"
+    "$(if [ "$rc" -eq 0 ] && [ "$1" = ok ]; then echo pass; else echo FAIL; fi)"
 stream drop-rx 1000 500
 for k in rx-truncated rx-fingerprint rx-nan rx-huge; do
     stream $k 1000 500
@@ -155,13 +157,13 @@ for k in rx-truncated rx-fingerprint rx-nan rx-huge; do
     esac
     row "$what" "$how, ticks 1000-1499" \
         "every one dropped and counted; outputs identical to those frames never arriving" \
-        "dropped $dropped; $(first "$T/same.txt" 90)" "$(verdict [ "$same_rc" -eq 0 ] && [ "${dropped:-0}" -ge 1000 ])"
+        "dropped $dropped; $(first "$T/same.txt" 90)" "$(if [ "$same_rc" -eq 0 ] && [ "${dropped:-0}" -ge 1000 ]; then echo pass; else echo FAIL; fi)"
 done
 stream rx-replayed 1000 500
 "$FS" same "$T/clean.adro" "$T/rx-replayed.adro" > "$T/same.txt" 2>&1; same_rc=$?
 row "replayed frames (the loop)" "after every frame of ticks 1000-1499, the same sender's frame of 25 ticks before, verbatim" \
     "every replay refused as stale and counted; outputs identical to the clean stream" \
-    "dropped $dropped; $(first "$T/same.txt" 90)" "$(verdict [ "$same_rc" -eq 0 ] && [ "${dropped:-0}" -ge 1000 ])"
+    "dropped $dropped; $(first "$T/same.txt" 90)" "$(if [ "$same_rc" -eq 0 ] && [ "${dropped:-0}" -ge 1000 ]; then echo pass; else echo FAIL; fi)"
 stream clock-stall 1000 1
 row "clock jump (stall)" "t_us of tick 1000 repeats tick 999's" "that tick refused (ADSE_E_DT), the next steps" "$(obs)" \
     "$(verdict refused_then_resumed 1 ADSE_E_DT)"
@@ -180,7 +182,7 @@ rc=$?
 row "huge parameter (stream header)" "the recorded stream's nu_star set to 3e38" \
     "the loop refuses to start (exit 2), naming the parameter and its range; nothing stepped, no output" \
     "exit $rc: $(first "$T/bp.txt" 110)" \
-    "$(verdict [ "$rc" -eq 2 ] && grep -q "parameter nu_star is out of its range" "$T/bp.txt" && [ ! -e "$T/bad-param.adro" ])"
+    "$(if [ "$rc" -eq 2 ] && grep -q "parameter nu_star is out of its range" "$T/bp.txt" && [ ! -e "$T/bad-param.adro" ]; then echo pass; else echo FAIL; fi)"
 stream cut 1000 0
 reboot_ok() { [ "$aft_ref" = 0 ] && [ "$resumed" = 0 ] && [ "$nonfin" = 0 ]; }
 row "agent rebooted (the loop)" "the loop initialised at tick 1000 of the stream (its state lost)" \
@@ -209,7 +211,7 @@ if [ "$(id -u)" -eq 0 ] && ns_up; then
         "lcm_hostile with a wrong key during a signed 1 s paper-1 LCM run (unsigned, bad-tag, verbatim replays, flipped bits, forged aborts)" \
         "the run ends normally; rejections counted by the world and the agents (each of the 30 kinds: test_lcm_auth.sh); timeseries.csv byte-identical to the clean signed run" \
         "exit $hrc; $n_sent sent; rejected by the world $w_rej, by the agents $a_rej; timeseries $([ $same_rc -eq 0 ] && echo identical || echo DIFFERS)" \
-        "$(verdict [ "$hrc" -eq 0 ] && [ "$same_rc" -eq 0 ] && [ "${w_rej:-0}" -gt 0 ] && [ "$a_rej" -gt 0 ])"
+        "$(if [ "$hrc" -eq 0 ] && [ "$same_rc" -eq 0 ] && [ "${w_rej:-0}" -gt 0 ] && [ "$a_rej" -gt 0 ]; then echo pass; else echo FAIL; fi)"
 else
     row "forged, replayed, tampered packets (LCM)" "lcm_hostile in a network namespace" "-" \
         "could not set up a network namespace (needs root)" FAIL
@@ -228,12 +230,12 @@ if [ "$(id -u)" -eq 0 ]; then
     row "disk full (outputs)" "--out on a 64 KiB tmpfs (private mount namespace)" \
         "exit 1 naming the file and the error; no partial or temporary file" \
         "exit $rc: $(sed 's|.*/\([^/]*\)|\1|' "$T/full.err" | first /dev/stdin 90); left on the full disk: $(left)" \
-        "$(verdict [ "$rc" -eq 1 ] && grep -q 'No space left on device' "$T/full.err" && [ "$(left)" = "./run " ])"
+        "$(if [ "$rc" -eq 1 ] && grep -q 'No space left on device' "$T/full.err" && [ "$(left)" = "./run " ]; then echo pass; else echo FAIL; fi)"
     full --duration 1 --transport lcm --lcm-log "$T/full/run.lcmlog" --lcm-url "$URL" --out "$T/logrun"; rc=$?
     row "disk full (LCM log)" "--lcm-log on a 64 KiB tmpfs, outputs elsewhere" \
         "exit 1 naming the error (before: no reason given); no output written; the agents stopped" \
         "exit $rc: $(sed 's|/tmp/[^ ]*/||g' "$T/full.err" | grep -vE '^lcm:|warning:' | first /dev/stdin 90); outputs: $(ls -A "$T/logrun" 2>/dev/null | wc -l) file(s); left on the full disk: $(left)" \
-        "$(verdict [ "$rc" -eq 1 ] && grep -qF 'writing the LCM log failed (No space left on device)' "$T/full.err" && empty_dir "$T/logrun" && wait_for no_agent_left "$URL")"
+        "$(if [ "$rc" -eq 1 ] && grep -qF 'writing the LCM log failed (No space left on device)' "$T/full.err" && empty_dir "$T/logrun" && wait_for no_agent_left "$URL"; then echo pass; else echo FAIL; fi)"
 else
     row "disk full" "a tmpfs in a private mount namespace" "-" "needs root" FAIL
 fi
@@ -247,8 +249,18 @@ for sig in TERM INT; do
     row "interrupted run (SIG$sig)" "SIG$sig to a paper-1 run once it is stepping" \
         "exit $want; no output and no temporary file left (the folder empty)" \
         "exit $rc; folder: $(ls -A "$T/int$sig" 2>/dev/null | wc -l) file(s); $(grep -o 'by SIG[A-Z]*: .*' "$T/int$sig.err" | head -1 | cut -c1-60)" \
-        "$(verdict [ "$rc" -eq "$want" ] && empty_dir "$T/int$sig")"
+        "$(if [ "$rc" -eq "$want" ] && empty_dir "$T/int$sig"; then echo pass; else echo FAIL; fi)"
 done
+# interrupted while the LCM world waits for its agents (before: the signal waited for --agent-timeout)
+"$HS" run --scenario paper-1 --transport lcm --wait-agents --agent-timeout 120 --lcm-url "$URL" --out "$T/intw" \
+    > /dev/null 2> "$T/intw.err" &
+RUN=$!
+wait_for has_line "$T/intw.err" 'waiting for 6 agents'
+t0=$(date +%s); kill -TERM "$RUN"; wait "$RUN"; rc=$?; dt=$(($(date +%s) - t0))
+row "interrupted run (SIGTERM, LCM, waiting for agents)" "SIGTERM while --wait-agents waits for READY (--agent-timeout 120)" \
+    "exit 143 at once (not after the 120 s timeout); no output, no temporary file" \
+    "exit $rc after ${dt} s; folder: $(ls -A "$T/intw" 2>/dev/null | wc -l) file(s); $(grep -o 'by SIG[A-Z]*: .*' "$T/intw.err" | head -1 | cut -c1-50)" \
+    "$(if [ "$rc" -eq 143 ] && [ "$dt" -lt 60 ] && empty_dir "$T/intw"; then echo pass; else echo FAIL; fi)"
 
 echo "== fault table (issue 16)"
 echo "| fault | how injected | expected outcome | observed | verdict |"

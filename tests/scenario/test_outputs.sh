@@ -285,8 +285,8 @@ else ko "run B while A holds its temporary log: exit $rb; in the log's folder: $
 agents 1; wait "$HELD"; ra=$?; agents_end
 # (B exited 0 with its log in place; A, ending later, replaces it: nothing locks an --lcm-log)
 settled "then A's agents come (they exit $ARC) and A ends last" a1 "$ra" b1 "$rb"
-# (A a long run of its own agents here: a --wait-agents run takes a signal only once its wait for READY
-# has timed out, --agent-timeout later)
+# (A a long run of its own agents here, interrupted once it steps; a signal during the wait for READY:
+# test_faults.sh)
 (lrun a2 600 "$UA" --progress 0.02) & HELD=$!
 wait_for has_tmp "$LG" || ko "run a2 never created its temporary log"
 (lrun b2 0.6 "$UB"); rb=$?
@@ -300,6 +300,14 @@ agents 7; wait "$HELD"; ra=$?
 for p in $AP; do kill "$p" 2> /dev/null; done; agents_end # (those the world's abort did not reach wait for a HELLO)
 check "A with a mismatched agent: exit 1 (got $ra), the error names it, the log said kept for inspection" \
     sh -c "[ $ra -eq 1 ] && grep -q 'agent 5 runs another configuration' '$T/a3.err' && grep -qF 'its LCM log is kept for inspection: $SAME' '$T/a3.err'"
+# a failed run's log never replaces a file (before: A's 31-38 events replaced B's whole log)
+kept=$(sed -n 's/^host_sim: the run failed; its LCM log is kept for inspection: //p' "$T/a3.err")
+if [ "$kept" = "$SAME.failed-$HELD" ] && log_of b3 && "$L2C" "$kept" "$T/kept_csv" > /dev/null 2> "$T/kept.err"; then
+    ok "A failed after B placed its log: B's whole log stays at same.lcmlog, A's beside it (same.lcmlog.failed-PID, verified)"
+else
+    ko "A failed after B placed its log: kept at '${kept:-nowhere}'; same.lcmlog $(log_of b3 && echo is || echo is not) B's log; $(head -c 200 "$T/kept.err")"
+fi
+rm -f "$kept"
 settled "A held while B ran, then A fails" a3 "$ra" b3 "$rb"
 for k in 1 2; do # the shorter run on UA, then on UB
     (lrun c$k "0.$((2 + 2 * k))" "$UA") & PA=$!
