@@ -31,16 +31,50 @@ static void print_auth(const adse_loop_counters_t *c)
            (unsigned)a->n_tx_bad, (unsigned long long)a->tx_digest);
 }
 
-int main(int argc, char **argv)
+/* The stream's header read and the loop initialised from it: the stream, or NULL with the
+ * exit code in *rc (1: not a stream of this build; 2: its parameters refused, the one named). */
+static FILE *open_stream(const char *path, adse_params_t *prm, adse_agent_config_t *cfg, int *rc)
 {
     uint8_t hdr[ADSE_REPLAY_IN_HDR_SIZE];
+    adse_status_t s;
+    adse_param_id_t id;
+    FILE *fi = fopen(path, "rb");
+    *rc = 1;
+    if (fi == NULL || fread(hdr, 1, sizeof hdr, fi) != sizeof hdr) {
+        fprintf(stderr, "replay_host: %s: cannot read a %d-byte replay input header\n", path,
+                (int)ADSE_REPLAY_IN_HDR_SIZE);
+        if (fi != NULL) fclose(fi);
+        return NULL;
+    }
+    if (adse_replay_get_in_header(prm, cfg, hdr) != ADSE_REPLAY_OK) {
+        fprintf(stderr,
+                "replay_host: %s: not a replay input stream of version %u (magic, sizes or LCM type differ; "
+                "the file says version %u)\n",
+                path, ADSE_REPLAY_VERSION, (unsigned)adse_replay_version(hdr));
+        fclose(fi);
+        return NULL;
+    }
+    s = adse_loop_init(prm, cfg);
+    if (s == ADSE_OK) return fi;
+    if (s == ADSE_E_PARAM && adse_params_check_field(prm, &id) != ADSE_OK)
+        fprintf(stderr, "replay_host: %s: the stream's parameter %s is out of its range (adse/params.h): %s\n", path,
+                adse_param_desc(id)->key, adse_params_relation(id));
+    else
+        fprintf(stderr, "replay_host: adse_loop_init: %s\n", adse_status_str(s));
+    fclose(fi);
+    *rc = 2;
+    return NULL;
+}
+
+int main(int argc, char **argv)
+{
     uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE];
     uint8_t obuf[ADSE_REPLAY_OUT_REC_SIZE];
     adse_params_t prm;
     adse_agent_config_t cfg;
     adse_replay_out_t o;
-    adse_status_t s;
     FILE *fi, *fo;
+    int rc;
     uint32_t n = 0;
     size_t got;
 
@@ -53,29 +87,8 @@ int main(int argc, char **argv)
                 argv[3]);
         return 1;
     }
-    fi = fopen(argv[1], "rb");
-    if (fi == NULL || fread(hdr, 1, sizeof hdr, fi) != sizeof hdr) {
-        fprintf(stderr, "replay_host: %s: cannot read a %d-byte replay input header\n", argv[1],
-                (int)ADSE_REPLAY_IN_HDR_SIZE);
-        return 1;
-    }
-    if (adse_replay_get_in_header(&prm, &cfg, hdr) != ADSE_REPLAY_OK) {
-        fprintf(stderr,
-                "replay_host: %s: not a replay input stream of version %u (magic, sizes or LCM type differ; "
-                "the file says version %u)\n",
-                argv[1], ADSE_REPLAY_VERSION, (unsigned)adse_replay_version(hdr));
-        return 1;
-    }
-    s = adse_loop_init(&prm, &cfg);
-    if (s != ADSE_OK) {
-        adse_param_id_t id;
-        if (s == ADSE_E_PARAM && adse_params_check_field(&prm, &id) != ADSE_OK)
-            fprintf(stderr, "replay_host: %s: the stream's parameter %s is out of its range (adse/params.h): %s\n",
-                    argv[1], adse_param_desc(id)->key, adse_params_relation(id));
-        else
-            fprintf(stderr, "replay_host: adse_loop_init: %s\n", adse_status_str(s));
-        return 2;
-    }
+    fi = open_stream(argv[1], &prm, &cfg, &rc);
+    if (fi == NULL) return rc;
     fo = fopen(argv[2], "wb");
     if (fo == NULL) {
         perror(argv[2]);

@@ -333,16 +333,27 @@ static void attack_signed(hostile_t *h, const adse_tick_input *G, int kind)
 }
 
 /* One hostile packet, reacting to the genuine input L (just seen on ADSE_IN_<i>). */
-static void attack(hostile_t *h, const adse_tick_input *G)
+/* The next tick with a frame of one bearing (x component b0) of agent j. */
+static void one_bearing(adse_tick_input *L, int j, double b0)
 {
-    const int i = G->agent_id, j = (G->agent_id + 1) % h->n;
+    L->tick++;
+    L->t_us += 2000;
+    L->has_frame = 1;
+    L->frame_t_us = L->t_us;
+    L->n_bearings = 1;
+    L->bearing_id[0] = (int8_t)j;
+    L->bearing[0][0] = b0;
+    L->bearing[0][1] = 0.0;
+    L->bearing[0][2] = 0.0;
+}
+
+/* A forged or corrupted input on agent i's ADSE_IN channel (the kinds before K_OUT_TRUNC). */
+static void attack_in(hostile_t *h, const adse_tick_input *G, int kind, int i, int j)
+{
     adse_tick_input L = *G;
-    adse_tick_output O;
-    char ch[32], och[32];
-    int len, kind = h->next_kind[i];
-    h->next_kind[i] = (h->next_kind[i] + 1) % (h->sign ? K_N : K_BASE);
+    char ch[32];
+    int len;
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
-    snprintf(och, sizeof och, "ADSE_OUT_%d", i);
     switch (kind) {
     case K_TRUNC:
         len = enc_in(h, &L);
@@ -387,15 +398,7 @@ static void attack(hostile_t *h, const adse_tick_input *G)
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
     case K_NONUNIT:
-        L.tick++;
-        L.t_us += 2000;
-        L.has_frame = 1;
-        L.frame_t_us = L.t_us;
-        L.n_bearings = 1;
-        L.bearing_id[0] = (int8_t)j;
-        L.bearing[0][0] = 3.0;
-        L.bearing[0][1] = 0.0;
-        L.bearing[0][2] = 0.0;
+        one_bearing(&L, j, 3.0);
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
     case K_COUNT:
@@ -406,77 +409,96 @@ static void attack(hostile_t *h, const adse_tick_input *G)
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
     case K_NAN_FRAME:
-        L.tick++;
-        L.t_us += 2000;
-        L.has_frame = 1;
-        L.frame_t_us = L.t_us;
-        L.n_bearings = 1;
-        L.bearing_id[0] = (int8_t)j;
-        L.bearing[0][0] = INFINITY;
+        one_bearing(&L, j, INFINITY);
         pub(h, ch, h->buf, enc_in(h, &L), kind);
         break;
-    default:
-        if (kind >= K_BASE) {
-            attack_signed(h, G, kind);
-        } else if (kind >= K_OUT_TRUNC && kind <= K_OUT_STALE) {
-            if (!h->have_out[i]) break;
-            O = h->last_out[i];
-            O.tick = G->tick; /* the tick in flight: only a check of the content can reject it */
-            O.t_us = G->t_us;
-            O.msg.t_us = G->t_us;
-            switch (kind) {
-            case K_OUT_TRUNC:
-                len = enc_out(h, &O);
-                pub(h, och, h->buf, len - 7, kind);
-                break;
-            case K_OUT_FP:
-                len = enc_out(h, &O);
-                h->buf[0] ^= 0x01;
-                pub(h, och, h->buf, len, kind);
-                break;
-            case K_OUT_ID:
-                O.agent_id = (int8_t)j;
-                pub(h, och, h->buf, enc_out(h, &O), kind);
-                break;
-            case K_OUT_NAN:
-                O.tel.lambda_bar = NAN;
-                O.u_cmd_b[0] = 1e300;
-                pub(h, och, h->buf, enc_out(h, &O), kind);
-                break;
-            case K_OUT_SENDER:
-                O.msg.sender = 42;
-                pub(h, och, h->buf, enc_out(h, &O), kind);
-                break;
-            case K_OUT_IMPERSONATE:
-                O.msg.sender = (int8_t)j;
-                pub(h, och, h->buf, enc_out(h, &O), kind);
-                break;
-            case K_OUT_STALE:
-                O.tick = G->tick - 3;
-                pub(h, och, h->buf, enc_out(h, &O), kind);
-                break;
-            default: break;
-            }
-        } else if (kind == K_CTRL_RUN || kind == K_CTRL_TICK) {
-            adse_sim_ctrl c;
-            memset(&c, 0, sizeof c);
-            c.run_id = kind == K_CTRL_RUN ? h->run_id ^ 0x77 : h->run_id;
-            c.cmd = ADSE_SIM_CTRL_STOP;
-            c.n_agents = (int8_t)h->n;
-            c.last_tick = G->tick + 3; /* not where the run is */
-            pub(h, "ADSE_CTRL", h->buf, adse_sim_ctrl_encode(h->buf, 0, (int)sizeof h->buf, &c), kind);
-        } else if (kind == K_STATUS_RUN) {
-            adse_agent_status s;
-            char sch[32];
-            memset(&s, 0, sizeof s);
-            s.run_id = h->run_id ^ 0x99;
-            s.agent_id = (int8_t)i;
-            s.state = ADSE_AGENT_STATUS_DONE;
-            snprintf(sch, sizeof sch, "ADSE_STATUS_%d", i);
-            pub(h, sch, h->buf, adse_agent_status_encode(h->buf, 0, (int)sizeof h->buf, &s), kind);
-        }
-        break;
+    default: break;
     }
+}
+
+/* A reply on agent i's ADSE_OUT channel: its last genuine one, altered (K_OUT_TRUNC .. K_OUT_STALE). */
+static void attack_out(hostile_t *h, const adse_tick_input *G, int kind, int i, int j)
+{
+    adse_tick_output O;
+    char och[32];
+    int len;
+    snprintf(och, sizeof och, "ADSE_OUT_%d", i);
+    if (!h->have_out[i]) return;
+    O = h->last_out[i];
+    O.tick = G->tick; /* the tick in flight: only a check of the content can reject it */
+    O.t_us = G->t_us;
+    O.msg.t_us = G->t_us;
+    switch (kind) {
+    case K_OUT_TRUNC:
+        len = enc_out(h, &O);
+        pub(h, och, h->buf, len - 7, kind);
+        break;
+    case K_OUT_FP:
+        len = enc_out(h, &O);
+        h->buf[0] ^= 0x01;
+        pub(h, och, h->buf, len, kind);
+        break;
+    case K_OUT_ID:
+        O.agent_id = (int8_t)j;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    case K_OUT_NAN:
+        O.tel.lambda_bar = NAN;
+        O.u_cmd_b[0] = 1e300;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    case K_OUT_SENDER:
+        O.msg.sender = 42;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    case K_OUT_IMPERSONATE:
+        O.msg.sender = (int8_t)j;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    case K_OUT_STALE:
+        O.tick = G->tick - 3;
+        pub(h, och, h->buf, enc_out(h, &O), kind);
+        break;
+    default: break;
+    }
+}
+
+/* Control and status packets of another run or tick (K_CTRL_RUN, K_CTRL_TICK, K_STATUS_RUN). */
+static void attack_ctrl(hostile_t *h, const adse_tick_input *G, int kind, int i)
+{
+    if (kind == K_CTRL_RUN || kind == K_CTRL_TICK) {
+        adse_sim_ctrl c;
+        memset(&c, 0, sizeof c);
+        c.run_id = kind == K_CTRL_RUN ? h->run_id ^ 0x77 : h->run_id;
+        c.cmd = ADSE_SIM_CTRL_STOP;
+        c.n_agents = (int8_t)h->n;
+        c.last_tick = G->tick + 3; /* not where the run is */
+        pub(h, "ADSE_CTRL", h->buf, adse_sim_ctrl_encode(h->buf, 0, (int)sizeof h->buf, &c), kind);
+    } else if (kind == K_STATUS_RUN) {
+        adse_agent_status s;
+        char sch[32];
+        memset(&s, 0, sizeof s);
+        s.run_id = h->run_id ^ 0x99;
+        s.agent_id = (int8_t)i;
+        s.state = ADSE_AGENT_STATUS_DONE;
+        snprintf(sch, sizeof sch, "ADSE_STATUS_%d", i);
+        pub(h, sch, h->buf, adse_agent_status_encode(h->buf, 0, (int)sizeof h->buf, &s), kind);
+    }
+}
+
+static void attack(hostile_t *h, const adse_tick_input *G)
+{
+    const int i = G->agent_id, j = (G->agent_id + 1) % h->n;
+    const int kind = h->next_kind[i];
+    h->next_kind[i] = (h->next_kind[i] + 1) % (h->sign ? K_N : K_BASE);
+    if (kind >= K_BASE)
+        attack_signed(h, G, kind);
+    else if (kind < K_OUT_TRUNC)
+        attack_in(h, G, kind, i, j);
+    else if (kind <= K_OUT_STALE)
+        attack_out(h, G, kind, i, j);
+    else
+        attack_ctrl(h, G, kind, i);
 }
 
 static void on_in(const lcm_recv_buf_t *rb, const char *channel, void *user)
