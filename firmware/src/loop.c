@@ -237,6 +237,7 @@ adse_status_t adse_loop_tick(void)
     u[1] = (float)L.out.u_cmd_b.y;
     u[2] = (float)L.out.u_cmd_b.z;
     command(u, (float)L.out.w_cmd);
+    if (!L.out.send) return s; /* not a broadcast tick (adse/agent.h, 'Broadcast') */
     n_tx = auth_seal(adse_msg_encode(TX_PAYLOAD, ADSE_MSG_WIRE_SIZE, &L.out.msg));
     if (n_tx == 0 || adse_hal_radio_send(L.tx_buf, n_tx) != 0) L.cnt.n_tx_fail++;
     return s;

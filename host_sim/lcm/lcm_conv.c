@@ -66,7 +66,8 @@
 #define COUNT(name, c, l) +1 /* NOLINT(bugprone-macro-parentheses): a term of a sum */
 /*
  * Size guards: a field added to the C structs and not to the lists above
- * stops the build here. (One uint8 count / id + flags pad to one real.)
+ * stops the build here. (One uint8 count / id + flags pad to one real; the
+ * output's last field, send, is copied by hand.)
  */
 typedef char check_tel_fields[(sizeof(adse_agent_telemetry_t) == (0 TEL_REALS(COUNT) + 1) * sizeof(adse_real_t) +
                                                                      (0 TEL_COUNTS(COUNT)) * sizeof(uint32_t) +
@@ -158,6 +159,7 @@ void hs_output_to_lcm(adse_tick_output *L, const adse_agent_output_t *out)
 #define TO(name, c, l) L->l = (double)out->c;
     OUT_REALS(TO)
 #undef TO
+    L->send = out->send ? 1 : 0;
 #define TO(name, c, l) L->tel.l = (double)t->c;
     TEL_REALS(TO)
 #undef TO
@@ -220,6 +222,7 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
 #define FROM(name, c, l) r.c = rd(L->l, &bad, #name " is not finite");
     OUT_REALS(FROM)
 #undef FROM
+    r.send = L->send != 0;
 #define FROM(name, c, l) t->c = rd(L->tel.l, &bad, "tel." #name " is not finite");
     TEL_REALS(FROM)
 #undef FROM

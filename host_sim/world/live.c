@@ -85,7 +85,9 @@ static int live_act(void *self, hs_tick_t *io, char *err, size_t errlen)
     int i;
     for (i = 0; i < w->n; ++i) {
         double u[3];
-        if (hs_bus_send(&w->bus, i, io->t_us, &io->out[i].msg, &io->link, err, errlen) != 0) return -1;
+        /* only the ticks it broadcasts at (adse/agent.h, 'Broadcast') */
+        if (io->out[i].send && hs_bus_send(&w->bus, i, io->t_us, &io->out[i].msg, &io->link, err, errlen) != 0)
+            return -1;
         u[0] = (double)io->out[i].u_cmd_b.x;
         u[1] = (double)io->out[i].u_cmd_b.y;
         u[2] = (double)io->out[i].u_cmd_b.z;

@@ -122,7 +122,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
 {
     adse_tick_t t;
     adse_status_t st;
-    bool resumed;
+    bool resumed, send;
 
     ADSE_ASSERT(self != NULL && prm != NULL && in != NULL && out != NULL);
     st = adse_agent_validate_input(self, prm, in); /* 1. reject => nothing changed */
@@ -151,10 +151,16 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     localize(self, prm, &t);                     /* 6. (6) */
     move(self, prm, &t);                         /* 7. (12) / random / formation / (13)-(16) */
 
+    send = !self->started || in->t_us - self->t_sent_us >= prm->broadcast_period_us - prm->tick_us / 2;
     self->t_prev_us = in->t_us;
     self->started = true;
     self->seq++;
     self->counters.n_ticks++;
     adse_agent_emit(self, prm, &t, in->t_us, out); /* 8. message, telemetry */
-    return resumed ? ADSE_W_RESUMED : t.result;    /* the resume first: its warning names the others' cause */
+    out->send = send;
+    if (send) { /* what the neighbours will hold of us: adse/agent.h, 'Broadcast' */
+        memcpy(self->cons_sent, self->cons, sizeof self->cons);
+        self->t_sent_us = in->t_us;
+    }
+    return resumed ? ADSE_W_RESUMED : t.result; /* the resume first: its warning names the others' cause */
 }

@@ -14,11 +14,15 @@ static void channel_step(adse_agent_t *self, const adse_consensus_params_t *cp, 
 {
     adse_consensus_t nbr[ADSE_MAX_NEIGHBORS];
     int k, n = 0;
-    if (!self->started) adse_consensus_init(&self->cons[c], t->cons_in[c]);
+    if (!self->started) {
+        adse_consensus_init(&self->cons[c], t->cons_in[c]);
+        self->cons_sent[c] = self->cons[c];
+    }
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         if ((t->fresh & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
     }
-    adse_consensus_step(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s);
+    /* the integral terms on what the neighbours hold of us (adse/agent.h, 'Broadcast') */
+    adse_consensus_step_held(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s, &self->cons_sent[c]);
 }
 
 /* N times the average of the owners' sums is sum_edges lambda^p. The average

@@ -39,21 +39,29 @@ void adse_consensus_init(adse_consensus_t *c, adse_real_t x0)
 void adse_consensus_step(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
                          const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s)
 {
-    adse_real_t sx = ADSE_R(0.0), sz = ADSE_R(0.0), x_dot, z_dot;
+    const adse_consensus_t now = *c;
+    adse_consensus_step_held(c, prm, r, nbrs, n_nbrs, dt_s, &now);
+}
+
+void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                              const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent)
+{
+    adse_real_t sx = ADSE_R(0.0), sx_sent = ADSE_R(0.0), sz_sent = ADSE_R(0.0), x_dot, z_dot;
     int j;
 
-    ADSE_ASSERT(c != NULL && prm != NULL);
+    ADSE_ASSERT(c != NULL && prm != NULL && sent != NULL);
     ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
-    /* Laplacian rows: sum_j (x_i - x_j) and sum_j (z_i - z_j). */
+    /* Laplacian rows: sum_j (x_i - x_j), and the integral ones on our broadcast state. */
     for (j = 0; j < n_nbrs; ++j) {
         sx += c->x - nbrs[j].x;
-        sz += c->z - nbrs[j].z;
+        sx_sent += sent->x - nbrs[j].x;
+        sz_sent += sent->z - nbrs[j].z;
     }
     /* [31] PI estimator: x' = gamma (r - x) - k_p L x + k_i L z, z' = -k_i L x.
      * Symmetric L makes sum_i z_i invariant, hence avg(x)' = gamma (avg r - avg x)
      * whatever the initial x, z. Both rates from the old (x, z): plain Euler. */
-    x_dot = prm->gamma * (r - c->x) - prm->k_p * sx + prm->k_i * sz;
-    z_dot = -prm->k_i * sx;
+    x_dot = prm->gamma * (r - c->x) - prm->k_p * sx + prm->k_i * sz_sent;
+    z_dot = -prm->k_i * sx_sent;
     c->x += dt_s * x_dot;
     c->z += dt_s * z_dot;
 }

@@ -72,6 +72,7 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
 {
     const adse_real_t max_dt_s = (adse_real_t)prm->max_dt_us * ADSE_R(1e-6);
     if (prm->max_dt_us < prm->tick_us) return ADSE_PARAM_top_max_dt_us;
+    if (prm->broadcast_period_us > prm->max_msg_age_us) return ADSE_PARAM_top_broadcast_period_us;
     /* the largest possible sum of floored powers must stay finite */
     if (!isfinite(ADSE_POW(prm->lambda_floor, prm->p) * (adse_real_t)(ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS))) {
         return ADSE_PARAM_top_lambda_floor;

@@ -22,6 +22,8 @@ const char *adse_params_relation(adse_param_id_t id)
 {
     switch (id) {
     case ADSE_PARAM_top_max_dt_us: return "max_dt_us must be at least tick_us";
+    case ADSE_PARAM_top_broadcast_period_us:
+        return "broadcast_period_us must not exceed max_msg_age_us (neighbours would drop every message as too old)";
     case ADSE_PARAM_top_lambda_floor: return "lambda_floor^p times the most edges must stay finite";
     case ADSE_PARAM_top_energy_window_us: return "energy_window_us must be a multiple of 50 us (the blocks of (10))";
     case ADSE_PARAM_top_E_hi: return "E_hi must be above E_lo (k_E of (16) maps [E_lo, E_hi] to [0, 1])";

@@ -28,11 +28,11 @@
 static void test_layout_sizes_of_version_8(void **state)
 {
     (void)state;
-    assert_int_equal(ADSE_REPLAY_VERSION, 8);
+    assert_int_equal(ADSE_REPLAY_VERSION, 9);
     /* lib's 52 parameters today: n_agents, motion, bearing_reacquire, predict_bearings 1 byte; 5 i64, 1 int,
      * 42 real */
     assert_int_equal(ADSE_PARAM_COUNT, 52);
-    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 5 * 8 + 4 + 42 * 4);
+    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 6 * 8 + 4 + 42 * 4);
     assert_int_equal(ADSE_REPLAY_NBR_SIZE, 1 + 1 + 12 + 12);
     assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 2 + 6 * 26 + 16 + 12 + 8);
     assert_int_equal(ADSE_REPLAY_STATE_SIZE, 8 + 3 * 4 + 3 * 4 + 3 * 4);

@@ -826,6 +826,33 @@ static void test_resume_after_gap(void **state)
     fixture_free(x);
 }
 
+/* Broadcast schedule (adse/agent.h, 'Broadcast'): every tick by default; at a period of 10 ticks the
+ * first tick and every 10th after it, whatever the tick's jitter below half a tick. */
+static void test_broadcast_schedule(void **state)
+{
+    adse_team_t *f = adse_team_new();
+    const int64_t tick = 2000;
+    int k, i, n_sent = 0;
+    (void)state;
+    team_setup(f, ADSE_MOTION_ACTIVE, 1u);
+    for (k = 0; k < 5; ++k) {
+        adse_team_tick(f);
+        for (i = 0; i < f->n; ++i) assert_true(f->out[i].send);
+    }
+    f->prm.broadcast_period_us = 10 * tick;
+    assert_int_equal(adse_params_check(&f->prm), ADSE_OK);
+    for (k = 5; k < 45; ++k) {
+        adse_team_tick(f);
+        /* the last broadcast was at tick 4 (every tick until then): the next at 14, 24, 34, 44 */
+        assert_true(f->out[0].send == ((k - 4) % 10 == 0));
+        n_sent += f->out[0].send ? 1 : 0;
+    }
+    assert_int_equal(n_sent, 4);
+    f->prm.broadcast_period_us = f->prm.max_msg_age_us + 1;
+    assert_int_equal(adse_params_check(&f->prm), ADSE_E_PARAM);
+    free(f);
+}
+
 /* ---- uninitialised agent ---- */
 static void test_reject_uninitialised(void **state)
 {
@@ -1066,6 +1093,7 @@ int main(void)
         cmocka_unit_test(test_reject_message),
         cmocka_unit_test(test_reject_dt),
         cmocka_unit_test(test_resume_after_gap),
+        cmocka_unit_test(test_broadcast_schedule),
         cmocka_unit_test(test_reject_uninitialised),
         cmocka_unit_test(test_bearing_prediction_between_frames),
         cmocka_unit_test(test_closed_loop_active),

@@ -254,6 +254,68 @@ static void test_init_and_isolated_node(void **state)
     ADSE_ASSERT_NEAR(c.z, 0.0, 0.0);
 }
 
+/*
+ * Held states (adse_consensus_step_held): node i broadcasts every HOLD steps
+ * (staggered phases), its neighbours hold that broadcast in between. On the
+ * held pairs sum_i z_i stays where it started (0) up to rounding; the plain
+ * step, each node on its current state against held neighbours, lets it drift
+ * with the inputs' changes (the failure measured on paper-1 at a 50 Hz
+ * broadcast: adse/consensus.h). Inputs: a start-up transient of 1e6 decaying
+ * to O(1) values, as lambda^p does from lambda_floor.
+ */
+#define HOLD 10
+static double held_run(int held, double *avg_err)
+{
+    static const adse_consensus_params_t FAST = {ADSE_R(20.0), ADSE_R(1.0),
+                                                 ADSE_R(2.0)}; /* gamma: the transient gone */
+    adse_consensus_t c[N], sent[N], nb[2];
+    adse_real_t r[N];
+    int i, k;
+    for (i = 0; i < N; ++i) {
+        adse_consensus_init(&c[i], ADSE_R(1e6));
+        sent[i] = c[i];
+    }
+    for (k = 0; k < 3000; ++k) {
+        const adse_consensus_t *hold = sent; /* what the neighbours hold of each node */
+        adse_consensus_t next[N];
+        for (i = 0; i < N; ++i) r[i] = (adse_real_t)(1e6 * exp(-0.01 * k) + 1.0 + 0.5 * i);
+        for (i = 0; i < N; ++i) {
+            nb[0] = hold[(i + 1) % N];
+            nb[1] = hold[(i + N - 1) % N];
+            next[i] = c[i];
+            if (held)
+                adse_consensus_step_held(&next[i], &FAST, r[i], nb, 2, DT, &sent[i]);
+            else
+                adse_consensus_step(&next[i], &FAST, r[i], nb, 2, DT);
+        }
+        for (i = 0; i < N; ++i) {
+            c[i] = next[i];
+            if ((k + i) % HOLD == 0) sent[i] = c[i]; /* i broadcasts */
+        }
+    }
+    *avg_err = 0.0;
+    for (i = 0; i < N; ++i) *avg_err = fmax(*avg_err, fabs((double)c[i].x - mean_of(r)));
+    return sum_z(c);
+}
+
+static void test_held_states_keep_sum_z(void **state)
+{
+    double err_held, err_plain;
+    const double z_held = held_run(1, &err_held), z_plain = held_run(0, &err_plain);
+    adse_consensus_t a = {ADSE_R(3.0), ADSE_R(-1.5)}, b = a;
+    const adse_consensus_t nb[2] = {{ADSE_R(2.0), ADSE_R(0.25)}, {ADSE_R(5.0), ADSE_R(-2.0)}};
+    (void)state;
+    print_message("held: sum z %.3g, max |x - avg r| %.3g; plain: sum z %.3g, %.3g\n", z_held, err_held, z_plain,
+                  err_plain);
+    /* sum z: rounding only (float: ~1e6 states at 7 digits) against a drift of the transient's size */
+    assert_true(fabs(z_held) < ADSE_TEST_TOL(2.0, 1e-6));
+    assert_true(fabs(z_plain) > 1e3);
+    /* sent == current: the plain step, bit for bit */
+    adse_consensus_step(&a, &PRM, ADSE_R(1.0), nb, 2, DT);
+    adse_consensus_step_held(&b, &PRM, ADSE_R(1.0), nb, 2, DT, &(adse_consensus_t){ADSE_R(3.0), ADSE_R(-1.5)});
+    assert_memory_equal(&a, &b, sizeof a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -262,6 +324,7 @@ int main(void)
         cmocka_unit_test(test_tracks_time_varying_average),
         cmocka_unit_test(test_params_check_matches_stability),
         cmocka_unit_test(test_init_and_isolated_node),
+        cmocka_unit_test(test_held_states_keep_sum_z),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -70,6 +70,17 @@
  * before, refused every later one too (dt stays beyond max_dt_us after a
  * jump), so one stall of the board stopped the agent for good.
  *
+ * Broadcast: out->send says whether out->msg goes on the air this tick: at
+ * the first tick, then at the first tick at least broadcast_period_us (less
+ * half a tick, for a jittery clock) after the last one sent, by our clock. The
+ * caller (loop, host_sim) sends only those; every tick's message is still
+ * filled (telemetry, logs). The integral terms of the consensus [31] use
+ * this agent's state as of its last broadcast, which is what its neighbours
+ * hold of it, so each edge's pair of terms stays antisymmetric and
+ * sum_i z_i invariant at any period (adse/consensus.h, 'Held states'). With
+ * the default period, every tick, that state is the one the tick starts
+ * from: the outputs are byte-identical to a step without the rule.
+ *
  * Errors: a negative status means the input was rejected and *self is
  * byte-for-byte unchanged (its counters too: the caller counts rejections by
  * status); *out is then unspecified. ADSE_W_* means the tick completed with a
@@ -187,8 +198,9 @@ typedef struct {
 typedef struct {
     adse_vec3_t u_cmd_b; /* velocity command, own yaw frame [m/s] */
     adse_real_t w_cmd;   /* yaw-rate command [rad/s] */
-    adse_msg_t msg;      /* to broadcast this tick */
+    adse_msg_t msg;      /* this tick's message */
     adse_agent_telemetry_t tel;
+    bool send; /* broadcast msg this tick ('Broadcast') */
 } adse_agent_output_t;
 
 /* What the step keeps of a neighbour's latest accepted message: the fields it
@@ -244,6 +256,8 @@ typedef struct {
     adse_real_t psi_dot;
     adse_motion_state_t motion; /* the motion mode's state (adse/motion.h) */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
+    adse_consensus_t cons_sent[ADSE_CONS_CHANNELS]; /* cons as of the last broadcast ('Broadcast') */
+    int64_t t_sent_us;                              /* that broadcast's tick time */
     adse_nbr_state_t nbr[ADSE_MAX_NEIGHBORS];
     int64_t last_frame_t_us;
     adse_agent_counters_t counters;

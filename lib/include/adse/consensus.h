@@ -58,4 +58,27 @@ void adse_consensus_init(adse_consensus_t *c, adse_real_t x0);
 void adse_consensus_step(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
                          const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s);
 
+/*
+ * Held states: the same step when the neighbours hold our state as of our
+ * last broadcast, `sent`, rather than the current one (a broadcast slower
+ * than the step, adse/agent.h 'Broadcast'). The integral terms then use
+ * sent:  x' = gamma (r - x) - k_p sum_j (x - x_j) + k_i sum_j (z_sent - z_j),
+ *        z' = -k_i sum_j (x_sent - x_j),
+ * so each edge's two terms are equal and opposite whenever both ends hold
+ * each other's last broadcast: sum_i z_i stays invariant whatever the
+ * period. With the current state in both (sent == c) the step is
+ * adse_consensus_step. Why (measured, paper-1, float): with the neighbours'
+ * states held 10 ticks, sum_i z_i of the lambda^p channel drifted to -2.7e9
+ * during the start-up transient (lambda^p ~ 1e10 at lambda_floor) and stayed
+ * there; float z_i ~ 4e8 then resolve no difference below 32, and the
+ * agents' lambda-bar disagreed 0.35 to 2.0 for good (consensus error 0.88,
+ * e_L 0.012). On held states the same run ends with sum z = -3.4e3,
+ * consensus error 0.0036 and e_L 1.2e-4 (500 Hz today: 0.0012, 2.6e-4).
+ * The proportional term keeps the current x: held there too it lost the
+ * damping (a toy model diverged at a 25-tick hold). A lost message still
+ * breaks the pairing until the next one arrives.
+ */
+void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                              const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent);
+
 #endif /* ADSE_CONSENSUS_H */

@@ -57,6 +57,7 @@ typedef enum {
     X(top, I64,    max_dt_us,        "max_dt_us",        100000, 100,   1e7,   "us",        "a tick later than this after the previous one resumes (ADSE_W_RESUMED)") \
     X(top, I64,    max_msg_age_us,   "max_msg_age_us",   100000, 1,     1e7,   "us",        "neighbour data older than this is not used") \
     X(top, I64,    link_latency_us,  "link_latency_us",  2000,   0,     1e7,   "us",        "stated least one-way latency of a message, added to the age the receiver measures (adse/agent.h, 'Clocks'; default: one tick)") \
+    X(top, I64,    broadcast_period_us, "broadcast_period_us", 2000, 100, 1e6, "us",        "the agent broadcasts its message this often (adse/agent.h, 'Broadcast'; default: every tick; at most max_msg_age_us)") \
     X(top, REAL,   clock_drift_ppm,  "clock_drift_ppm",  400.0,  0,     1e5,   "ppm",       "bound on the drift of two agents' clocks against each other (2 x 200 ppm crystals)") \
     X(top, REAL,   bearing_norm_tol, "bearing_norm_tol", 1e-3,   1e-7,  0.25,  "-",         "| |beta| - 1 | accepted on input bearings") \
     X(top, REAL,   bearing_zero,     "bearing_zero",     1e-3,   1e-7,  0.25,  "-",         "|beta| below this is a zero bearing") \
