@@ -1,0 +1,78 @@
+#!/bin/sh
+# The broadcast decoupled from the tick (issue 12; adse/agent.h 'Broadcast'): paper-1 and paper-4
+# with broadcast_period_us = 20 ms (50 Hz, a tenth of the 500 Hz tick) converge within 1.25x of
+# the every-tick run's t_conv_s, send a tenth of the messages, and keep the team's lambda-bar
+# consensus right (the integral terms on the held broadcast state, adse/consensus.h); the default
+# period is the every-tick run byte for byte; over LCM processes (a network namespace of its own:
+# root, as CI runs) the 50 Hz run is byte-identical to in-process.
+# Usage: test_broadcast.sh HOST_SIM PYTHON
+set -u
+HS=${1:?usage: test_broadcast.sh HOST_SIM PYTHON}
+PY=${2:-/usr/bin/python3}
+pass=0; fail=0
+ok() { pass=$((pass + 1)); echo "ok   $*"; }
+ko() { fail=$((fail + 1)); echo "FAIL $*"; }
+T=$(mktemp -d)
+NS=adse-bc-$$
+cleanup() { ip netns del "$NS" 2>/dev/null; rm -rf "$T"; }
+trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
+
+for s in paper-1 paper-4; do
+    "$HS" show $s > "$T/$s.json" || ko "show $s"
+    "$PY" - "$T" "$s" <<'PYEOF' || ko "writing the $s variants"
+import json, sys
+t, s = sys.argv[1], sys.argv[2]
+d = json.load(open("%s/%s.json" % (t, s)))
+for name, period, dur in (("every", d["tick_us"], d["duration_s"]), ("bc50", 20000, d["duration_s"]), ("bc50s", 20000, 3.0)):
+    v = json.loads(json.dumps(d))
+    v["name"], v["duration_s"] = "%s-%s" % (s, name), dur
+    v["params"]["broadcast_period_us"] = period
+    json.dump(v, open("%s/%s-%s.json" % (t, s, name), "w"))
+PYEOF
+    "$HS" run --scenario $s --out "$T/$s" --quiet > /dev/null || ko "$s"
+    for v in every bc50; do "$HS" run --scenario-file "$T/$s-$v.json" --out "$T/$s-$v" --quiet > /dev/null || ko "$s $v"; done
+    cmp -s "$T/$s/timeseries.csv" "$T/$s-every/timeseries.csv" && ok "$s: broadcast_period_us = tick_us: byte-identical to the default" ||
+        ko "$s: an every-tick broadcast period changed the run"
+done
+
+"$PY" - "$T" <<'PYEOF' && ok "50 Hz broadcast: converges within 1.25x of the 500 Hz t_conv_s, a tenth of the messages, consensus right" || ko "50 Hz broadcast"
+import json, sys
+t = sys.argv[1]
+S = lambda n: json.load(open("%s/%s/summary.json" % (t, n)))
+bad = []
+for s in ("paper-1", "paper-4"):
+    a, b = S(s), S(s + "-bc50")
+    ratio = b["msgs_sent"] / a["msgs_sent"]
+    # measured (seed 1): paper-1 t_conv 1.416 s (1.422 every tick), scale error 0.46%, e_L 8.2e-4,
+    # consensus error of lambda-bar 0.0089 (0.886 before the held-state terms: the agents disagreed
+    # 0.35 to 2.0); paper-4 1.442 s (1.428 every tick), scale error 0.83%
+    line = ("%s: t_conv %.3f s (every tick %.3f), messages %.3f of them, scale error %.4f, e_L %.2e, consensus %.4f"
+            % (s, b["t_conv_s"] or -1, a["t_conv_s"], ratio, b["scale_err_final"], b["e_L_final"],
+               b["consensus_err_final"]["lambda_bar"]))
+    print("     " + line)
+    if not (b["t_conv_s"] is not None and b["t_conv_s"] <= 1.25 * a["t_conv_s"]): bad.append(line)
+    if not (abs(ratio - 0.1) < 0.002): bad.append(line + ": not a tenth of the messages")
+    if not (b["scale_err_final"] <= 0.02): bad.append(line + ": scale error")
+    if s == "paper-1" and not (b["consensus_err_final"]["lambda_bar"] <= 0.05): bad.append(line + ": consensus")
+if bad: print("     NOT:", bad)
+sys.exit(1 if bad else 0)
+PYEOF
+
+if [ "$(id -u)" -ne 0 ]; then
+    ko "the LCM check needs a network namespace, so root (run make test as root, as CI does)"
+else
+    if ip netns add "$NS" && ip netns exec "$NS" ip link set lo up && ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo; then
+        "$HS" run --scenario-file "$T/paper-1-bc50s.json" --out "$T/in3" --quiet > /dev/null || ko "in-process 3 s"
+        if ip netns exec "$NS" "$HS" run --scenario-file "$T/paper-1-bc50s.json" --transport lcm --out "$T/lcm3" --quiet > /dev/null 2> "$T/lcm.err"; then
+            cmp -s "$T/in3/timeseries.csv" "$T/lcm3/timeseries.csv" && ok "50 Hz broadcast over LCM processes: byte-identical to in-process" ||
+                ko "50 Hz broadcast over LCM processes: timeseries.csv differs from in-process"
+        else
+            ko "the LCM run failed: $(tail -n 3 "$T/lcm.err")"
+        fi
+    else
+        ko "setting up the network namespace $NS"
+    fi
+fi
+echo "broadcast: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
