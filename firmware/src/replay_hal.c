@@ -11,6 +11,7 @@ static struct {
     uint8_t next_rx;
     bool frame_taken;
     uint32_t n_sent;
+    uint64_t n_sent_bytes; /* what the loop handed to the radio, envelopes included */
     int64_t last_t_us;
 } H;
 
@@ -78,6 +79,7 @@ int adse_hal_radio_send(const uint8_t *buf, size_t len)
 {
     adse_replay_auth_sent(buf, len);
     H.n_sent++;
+    H.n_sent_bytes += len;
     return 0;
 }
 
@@ -88,6 +90,7 @@ void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s)
 }
 
 uint32_t adse_replay_hal_n_sent(void) { return H.n_sent; }
+uint64_t adse_replay_hal_tx_bytes(void) { return H.n_sent_bytes; }
 
 void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index)
 {

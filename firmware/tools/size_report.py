@@ -32,7 +32,8 @@ RAM_SECTIONS = ('.data', '.bss')
 CORE = ('lib', 'msg codec', 'loop', 'libm', 'libgcc', 'libc')
 ORDER = CORE + ('auth', 'replay', 'console', 'board', 'padding')
 
-TARGETS = {'flash': 32 * 1024, 'ram': 8 * 1024, 'stack': 1536, 'insn': 20000}
+TARGETS = {'flash': 32 * 1024, 'ram': 8 * 1024, 'stack': 1536, 'insn': 20000,
+           'radio': 4000}  # issue 12: <= 32 kbit/s per agent (<= 64 B frames at 50 Hz)
 
 
 def component(path):
@@ -187,7 +188,19 @@ def budget_rows(a):
             rows.append(('tick stack, measured high-water (%s) [B]' % label.split()[0],
                          off['stack_hwm_below_tick_entry_bytes'], on['stack_hwm_below_tick_entry_bytes'],
                          TARGETS['stack'], 'painted stack, this stream'))
+    rows += radio_rows(q['qemu'], q['qemu_signed'])
     return rows, q['qemu']
+
+
+def radio_rows(off, on):
+    """Bytes per second the loop hands to the radio (the stream's broadcast period and frame size)."""
+    if 'tx_bytes' not in off or 'tx_bytes' not in on or not off.get('ticks') or not off.get('tick_us'):
+        return []
+    secs = lambda q: q['ticks'] * q['tick_us'] * 1e-6
+    return [('radio, bytes/s per agent [B/s]', round(off['tx_bytes'] / secs(off)), round(on['tx_bytes'] / secs(on)),
+             TARGETS['radio'], '%d frames of %d B off, %d B on, in %.2f s' %
+             (off['tx_frames'], off['tx_bytes'] // max(1, off['tx_frames']), on['tx_bytes'] // max(1, on['tx_frames']),
+              secs(off)))]
 
 
 def summary(a):

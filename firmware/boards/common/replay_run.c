@@ -186,7 +186,8 @@ static struct {
     uint32_t n, cal, cmin, cmax, imax;
     uint64_t csum;
     uintptr_t sp_entry;
-} R = {0, 0, UINT32_MAX, 0, 0, 0, 0};
+    int64_t tick_us; /* the stream's nominal tick (its parameters) */
+} R = {0, 0, UINT32_MAX, 0, 0, 0, 0, 0};
 
 /* Exit through semihosting with status after "adse-fw: what name\n" (name may be NULL). */
 static void __attribute__((noreturn)) die(int status, const char *what, const char *name)
@@ -230,6 +231,7 @@ static void start(int *fi, int *fo)
     }
     s = adse_loop_init(&prm, &cfg);
     if (s != ADSE_OK) die(2, "adse_loop_init: ", adse_status_str(s));
+    R.tick_us = prm.tick_us;
     *fo = sh_open(out_path, SH_MODE_WB);
     adse_replay_put_out_header(ohdr, cfg.id, cfg.n_nbrs);
     if (*fo < 0 || sh_write(*fo, ohdr, sizeof ohdr) != 0u) die(1, "cannot write ", out_path);
@@ -246,6 +248,8 @@ static void report(void)
     say("adse-fw: rx_frames ", k->n_rx);
     say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
     say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
+    say("adse-fw: tx_bytes ", adse_replay_hal_tx_bytes());
+    say("adse-fw: tick_us ", (uint64_t)R.tick_us);
     auth_report(k);
     /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
     say("adse-fw: systick_hz ", hz);
