@@ -1,5 +1,6 @@
 /* consensus.c - PI dynamic average consensus (Freeman, Yang, Lynch, CDC 2006; design.md [31]). */
 #include <math.h>
+#include <stdbool.h>
 #include "adse/consensus.h"
 
 adse_status_t adse_consensus_params_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int max_degree)
@@ -26,6 +27,59 @@ adse_status_t adse_consensus_params_check(const adse_consensus_params_t *prm, ad
     damp = prm->gamma + prm->k_p * mu_max;
     if (!(dt_s * damp < ADSE_R(2.0))) return ADSE_E_PARAM;
     if (!(dt_s * prm->k_i * prm->k_i * mu_max * mu_max < damp)) return ADSE_E_PARAM;
+    return ADSE_OK;
+}
+
+/* c^k and sum_{n<k} c^n by doubling, without the cancellation of (1 - c^k) / (1 - c). */
+static void geometric(adse_real_t c, int k, adse_real_t *ck, adse_real_t *sum)
+{
+    adse_real_t p = c, sp = ADSE_R(1.0); /* c^m, sum_{n<m} c^n for m = 2^j */
+    adse_real_t r = ADSE_R(1.0), sr = ADSE_R(0.0);
+    for (; k > 0; k >>= 1) {
+        if ((k & 1) != 0) {
+            sr += r * sp;
+            r *= p;
+        }
+        sp *= ADSE_R(1.0) + p;
+        p *= p;
+    }
+    *ck = r;
+    *sum = sr;
+}
+
+/* One (d, mu) mode over one hold (consensus.h, 'Held states'): the 2x2 map
+ * [[p11, p12], [-q, 1]] of (x, z) from one broadcast to the next, and Jury's
+ * test on it, written so that the slow modes (mu -> 0, eigenvalues -> 1)
+ * do not cancel: with S = sum_{n<K} c^n, 1 - p11 = dt S (gamma + k_p mu),
+ * p12 = dt S k_i mu, q = K dt k_i mu; det < 1 is 1 - p11 > p12 q, and
+ * P(1) = p12 q >= 0 holds by the signs. */
+static bool hold_mode_stable(const adse_consensus_params_t *prm, adse_real_t dt_s, int hold, adse_real_t d,
+                             adse_real_t mu)
+{
+    adse_real_t ck, sum;
+    geometric(ADSE_R(1.0) - dt_s * (prm->gamma + prm->k_p * d), hold, &ck, &sum);
+    {
+        const adse_real_t one_m_p11 = dt_s * sum * (prm->gamma + prm->k_p * mu);
+        const adse_real_t p12q = dt_s * sum * prm->k_i * mu * (adse_real_t)hold * dt_s * prm->k_i * mu;
+        const adse_real_t p11 = ADSE_R(1.0) - one_m_p11, det = p11 + p12q;
+        return one_m_p11 > p12q && det > ADSE_R(-1.0) && ADSE_R(2.0) + p11 + det > ADSE_R(0.0);
+    }
+}
+
+adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int hold_ticks,
+                                        int max_degree)
+{
+    int d, k;
+    const adse_status_t st = adse_consensus_params_check(prm, dt_s, max_degree);
+    if (st != ADSE_OK) return st;
+    if (hold_ticks < 1 || hold_ticks > ADSE_CONSENSUS_HOLD_MAX) return ADSE_E_PARAM;
+    for (d = 1; d <= max_degree; ++d) {
+        for (k = 1; k <= ADSE_CONSENSUS_HOLD_GRID; ++k) {
+            const adse_real_t mu = ADSE_R(2.0) * (adse_real_t)d * (adse_real_t)k /
+                                   (adse_real_t)ADSE_CONSENSUS_HOLD_GRID;
+            if (!hold_mode_stable(prm, dt_s, hold_ticks, (adse_real_t)d, mu)) return ADSE_E_PARAM;
+        }
+    }
     return ADSE_OK;
 }
 

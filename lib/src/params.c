@@ -62,9 +62,18 @@ static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *
 
 /* ------------------------------------------------------------------ checks */
 
+/* Euler at the tick, and the neighbours' states held over the broadcast
+ * period: its ticks, and one more for a jittery clock (adse/consensus.h,
+ * 'Stability of held states'). */
 static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm)
 {
-    return adse_consensus_params_check(cp, (adse_real_t)prm->tick_us * ADSE_R(1e-6), ADSE_MAX_NEIGHBORS) == ADSE_OK;
+    const adse_real_t dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
+    const int64_t hold = (prm->broadcast_period_us + prm->tick_us - 1) / prm->tick_us;
+    if (adse_consensus_params_check(cp, dt_s, ADSE_MAX_NEIGHBORS) != ADSE_OK) return false;
+    if (hold <= 1) return true;
+    if (hold >= ADSE_CONSENSUS_HOLD_MAX) return false;
+    return adse_consensus_hold_check(cp, dt_s, (int)hold, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
+           adse_consensus_hold_check(cp, dt_s, (int)hold + 1, ADSE_MAX_NEIGHBORS) == ADSE_OK;
 }
 
 /* The conditions between fields; the row to blame, or ADSE_PARAM_COUNT. */

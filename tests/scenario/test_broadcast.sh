@@ -4,7 +4,8 @@
 # the every-tick run's t_conv_s, send a tenth of the messages, and keep the team's lambda-bar
 # consensus right (the integral terms on the held broadcast state, adse/consensus.h); the default
 # period is the every-tick run byte for byte; over LCM processes (a network namespace of its own:
-# root, as CI runs) the 50 Hz run is byte-identical to in-process.
+# root, as CI runs) the 50 Hz run is byte-identical to in-process; gains the held-state check
+# refuses at the period (the default integral gains at 50 Hz, 40 ms with k_p 2) exit 2 before a run.
 # Usage: test_broadcast.sh HOST_SIM PYTHON
 set -u
 HS=${1:?usage: test_broadcast.sh HOST_SIM PYTHON}
@@ -24,14 +25,29 @@ for s in paper-1 paper-4; do
 import json, sys
 t, s = sys.argv[1], sys.argv[2]
 d = json.load(open("%s/%s.json" % (t, s)))
-for name, period, dur in (("every", d["tick_us"], d["duration_s"]), ("bc50", 20000, d["duration_s"]), ("bc50s", 20000, 3.0)):
+# bc50: the integral gains halved, as the held-state check asks at 10 ticks for degree <= 6
+# (adse/consensus.h); bc50def: the default gains at 50 Hz; bc40kp2: 40 ms with k_p 2 (the case
+# that made the energy consensus non-finite before the check)
+for name, period, dur, ki, kp in (("every", d["tick_us"], d["duration_s"], None, None),
+                                  ("bc50", 20000, d["duration_s"], 5.0, None), ("bc50s", 20000, 3.0, 5.0, None),
+                                  ("bc50def", 20000, 1.0, None, None), ("bc40kp2", 40000, 1.0, 5.0, 2.0)):
     v = json.loads(json.dumps(d))
     v["name"], v["duration_s"] = "%s-%s" % (s, name), dur
     v["params"]["broadcast_period_us"] = period
+    if ki is not None: v["params"]["consensus_k_i"] = v["params"]["consensus_k_i_outer"] = ki
+    if kp is not None: v["params"]["consensus_k_p"] = v["params"]["consensus_k_p_outer"] = kp
     json.dump(v, open("%s/%s-%s.json" % (t, s, name), "w"))
 PYEOF
     "$HS" run --scenario $s --out "$T/$s" --quiet > /dev/null || ko "$s"
     for v in every bc50; do "$HS" run --scenario-file "$T/$s-$v.json" --out "$T/$s-$v" --quiet > /dev/null || ko "$s $v"; done
+    for v in bc50def bc40kp2; do
+        "$HS" run --scenario-file "$T/$s-$v.json" --out "$T/$s-$v" --quiet > /dev/null 2> "$T/err"; rc=$?
+        if [ $rc -eq 2 ] && grep -q "consensus_k_i.*held broadcast_period_us" "$T/err" && [ ! -e "$T/$s-$v" ]; then
+            ok "$s $v: refused before the run (exit 2): $(head -c 90 "$T/err")..."
+        else
+            ko "$s $v: exit $rc, expected 2 naming the consensus gains and the broadcast period: $(cat "$T/err")"
+        fi
+    done
     cmp -s "$T/$s/timeseries.csv" "$T/$s-every/timeseries.csv" && ok "$s: broadcast_period_us = tick_us: byte-identical to the default" ||
         ko "$s: an every-tick broadcast period changed the run"
 done
@@ -44,9 +60,9 @@ bad = []
 for s in ("paper-1", "paper-4"):
     a, b = S(s), S(s + "-bc50")
     ratio = b["msgs_sent"] / a["msgs_sent"]
-    # measured (seed 1): paper-1 t_conv 1.416 s (1.422 every tick), scale error 0.46%, e_L 8.2e-4,
-    # consensus error of lambda-bar 0.0089 (0.886 before the held-state terms: the agents disagreed
-    # 0.35 to 2.0); paper-4 1.442 s (1.428 every tick), scale error 0.83%
+    # measured (seed 1, k_i = k_i_outer = 5): paper-1 t_conv 1.480 s (1.422 every tick), scale error
+    # 0.24%, e_L 3.0e-3, consensus error of lambda-bar 0.0090 (0.886 before the held-state terms: the
+    # agents disagreed 0.35 to 2.0); paper-4 1.388 s (1.428 every tick), scale error 0.75%
     line = ("%s: t_conv %.3f s (every tick %.3f), messages %.3f of them, scale error %.4f, e_L %.2e, consensus %.4f"
             % (s, b["t_conv_s"] or -1, a["t_conv_s"], ratio, b["scale_err_final"], b["e_L_final"],
                b["consensus_err_final"]["lambda_bar"]))
@@ -58,6 +74,11 @@ for s in ("paper-1", "paper-4"):
 if bad: print("     NOT:", bad)
 sys.exit(1 if bad else 0)
 PYEOF
+
+# the held-state check is safe on graphs that are not regular: against the full map of random graphs
+"$PY" tools/consensus_hold.py validate --trials 150 > "$T/hold.txt" 2>&1 &&
+    ok "held-state check against the full graph map: $(cat "$T/hold.txt")" ||
+    ko "held-state check accepted an unstable case: $(cat "$T/hold.txt")"
 
 if [ "$(id -u)" -ne 0 ]; then
     ko "the LCM check needs a network namespace, so root (run make test as root, as CI does)"

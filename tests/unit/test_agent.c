@@ -840,6 +840,9 @@ static void test_broadcast_schedule(void **state)
         for (i = 0; i < f->n; ++i) assert_true(f->out[i].send);
     }
     f->prm.broadcast_period_us = 10 * tick;
+    /* the default integral gains are unstable held 10 ticks (adse/consensus.h); halved they pass */
+    assert_int_equal(adse_params_check(&f->prm), ADSE_E_PARAM);
+    f->prm.cons.k_i = f->prm.cons_outer.k_i = ADSE_R(5.0);
     assert_int_equal(adse_params_check(&f->prm), ADSE_OK);
     for (k = 5; k < 45; ++k) {
         adse_team_tick(f);

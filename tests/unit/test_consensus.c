@@ -316,6 +316,60 @@ static void test_held_states_keep_sum_z(void **state)
     assert_memory_equal(&a, &b, sizeof a);
 }
 
+/*
+ * adse_consensus_hold_check says what the held step does. The ring of 6 is
+ * 2-regular, so the check's mode model is exact on it (mu = 0, 1, 3, 4; the
+ * alternating start is the mu = 4 mode, the first to go). Gains (20, 10, 10)
+ * at 2 ms, every node broadcasting every `hold` ticks (in phase): the 2x2 map
+ * per period has spectral radius 0.9764 at 18 ticks and 1.0079 at 19 (numpy,
+ * and the full 24-state map of the ring agrees), so after 600 periods the
+ * mode is ~5e-7 and ~1e2 of its start.
+ */
+static double held_alternating(const adse_consensus_params_t *prm, int hold, int periods)
+{
+    adse_consensus_t c[N], sent[N], nb[2];
+    double e = 0.0;
+    int i, k;
+    for (i = 0; i < N; ++i) {
+        c[i].x = (i % 2) ? ADSE_R(1.0) : ADSE_R(-1.0);
+        c[i].z = ADSE_R(0.0);
+    }
+    for (k = 0; k < hold * periods; ++k) {
+        if (k % hold == 0)
+            for (i = 0; i < N; ++i) sent[i] = c[i];
+        for (i = 0; i < N; ++i) {
+            nb[0] = sent[(i + 1) % N];
+            nb[1] = sent[(i + N - 1) % N];
+            adse_consensus_step_held(&c[i], prm, ADSE_R(0.0), nb, 2, DT, &sent[i]);
+        }
+    }
+    for (i = 0; i < N; ++i) e = fmax(e, fabs((double)c[i].x));
+    return e;
+}
+
+static void test_hold_check_matches_stability(void **state)
+{
+    const adse_consensus_params_t g = {ADSE_R(20.0), ADSE_R(10.0), ADSE_R(10.0)};
+    const adse_consensus_params_t pi = {ADSE_R(1.0), ADSE_R(0.5), ADSE_R(10.0)};
+    double e_ok, e_bad;
+    (void)state;
+    assert_int_equal(adse_consensus_hold_check(&g, DT, 18, 2), ADSE_OK);
+    assert_int_equal(adse_consensus_hold_check(&g, DT, 19, 2), ADSE_E_PARAM);
+    e_ok = held_alternating(&g, 18, 600);
+    e_bad = held_alternating(&g, 19, 600);
+    print_message("alternating mode after 600 periods: %.3g at 18 ticks, %.3g at 19\n", e_ok, e_bad);
+    ADSE_ASSERT_NEAR(e_ok, 0.0, 1e-3);
+    assert_true(e_bad > 10.0);
+    /* one tick: the Euler map, on both sides of the Euler check's boundary */
+    assert_int_equal(adse_consensus_hold_check(&pi, ADSE_R(0.0016), 1, 2), ADSE_OK);
+    assert_int_equal(adse_consensus_hold_check(&pi, ADSE_R(0.0022), 1, 2), ADSE_E_PARAM);
+    /* a larger degree only adds modes: refused earlier */
+    assert_int_equal(adse_consensus_hold_check(&g, DT, 18, 4), ADSE_E_PARAM);
+    assert_int_equal(adse_consensus_hold_check(&g, DT, 0, 2), ADSE_E_PARAM);
+    assert_int_equal(adse_consensus_hold_check(&g, DT, ADSE_CONSENSUS_HOLD_MAX + 1, 2), ADSE_E_PARAM);
+    assert_int_equal(adse_consensus_hold_check(&g, (adse_real_t)NAN, 5, 2), ADSE_E_DT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -325,6 +379,7 @@ int main(void)
         cmocka_unit_test(test_params_check_matches_stability),
         cmocka_unit_test(test_init_and_isolated_node),
         cmocka_unit_test(test_held_states_keep_sum_z),
+        cmocka_unit_test(test_hold_check_matches_stability),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

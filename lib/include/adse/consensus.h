@@ -81,4 +81,43 @@ void adse_consensus_step(adse_consensus_t *c, const adse_consensus_params_t *prm
 void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
                               const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent);
 
+/*
+ * Stability of held states. A broadcast every K ticks is a sampled-data
+ * system: between broadcasts the neighbours' (x_j, z_j) and our own `sent`
+ * are constant, so the Euler check above (K = 1) no longer decides. On a
+ * mode of a d-regular graph (Laplacian eigenvalue mu, adjacency d - mu), from
+ * one broadcast to the next, with c = 1 - dt (gamma + k_p d):
+ *   x+ = (c^K + (1 - c^K) k_p (d - mu) / (gamma + k_p d)) x
+ *        + (1 - c^K) k_i mu / (gamma + k_p d) z
+ *   z+ = z - K dt k_i mu x
+ * and adse_consensus_hold_check applies Jury's test (|det| < 1,
+ * |trace| < 1 + det) to that 2x2 map for d = 1..max_degree and mu on a grid
+ * of ADSE_CONSENSUS_HOLD_GRID points in (0, 2d]. At K = 1 it is the Euler map.
+ * What it covers, measured against the full 4N-state map of the graph over
+ * one period (tools/consensus_hold.py validate): 300 random connected graphs
+ * of 3-8 agents, degree <= 6, gamma 20-100, k_p 2-20, k_i 2-15, holds 1-25
+ * ticks: none passed the check and was unstable; 24 stable ones were refused.
+ * On a regular graph it is exact (the ring of 6: refused from 19 ticks with
+ * (20, 10, 10), where the ring's radius crosses 1; test_consensus). paper-1's graph with
+ * the outer gains (20, 10, 10) at 2 ms: spectral radius 0.95 at 10 ticks, 1.18
+ * at 15 (the check refuses from 10 ticks at degree 4, from 5 at degree 6: it
+ * is conservative for graphs that are not regular); the run at a 30 ms
+ * broadcast (15 ticks) took the energy consensus to 1e22. What it does not
+ * cover: holds that vary (a lost message doubles one, agents' clocks dephase
+ * their broadcasts), which the caller checks at the period and one tick more.
+ * The integral gain is what a slow broadcast limits: at 20 ms and degree 6,
+ * k_i = 10 fails with gamma 100 and k_p 10, k_i = 5 passes up to 40 ms.
+ */
+#define ADSE_CONSENSUS_HOLD_GRID 128
+#define ADSE_CONSENSUS_HOLD_MAX 100000 /* ticks: beyond it no broadcast is meant */
+
+/*
+ * ADSE_OK when adse_consensus_params_check passes and the held-state map over
+ * hold_ticks ticks of dt_s is stable for every mode above; ADSE_E_PARAM when
+ * it is not, or hold_ticks is outside [1, ADSE_CONSENSUS_HOLD_MAX]; ADSE_E_DT
+ * as adse_consensus_params_check. Cost: 128 max_degree modes, one pow each.
+ */
+adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int hold_ticks,
+                                        int max_degree);
+
 #endif /* ADSE_CONSENSUS_H */
