@@ -22,17 +22,20 @@ const char *adse_params_relation(adse_param_id_t id)
 {
     switch (id) {
     case ADSE_PARAM_top_max_dt_us: return "max_dt_us must be at least tick_us";
+    case ADSE_PARAM_top_broadcast_period_us:
+        return "broadcast_period_us must not exceed max_msg_age_us (neighbours would drop every message as too old)";
     case ADSE_PARAM_top_lambda_floor: return "lambda_floor^p times the most edges must stay finite";
     case ADSE_PARAM_top_energy_window_us: return "energy_window_us must be a multiple of 50 us (the blocks of (10))";
     case ADSE_PARAM_top_E_hi: return "E_hi must be above E_lo (k_E of (16) maps [E_lo, E_hi] to [0, 1])";
     case ADSE_PARAM_sfm_chi_max: return "chi_max must be above chi_min";
     case ADSE_PARAM_nullspace_w0: return "|w_lambda0| must not exceed w_lambda_max";
     case ADSE_PARAM_cons_k_i:
-        return "consensus_gamma, consensus_k_p and consensus_k_i must keep explicit Euler stable at tick_us for "
-               "degree <= ADSE_MAX_NEIGHBORS (adse/consensus.h)";
+        return "consensus_gamma, consensus_k_p and consensus_k_i must keep explicit Euler stable at tick_us, with the "
+               "neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS (adse/consensus.h)";
     case ADSE_PARAM_cons_outer_k_i:
         return "consensus_gamma_outer, consensus_k_p_outer and consensus_k_i_outer must keep explicit Euler stable "
-               "at tick_us for degree <= ADSE_MAX_NEIGHBORS (adse/consensus.h)";
+               "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS "
+               "(adse/consensus.h)";
     case ADSE_PARAM_nullspace_k_w: return "k_w * max_dt_us must stay below 2 (explicit Euler of (15))";
     case ADSE_PARAM_sfm_h: return "h * tick_us must stay below 2 (explicit Euler of (8))";
     case ADSE_PARAM_top_max_speed_mps:
