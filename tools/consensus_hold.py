@@ -6,6 +6,12 @@
       check (the 2x2 map per mode of a regular graph, degrees 1..max, mu on a grid in (0, 2d])
       accepts a case whose full 4N-state map over one period is unstable (must be 0), and how often
       it refuses a stable one (its conservatism).
+  tools/consensus_hold.py validate-delay [--trials N] [--seed S]
+      the same with a latency: every broadcast reaches the neighbours L ticks late (L = 0..25) on
+      top of a hold of K ticks; the library warns (ADSE_W_STALE, adse/agent.h 'Latency') once the
+      data it uses are older than the largest hold the check accepts, i.e. it treats hold + latency
+      as one hold. Counts the cases that proxy calls stable while the full delayed map is unstable
+      (must be 0) and the converse.
   tools/consensus_hold.py scenario FILE.json
       the spectral radius of the full map over one broadcast period for the scenario's graph, tick,
       broadcast period and both gain sets (host_sim show NAME > FILE.json), next to the check.
@@ -50,6 +56,65 @@ def full_radius(A, g, kp, ki, K, dt):
     B = np.vstack([np.hstack([np.eye(2 * n), np.zeros((2 * n, 2 * n))])] * 2)
     ev = np.sort(abs(np.linalg.eigvals(np.linalg.matrix_power(T, K) @ B)))[::-1]
     return ev[1] if abs(ev[0] - 1.0) < 1e-9 else ev[0]
+
+
+def full_radius_delay(A, g, kp, ki, K, L, dt):
+    """spectral radius over one period of the held step with every broadcast seen L ticks late by
+    the neighbours (the agent's own terms use its own last broadcast at once, as the library);
+    all agents broadcast in phase. State: x, z and the snapshots of (x, z) of the last m
+    broadcasts; the invariant mode left out as in full_radius."""
+    n = len(A)
+    D = np.diag(A.sum(1))
+    m = L // K + 2                              # snapshots kept: the newest and those still in flight
+    N = 2 * n * (1 + m)
+    def snap(j):                                # columns of snapshot j (0 = newest) in the state
+        o = 2 * n * (1 + j)
+        return slice(o, o + n), slice(o + n, o + 2 * n)
+    M = np.eye(N)
+    for t in range(K):
+        T = np.zeros((N, N))
+        if t == 0:                              # a broadcast: shift the snapshots, take (x, z)
+            S = np.zeros((N, N))
+            S[:2 * n, :2 * n] = np.eye(2 * n)
+            for j in range(m - 1, 0, -1):
+                o, q = 2 * n * (1 + j), 2 * n * j
+                S[o:o + 2 * n, q:q + 2 * n] = np.eye(2 * n)
+            S[2 * n:4 * n, :2 * n] = np.eye(2 * n)
+        else:
+            S = np.eye(N)
+        # the neighbours' snapshot: the newest broadcast at least L ticks old at tick t of the period
+        j = 0 if t >= L else -(-(L - t) // K)
+        ox, oz = snap(0)
+        dx, dz = snap(j)
+        T[:2 * n, :] = 0
+        T[:n, :n] = np.eye(n) - dt * (g * np.eye(n) + kp * D)
+        T[:n, dx] += dt * kp * A
+        T[:n, oz] += dt * ki * D
+        T[:n, dz] -= dt * ki * A
+        T[n:2 * n, n:2 * n] = np.eye(n)
+        T[n:2 * n, ox] -= dt * ki * D
+        T[n:2 * n, dx] += dt * ki * A
+        T[2 * n:, 2 * n:] = np.eye(N - 2 * n)
+        M = T @ S @ M
+    ev = np.sort(abs(np.linalg.eigvals(M)))[::-1]
+    ev = ev[ev > 1e-12]
+    return ev[1] if abs(ev[0] - 1.0) < 1e-9 else ev[0]
+
+
+def validate_delay(a):
+    rng = np.random.default_rng(a.seed)
+    unsafe = refused_stable = 0
+    for _ in range(a.trials):
+        A = random_graph(rng, int(rng.integers(3, 9)), 6)
+        g, kp, ki = (float(rng.choice(v)) for v in ((20, 50, 100), (2, 5, 10, 20), (2, 5, 10, 15)))
+        K = int(rng.choice((1, 5, 10)))
+        L = int(rng.choice((0, 1, 3, 5, 10, 25)))
+        ok = check(g, kp, ki, K + L, int(A.sum(1).max()), 0.002)
+        r = full_radius_delay(A, g, kp, ki, K, L, 0.002)
+        unsafe += ok and r >= 1.0
+        refused_stable += (not ok) and r < 1.0
+    print("cases %d: accepted but unstable %d, refused but stable %d" % (a.trials, unsafe, refused_stable))
+    return 1 if unsafe else 0
 
 
 def random_graph(rng, n, dmax):
@@ -98,10 +163,13 @@ def main():
     v = sub.add_parser("validate")
     v.add_argument("--trials", type=int, default=300)
     v.add_argument("--seed", type=int, default=1)
+    v = sub.add_parser("validate-delay")
+    v.add_argument("--trials", type=int, default=300)
+    v.add_argument("--seed", type=int, default=1)
     s = sub.add_parser("scenario")
     s.add_argument("file")
     a = ap.parse_args()
-    return validate(a) if a.cmd == "validate" else scenario(a)
+    return {"validate": validate, "validate-delay": validate_delay, "scenario": scenario}[a.cmd](a)
 
 
 if __name__ == "__main__":

@@ -158,11 +158,16 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
         v->w = ADSE_R(0.0);
         return;
     }
-    /* Latency compensation: every quantity travels with its rate. */
+    /* Latency compensation (adse/agent.h, 'Latency'): the estimate travels
+     * with the sender's motion Rz(psi_hat) u_b, w, the feed-forward of (6),
+     * not with its total rate p_dot: the correction part of p_dot decays
+     * within 1 / (k_L s) (10 ms on a 1 m edge), and continued over an age
+     * longer than that it overshoots, which this agent's own correction then
+     * doubles (paper-1 at 20 ms latency diverged at 18 s; 3.0e-3 now). */
     age_s = (adse_real_t)(age_us < 0 ? 0 : age_us) * ADSE_R(1e-6);
     v->age_s = age_s;
-    v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
-    v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
+    v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, adse_v3_rotz(n->msg.pose.psi, n->msg.u_b));
+    v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.w);
     v->u_b = n->msg.u_b;
     v->w = n->msg.w;
     if (n->msg.has_back) {

@@ -269,13 +269,66 @@ static void test_physical_bounds(void **state)
     assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
 }
 
+/* Latency (adse/agent.h, 'Latency'): a neighbour's estimate is extrapolated
+ * over its age with its motion Rz(psi) u_b, w only; the correction part of its
+ * p_dot / psi_dot does not move where this agent sees it. Agent 0 takes one
+ * message from each neighbour, 20 ms old, each with a back-bearing (an in edge
+ * of (6)); the same messages with p_dot, psi_dot carrying a large correction
+ * give the same step bit for bit, and moving the neighbours' poses by what
+ * that correction would have added over the age gives another. */
+static void step_with(adse_agent_t *a, const adse_params_t *prm, const adse_vec3_t dp, adse_real_t dpsi,
+                      const adse_vec3_t shift, adse_agent_output_t *out)
+{
+    const int64_t age = prm->link_latency_us;
+    adse_agent_input_t in;
+    int k;
+    empty_input(&in);
+    for (k = 1; k <= 3; ++k) {
+        adse_msg_t m = msg_from((uint8_t)k, T_US - age);
+        m.pose.psi = ADSE_R(0.3) * (adse_real_t)k;
+        m.u_b = adse_v3(ADSE_R(0.4), ADSE_R(-0.2) * (adse_real_t)k, ADSE_R(0.1));
+        m.w = ADSE_R(0.05) * (adse_real_t)k;
+        m.p_dot = adse_v3_add(adse_v3_rotz(m.pose.psi, m.u_b), dp);
+        m.psi_dot = m.w + dpsi;
+        m.pose.p = adse_v3_add(m.pose.p, shift);
+        m.n_bearings = 1u;
+        m.bearing_id[0] = 0u;
+        (void)adse_v3_normalize(&m.bearing[0], adse_v3(ADSE_R(-1.0), ADSE_R(0.2) * (adse_real_t)k, ADSE_R(0.1)),
+                                ADSE_R(0.5));
+        assert_int_equal(adse_agent_offer_msg(a, prm, &in, &m, T_US), ADSE_OK);
+    }
+    assert_true(adse_agent_step(a, prm, &in, out) >= 0);
+}
+
+static void test_extrapolates_motion_not_correction(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a0, a, b, c;
+    adse_agent_output_t plain, corrected, shifted;
+    const adse_vec3_t corr = adse_v3(ADSE_R(3.0), ADSE_R(-2.0), ADSE_R(1.0)), none = adse_v3_zero();
+    adse_agent_input_t in;
+    (void)state;
+    setup_agent(&a0, &prm);
+    prm.link_latency_us = 20000; /* every message 20 ms old (its first: the offset is learnt from it) */
+    empty_input(&in);
+    in.t_us = T_US - prm.tick_us; /* the first tick only starts the clock */
+    assert_true(adse_agent_step(&a0, &prm, &in, &plain) >= 0);
+    a = b = c = a0;
+    step_with(&a, &prm, none, ADSE_R(0.0), none, &plain);
+    assert_true(a.nbr[0].have_msg && a.nbr[0].msg.has_back);
+    step_with(&b, &prm, corr, ADSE_R(2.0), none, &corrected);
+    assert_memory_equal(&a.pose, &b.pose, sizeof a.pose); /* the step's result: our estimate after it */
+    step_with(&c, &prm, none, ADSE_R(0.0), adse_v3_scale(corr, ADSE_R(0.02)), &shifted);
+    assert_true(ADSE_FABS(c.pose.p.x - a.pose.p.x) + ADSE_FABS(c.pose.p.y - a.pose.p.y) > ADSE_R(1e-6));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_keeps_newest_per_sender), cmocka_unit_test(test_rejects_leave_batch_unchanged),
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
         cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
-        cmocka_unit_test(test_rebooted_sender),
+        cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_motion_not_correction),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -57,6 +57,20 @@
  * shared-clock age exactly. A message is taken in at the tick after it is
  * offered (rx = that tick's t_us).
  *
+ * Latency: a neighbour's estimate is extrapolated over its age with its
+ * motion, Rz(psi_hat_j) u_j and w_j (the feed-forward of (6), carried in the
+ * message), not with its total rate p_dot (still sent, for telemetry). The
+ * correction part of p_dot decays within 1 / (k_L s) (10 ms on a 1 m edge at
+ * the paper's k_L): continued linearly over a longer age it overshoots, and
+ * our own correction of the same bearing then doubles it, a loop that
+ * oscillated at the camera's 50 Hz and diverged. Measured (paper-1, seed 1,
+ * link_latency_us stated to match; e_L_final / scale_err_final):
+ *   20 ms latency         0.223 / 106% (diverged from 17 s) -> 2.1e-3 / 0.88%
+ *   50 ms latency         0.520 / 209%                      -> 5.7e-3 / 1.2%
+ *   50 ms at a 50 Hz broadcast  e_L max 0.54 after 5 s      -> 0.034; 0.77%
+ * and one tick, as the paper: t_conv_s unchanged in paper-1..4 (1.422 /
+ * 7.598 / never / 1.428 s), paper-1's t_scale_1pct_s 1.89 -> 1.91 s.
+ *
  * Time gaps: in->t_us must advance (dt <= 0 is ADSE_E_DT: a repeated call or
  * a clock that went back, which a monotonic clock never does). A tick more
  * than max_dt_us after the previous one (the board stalled, or its clock

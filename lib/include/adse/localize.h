@@ -83,7 +83,7 @@ typedef struct {
 
 /* An edge term of the gradient: the neighbour's estimate and the measured bearing. */
 typedef struct {
-    adse_pose_t nbr;       /* neighbour's estimated pose (extrapolated to now by the caller) */
+    adse_pose_t nbr;       /* neighbour's estimated pose, extrapolated to now by the caller (adse/agent.h, 'Latency') */
     adse_vec3_t beta_meas; /* out edge: beta_ij measured by i; in edge: beta_ki measured by k */
     adse_real_t age_s;     /* age of the neighbour's data (message latency) [s], >= 0 */
 } adse_loc_bearing_t;
