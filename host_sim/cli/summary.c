@@ -72,6 +72,7 @@ int hs_write_summary(FILE *f, const hs_scenario_t *sc, uint64_t seed, const hs_r
     json_object_set_new(o, "msg_age_min_us", json_integer((json_int_t)r->msg_age_min_us));
     json_object_set_new(o, "msg_age_max_us", json_integer((json_int_t)r->msg_age_max_us));
     json_object_set_new(o, "warning_ticks", json_integer((json_int_t)r->n_warn_ticks));
+    json_object_set_new(o, "stale_ticks", json_integer((json_int_t)r->n_stale_ticks));
     json_object_set_new(o, "outliers_injected", json_integer((json_int_t)r->n_outliers_injected));
     json_object_set_new(o, "bearings_gated", json_integer((json_int_t)r->n_bearings_gated));
     json_object_set_new(o, "bearings_unknown", json_integer((json_int_t)r->n_bearings_unknown));

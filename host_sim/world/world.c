@@ -74,6 +74,7 @@ static int check_steps(const hs_tick_t *io, hs_result_t *res, char *err, size_t 
             return -1;
         }
         if (io->status[i] > 0) res->n_warn_ticks++;
+        if (io->status[i] == ADSE_W_STALE) res->n_stale_ticks++;
     }
     return 0;
 }

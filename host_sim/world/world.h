@@ -56,6 +56,7 @@ typedef struct {
     char edge_name[HS_MAX_EDGES][16];
     unsigned long long n_msgs_sent, n_msgs_lost, n_msgs_duplicated, n_msgs_rejected, n_frames;
     unsigned long long n_warn_ticks;
+    unsigned long long n_stale_ticks; /* agent-ticks that returned ADSE_W_STALE (adse/agent.h, 'Latency') */
     unsigned long long n_msgs_delivered;
     long long msg_age_min_us, msg_age_max_us; /* age (receive tick - send tick) of delivered messages */
     unsigned long long rhs_evals;

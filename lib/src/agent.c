@@ -58,6 +58,7 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
 
     memset(self, 0, sizeof *self);
     self->cfg = *cfg;
+    self->cons_hold_max = (int32_t)adse_params_cons_hold_max(prm);
     self->pose = cfg->pose0;
     self->pose.psi = adse_wrap_pi(cfg->pose0.psi);
     self->motion.rng = cfg->seed ^ (0xA5E0000000000000ull | (uint64_t)cfg->id);
@@ -131,6 +132,7 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     /* the scratch's sums and counts start at zero; its arrays are written before they are read */
     t.uses = adse_motion_uses(prm->motion);
     t.fresh = 0u;
+    t.stale = false;
     t.result = ADSE_OK;
     t.lambda_pow_sum = ADSE_R(0.0);
     t.energy_sum = ADSE_R(0.0);
@@ -162,5 +164,8 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
         memcpy(self->cons_sent, self->cons, sizeof self->cons);
         self->t_sent_us = in->t_us;
     }
-    return resumed ? ADSE_W_RESUMED : t.result; /* the resume first: its warning names the others' cause */
+    if (t.stale) self->counters.n_stale++;
+    /* the resume first: its warning names the others' cause; then the link's, before the numerical ones */
+    if (resumed) return ADSE_W_RESUMED;
+    return t.stale ? ADSE_W_STALE : t.result;
 }

@@ -132,6 +132,7 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
     bool fresh;        /* a message not older than max_msg_age_us */
+    int64_t hold_ticks; /* its age in ticks, rounded up */
     adse_real_t age_s; /* its age [s] */
     adse_pose_t pose;
     adse_vec3_t u_b;
@@ -150,6 +151,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     /* the age from our clock only (adse/agent.h, 'Clocks') */
     const int64_t age_us = now_us - (n->msg.t_us + n->off_us) + prm->link_latency_us;
     v->fresh = n->have_msg && age_us <= prm->max_msg_age_us;
+    v->hold_ticks = (age_us + prm->tick_us - 1) / prm->tick_us;
     if (!v->fresh) {
         v->age_s = ADSE_R(0.0);
         v->pose.p = adse_v3_zero();
@@ -309,6 +311,7 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
     view_of(&v, n, now_us, prm);
     if (n->have_msg && !v.fresh) self->counters.n_msgs_ignored++;
     if (v.fresh) t->fresh |= 1u << k;
+    if (v.fresh && v.hold_ticks > self->cons_hold_max) t->stale = true;
     relative_yaw(self, prm, n, &v, t);
     psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
     t->u_ij[k] = adse_v3_sub(adse_v3_rotz(psi_ij, v.u_b), t->u_i);

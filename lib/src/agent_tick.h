@@ -39,6 +39,7 @@ typedef struct {
     adse_vec3_t u_i;      /* measured own velocity (yaw frame) */
     adse_real_t w_i;      /* measured own yaw rate */
     uint32_t fresh;       /* bit k: neighbour slot k's message is fresh */
+    bool stale;           /* a fresh message older than self->cons_hold_max ticks ('Latency') */
     uint32_t taken;       /* bit k: slot k's bearing came from this tick's frame */
     adse_status_t result; /* ADSE_OK or the last ADSE_W_* of the tick */
     /* from the pass over neighbours */

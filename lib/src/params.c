@@ -76,6 +76,23 @@ static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm
            adse_consensus_hold_check(cp, dt_s, (int)hold + 1, ADSE_MAX_NEIGHBORS) == ADSE_OK;
 }
 
+int adse_params_cons_hold_max(const adse_params_t *prm)
+{
+    adse_real_t dt_s;
+    int64_t top;
+    int k;
+    if (adse_params_check(prm) != ADSE_OK) return 0; /* before the division: tick_us > 0 */
+    dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
+    top = (prm->max_msg_age_us + prm->tick_us - 1) / prm->tick_us;
+    for (k = 2; k <= top && k < ADSE_CONSENSUS_HOLD_MAX; ++k) {
+        if (adse_consensus_hold_check(&prm->cons, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
+            adse_consensus_hold_check(&prm->cons_outer, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK) {
+            break;
+        }
+    }
+    return k - 1; /* 1 at least: the Euler step, which adse_params_check passed */
+}
+
 /* The conditions between fields; the row to blame, or ADSE_PARAM_COUNT. */
 static adse_param_id_t cross_check(const adse_params_t *prm)
 {

@@ -25,6 +25,7 @@ const char *adse_status_str(adse_status_t s)
     case ADSE_W_DEGENERATE: return "ADSE_W_DEGENERATE";
     case ADSE_W_CLAMPED: return "ADSE_W_CLAMPED";
     case ADSE_W_RESUMED: return "ADSE_W_RESUMED";
+    case ADSE_W_STALE: return "ADSE_W_STALE";
     }
     return "ADSE_(unknown status)";
 }

@@ -3,7 +3,8 @@
 # 10 ms with 30% loss, and 50 ms at a 50 Hz broadcast, each with link_latency_us stated to match,
 # converges (t_conv_s within 1.25x of the one-tick run, final scale error and e_L <= 2%), and no
 # agent's yaw estimate oscillates: the high-frequency part of its error (the error less its 50 ms
-# moving average), RMS over each 2.5 s window from t = 5 s, stays <= 1e-3 rad.
+# moving average), RMS over each 2.5 s window from t = 5 s, stays <= 1e-3 rad; and the step warns
+# (ADSE_W_STALE, summary.json stale_ticks) when the data are older than the consensus's bound.
 # Why 1e-3: measured at its largest agent, 1.0e-4 rad for the healthy 30%-loss run (the jumps of
 # lost messages; 8.6e-6 without loss) and 1.2e-2 / 4.4e-2 rad for the 20 ms / 50 ms runs that
 # oscillated at the camera's 50 Hz before the fix (neighbour estimates extrapolated with their
@@ -75,9 +76,15 @@ for v, what in (("lat20", "20 ms latency"), ("lat10loss30", "10 ms latency, 30% 
     good = (s["t_conv_s"] is not None and s["t_conv_s"] <= 1.25 * base["t_conv_s"] and
             s["scale_err_final"] <= 0.02 and s["e_L_final"] <= 0.02 and hf <= 1e-3)
     print(("ok   " if good else "FAIL ") + line)
+# the warning (ADSE_W_STALE): the default consensus gains are checked up to 4 ticks of age
+# (adse_params_cons_hold_max), so every agent-tick at 20 ms uses data past the bound; none at one tick
+lat = json.load(open("%s/lat20/summary.json" % t))
+good = base["stale_ticks"] == 0 and lat["stale_ticks"] >= 0.99 * 6 * 10000
+print(("ok   " if good else "FAIL ") + "ADSE_W_STALE: stale_ticks %d at one tick, %d of 60000 agent-ticks at 20 ms"
+      % (base["stale_ticks"], lat["stale_ticks"]))
 PYEOF
 cat "$T/verdicts"
 pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAIL ' "$T/verdicts")))
-[ "$(grep -c '' "$T/verdicts")" -eq 3 ] || ko "expected 3 verdicts"
+[ "$(grep -c '' "$T/verdicts")" -eq 4 ] || ko "expected 4 verdicts"
 echo "test_latency: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

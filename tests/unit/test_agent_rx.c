@@ -322,6 +322,41 @@ static void test_extrapolates_motion_not_correction(void **state)
     assert_true(ADSE_FABS(c.pose.p.x - a.pose.p.x) + ADSE_FABS(c.pose.p.y - a.pose.p.y) > ADSE_R(1e-6));
 }
 
+/* The consensus's age bound (adse/agent.h, 'Latency'): data up to
+ * cons_hold_max ticks old are used silently; older ones still are, and the
+ * tick says so (ADSE_W_STALE, counted in n_stale). */
+static adse_status_t step_aged(adse_agent_t *a, const adse_params_t *prm, int64_t age_us)
+{
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    adse_msg_t m = msg_from(1u, T_US - 2000);
+    adse_params_t p = *prm;
+    p.link_latency_us = age_us; /* the first message's age is the stated latency ('Clocks') */
+    empty_input(&in);
+    assert_int_equal(adse_agent_offer_msg(a, &p, &in, &m, T_US), ADSE_OK);
+    return adse_agent_step(a, &p, &in, &out);
+}
+
+static void test_stale_consensus_warns(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a0, a;
+    adse_status_t st;
+    (void)state;
+    setup_agent(&a0, &prm);
+    assert_int_equal(a0.cons_hold_max, adse_params_cons_hold_max(&prm));
+    assert_true(a0.cons_hold_max >= 1);
+    a = a0;
+    st = step_aged(&a, &prm, (int64_t)a0.cons_hold_max * prm.tick_us);
+    assert_true(st >= 0 && st != ADSE_W_STALE);
+    assert_int_equal(a.counters.n_stale, 0);
+    a = a0;
+    st = step_aged(&a, &prm, (int64_t)a0.cons_hold_max * prm.tick_us + 1);
+    assert_int_equal(st, ADSE_W_STALE);
+    assert_int_equal(a.counters.n_stale, 1);
+    assert_string_equal(adse_status_str(st), "ADSE_W_STALE");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -329,6 +364,7 @@ int main(void)
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
         cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
         cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_motion_not_correction),
+        cmocka_unit_test(test_stale_consensus_warns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

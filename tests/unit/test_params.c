@@ -20,6 +20,8 @@
 #include "adse/agent.h"
 #include "adse_test.h"
 
+#define ADSE_TEST_DEFAULT_AGE_US 100000 /* params.h: max_msg_age_us */
+
 static adse_param_id_t id_at(int i) { return (adse_param_id_t)i; }
 
 static size_t type_size(uint8_t type)
@@ -270,13 +272,50 @@ static void test_check_implies_leaf_checks(void **state)
     assert_true(n_ok > 1000);
 }
 
+/* adse_params_cons_hold_max: the largest K with every hold 1..K accepted by
+ * the held-state check for both gain sets, against a scan written here; at
+ * the top (max_msg_age_us in ticks) when every hold passes; 0 for bad params. */
+static int holds_ok(const adse_params_t *p, int k)
+{
+    const adse_real_t dt = (adse_real_t)p->tick_us * ADSE_R(1e-6);
+    return adse_consensus_hold_check(&p->cons, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
+           adse_consensus_hold_check(&p->cons_outer, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK;
+}
+
+static void test_cons_hold_max(void **state)
+{
+    static const double ki[] = {10.0, 5.0, 2.5};
+    adse_params_t p;
+    size_t c;
+    int k, m;
+    (void)state;
+    for (c = 0; c < sizeof ki / sizeof ki[0]; ++c) {
+        const int top = (int)(ADSE_TEST_DEFAULT_AGE_US / 2000);
+        adse_params_default(&p);
+        assert_int_equal(p.max_msg_age_us, ADSE_TEST_DEFAULT_AGE_US);
+        p.cons.k_i = p.cons_outer.k_i = (adse_real_t)ki[c];
+        m = adse_params_cons_hold_max(&p);
+        assert_true(m >= 1 && m <= top);
+        for (k = 2; k <= m; ++k) assert_true(holds_ok(&p, k));
+        if (m < top) assert_false(holds_ok(&p, m + 1));
+        print_message("consensus_k_i %g: stable up to %d ticks of age\n", ki[c], m);
+    }
+    /* measured: 4 ticks at the defaults (degree ADSE_MAX_NEIGHBORS = 6), 19 at k_i 5, all 50 at 2.5 */
+    adse_params_default(&p);
+    assert_int_equal(adse_params_cons_hold_max(&p), 4);
+    p.cons.k_i = p.cons_outer.k_i = ADSE_R(2.5);
+    assert_int_equal(adse_params_cons_hold_max(&p), 50);
+    p.tick_us = 0;
+    assert_int_equal(adse_params_cons_hold_max(&p), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_in_range),         cmocka_unit_test(test_each_row_range_checked),
         cmocka_unit_test(test_cross_field_named),         cmocka_unit_test(test_leaf_structs_covered),
         cmocka_unit_test(test_keys_unique_find_get_set),  cmocka_unit_test(test_leaf_defaults_from_table),
-        cmocka_unit_test(test_check_implies_leaf_checks),
+        cmocka_unit_test(test_check_implies_leaf_checks), cmocka_unit_test(test_cons_hold_max),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -70,6 +70,16 @@
  *   50 ms at a 50 Hz broadcast  e_L max 0.54 after 5 s      -> 0.034; 0.77%
  * and one tick, as the paper: t_conv_s unchanged in paper-1..4 (1.422 /
  * 7.598 / never / 1.428 s), paper-1's t_scale_1pct_s 1.89 -> 1.91 s.
+ * The couplings through neighbour data and their bounds on its age: (6) is
+ * stable at any age (its gains shrink with it, adse/localize.h); the
+ * consensus [31] only up to cons_hold_max ticks (adse_params_cons_hold_max).
+ * A tick that uses a neighbour's consensus states older than that (a slow
+ * broadcast, latency, losses) still runs, returns ADSE_W_STALE and counts
+ * n_stale: the link is slower than the gains allow; lower consensus_k_i (the
+ * check's limit) or speed the link up. Defaults (k_i 10, 2 ms tick): 4
+ * ticks (the check takes degree ADSE_MAX_NEIGHBORS; paper-1's degree-4 graph
+ * is still stable at 9), so 5 ticks of latency or a 10 ms broadcast warn;
+ * k_i 5: 19 ticks (a 20 ms broadcast with 16 ms of latency); k_i 2.5: all 50.
  *
  * Time gaps: in->t_us must advance (dt <= 0 is ADSE_E_DT: a repeated call or
  * a clock that went back, which a monotonic clock never does). A tick more
@@ -180,6 +190,7 @@ typedef struct {
     uint64_t n_loc_substep_limited;
     uint64_t n_loc_degenerate;
     uint64_t n_resumed;            /* ticks after a gap beyond max_dt_us (ADSE_W_RESUMED) */
+    uint64_t n_stale;              /* ticks that used data older than cons_hold_max (ADSE_W_STALE) */
     adse_motion_counters_t motion; /* the motion mode's fallbacks */
 } adse_agent_counters_t;
 
@@ -272,6 +283,7 @@ typedef struct {
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
     adse_consensus_t cons_sent[ADSE_CONS_CHANNELS]; /* cons as of the last broadcast ('Broadcast') */
     int64_t t_sent_us;                              /* that broadcast's tick time */
+    int32_t cons_hold_max;                          /* adse_params_cons_hold_max at init [ticks] ('Latency') */
     adse_nbr_state_t nbr[ADSE_MAX_NEIGHBORS];
     int64_t last_frame_t_us;
     adse_agent_counters_t counters;

@@ -178,6 +178,21 @@ adse_status_t adse_params_check_field(const adse_params_t *prm, adse_param_id_t 
 /* adse_params_check_field without the row. */
 adse_status_t adse_params_check(const adse_params_t *prm);
 
+/*
+ * The largest age of neighbour data, in ticks, at which the consensus [31] is
+ * still stable for both gain sets (cons, cons_outer): the largest K such that
+ * the held-state check (adse/consensus.h) passes for every hold 1..K, scanned
+ * up to ceil(max_msg_age_us / tick_us) (data older are not used). The step
+ * warns (ADSE_W_STALE, adse/agent.h 'Latency') when it uses data older than
+ * this. The check models a hold; a latency on top of it is covered by taking
+ * the age (hold + latency) as the hold, validated against the full delayed
+ * map (tools/consensus_hold.py validate-delay: 300 random graphs, holds 1-10,
+ * latencies 0-25 ticks, none accepted and unstable). 0 when params fail
+ * adse_params_check. Cost: one hold check (128 x ADSE_MAX_NEIGHBORS modes)
+ * per gain set and tick of the result: for init, not for the tick.
+ */
+int adse_params_cons_hold_max(const adse_params_t *prm);
+
 /* Row id in [0, ADSE_PARAM_COUNT) -> its info / its strings. */
 const adse_param_info_t *adse_param_info(adse_param_id_t id);
 const adse_param_desc_t *adse_param_desc(adse_param_id_t id);

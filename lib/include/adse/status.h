@@ -35,7 +35,9 @@ typedef enum {
     /* --- completed with a documented fallback; see the per-instance counters --- */
     ADSE_W_DEGENERATE = 1, /* a quantity was undefined (bearing along +-z, lambda ~ 0) */
     ADSE_W_CLAMPED = 2,    /* a state was bounded to its physical range */
-    ADSE_W_RESUMED = 3     /* time jumped beyond max_dt_us: stepped as one tick, neighbour data dropped */
+    ADSE_W_RESUMED = 3,    /* time jumped beyond max_dt_us: stepped as one tick, neighbour data dropped */
+    ADSE_W_STALE = 4       /* neighbour data older than the consensus's stability bound were used (adse/agent.h,
+                              'Latency'); a tick's status names it before DEGENERATE / CLAMPED */
 } adse_status_t;
 
 /* Human-readable name of a status ("ADSE_E_DT", ...). Never NULL. */
