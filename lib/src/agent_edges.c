@@ -135,7 +135,8 @@ typedef struct {
     int64_t hold_ticks; /* its age in ticks, rounded up */
     adse_real_t age_s; /* its age [s] */
     adse_pose_t pose;
-    adse_vec3_t u_b;
+    adse_vec3_t u_b;   /* its velocity as sent (its yaw frame) */
+    adse_vec3_t u_now; /* the same advanced over the age with its acceleration ('Latency') */
     adse_real_t w;
     bool has_beta_back;    /* the neighbour measures us */
     adse_vec3_t beta_back; /* beta_ji, its yaw frame */
@@ -156,7 +157,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
         v->age_s = ADSE_R(0.0);
         v->pose.p = adse_v3_zero();
         v->pose.psi = ADSE_R(0.0);
-        v->u_b = adse_v3_zero();
+        v->u_b = v->u_now = adse_v3_zero();
         v->w = ADSE_R(0.0);
         return;
     }
@@ -171,6 +172,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, adse_v3_rotz(n->msg.pose.psi, n->msg.u_b));
     v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.w);
     v->u_b = n->msg.u_b;
+    v->u_now = adse_v3_axpy(n->msg.u_b, age_s, n->msg.u_dot);
     v->w = n->msg.w;
     if (n->msg.has_back) {
         const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, age_s, n->msg.beta_back_rate);
@@ -316,7 +318,12 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
     psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
     t->u_ij[k] = adse_v3_sub(adse_v3_rotz(psi_ij, v.u_b), t->u_i);
 
-    if (n->owner && n->psi_valid) observe_edge(self, prm, k, &v, t->u_ij[k], t);
+    /* the observer (8) pairs the bearing and our velocity of now with the
+     * neighbour's velocity of now (adse/agent.h, 'Latency'); lambda (11) and
+     * (7) take it as sent */
+    if (n->owner && n->psi_valid) {
+        observe_edge(self, prm, k, &v, adse_v3_sub(adse_v3_rotz(psi_ij, v.u_now), t->u_i), t);
+    }
     if (n->reciprocal && n->psi_valid) {
         n->lambda = adse_observ_lambda(n->beta, t->u_ij[k]);
         if (n->owner) t->lambda_pow_sum += adse_observ_pow(n->lambda, prm->p, prm->lambda_floor, NULL);

@@ -183,6 +183,22 @@ static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id)
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
 }
 
+/* The neighbour's acceleration (adse/agent.h, 'Latency'): the difference of
+ * its last two velocities over their send times, smoothed with a time constant
+ * of ADSE_NBR_RATE_TAU_US; 0 for a new sender or after a gap (a reboot, or
+ * more than max_msg_age_us between the two). Before keep_msg. */
+static void track_rates(adse_nbr_state_t *n, const adse_params_t *prm, const adse_msg_t *m)
+{
+    const int64_t gap = m->t_us - n->msg.t_us;
+    if (n->have_msg && gap > 0 && gap <= prm->max_msg_age_us) {
+        const adse_real_t g = (adse_real_t)gap, a = g / (g + (adse_real_t)ADSE_NBR_RATE_TAU_US), inv = ADSE_R(1e6) / g;
+        const adse_vec3_t raw = adse_v3_scale(adse_v3_sub(m->u_b, n->msg.u_b), inv);
+        n->msg.u_dot = adse_v3_axpy(n->msg.u_dot, a, adse_v3_sub(raw, n->msg.u_dot));
+    } else {
+        n->msg.u_dot = adse_v3_zero();
+    }
+}
+
 /* The minimum-delay clock-offset estimate (adse/agent.h, 'Clocks'): a new
  * sender (or a rebooted one: its message is older than the held one) starts
  * it; otherwise it drifts up by the drift bound since the last message and
@@ -207,6 +223,7 @@ void adse_agent_intake(adse_agent_t *self, const adse_params_t *prm, const adse_
     int k;
     for (k = 0; k < (int)in->n_msgs; ++k) {
         adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->msg[k].sender)];
+        track_rates(n, prm, &in->msg[k]);
         track_offset(n, prm, &in->msg[k], in->t_us);
         keep_msg(&n->msg, &in->msg[k], self->cfg.id);
         n->have_msg = true;

@@ -1,7 +1,8 @@
 #!/bin/sh
 # Delay robustness (issue 12; adse/agent.h 'Latency'): paper-1 with 20 ms of latency (10 ticks),
-# 10 ms with 30% loss, and 50 ms at a 50 Hz broadcast, each with link_latency_us stated to match,
-# converges (t_conv_s within 1.25x of the one-tick run, final scale error and e_L <= 2%), and no
+# 10 ms with 30% loss, and 50 ms at a 50 Hz broadcast, and paper-4 at 20 ms, each with
+# link_latency_us stated to match, converge (t_conv_s within 1.25x of the one-tick run, final
+# scale error and e_L <= 2%; paper-4's scale error <= 1%), and no
 # agent's yaw estimate oscillates: the high-frequency part of its error (the error less its 50 ms
 # moving average), RMS over each 2.5 s window from t = 5 s, stays <= 1e-3 rad; and the step warns
 # (ADSE_W_STALE, summary.json stale_ticks) when the data are older than the consensus's bound.
@@ -21,6 +22,7 @@ trap 'rm -rf "$T"' EXIT
 trap 'exit 1' INT TERM HUP
 
 "$HS" show paper-1 > "$T/paper-1.json" || ko "show paper-1"
+"$HS" show paper-4 > "$T/paper-4.json" || ko "show paper-4"
 "$PY" - "$T" <<'PYEOF' || ko "writing the variants"
 import json, sys
 t = sys.argv[1]
@@ -31,15 +33,16 @@ V = {"base": ({}, {}),
      "lat10loss30": ({"latency_ticks": 5, "loss": 0.3}, {"link_latency_us": 10000}),
      "lat50bc50": ({"latency_s": 0.05}, {"link_latency_us": 50000, "broadcast_period_us": 20000,
                                         "consensus_k_i": 5.0, "consensus_k_i_outer": 5.0})}
+V.update({"p4base": ({}, {}), "p4lat20": ({"latency_ticks": 10}, {"link_latency_us": 20000})})
 for n, (link, params) in V.items():
-    v = json.loads(json.dumps(d))
-    v["name"], v["log_every"] = "paper-1-" + n, 1
+    v = json.loads(json.dumps(d if not n.startswith("p4") else json.load(open("%s/paper-4.json" % t))))
+    v["name"], v["log_every"] = n, 1
     if "latency_s" in link: v["link"].pop("latency_ticks")
     v["link"].update(link)
     v["params"].update(params)
     json.dump(v, open("%s/%s.json" % (t, n), "w"))
 PYEOF
-for v in base lat20 lat10loss30 lat50bc50; do
+for v in base lat20 lat10loss30 lat50bc50 p4base p4lat20; do
     "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" --quiet > /dev/null || ko "run $v"
 done
 
@@ -67,14 +70,19 @@ def yaw_hf(run):
             hp = [e[k] - sum(e[k - half:k + half + 1]) / (2 * half + 1) for k in idx]
             worst = max(worst, math.sqrt(sum(x * x for x in hp) / len(hp)))
     return worst
-for v, what in (("lat20", "20 ms latency"), ("lat10loss30", "10 ms latency, 30% loss"),
-                ("lat50bc50", "50 ms latency, 50 Hz broadcast")):
+p4base = json.load(open("%s/p4base/summary.json" % t))
+# paper-4 at 20 ms: the observer (8) with the neighbour's velocity of now ('Latency'); with it as
+# sent the gate (16) closed at 1.5% and t_conv_s was never reached; measured 0.02%, 1.434 s
+for v, what, b, scale_max in (("lat20", "paper-1, 20 ms latency", base, 0.02),
+                              ("lat10loss30", "paper-1, 10 ms latency, 30% loss", base, 0.02),
+                              ("lat50bc50", "paper-1, 50 ms latency, 50 Hz broadcast", base, 0.02),
+                              ("p4lat20", "paper-4, 20 ms latency", p4base, 0.01)):
     s = json.load(open("%s/%s/summary.json" % (t, v)))
     hf = yaw_hf(v)
     line = ("%s: t_conv %s s (one tick %.3f), scale error %.4f, e_L %.2e, yaw HF rms %.1e rad"
-            % (what, s["t_conv_s"], base["t_conv_s"], s["scale_err_final"], s["e_L_final"], hf))
-    good = (s["t_conv_s"] is not None and s["t_conv_s"] <= 1.25 * base["t_conv_s"] and
-            s["scale_err_final"] <= 0.02 and s["e_L_final"] <= 0.02 and hf <= 1e-3)
+            % (what, s["t_conv_s"], b["t_conv_s"], s["scale_err_final"], s["e_L_final"], hf))
+    good = (s["t_conv_s"] is not None and s["t_conv_s"] <= 1.25 * b["t_conv_s"] and
+            s["scale_err_final"] <= scale_max and s["e_L_final"] <= 0.02 and hf <= 1e-3)
     print(("ok   " if good else "FAIL ") + line)
 # the warning (ADSE_W_STALE): the default consensus gains are checked up to 4 ticks of age
 # (adse_params_cons_hold_max), so every agent-tick at 20 ms uses data past the bound; none at one tick
@@ -85,6 +93,6 @@ print(("ok   " if good else "FAIL ") + "ADSE_W_STALE: stale_ticks %d at one tick
 PYEOF
 cat "$T/verdicts"
 pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAIL ' "$T/verdicts")))
-[ "$(grep -c '' "$T/verdicts")" -eq 4 ] || ko "expected 4 verdicts"
+[ "$(grep -c '' "$T/verdicts")" -eq 5 ] || ko "expected 5 verdicts"
 echo "test_latency: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

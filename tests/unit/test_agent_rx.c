@@ -357,6 +357,55 @@ static void test_stale_consensus_warns(void **state)
     assert_string_equal(adse_status_str(st), "ADSE_W_STALE");
 }
 
+/* The neighbour's acceleration (adse/agent.h, 'Latency'): from messages 2 ms
+ * apart whose velocity grows by a per second, u_dot approaches a as the
+ * smoothing predicts, 1 - (tau / (tau + 2 ms))^n after n differences; a new
+ * sender, and a message after a gap beyond max_msg_age_us, start it at 0. */
+static void test_neighbour_acceleration(void **state)
+{
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    const adse_vec3_t acc = adse_v3(ADSE_R(0.5), ADSE_R(-1.0), ADSE_R(2.0));
+    const double keep = (double)ADSE_NBR_RATE_TAU_US / (ADSE_NBR_RATE_TAU_US + 2000.0);
+    int k;
+    (void)state;
+    setup_agent(&a, &prm);
+    for (k = 0; k < 40; ++k) {
+        const int64_t now = T_US + 2000 * k;
+        adse_msg_t m = msg_from(1u, now - 2000);
+        m.u_b = adse_v3_scale(acc, (adse_real_t)(2000 * k) * ADSE_R(1e-6));
+        empty_input(&in);
+        in.t_us = now;
+        assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, now), ADSE_OK);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        {
+            const double want = 1.0 - pow(keep, (double)k); /* k differences so far */
+            assert_true(fabs((double)a.nbr[0].msg.u_dot.x - want * 0.5) <= 1e-3 * 0.5 + 1e-9);
+            assert_true(fabs((double)a.nbr[0].msg.u_dot.z - want * 2.0) <= 1e-3 * 2.0 + 1e-9);
+        }
+    }
+    /* a gap beyond max_msg_age_us (the sender was silent): the difference over it is not taken */
+    {
+        const int64_t now = T_US + 2000 * 40 + prm.max_msg_age_us + 2000;
+        adse_msg_t m = msg_from(1u, now - 2000);
+        m.u_b = adse_v3(ADSE_R(10.0), ADSE_R(0.0), ADSE_R(0.0));
+        int64_t t;
+        for (t = T_US + 2000 * 40; t < now; t += prm.max_dt_us / 2) { /* silent ticks, no resume */
+            empty_input(&in);
+            in.t_us = t;
+            assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0 && a.counters.n_resumed == 0);
+        }
+        empty_input(&in);
+        in.t_us = now;
+        assert_int_equal(adse_agent_offer_msg(&a, &prm, &in, &m, now), ADSE_OK);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0 && a.counters.n_resumed == 0);
+        assert_true(a.nbr[0].have_msg);
+        assert_true(a.nbr[0].msg.u_dot.x == ADSE_R(0.0) && a.nbr[0].msg.u_dot.z == ADSE_R(0.0));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -364,7 +413,7 @@ int main(void)
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
         cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
         cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_motion_not_correction),
-        cmocka_unit_test(test_stale_consensus_warns),
+        cmocka_unit_test(test_stale_consensus_warns),    cmocka_unit_test(test_neighbour_acceleration),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

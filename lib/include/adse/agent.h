@@ -57,19 +57,36 @@
  * shared-clock age exactly. A message is taken in at the tick after it is
  * offered (rx = that tick's t_us).
  *
- * Latency: a neighbour's estimate is extrapolated over its age with its
- * motion, Rz(psi_hat_j) u_j and w_j (the feed-forward of (6), carried in the
- * message), not with its total rate p_dot (still sent, for telemetry). The
- * correction part of p_dot decays within 1 / (k_L s) (10 ms on a 1 m edge at
- * the paper's k_L): continued linearly over a longer age it overshoots, and
- * our own correction of the same bearing then doubles it, a loop that
- * oscillated at the camera's 50 Hz and diverged. Measured (paper-1, seed 1,
+ * Latency: a neighbour's data are extrapolated over their age. Its estimate
+ * travels with its motion, Rz(psi_hat_j) u_j and w_j (the feed-forward of
+ * (6)), not with its total rate p_dot (still sent): the correction part of
+ * p_dot decays within 1 / (k_L s) (10 ms on a 1 m edge at the paper's k_L);
+ * continued linearly over a longer age it overshoots, and our own correction
+ * of the same bearing then doubles it, a loop that oscillated at the camera's
+ * 50 Hz and diverged. The observer (8) pairs the bearing and our velocity of
+ * now with the neighbour's velocity advanced over the age with its
+ * acceleration: the difference of its last two velocities over their send
+ * times, smoothed with a time constant of ADSE_NBR_RATE_TAU_US (0 for a new
+ * sender and after a gap beyond max_msg_age_us). With the velocity as sent, chi
+ * was biased while the team accelerated, and the gate (16) closed on the bias.
+ * lambda (11) and (7) take the velocity as sent (with the advanced one too,
+ * paper-1's t_conv_s came later: seed 3 1.546 -> 1.712 s). Measured (seed 1,
  * link_latency_us stated to match; e_L_final / scale_err_final):
- *   20 ms latency         0.223 / 106% (diverged from 17 s) -> 2.1e-3 / 0.88%
- *   50 ms latency         0.520 / 209%                      -> 5.7e-3 / 1.2%
- *   50 ms at a 50 Hz broadcast  e_L max 0.54 after 5 s      -> 0.034; 0.77%
- * and one tick, as the paper: t_conv_s unchanged in paper-1..4 (1.422 /
- * 7.598 / never / 1.428 s), paper-1's t_scale_1pct_s 1.89 -> 1.91 s.
+ *   paper-1, 20 ms latency   0.223 / 106% (diverged from 17 s) -> 1.6e-3 / 0.60%
+ *   paper-1, 50 ms           0.520 / 209%                      -> 3.7e-3 / 0.82%
+ *   paper-1, 50 ms at a 50 Hz broadcast: e_L max 0.54 after 5 s -> 0.034; 0.48%
+ *   paper-4, 20 ms           0.133 / 16%, t_conv_s 1.454       -> 1.2e-5 / 0.02%, 1.434 s
+ *   paper-4, 50 ms at 50 Hz  0.43 / 93%, never                  -> 3.7e-4 / 0.22%, 1.444 s
+ *   paper-2, 50 ms           (the motion alone: 5.1%)          -> 0.96%
+ * (the motion alone, without the acceleration: paper-4 at 20 ms 1.5% with the
+ * gate closed, never converged). One tick, as the paper: t_conv_s 1.424 /
+ * 7.682 / never / 1.426 s in paper-1..4 (1.422 / 7.598 / never / 1.428 with
+ * the velocity as sent, which reached the 0.01 1/m threshold sooner on a
+ * biased chi), scale error 0.13 / 0.57 / 54 / 0.17% -> 0.09 / 0.48 / 54 /
+ * 0.01%. Under 1 cm/s of velocity noise (stated in sfm_sigma_u) at 20 ms:
+ * paper-4 1.8% -> 0.30%, paper-1 1.2% -> 0.91%. Time constants of 4, 8 and
+ * 20 ms gave the same figures within 0.1% (measured with the advanced velocity
+ * in (7) and (11) too); the longest is kept, for the noise.
  * The couplings through neighbour data and their bounds on its age: (6) is
  * stable at any age (its gains shrink with it, adse/localize.h); the
  * consensus [31] only up to cons_hold_max ticks (adse_params_cons_hold_max).
@@ -125,6 +142,9 @@
 #include "adse/formation.h"
 #include "adse/params.h"
 #include "adse/motion.h"
+
+/* Time constant of the neighbour acceleration estimate ('Latency') [us]. */
+#define ADSE_NBR_RATE_TAU_US 20000
 
 /* Neighbour relation flags. */
 #define ADSE_NBR_SENSES 1u /* this agent measures the neighbour's bearing */
@@ -237,6 +257,7 @@ typedef struct {
     adse_real_t psi_dot;
     adse_vec3_t u_b;
     adse_real_t w;
+    adse_vec3_t u_dot;          /* d u_b / dt, from consecutive messages ('Latency') */
     bool has_back;              /* it carries a bearing of us */
     adse_vec3_t beta_back;      /* that bearing beta_ji, its yaw frame */
     adse_vec3_t beta_back_rate; /* and its rate by (7) */
