@@ -6,11 +6,11 @@ HS_DIRS := world lcm cli dyn
 # in every host_sim program: option parser, scenarios, output files and the signal cleanup, agent configurations,
 # message intake, the agent side of LCM
 HS_CORE_SRC := $(addprefix host_sim/cli/,opts.c scenario.c scenario_json.c scenario_params.c scenario_camera.c scenario_link.c scenario_gen.c scenario_gen_graph.c builtins.c cleanup.c outfile.c) \
-               $(addprefix host_sim/world/,agents.c rx.c clock.c sparse_rigidity.c) \
+               $(addprefix host_sim/world/,agents.c rx.c clock.c link.c sparse_rigidity.c) \
                $(addprefix host_sim/lcm/,lcm_conv.c node.c lcm_auth.c)
 # a run (host_sim run, adse_replay): the run command, the scheduler and its parts, both seams' implementations
 HS_RUN_SRC := $(addprefix host_sim/cli/,cmd_run.c cmd_run_opts.c run_out.c run_watch.c summary.c) \
-              $(addprefix host_sim/world/,world.c traj.c runner.c metrics.c live.c sensors.c bus.c link.c recorder.c runner_inproc.c) \
+              $(addprefix host_sim/world/,world.c traj.c runner.c metrics.c live.c sensors.c bus.c recorder.c runner_inproc.c) \
               $(addprefix host_sim/lcm/,transport.c transport_end.c runner_lcm.c supervise.c eventlog.c lcmlog.c replay.c)
 HS_SRC := $(addprefix host_sim/cli/,main.c cmd_scenarios.c cmd_params.c json_out.c) $(HS_RUN_SRC) $(HS_CORE_SRC)
 HS_HDR := $(wildcard host_sim/*/*.h)

@@ -82,13 +82,6 @@ static int check_args(run_t *r)
     if (a->replay_log != NULL && (r->lcm || a->have_rec || a->duration > 0.0))
         return usage_error(
             r, "a replay takes its transport and duration from the log (no --transport, --duration, --record-agent)");
-    if ((r->lcm || a->replay_log != NULL) && r->sc.link.n_reboots > 0) {
-        snprintf(r->err, sizeof r->err,
-                 "scenario %s: link.reboots has %d entries: an agent process (--transport lcm, adse_replay) cannot "
-                 "be reset yet; expected the run in-process (--transport inproc), or no link.reboots",
-                 r->sc.name, r->sc.link.n_reboots);
-        return usage_error(r, r->err);
-    }
     if (a->have_rec && (int)a->rec >= r->sc.n_agents) {
         fprintf(stderr, "%s: --record-agent %llu: the scenario has agents 0 to %d\n", a->prog, a->rec,
                 r->sc.n_agents - 1);

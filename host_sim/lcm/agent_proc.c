@@ -96,7 +96,7 @@ static void on_ctrl(const lcm_recv_buf_t *rb, const char *channel, void *user)
         publish_status(a, a->mismatch ? ADSE_AGENT_STATUS_MISMATCH : ADSE_AGENT_STATUS_READY);
     } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == -1 && !a->done) {
         a->aborted = true;
-    } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == a->n_ticks && a->node.next_tick - 1 == c.last_tick) {
+    } else if (c.cmd == ADSE_SIM_CTRL_STOP && c.last_tick == a->n_ticks && hs_node_caught_up(&a->node, c.last_tick)) {
         if (!a->done) a->done_s = now_s();
         a->done = true;
         publish_status(a, ADSE_AGENT_STATUS_DONE);
@@ -116,8 +116,8 @@ static void on_input(const lcm_recv_buf_t *rb, const char *channel, void *user)
         return;
     }
     r = hs_node_input(&a->node, rb->data, rb->data_size, &a->reply);
-    if (r == HS_NODE_IGNORED) return;
-    if (r == HS_NODE_STEPPED) a->last_input_s = now_s();
+    if (r == HS_NODE_STEPPED || r == HS_NODE_DOWN) a->last_input_s = now_s();
+    if (r == HS_NODE_IGNORED || r == HS_NODE_DOWN) return;
     n = adse_tick_output_encode(a->buf, 0, (int)sizeof a->buf, &a->reply);
     publish(a, a->out_ch, n);
 }

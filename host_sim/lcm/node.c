@@ -9,6 +9,7 @@
 
 #include "agents.h"
 #include "lcm_conv.h"
+#include "link.h"
 #include "rx.h"
 #include "adse_tick_input.h"
 
@@ -75,7 +76,39 @@ int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, 
     }
     n->run_id = run_id;
     snprintf(n->in_ch, sizeof n->in_ch, "ADSE_IN_%d", id);
-    hs_clocks_init(&n->clocks, sc); /* no reboots over LCM (refused at load) */
+    hs_clocks_init(&n->clocks, sc);
+    n->sc = sc;
+    return 0;
+}
+
+bool hs_node_down(const hs_node_t *n, int64_t tick)
+{
+    return hs_link_down(&n->sc->link, n->id, tick * n->sc->tick_us);
+}
+
+/* link.reboots (host_sim/README.md, "Link model"): the world sends no input while the agent is
+ * down, so a tick beyond the next one is accepted when every tick skipped is a down one. */
+static bool skipped_down(const hs_node_t *n, int64_t from, int64_t to)
+{
+    int64_t k;
+    for (k = from; k < to; ++k)
+        if (!hs_node_down(n, k)) return false;
+    return true;
+}
+
+bool hs_node_caught_up(const hs_node_t *n, int64_t last_tick)
+{
+    return n->next_tick - 1 == last_tick || (n->next_tick <= last_tick && skipped_down(n, n->next_tick, last_tick + 1));
+}
+
+/* The first tick after a reboot: the agent starts again from its configuration, as in-process. */
+static int reboot_if_due(hs_node_t *n, int64_t tick)
+{
+    adse_agent_config_t cfg;
+    if (!hs_link_reboot_due(&n->sc->link, n->id, tick * n->sc->tick_us, n->sc->tick_us)) return 0;
+    hs_agent_config(n->sc, n->id, &cfg);
+    if (adse_agent_init(&n->agent, &n->prm, &cfg) != ADSE_OK) return -1; /* it passed at hs_node_init */
+    n->n_reboots++;
     return 0;
 }
 
@@ -98,11 +131,21 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
         return HS_NODE_RESENT;
     }
     if (r == 0 && L.tick < n->next_tick) r = HS_REJ_STALE;
-    if (r == 0 && L.tick > n->next_tick) r = HS_REJ_FUTURE;
+    if (r == 0 && L.tick > n->next_tick && !skipped_down(n, n->next_tick, L.tick)) r = HS_REJ_FUTURE;
     in = n->in;
     if (r == 0 && hs_input_from_lcm(&L, n->n_agents, &in, &why) != 0) r = HS_REJ_FIELD;
     if (r != 0) {
         n->rej[r]++;
+        return HS_NODE_IGNORED;
+    }
+    if (hs_node_down(n, L.tick)) { /* as the in-process runner: not stepped, no messages taken */
+        n->in = in;
+        n->next_tick = L.tick + 1;
+        n->have_reply = false; /* nothing to answer a repeat of it with */
+        return HS_NODE_DOWN;
+    }
+    if (reboot_if_due(n, L.tick) != 0) {
+        n->rej[HS_REJ_INPUT]++;
         return HS_NODE_IGNORED;
     }
     memset(&st, 0, sizeof st);
@@ -123,7 +166,7 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
     }
     n->in = in;
     n->out = out;
-    n->next_tick++;
+    n->next_tick = L.tick + 1;
     reply->rx_delivered = (int32_t)st.n_delivered;
     reply->rx_rejected = (int32_t)st.n_rejected;
     reply->rx_age_min_us = st.age_min_us;

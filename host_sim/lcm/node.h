@@ -75,6 +75,8 @@ typedef struct {
     hs_auth_t *auth;    /* the envelope check of its inputs (NULL or off: unsigned) */
     char in_ch[24];     /* its input channel, ADSE_IN_<id> (the tag covers it) */
     hs_clocks_t clocks; /* the agents' own clocks (for the message-age statistics) */
+    const hs_scenario_t *sc; /* kept (outlives the node): its link.reboots reset the agent */
+    uint64_t n_reboots;      /* reboots done (link.reboots: the agent re-initialised) */
 } hs_node_t;
 
 /* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */
@@ -84,10 +86,18 @@ typedef enum {
     HS_NODE_IGNORED = 0, /* rejected, counted; nothing to send */
     HS_NODE_STEPPED = 1, /* the next tick was stepped: *reply is new */
     HS_NODE_RESENT = 2,  /* the last tick again: *reply is the cached one */
-    HS_NODE_REFUSED = 3  /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
+    HS_NODE_REFUSED = 3, /* the next tick's values were rejected by adse_agent_step: *reply carries the status */
+    HS_NODE_DOWN = 4     /* a tick it is down for (link.reboots): its input kept, not stepped, nothing to send */
 } hs_node_result_t;
 
-/* One packet received on ADSE_IN_<id> (verified first when n->auth is on). */
+/* Is the agent down at tick (link.reboots: the world sends it no input, it is not stepped)? */
+bool hs_node_down(const hs_node_t *n, int64_t tick);
+/* Has it stepped every tick up to last_tick that it is not down for? */
+bool hs_node_caught_up(const hs_node_t *n, int64_t last_tick);
+
+/* One packet received on ADSE_IN_<id> (verified first when n->auth is on). A tick after a run of
+ * ticks it was down for is taken as the next one; the first tick after a reboot re-initialises
+ * the agent from its configuration (n_reboots), as the in-process runner does. */
 hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply);
 
 #endif /* HS_NODE_H */

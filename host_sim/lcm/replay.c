@@ -151,11 +151,11 @@ int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent
     int i;
     for (;;) {
         bool all = true;
-        for (i = 0; i < r->n; ++i) all &= r->node[i].next_tick > k;
+        for (i = 0; i < r->n; ++i) all &= r->node[i].next_tick > k || hs_node_down(&r->node[i], k);
         if (all) break;
         if (next_event(r) != 0) {
             char what[64];
-            for (i = 0; i < r->n && r->node[i].next_tick > k; ++i) {}
+            for (i = 0; i < r->n && (r->node[i].next_tick > k || hs_node_down(&r->node[i], k)); ++i) {}
             snprintf(what, sizeof what, "agent %d's input of tick %lld", i, (long long)k);
             log_ends(r, what, err, errlen);
             return -1;
@@ -170,6 +170,12 @@ int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent
         st[i].age_min_us = L->rx_age_min_us;
         st[i].age_max_us = L->rx_age_max_us;
         status[i] = (adse_status_t)L->status;
+        if (hs_node_down(&r->node[i], k)) { /* not stepped: as the world's hs_lcm_world_tick */
+            memset(&st[i], 0, sizeof st[i]);
+            out[i].u_cmd_b = adse_v3_zero();
+            out[i].w_cmd = ADSE_R(0.0);
+            status[i] = ADSE_OK;
+        }
     }
     return 0;
 }

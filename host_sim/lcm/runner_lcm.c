@@ -8,7 +8,7 @@
 static int runner_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen)
 {
     return hs_lcm_world_start(self, team->n, team->digest, (double)team->sc->params.bearing_norm_tol, team->sc->tick_us,
-                              n_ticks, err, errlen);
+                              n_ticks, &team->sc->link, err, errlen);
 }
 
 static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)

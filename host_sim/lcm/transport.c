@@ -246,11 +246,12 @@ static bool stopped(const hs_lcm_world_t *t, const char *what, char *err, size_t
 }
 
 int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double bearing_norm_tol, int64_t tick_us,
-                       int64_t n_ticks, char *err, size_t errlen)
+                       int64_t n_ticks, const hs_link_t *link, char *err, size_t errlen)
 {
     double t0, next_hello = 0.0;
     int i;
     t->n = n;
+    t->link = link;
     t->norm_tol = bearing_norm_tol;
     memcpy(t->digest, digest, sizeof(uint64_t) * (size_t)n);
     t->tick_us = tick_us;
@@ -325,6 +326,21 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     memset(t->refused, 0, sizeof t->refused);
     memset(t->invalid, 0, sizeof t->invalid);
     for (i = 0; i < t->n; ++i) {
+        if (t->link != NULL && hs_link_down(t->link, i, tick * t->tick_us)) {
+            /* down for a reboot (link.reboots): not stepped, as in-process; the autopilot holds the
+             * vehicle, the last output's estimate and telemetry stay. Its input is still published
+             * (the log keeps what its sensors read: adse_replay), once, and no reply is awaited. */
+            if (publish_input(t, i, &in[i], rx[i], 0) != 0) {
+                snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
+                return -1;
+            }
+            memset(&st[i], 0, sizeof st[i]);
+            out[i].u_cmd_b = adse_v3_zero();
+            out[i].w_cmd = ADSE_R(0.0);
+            status[i] = ADSE_OK;
+            t->have[i] = true;
+            continue;
+        }
         if (publish_input(t, i, &in[i], rx[i], n_rx[i]) != 0) {
             snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
             return -1;

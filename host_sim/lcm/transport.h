@@ -24,6 +24,7 @@
 
 #include "adse/agent.h"
 #include "adse_msg_lcm.h"
+#include "link.h"
 #include "runner.h"
 #include "rx.h"
 
@@ -45,9 +46,11 @@ hs_lcm_world_t *hs_lcm_world_open(const hs_lcm_opts_t *o, char *err, size_t errl
 /* The URL in use (for messages: how to start agents elsewhere). */
 const char *hs_lcm_world_url(const hs_lcm_world_t *t);
 
-/* digest[i]: hs_agent_digest of agent i (an agent with another one is refused). */
+/* digest[i]: hs_agent_digest of agent i (an agent with another one is refused). link (kept, may
+ * be NULL): the scenario's link model, whose reboots say which agents are down at a tick: those
+ * get no input and are not waited for (their node skips the same ticks: node.h). */
 int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double bearing_norm_tol, int64_t tick_us,
-                       int64_t n_ticks, char *err, size_t errlen);
+                       int64_t n_ticks, const hs_link_t *link, char *err, size_t errlen);
 
 /*
  * One tick: agent i gets in[i] and the n_rx[i] wire messages rx[i][0..n_rx[i]);

@@ -61,6 +61,7 @@ struct hs_lcm_world {
     unsigned long long n_dup_replies, n_resent;
     int64_t last_tick;
     int64_t tick_us, n_ticks;
+    const hs_link_t *link; /* the scenario's link model: who is down for a reboot (not stepped) */
     /* packet scratch (too big for the stack of an LCM callback) */
     adse_tick_input in_pkt;
     adse_tick_output out_pkt;

@@ -73,9 +73,6 @@ grep -qF "no reply from agent(s) 2 within 1.0 s" "$T/hung.err" && [ "$rc" -eq 1 
 row "agent hung" "SIGSTOP to agent 2 of a paper-1 LCM run, --agent-timeout 1" \
     "run ends after 1 s without its reply, exit 1, names the agent; the stopped agent killed and reaped" \
     "exit $rc: $(grep -o 'no reply from agent(s) [^;]*' "$T/hung.err" | head -1 | cut -c1-90)" "$v"
-row "agent rebooted (team, LCM)" "-" "the rebooted agent rejoins the running team" \
-    "host_sim ends the run when a child exits; adse_agent has no mid-run rejoin (READY after HELLO only)" \
-    "not injectable yet"
 
 # ---------------------------------------------------------------- the firmware loop over a recorded stream
 "$HS" run --scenario paper-1 --duration 4 --record-agent 0 --quiet --out "$T/rec" > /dev/null 2>&1
@@ -212,6 +209,16 @@ if [ "$(id -u)" -eq 0 ] && ns_up; then
         "the run ends normally; rejections counted by the world and the agents (each of the 30 kinds: test_lcm_auth.sh); timeseries.csv byte-identical to the clean signed run" \
         "exit $hrc; $n_sent sent; rejected by the world $w_rej, by the agents $a_rej; timeseries $([ $same_rc -eq 0 ] && echo identical || echo DIFFERS)" \
         "$(if [ "$hrc" -eq 0 ] && [ "$same_rc" -eq 0 ] && [ "${w_rej:-0}" -gt 0 ] && [ "$a_rej" -gt 0 ]; then echo pass; else echo FAIL; fi)"
+    # a board that reboots mid-run: link.reboots over LCM (its state reset by its agent process)
+    "$HS" show paper-1 | python3 -c 'import json,sys; d=json.load(sys.stdin); d["duration_s"]=8.0; d["link"]["reboots"]=[{"agent": 2, "at_s": 2.0, "down_s": 0.5}]; json.dump(d, sys.stdout)' > "$T/reboot.json"
+    "$HS" run --scenario-file "$T/reboot.json" --quiet --out "$T/reb_in" > /dev/null 2>&1
+    X "$HS" run --scenario-file "$T/reboot.json" --transport lcm --lcm-url "$U" --quiet --out "$T/reb_lcm" > /dev/null 2> "$T/reb.err"; rrc=$?
+    cmp -s "$T/reb_in/trajectories.csv" "$T/reb_lcm/trajectories.csv"; rsame=$?
+    rsum=$(python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print("reboots %d, scale error %.4f at 8 s" % (s["link"]["reboots"], s["scale_err_final"]))' "$T/reb_lcm/summary.json" 2>/dev/null)
+    row "agent rebooted (team, LCM)" "link.reboots: agent 2 of a paper-1 LCM run down at 2 s for 0.5 s, then its state re-initialised by its process" \
+        "the run goes on; the agent rejoins from its initial estimate; the team re-converges (scale error <= 1%); trajectories.csv byte-identical to in-process" \
+        "exit $rrc; ${rsum:-no summary}; trajectories $([ $rsame -eq 0 ] && echo identical || echo DIFFERS)" \
+        "$(if [ "$rrc" -eq 0 ] && [ "$rsame" -eq 0 ] && echo "$rsum" | grep -q "reboots 1," && python3 -c 'import json,sys; sys.exit(0 if json.load(open(sys.argv[1]))["scale_err_final"] <= 0.01 else 1)' "$T/reb_lcm/summary.json"; then echo pass; else echo FAIL; fi)"
 else
     row "forged, replayed, tampered packets (LCM)" "lcm_hostile in a network namespace" "-" \
         "could not set up a network namespace (needs root)" FAIL

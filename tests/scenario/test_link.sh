@@ -1,14 +1,17 @@
 #!/bin/sh
 # The link model (issue 12; host_sim/README.md "Link model"): latency in time, jitter, bursts,
 # the per-agent bandwidth budget, an outage and a reboot, all seeded; the defaults change nothing;
-# the LCM transport carries the same model (and refuses reboots at load).
+# the LCM transport carries the same model, reboots included (agent processes in a network
+# namespace of the test's own: root, as CI runs), and adse_replay replays its log.
 # Usage: test_link.sh HOST_SIM PYTHON [ADSE_AGENT]
 set -u
 HS=${1:?usage: test_link.sh HOST_SIM PYTHON [ADSE_AGENT]}
 PY=${2:-/usr/bin/python3}
 AGENT=${3:-$(dirname "$HS")/adse_agent}
+RP=$(dirname "$AGENT")/adse_replay
 T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+NS=adse-link-$$
+. "$(dirname "$0")/../support/bg_cleanup.sh" # cleanup on exit: the namespace and T
 pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $*"; }
 ko() { fail=$((fail + 1)); echo "FAIL $*"; }
@@ -157,17 +160,25 @@ for k in both:latency_s jitter:jitter_s burst:burst_loss agent:outages rebootkey
     [ $rc -eq 2 ] && grep -q "link.*$f" "$T/bad.err" && ok "bad link ($n): exit 2, $(head -c 150 "$T/bad.err")" || ko "bad link ($n): rc $rc: $(cat "$T/bad.err")"
 done
 
-# -- over LCM: the same link model in the world, the same bytes; a reboot is refused at load
-if [ -x "$AGENT" ]; then
-    run mix --seed 1 --transport lcm --agent-bin "$AGENT"
-    for f in timeseries.csv trajectories.csv; do same "$T/mix1a/$f" "$T/mix/$f" "every link effect at once over LCM: $f as in-process"; done
-    nowall "$T/mix/summary.json" > "$T/sl"
-    same "$T/sa" "$T/sl" "over LCM: summary.json (link counters included) as in-process"
-    "$HS" run --scenario-file "$T/reboot.json" --transport lcm --agent-bin "$AGENT" --out "$T/rl" > /dev/null 2> "$T/rl.err"; rc=$?
-    [ $rc -eq 2 ] && grep -q "link.reboots" "$T/rl.err" && [ ! -e "$T/rl/summary.json" ] \
-        && ok "reboots over LCM: exit 2 at load: $(cat "$T/rl.err")" || ko "reboots over LCM: rc $rc: $(cat "$T/rl.err")"
+# -- over LCM: the same link model in the world, the same bytes. A reboot: the world sends the
+# agent no input while it is down, its process re-initialises it at the first tick after
+# (host_sim/lcm/node.h), as the in-process runner does; adse_replay replays the run's log.
+if [ ! -x "$AGENT" ] || [ ! -x "$RP" ]; then
+    ko "no $AGENT or $RP: the LCM cases did not run"
+elif ! ns_up; then
+    ko "setting up the network namespace $NS (root?): the LCM cases did not run"
 else
-    ko "no $AGENT: the LCM cases did not run"
+    run_ns() { n=$1; shift; ip netns exec "$NS" "$HS" run --scenario-file "$T/$n.json" --quiet --transport lcm --agent-bin "$AGENT" "$@" > /dev/null 2> "$T/$n-lcm.err" || { ko "$n over LCM: the run failed"; cat "$T/$n-lcm.err"; }; }
+    run_ns mix --seed 1 --out "$T/mixl"
+    for f in timeseries.csv trajectories.csv; do same "$T/mix1a/$f" "$T/mixl/$f" "every link effect at once over LCM: $f as in-process"; done
+    nowall "$T/mixl/summary.json" > "$T/sl"
+    same "$T/sa" "$T/sl" "over LCM: summary.json (link counters included) as in-process"
+    run_ns reboot --out "$T/rl" --lcm-log "$T/rl.lcmlog"
+    for f in timeseries.csv trajectories.csv; do same "$T/reboot/$f" "$T/rl/$f" "a reboot over LCM: $f as in-process"; done
+    nowall "$T/reboot/summary.json" > "$T/sri"; nowall "$T/rl/summary.json" > "$T/srl"
+    same "$T/sri" "$T/srl" "a reboot over LCM: summary.json (\"reboots\": 1) as in-process"
+    "$RP" --log "$T/rl.lcmlog" --scenario-file "$T/reboot.json" --out "$T/rr" > /dev/null 2> "$T/rr.err" || { ko "adse_replay of the reboot's log"; cat "$T/rr.err"; }
+    same "$T/reboot/timeseries.csv" "$T/rr/timeseries.csv" "adse_replay of the reboot run's LCM log: timeseries.csv as in-process"
 fi
 
 echo "link: $pass passed, $fail failed"
