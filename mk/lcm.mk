@@ -92,9 +92,9 @@ SAN_LOG_BINS := $(B)/san/bin/adse_replay $(B)/san/bin/adse_lcmlog2csv
 
 # ---------------------------------------------------------------- tests and checks
 test-lcm: $(LCM_BINS) $(B)/bin/host_sim $(SAN_BINS)
-	@sh scripts/run-tests.sh cmd lcm -- sh tests/scenario/test_lcm.sh $(B)/bin $(B)/san/bin
+	@sh scripts/run-tests.sh cmd lcm -- sh scripts/in-netns.sh sh tests/scenario/test_lcm.sh $(B)/bin $(B)/san/bin
 	@sh scripts/run-tests.sh cmd lcm-netns -- sh tests/scenario/test_netns.sh $(B)/bin
-	@sh scripts/run-tests.sh cmd lcm-auth -- sh tests/scenario/test_lcm_auth.sh $(B)/bin $(B)/san/bin
+	@sh scripts/run-tests.sh cmd lcm-auth -- sh scripts/in-netns.sh sh tests/scenario/test_lcm_auth.sh $(B)/bin $(B)/san/bin
 .PHONY: test-lcm
 TEST_EXTRA += test-lcm
 
@@ -106,13 +106,13 @@ TEST_EXTRA += test-faults
 
 # corrupt, cut, foreign and forged logs: exit 2 with the reason, nothing written (plain and ASan+UBSan)
 test-logs: $(LCM_BINS) $(B)/bin/host_sim $(SAN_LOG_BINS)
-	@sh scripts/run-tests.sh cmd logs -- sh tests/scenario/test_logs.sh $(B)/bin $(B)/san/bin
+	@sh scripts/run-tests.sh cmd logs -- sh scripts/in-netns.sh sh tests/scenario/test_logs.sh $(B)/bin $(B)/san/bin
 .PHONY: test-logs
 TEST_EXTRA += test-logs
 # outputs that cannot be lost or redirected: the folder lock, planted links, names and paths, signals, checks
 # before the run, the log size warning (host_sim run, adse_replay, adse_lcmlog2csv)
 test-outputs: $(LCM_BINS) $(B)/bin/host_sim
-	@sh scripts/run-tests.sh cmd outputs -- sh tests/scenario/test_outputs.sh $(B)/bin
+	@sh scripts/run-tests.sh cmd outputs -- sh scripts/in-netns.sh sh tests/scenario/test_outputs.sh $(B)/bin
 .PHONY: test-outputs
 TEST_EXTRA += test-outputs
 # lcm-gen's C, Python and Java targets accept the types; a recorded log decodes with the Python ones

@@ -81,10 +81,7 @@ int hs_node_init(hs_node_t *n, const hs_scenario_t *sc, int id, int64_t run_id, 
     return 0;
 }
 
-bool hs_node_down(const hs_node_t *n, int64_t tick)
-{
-    return hs_link_down(&n->sc->link, n->id, tick * n->sc->tick_us);
-}
+bool hs_node_down(const hs_node_t *n, int64_t tick) { return hs_link_down(&n->sc->link, n->id, tick * n->sc->tick_us); }
 
 /* link.reboots (host_sim/README.md, "Link model"): the world sends no input while the agent is
  * down, so a tick beyond the next one is accepted when every tick skipped is a down one. */

@@ -71,10 +71,10 @@ typedef struct {
     bool have_reply;
     adse_tick_output reply; /* the last reply, for a world that asks again */
     uint64_t rej[HS_NODE_N_REJECT];
-    uint64_t n_resent;  /* inputs of the last tick again: answered from the cached reply */
-    hs_auth_t *auth;    /* the envelope check of its inputs (NULL or off: unsigned) */
-    char in_ch[24];     /* its input channel, ADSE_IN_<id> (the tag covers it) */
-    hs_clocks_t clocks; /* the agents' own clocks (for the message-age statistics) */
+    uint64_t n_resent;       /* inputs of the last tick again: answered from the cached reply */
+    hs_auth_t *auth;         /* the envelope check of its inputs (NULL or off: unsigned) */
+    char in_ch[24];          /* its input channel, ADSE_IN_<id> (the tag covers it) */
+    hs_clocks_t clocks;      /* the agents' own clocks (for the message-age statistics) */
     const hs_scenario_t *sc; /* kept (outlives the node): its link.reboots reset the agent */
     uint64_t n_reboots;      /* reboots done (link.reboots: the agent re-initialised) */
 } hs_node_t;

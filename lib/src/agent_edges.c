@@ -131,9 +131,9 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
 
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
-    bool fresh;        /* a message not older than max_msg_age_us */
+    bool fresh;         /* a message not older than max_msg_age_us */
     int64_t hold_ticks; /* its age in ticks, rounded up */
-    adse_real_t age_s; /* its age [s] */
+    adse_real_t age_s;  /* its age [s] */
     adse_pose_t pose;
     adse_vec3_t u_b;   /* its velocity as sent (its yaw frame) */
     adse_vec3_t u_now; /* the same advanced over the age with its acceleration ('Latency') */

@@ -47,11 +47,18 @@ no_agent_left() { ! grep -qalF -- "$1" /proc/[0-9]*/cmdline 2>/dev/null; }
 empty_dir() { [ -z "$(ls -A "$1" 2>/dev/null)" ]; }
 first() { head -n 1 "$1" | cut -c1-"${2:-140}"; }
 
+# The LCM runs in a network namespace of this test's own (loopback, multicast routed on it)
+ns_ok=0
+if [ "$(id -u)" -eq 0 ] && ns_up; then ns_ok=1; fi
+X() { if [ "$ns_ok" -eq 1 ]; then ip netns exec "$NS" "$@"; else "$@"; fi; }
+# XB CMD... &: the same for a background job, exec'd so that $! is the command's own pid (signalled)
+XB() { if [ "$ns_ok" -eq 1 ]; then exec ip netns exec "$NS" "$@"; else exec "$@"; fi; }
+
 # ---------------------------------------------------------------- agents: killed, hung, rebooted
 URL="udpm://239.255.76.67:$((40000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
 # kill SIG AGENT WHAT: a long LCM run; once its progress line shows, agent AGENT gets SIG
 signal_agent() {
-    "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --transport lcm --lcm-url "$URL" --agent-timeout 1 \
+    XB "$HS" run --scenario paper-1 --duration 600 --progress 0.02 --transport lcm --lcm-url "$URL" --agent-timeout 1 \
         --out "$T/$3" > /dev/null 2> "$T/$3.err" &
     RUN=$!
     BG="$BG $RUN"
@@ -188,8 +195,7 @@ row "agent rebooted (the loop)" "the loop initialised at tick 1000 of the stream
     "$(verdict reboot_ok)"
 
 # ---------------------------------------------------------------- forged, replayed, tampered packets (signed LCM)
-if [ "$(id -u)" -eq 0 ] && ns_up; then
-    X() { ip netns exec "$NS" "$@"; }
+if [ "$ns_ok" -eq 1 ]; then
     U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
     (umask 077; head -c 16 /dev/urandom > "$T/key"; head -c 16 /dev/urandom > "$T/wrong")
     X "$HS" run --scenario paper-1 --duration 1 --transport lcm --lcm-url "$U" --key-file "$T/key" --quiet --out "$T/signed" \
@@ -227,7 +233,7 @@ fi
 # ---------------------------------------------------------------- disk full, interrupted run
 # a 64 KiB tmpfs in a private mount namespace: the run's outputs do not fit
 full() { # full ARGS...: host_sim run ARGS, $T/full the full file system; what it holds after: $T/full.ls
-    unshare -m sh -c 'mount -t tmpfs -o size=64k adse-full "$0" || exit 99; "$@"; rc=$?; (cd "$0" && find . -mindepth 1) > "$0.ls"; exit $rc' \
+    X unshare -m sh -c 'mount -t tmpfs -o size=64k adse-full "$0" || exit 99; "$@"; rc=$?; (cd "$0" && find . -mindepth 1) > "$0.ls"; exit $rc' \
         "$T/full" "$HS" run --scenario paper-1 --quiet "$@" > /dev/null 2> "$T/full.err"
 }
 left() { tr '\n' ' ' < "$T/full.ls"; }
@@ -259,7 +265,7 @@ for sig in TERM INT; do
         "$(if [ "$rc" -eq "$want" ] && empty_dir "$T/int$sig"; then echo pass; else echo FAIL; fi)"
 done
 # interrupted while the LCM world waits for its agents (before: the signal waited for --agent-timeout)
-"$HS" run --scenario paper-1 --transport lcm --wait-agents --agent-timeout 120 --lcm-url "$URL" --out "$T/intw" \
+XB "$HS" run --scenario paper-1 --transport lcm --wait-agents --agent-timeout 120 --lcm-url "$URL" --out "$T/intw" \
     > /dev/null 2> "$T/intw.err" &
 RUN=$!
 wait_for has_line "$T/intw.err" 'waiting for 6 agents'

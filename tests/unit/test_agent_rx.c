@@ -413,7 +413,7 @@ int main(void)
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
         cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
         cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_motion_not_correction),
-        cmocka_unit_test(test_stale_consensus_warns),    cmocka_unit_test(test_neighbour_acceleration),
+        cmocka_unit_test(test_stale_consensus_warns),   cmocka_unit_test(test_neighbour_acceleration),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
