@@ -310,6 +310,30 @@ static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
     return hs_lcm_publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
 }
 
+/* Every agent's input of the tick in flight. An agent down for a reboot (link.reboots) is not
+ * stepped, as in-process: the autopilot holds the vehicle, the last output's estimate and telemetry
+ * stay; its input is still published (the log keeps what its sensors read: adse_replay), once, and
+ * no reply is awaited. */
+static int publish_inputs(hs_lcm_world_t *t, const adse_agent_input_t *in,
+                          const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, char *err, size_t errlen)
+{
+    int i;
+    for (i = 0; i < t->n; ++i) {
+        const bool down = t->link != NULL && hs_link_down(t->link, i, t->tick * t->tick_us);
+        if (publish_input(t, i, &in[i], rx[i], down ? 0 : n_rx[i]) != 0) {
+            snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
+            return -1;
+        }
+        if (!down) continue;
+        memset(&t->st[i], 0, sizeof t->st[i]);
+        t->out[i].u_cmd_b = adse_v3_zero();
+        t->out[i].w_cmd = ADSE_R(0.0);
+        t->status[i] = ADSE_OK;
+        t->have[i] = true;
+    }
+    return 0;
+}
+
 int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t *in,
                       const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, adse_agent_output_t *out,
                       hs_rx_stats_t *st, adse_status_t *status, char *err, size_t errlen)
@@ -325,27 +349,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     memset(t->have, 0, sizeof t->have);
     memset(t->refused, 0, sizeof t->refused);
     memset(t->invalid, 0, sizeof t->invalid);
-    for (i = 0; i < t->n; ++i) {
-        if (t->link != NULL && hs_link_down(t->link, i, tick * t->tick_us)) {
-            /* down for a reboot (link.reboots): not stepped, as in-process; the autopilot holds the
-             * vehicle, the last output's estimate and telemetry stay. Its input is still published
-             * (the log keeps what its sensors read: adse_replay), once, and no reply is awaited. */
-            if (publish_input(t, i, &in[i], rx[i], 0) != 0) {
-                snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
-                return -1;
-            }
-            memset(&st[i], 0, sizeof st[i]);
-            out[i].u_cmd_b = adse_v3_zero();
-            out[i].w_cmd = ADSE_R(0.0);
-            status[i] = ADSE_OK;
-            t->have[i] = true;
-            continue;
-        }
-        if (publish_input(t, i, &in[i], rx[i], n_rx[i]) != 0) {
-            snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
-            return -1;
-        }
-    }
+    if (publish_inputs(t, in, rx, n_rx, err, errlen) != 0) return -1;
     t0 = last_send = now_s();
     for (;;) {
         bool all = true;
