@@ -131,9 +131,9 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
 
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
-    bool fresh;         /* a message not older than max_msg_age_us */
-    int64_t hold_ticks; /* its age in ticks, rounded up */
-    adse_real_t age_s;  /* its age [s] */
+    bool fresh;        /* a message not older than max_msg_age_us */
+    int64_t age_us;    /* its age [us] */
+    adse_real_t age_s; /* its age [s] */
     adse_pose_t pose;
     adse_vec3_t u_b;   /* its velocity as sent (its yaw frame) */
     adse_vec3_t u_now; /* the same advanced over the age with its acceleration ('Latency') */
@@ -152,7 +152,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     /* the age from our clock only (adse/agent.h, 'Clocks') */
     const int64_t age_us = now_us - (n->msg.t_us + n->off_us) + prm->link_latency_us;
     v->fresh = n->have_msg && age_us <= prm->max_msg_age_us;
-    v->hold_ticks = (age_us + prm->tick_us - 1) / prm->tick_us;
+    v->age_us = age_us;
     if (!v->fresh) {
         v->age_s = ADSE_R(0.0);
         v->pose.p = adse_v3_zero();
@@ -162,15 +162,16 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
         return;
     }
     /* Latency compensation (adse/agent.h, 'Latency'): the estimate travels
-     * with the sender's motion Rz(psi_hat) u_b, w, the feed-forward of (6),
-     * not with its total rate p_dot: the correction part of p_dot decays
-     * within 1 / (k_L s) (10 ms on a 1 m edge), and continued over an age
-     * longer than that it overshoots, which this agent's own correction then
-     * doubles (paper-1 at 20 ms latency diverged at 18 s; 3.0e-3 now). */
+     * with the sender's motion Rz(psi_hat) u_b, w (the feed-forward of (6),
+     * which the message's p_dot / psi_dot carry), not with its total rate: the
+     * correction part decays within 1 / (k_L s) (10 ms on a 1 m edge), and
+     * continued over an age longer than that it overshoots, which this
+     * agent's own correction then doubles (paper-1 at 20 ms latency diverged
+     * at 18 s). */
     age_s = (adse_real_t)(age_us < 0 ? 0 : age_us) * ADSE_R(1e-6);
     v->age_s = age_s;
-    v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, adse_v3_rotz(n->msg.pose.psi, n->msg.u_b));
-    v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.w);
+    v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
+    v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
     v->u_b = n->msg.u_b;
     v->u_now = adse_v3_axpy(n->msg.u_b, age_s, n->msg.u_dot);
     v->w = n->msg.w;
@@ -308,21 +309,23 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
 {
     adse_nbr_state_t *n = &self->nbr[k];
     nbr_view_t v;
-    adse_real_t psi_ij, chi;
+    adse_real_t psi_ij, chi, c_ij, s_ij;
     bool metric;
     view_of(&v, n, now_us, prm);
     if (n->have_msg && !v.fresh) self->counters.n_msgs_ignored++;
     if (v.fresh) t->fresh |= 1u << k;
-    if (v.fresh && v.hold_ticks > self->cons_hold_max) t->stale = true;
+    /* older than cons_hold_max ticks, i.e. more than that many ticks when rounded up */
+    if (v.fresh && v.age_us > (int64_t)self->cons_hold_max * prm->tick_us) t->stale = true;
     relative_yaw(self, prm, n, &v, t);
     psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
-    t->u_ij[k] = adse_v3_sub(adse_v3_rotz(psi_ij, v.u_b), t->u_i);
+    adse_sincos(psi_ij, &s_ij, &c_ij);
+    t->u_ij[k] = adse_v3_sub(adse_v3_rotz_cs(c_ij, s_ij, v.u_b), t->u_i);
 
     /* the observer (8) pairs the bearing and our velocity of now with the
      * neighbour's velocity of now (adse/agent.h, 'Latency'); lambda (11) and
      * (7) take it as sent */
     if (n->owner && n->psi_valid) {
-        observe_edge(self, prm, k, &v, adse_v3_sub(adse_v3_rotz(psi_ij, v.u_now), t->u_i), t);
+        observe_edge(self, prm, k, &v, adse_v3_sub(adse_v3_rotz_cs(c_ij, s_ij, v.u_now), t->u_i), t);
     }
     if (n->reciprocal && n->psi_valid) {
         n->lambda = adse_observ_lambda(n->beta, t->u_ij[k]);

@@ -70,8 +70,10 @@ void adse_agent_emit(const adse_agent_t *self, const adse_params_t *prm, const a
     m->seq = self->seq;
     m->t_us = t_us;
     m->pose = t->pose_now;
-    m->p_dot = self->p_dot;
-    m->psi_dot = self->psi_dot;
+    /* the motion, what a receiver extrapolates the estimate with (adse/agent.h, 'Latency'):
+     * one rotation here instead of one per neighbour at every receiver */
+    m->p_dot = adse_v3_rotz(t->pose_now.psi, t->u_i);
+    m->psi_dot = t->w_i;
     m->u_b = t->u_i;
     m->w = t->w_i;
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) emit_nbr(self, k, m, &out->tel.nbr[k]);

@@ -59,7 +59,8 @@
  *
  * Latency: a neighbour's data are extrapolated over their age. Its estimate
  * travels with its motion, Rz(psi_hat_j) u_j and w_j (the feed-forward of
- * (6)), not with its total rate p_dot (still sent): the correction part of
+ * (6)), which the message's p_dot and psi_dot carry (the sender rotates it
+ * once), not with its total rate (telemetry only): the correction part of
  * p_dot decays within 1 / (k_L s) (10 ms on a 1 m edge at the paper's k_L);
  * continued linearly over a longer age it overshoots, and our own correction
  * of the same bearing then doubles it, a loop that oscillated at the camera's

@@ -23,8 +23,8 @@ typedef struct {
     uint32_t seq;                                 /* per-sender sequence number */
     int64_t t_us;                                 /* sender's tick time */
     adse_pose_t pose;                             /* sender's estimate q_hat (shared estimation frame) */
-    adse_vec3_t p_dot;                            /* its rate [m/s] */
-    adse_real_t psi_dot;                          /* [rad/s] */
+    adse_vec3_t p_dot;                            /* its motion Rz(psi_hat) u_b, not its correction [m/s] */
+    adse_real_t psi_dot;                          /* w [rad/s] (receivers extrapolate with both: agent.h) */
     adse_vec3_t u_b;                              /* sender's measured yaw-frame velocity [m/s] */
     adse_real_t w;                                /* sender's measured yaw rate [rad/s] */
     uint8_t n_bearings;                           /* <= ADSE_MAX_NEIGHBORS */
