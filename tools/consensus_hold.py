@@ -101,22 +101,6 @@ def full_radius_delay(A, g, kp, ki, K, L, dt):
     return ev[1] if abs(ev[0] - 1.0) < 1e-9 else ev[0]
 
 
-def validate_delay(a):
-    rng = np.random.default_rng(a.seed)
-    unsafe = refused_stable = 0
-    for _ in range(a.trials):
-        A = random_graph(rng, int(rng.integers(3, 9)), 6)
-        g, kp, ki = (float(rng.choice(v)) for v in ((20, 50, 100), (2, 5, 10, 20), (2, 5, 10, 15)))
-        K = int(rng.choice((1, 5, 10)))
-        L = int(rng.choice((0, 1, 3, 5, 10, 25)))
-        ok = check(g, kp, ki, K + L, int(A.sum(1).max()), 0.002)
-        r = full_radius_delay(A, g, kp, ki, K, L, 0.002)
-        unsafe += ok and r >= 1.0
-        refused_stable += (not ok) and r < 1.0
-    print("cases %d: accepted but unstable %d, refused but stable %d" % (a.trials, unsafe, refused_stable))
-    return 1 if unsafe else 0
-
-
 def random_graph(rng, n, dmax):
     while True:
         A = np.triu((rng.random((n, n)) < 0.5).astype(float), 1)
@@ -126,14 +110,29 @@ def random_graph(rng, n, dmax):
             return A
 
 
-def validate(a):
+GAINS = ((20, 50, 100), (2, 5, 10, 20), (2, 5, 10, 15))  # gamma, k_p, k_i drawn from these
+
+
+def hold_case(rng, A, g, kp, ki):
+    """validate: a hold of K ticks; the check at K against the full map."""
+    K = int(rng.choice((1, 5, 10, 15, 20, 25)))
+    return check(g, kp, ki, K, int(A.sum(1).max()), 0.002), full_radius(A, g, kp, ki, K, 0.002)
+
+
+def delay_case(rng, A, g, kp, ki):
+    """validate-delay: a hold of K ticks seen L ticks late; the check at K + L against the delayed map."""
+    K = int(rng.choice((1, 5, 10)))
+    L = int(rng.choice((0, 1, 3, 5, 10, 25)))
+    return check(g, kp, ki, K + L, int(A.sum(1).max()), 0.002), full_radius_delay(A, g, kp, ki, K, L, 0.002)
+
+
+def validate(a, case=hold_case):
     rng = np.random.default_rng(a.seed)
     unsafe = refused_stable = 0
     for _ in range(a.trials):
         A = random_graph(rng, int(rng.integers(3, 9)), 6)
-        g, kp, ki = (float(rng.choice(v)) for v in ((20, 50, 100), (2, 5, 10, 20), (2, 5, 10, 15)))
-        K = int(rng.choice((1, 5, 10, 15, 20, 25)))
-        ok, r = check(g, kp, ki, K, int(A.sum(1).max()), 0.002), full_radius(A, g, kp, ki, K, 0.002)
+        g, kp, ki = (float(rng.choice(v)) for v in GAINS)
+        ok, r = case(rng, A, g, kp, ki)
         unsafe += ok and r >= 1.0
         refused_stable += (not ok) and r < 1.0
     print("cases %d: accepted but unstable %d, refused but stable %d" % (a.trials, unsafe, refused_stable))
@@ -169,7 +168,9 @@ def main():
     s = sub.add_parser("scenario")
     s.add_argument("file")
     a = ap.parse_args()
-    return {"validate": validate, "validate-delay": validate_delay, "scenario": scenario}[a.cmd](a)
+    if a.cmd == "validate-delay":
+        return validate(a, delay_case)
+    return validate(a) if a.cmd == "validate" else scenario(a)
 
 
 if __name__ == "__main__":

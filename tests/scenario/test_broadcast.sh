@@ -79,6 +79,11 @@ PYEOF
 "$PY" tools/consensus_hold.py validate --trials 150 > "$T/hold.txt" 2>&1 &&
     ok "held-state check against the full graph map: $(cat "$T/hold.txt")" ||
     ko "held-state check accepted an unstable case: $(cat "$T/hold.txt")"
+# ADSE_W_STALE's bound (adse_params_cons_hold_max) takes hold + latency as one hold: against the
+# full delayed map (300 cases in the closing note: 0 accepted and unstable)
+"$PY" tools/consensus_hold.py validate-delay --trials 60 > "$T/hold_d.txt" 2>&1 &&
+    ok "hold + latency as one hold, against the full delayed map: $(cat "$T/hold_d.txt")" ||
+    ko "the age bound accepted an unstable delayed case: $(cat "$T/hold_d.txt")"
 
 if [ "$(id -u)" -ne 0 ]; then
     ko "the LCM check needs a network namespace, so root (run make test as root, as CI does)"

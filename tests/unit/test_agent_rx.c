@@ -269,27 +269,30 @@ static void test_physical_bounds(void **state)
     assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
 }
 
-/* Latency (adse/agent.h, 'Latency'): a neighbour's estimate is extrapolated
- * over its age with its motion Rz(psi) u_b, w only; the correction part of its
- * p_dot / psi_dot does not move where this agent sees it. Agent 0 takes one
- * message from each neighbour, 20 ms old, each with a back-bearing (an in edge
- * of (6)); the same messages with p_dot, psi_dot carrying a large correction
- * give the same step bit for bit, and moving the neighbours' poses by what
- * that correction would have added over the age gives another. */
-static void step_with(adse_agent_t *a, const adse_params_t *prm, const adse_vec3_t dp, adse_real_t dpsi,
-                      const adse_vec3_t shift, adse_agent_output_t *out)
+/* Latency (adse/agent.h, 'Latency'): a message's p_dot / psi_dot carry its
+ * sender's motion, Rz(psi_hat) u_b and w, not its total rate (which includes
+ * the correction of (6): telemetry only), and a receiver extrapolates the
+ * estimate over its age with them. Agent 0 takes one message from each
+ * neighbour, 20 ms old, each with a back-bearing (an in edge of (6)). Receiver:
+ * a pose moved by age d with a rate less d extrapolates to the same point (the
+ * same step to rounding); the pose moved alone gives another step. Sender:
+ * its own message carries Rz(psi_hat) u_b, w exactly, not tel.p_dot. */
+static void step_with(adse_agent_t *a, const adse_params_t *prm, const adse_vec3_t dp, const adse_vec3_t shift,
+                      adse_agent_output_t *out)
 {
     const int64_t age = prm->link_latency_us;
     adse_agent_input_t in;
     int k;
     empty_input(&in);
+    in.u_b = adse_v3(ADSE_R(0.2), ADSE_R(0.1), ADSE_R(0.0));
+    in.w = ADSE_R(0.03);
     for (k = 1; k <= 3; ++k) {
         adse_msg_t m = msg_from((uint8_t)k, T_US - age);
         m.pose.psi = ADSE_R(0.3) * (adse_real_t)k;
         m.u_b = adse_v3(ADSE_R(0.4), ADSE_R(-0.2) * (adse_real_t)k, ADSE_R(0.1));
         m.w = ADSE_R(0.05) * (adse_real_t)k;
         m.p_dot = adse_v3_add(adse_v3_rotz(m.pose.psi, m.u_b), dp);
-        m.psi_dot = m.w + dpsi;
+        m.psi_dot = m.w;
         m.pose.p = adse_v3_add(m.pose.p, shift);
         m.n_bearings = 1u;
         m.bearing_id[0] = 0u;
@@ -298,14 +301,21 @@ static void step_with(adse_agent_t *a, const adse_params_t *prm, const adse_vec3
         assert_int_equal(adse_agent_offer_msg(a, prm, &in, &m, T_US), ADSE_OK);
     }
     assert_true(adse_agent_step(a, prm, &in, out) >= 0);
+    /* the sender side of the contract, on its own message */
+    {
+        const adse_vec3_t motion = adse_v3_rotz(out->msg.pose.psi, in.u_b);
+        assert_memory_equal(&out->msg.p_dot, &motion, sizeof motion);
+        assert_true(out->msg.psi_dot == in.w);
+        assert_true(adse_v3_norm(adse_v3_sub(out->tel.p_dot, out->msg.p_dot)) > ADSE_R(1e-3)); /* (6) corrects */
+    }
 }
 
-static void test_extrapolates_motion_not_correction(void **state)
+static void test_extrapolates_with_motion(void **state)
 {
     adse_params_t prm;
     adse_agent_t a0, a, b, c;
-    adse_agent_output_t plain, corrected, shifted;
-    const adse_vec3_t corr = adse_v3(ADSE_R(3.0), ADSE_R(-2.0), ADSE_R(1.0)), none = adse_v3_zero();
+    adse_agent_output_t plain, moved, shifted;
+    const adse_vec3_t d = adse_v3(ADSE_R(3.0), ADSE_R(-2.0), ADSE_R(1.0)), none = adse_v3_zero();
     adse_agent_input_t in;
     (void)state;
     setup_agent(&a0, &prm);
@@ -314,12 +324,20 @@ static void test_extrapolates_motion_not_correction(void **state)
     in.t_us = T_US - prm.tick_us; /* the first tick only starts the clock */
     assert_true(adse_agent_step(&a0, &prm, &in, &plain) >= 0);
     a = b = c = a0;
-    step_with(&a, &prm, none, ADSE_R(0.0), none, &plain);
+    step_with(&a, &prm, none, none, &plain);
     assert_true(a.nbr[0].have_msg && a.nbr[0].msg.has_back);
-    step_with(&b, &prm, corr, ADSE_R(2.0), none, &corrected);
-    assert_memory_equal(&a.pose, &b.pose, sizeof a.pose); /* the step's result: our estimate after it */
-    step_with(&c, &prm, none, ADSE_R(0.0), adse_v3_scale(corr, ADSE_R(0.02)), &shifted);
-    assert_true(ADSE_FABS(c.pose.p.x - a.pose.p.x) + ADSE_FABS(c.pose.p.y - a.pose.p.y) > ADSE_R(1e-6));
+    step_with(&b, &prm, adse_v3_neg(d), adse_v3_scale(d, ADSE_R(0.02)), &moved);
+    /* the two extrapolated points differ by the rounding of p + age v (an ulp at 2 m is 2.4e-7 in
+     * float), which the step carries into its update with a gain below 1; measured 3.7e-8 in
+     * float, 0 in double: the bound is 4 ulp */
+    print_message("same point by another pose and rate: |d pose| %.2g m\n",
+                  (double)(ADSE_FABS(a.pose.p.x - b.pose.p.x) + ADSE_FABS(a.pose.p.y - b.pose.p.y) +
+                           ADSE_FABS(a.pose.p.z - b.pose.p.z)));
+    assert_true(ADSE_FABS(a.pose.p.x - b.pose.p.x) + ADSE_FABS(a.pose.p.y - b.pose.p.y) +
+                    ADSE_FABS(a.pose.p.z - b.pose.p.z) <=
+                ADSE_TEST_TOL(ADSE_R(1e-6), ADSE_R(1e-12)));
+    step_with(&c, &prm, none, adse_v3_scale(d, ADSE_R(0.02)), &shifted);
+    assert_true(ADSE_FABS(c.pose.p.x - a.pose.p.x) + ADSE_FABS(c.pose.p.y - a.pose.p.y) > ADSE_R(1e-4));
 }
 
 /* The consensus's age bound (adse/agent.h, 'Latency'): data up to
@@ -412,7 +430,7 @@ int main(void)
         cmocka_unit_test(test_keeps_newest_per_sender), cmocka_unit_test(test_rejects_leave_batch_unchanged),
         cmocka_unit_test(test_decode_in_place),         cmocka_unit_test(test_older_than_accepted_is_stale),
         cmocka_unit_test(test_physical_bounds),         cmocka_unit_test(test_clock_offset),
-        cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_motion_not_correction),
+        cmocka_unit_test(test_rebooted_sender),         cmocka_unit_test(test_extrapolates_with_motion),
         cmocka_unit_test(test_stale_consensus_warns),   cmocka_unit_test(test_neighbour_acceleration),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
