@@ -31,10 +31,10 @@
  * Cost on the Cortex-M4F (arm-none-eabi-gcc -Os, `make firmware-report`, the
  * recorded paper-1 stream of agent 0, 4 neighbours, 2001 ticks), measured for
  * the whole loop tick (decode of the 4 messages, adse_agent_offer_msg, this
- * step, the message encode): 15.6k instructions per tick mean, 16.4k max. Stack:
- * adse_agent_step's own frame 768 B (the scratch adse_tick_t of
- * lib/src/agent_tick.h, about 0.7 KiB, most of it), worst case of the tick
- * 1272 B (step -> adse_loc_step -> sincos). Both scale with ADSE_MAX_NEIGHBORS;
+ * step, the message encode): 18.8k instructions per tick mean, 19.8k max
+ * (signing off). Stack: the scratch adse_tick_t of lib/src/agent_tick.h
+ * (about 0.7 KiB) is most of adse_agent_step's frame; worst case of the tick
+ * 1384 B static, 1336 B measured. Both scale with ADSE_MAX_NEIGHBORS;
  * `make firmware-report` measures them (firmware/README.md: how).
  *
  * Clocks: every time an agent reads is its own (monotonic, from its boot):
