@@ -13,9 +13,9 @@ if [ "$(id -u)" -ne 0 ]; then
     exec "$@"
 fi
 NS=adse-t-$$
+. "$(dirname "$0")/../tests/support/netns.sh" # ns_up
 cleanup() { ip netns del "$NS" 2>/dev/null; }
 trap cleanup EXIT
 trap 'exit 1' INT TERM HUP
-ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
-    ip -n "$NS" route add 224.0.0.0/4 dev lo || { echo "in-netns.sh: could not set up namespace $NS" >&2; exit 1; }
+ns_up || { echo "in-netns.sh: could not set up namespace $NS" >&2; exit 1; }
 ip netns exec "$NS" "$@"

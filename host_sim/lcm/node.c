@@ -104,9 +104,7 @@ static int reboot_if_due(hs_node_t *n, int64_t tick)
     adse_agent_config_t cfg;
     if (!hs_link_reboot_due(&n->sc->link, n->id, tick * n->sc->tick_us, n->sc->tick_us)) return 0;
     hs_agent_config(n->sc, n->id, &cfg);
-    if (adse_agent_init(&n->agent, &n->prm, &cfg) != ADSE_OK) return -1; /* it passed at hs_node_init */
-    n->n_reboots++;
-    return 0;
+    return adse_agent_init(&n->agent, &n->prm, &cfg) == ADSE_OK ? 0 : -1; /* it passed at hs_node_init */
 }
 
 hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply)

@@ -76,7 +76,6 @@ typedef struct {
     char in_ch[24];          /* its input channel, ADSE_IN_<id> (the tag covers it) */
     hs_clocks_t clocks;      /* the agents' own clocks (for the message-age statistics) */
     const hs_scenario_t *sc; /* kept (outlives the node): its link.reboots reset the agent */
-    uint64_t n_reboots;      /* reboots done (link.reboots: the agent re-initialised) */
 } hs_node_t;
 
 /* Agent id of scenario sc (caller-allocated node; ~8 KiB). -1 with a message on a bad config. */
@@ -97,7 +96,7 @@ bool hs_node_caught_up(const hs_node_t *n, int64_t last_tick);
 
 /* One packet received on ADSE_IN_<id> (verified first when n->auth is on). A tick after a run of
  * ticks it was down for is taken as the next one; the first tick after a reboot re-initialises
- * the agent from its configuration (n_reboots), as the in-process runner does. */
+ * the agent from its configuration, as the in-process runner does. */
 hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_tick_output *reply);
 
 #endif /* HS_NODE_H */

@@ -170,12 +170,7 @@ int hs_replay_tick(hs_replay_t *r, int64_t k, adse_agent_input_t *in, adse_agent
         st[i].age_min_us = L->rx_age_min_us;
         st[i].age_max_us = L->rx_age_max_us;
         status[i] = (adse_status_t)L->status;
-        if (hs_node_down(&r->node[i], k)) { /* not stepped: as the world's hs_lcm_world_tick */
-            memset(&st[i], 0, sizeof st[i]);
-            out[i].u_cmd_b = adse_v3_zero();
-            out[i].w_cmd = ADSE_R(0.0);
-            status[i] = ADSE_OK;
-        }
+        if (hs_node_down(&r->node[i], k)) hs_runner_hold_down(&out[i], &st[i], &status[i]);
     }
     return 0;
 }

@@ -310,10 +310,9 @@ static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
     return hs_lcm_publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
 }
 
-/* Every agent's input of the tick in flight. An agent down for a reboot (link.reboots) is not
- * stepped, as in-process: the autopilot holds the vehicle, the last output's estimate and telemetry
- * stay; its input is still published (the log keeps what its sensors read: adse_replay), once, and
- * no reply is awaited. */
+/* Every agent's input of the tick in flight. An agent down for a reboot (link.reboots) is held
+ * as in-process (hs_runner_hold_down); its input is still published (the log keeps what its
+ * sensors read: adse_replay), once, and no reply is awaited. */
 static int publish_inputs(hs_lcm_world_t *t, const adse_agent_input_t *in,
                           const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, char *err, size_t errlen)
 {
@@ -325,10 +324,7 @@ static int publish_inputs(hs_lcm_world_t *t, const adse_agent_input_t *in,
             return -1;
         }
         if (!down) continue;
-        memset(&t->st[i], 0, sizeof t->st[i]);
-        t->out[i].u_cmd_b = adse_v3_zero();
-        t->out[i].w_cmd = ADSE_R(0.0);
-        t->status[i] = ADSE_OK;
+        hs_runner_hold_down(&t->out[i], &t->st[i], &t->status[i]);
         t->have[i] = true;
     }
     return 0;

@@ -83,6 +83,12 @@ typedef struct {
     int (*close)(void *self, bool ok, char *err, size_t errlen);
 } hs_truth_src_t;
 
+/* An agent down for a reboot (link.reboots) at this tick, in every runner (in-process, the LCM
+ * world, adse_replay): not stepped, status ADSE_OK, no messages taken (*st zero); the autopilot
+ * holds the vehicle (zero velocity and yaw-rate setpoints), the last output's estimate and
+ * telemetry stay as they were. */
+void hs_runner_hold_down(adse_agent_output_t *out, hs_rx_stats_t *st, adse_status_t *status);
+
 /* Hooks that do nothing and return 0 (runner.c); advance can be hs_runner_nop_end_tick. */
 int hs_runner_nop_start(void *self, hs_team_t *team, int64_t n_ticks, char *err, size_t errlen);
 int hs_runner_nop_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen);

@@ -56,11 +56,7 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
             io->status[i] = adse_agent_step(&r->team->agent[i], prm, &io->in[i], &io->out[i]);
             continue;
         }
-        /* down: not stepped; the autopilot holds the vehicle (zero velocity and yaw rate), the
-         * last output's estimate and telemetry stay as they were */
-        io->status[i] = ADSE_OK;
-        io->out[i].u_cmd_b = adse_v3_zero();
-        io->out[i].w_cmd = ADSE_R(0.0);
+        hs_runner_hold_down(&io->out[i], &io->rx_st[i], &io->status[i]);
     }
     return 0;
 }

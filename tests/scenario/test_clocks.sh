@@ -11,6 +11,7 @@ pass=0; fail=0
 ok() { pass=$((pass + 1)); echo "ok   $*"; }
 ko() { fail=$((fail + 1)); echo "FAIL $*"; }
 T=$(mktemp -d)
+. "$(dirname "$0")/../support/netns.sh" # ns_up
 NS=adse-clk-$$
 cleanup() { ip netns del "$NS" 2>/dev/null; rm -rf "$T"; }
 trap cleanup EXIT
@@ -74,7 +75,7 @@ PYEOF
 if [ "$(id -u)" -ne 0 ]; then
     ko "the LCM check needs a network namespace, so root (run make test as root, as CI does)"
 else
-    if ip netns add "$NS" && ip netns exec "$NS" ip link set lo up && ip netns exec "$NS" ip route add 224.0.0.0/4 dev lo; then
+    if ns_up; then
         "$HS" run --scenario-file "$T/clk3.json" --out "$T/in3" > /dev/null || ko "in-process 3 s"
         if ip netns exec "$NS" "$HS" run --scenario-file "$T/clk3.json" --transport lcm --out "$T/lcm3" --quiet > /dev/null 2> "$T/lcm.err"; then
             cmp -s "$T/in3/timeseries.csv" "$T/lcm3/timeseries.csv" && ok "over LCM processes, per-agent clocks: byte-identical to in-process" ||

@@ -30,9 +30,7 @@ row() {
 verdict() { if "$@"; then echo pass; else echo FAIL; fi; }
 # (a verdict of several conditions is written out: "$(if A && B; then echo pass; else echo FAIL; fi)";
 # "$(verdict A && B)" would judge A alone)
-# wait_for CMD...: poll until CMD succeeds (every 20 ms, at most 60 s)
-wait_for() { n=0; while ! "$@"; do n=$((n + 1)); [ $n -gt 3000 ] && return 1; sleep 0.02; done; return 0; }
-has_line() { grep -q -- "$2" "$1" 2>/dev/null; }
+. "$(dirname "$0")/../support/wait.sh" # wait_for, has_line
 # the pid of the process whose command line holds URL and "--id I" (children of a run we started)
 agent_pid() {
     for c in /proc/[0-9]*/cmdline; do

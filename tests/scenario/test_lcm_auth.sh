@@ -25,8 +25,7 @@ T=$(mktemp -d)
 NS=adse-auth-$$
 . "$(dirname "$0")/../support/bg_cleanup.sh" # BG, cleanup and the traps
 . "$(dirname "$0")/../support/lcm_clean.sh"  # world_clean
-ip netns add "$NS" && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
-    ip -n "$NS" route add 224.0.0.0/4 dev lo || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
+ns_up || { ko "setup of namespace $NS"; echo "lcm-auth: $pass passed, $fail failed"; exit 1; }
 X() { ip netns exec "$NS" "$@"; }
 U="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
 same() { if cmp -s "$1" "$2"; then ok "$3"; else ko "$3 ($(cmp "$1" "$2" 2>&1))"; fi; }
@@ -36,8 +35,7 @@ expect() { # expect CODE 'substring of stderr' CMD ARGS...
     if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got: $want"
     else ko "exit $got (want $code, stderr should contain '$want'): $*"; sed 's/^/     | /' "$T/err"; fi
 }
-# wait_line FILE TEXT: until FILE holds a line with TEXT (every 50 ms, at most 10 s)
-wait_line() { w=0; while ! grep -qF -- "$2" "$1" 2>/dev/null && [ $w -lt 200 ]; do sleep 0.05; w=$((w + 1)); done; }
+. "$(dirname "$0")/../support/wait.sh" # wait_for, has_line
 
 umask 077
 head -c 16 /dev/urandom > "$T/key"; head -c 16 /dev/urandom > "$T/wrong"
@@ -74,7 +72,7 @@ world_clean "$T/signed.err" && [ "$(grep -c '^lcm: agent [0-5] rejected 0 packet
 
 # ---------------------------------------------------------------- hostile sender with a wrong key, ASan+UBSan
 X "$S/lcm_hostile" --lcm-url "$U" --max 120 --wrong-key-file "$T/wrong" > "$T/hostile.out" 2>&1 & HP=$!; BG="$BG $HP"
-wait_line "$T/hostile.out" "hostile: listening"
+wait_for has_line "$T/hostile.out" "hostile: listening"
 X "$S/host_sim" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" --key-file "$T/key" --lcm-log "$T/h.lcmlog" \
     --out "$T/hostile" > /dev/null 2> "$T/hostile.err"; hrc=$?
 wait "$HP"; hp=$?
@@ -164,7 +162,7 @@ expect 2 "is not signed: --key-file is for a signed log" "$L2C" --key-file "$T/k
 late_abort() { # late_abort NAME CLEAN_RUN_DIR 'what each agent rejected' [KEY WRONG_KEY]: the run signed with KEY
     la=$1; lref=$2; lwhy=$3; lkey=${4:-}; lwrong=${5:-}
     X "$S/lcm_hostile" --lcm-url "$U" --max 60 --late-abort ${lwrong:+--wrong-key-file "$lwrong"} > "$T/$la.hout" 2>&1 & HP=$!; BG="$BG $HP"
-    wait_line "$T/$la.hout" "hostile: listening"
+    wait_for has_line "$T/$la.hout" "hostile: listening"
     X "$HS" run --scenario paper-1 --duration 2 --transport lcm --lcm-url "$U" ${lkey:+--key-file "$lkey"} --lcm-log "$T/$la.lcmlog" \
         --out "$T/$la" > /dev/null 2> "$T/$la.err"; lrc=$?
     wait "$HP"; hp=$?

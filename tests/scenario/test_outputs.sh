@@ -26,11 +26,9 @@ expect() {
     if [ "$got" -eq "$code" ] && grep -qF -- "$want" "$T/err"; then ok "exit $got ($want)"
     else ko "exit $got (want $code, stderr should contain '$want'): $(echo "$*" | cut -c1-160)"; sed 's/^/     | /' "$T/err" | cut -c1-300 | head -5; fi
 }
-# wait_for CMD...: poll until CMD succeeds (every 20 ms, at most 30 s)
-wait_for() { n=0; while ! "$@"; do n=$((n + 1)); [ $n -gt 1500 ] && return 1; sleep 0.02; done; return 0; }
+. "$(dirname "$0")/../support/wait.sh" # wait_for, has_line
 has_tmp() { ls -A "$1" 2>/dev/null | grep -q '\.tmp$'; }
 no_tmp() { ! has_tmp "$1"; }
-has_line() { grep -q -- "$2" "$1" 2>/dev/null; }
 same_files() { for f in timeseries.csv trajectories.csv summary.json; do cmp -s "$1/$f" "$2/$f" || return 1; done; }
 U="udpm://239.255.76.67:$((55000 + $$ % 5000))?ttl=0&recv_buf_size=4194304"
 agents_gone() { ! pgrep -f -- "--lcm-url $U" > /dev/null 2>&1; }

@@ -1,7 +1,7 @@
 # Sourced by the scenario scripts that start background processes in a network namespace of their
 # own (test_faults.sh, test_lcm_auth.sh, test_lcm.sh). Before sourcing: T (the temporary folder), NS (the
 # namespace's name). BG holds the background pids; on exit they are stopped and reaped, the
-# namespace removed and T deleted; INT/TERM/HUP exit 1 through the same cleanup. ns_up makes the
+# namespace removed and T deleted; INT/TERM/HUP exit 1 through the same cleanup. ns_up (netns.sh) makes the
 # namespace NS (root only) with its loopback up and multicast routed on it: 0 if it did (test_faults.sh,
 # test_lcm.sh).
 BG=""
@@ -13,7 +13,4 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 1' INT TERM HUP
-ns_up() {
-    ip netns add "$NS" 2>/dev/null && ip -n "$NS" link set lo up && ip -n "$NS" link set lo multicast on &&
-        ip -n "$NS" route add 224.0.0.0/4 dev lo
-}
+. "$(dirname "$0")/../support/netns.sh" # ns_up

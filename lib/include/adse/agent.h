@@ -250,7 +250,7 @@ typedef struct {
 } adse_agent_output_t;
 
 /* What the step keeps of a neighbour's latest accepted message: the fields it
- * reads (136 of the message's 288 bytes). */
+ * reads (152 of the message's 288 bytes). */
 typedef struct {
     int64_t t_us;
     adse_pose_t pose;

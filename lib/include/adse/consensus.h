@@ -115,7 +115,8 @@ void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t
  * ADSE_OK when adse_consensus_params_check passes and the held-state map over
  * hold_ticks ticks of dt_s is stable for every mode above; ADSE_E_PARAM when
  * it is not, or hold_ticks is outside [1, ADSE_CONSENSUS_HOLD_MAX]; ADSE_E_DT
- * as adse_consensus_params_check. Cost: 128 max_degree modes, one pow each.
+ * as adse_consensus_params_check. Cost: 128 max_degree modes, each a
+ * geometric sum by doubling (about 4 log2(hold_ticks) multiplications).
  */
 adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int hold_ticks,
                                         int max_degree);
