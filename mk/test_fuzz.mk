@@ -43,9 +43,10 @@ FUZZ_LINK = @mkdir -p $(@D); $(FUZZ_CC) -fsanitize=fuzzer $(FUZZ_SAN) $^ -ljanss
 $(FZ)/bin/fuzz_%: $(FZ)/t/fuzz_%.o $(FUZZ_HS_OBJ) $(FUZZ_LIBS)
 	$(FUZZ_LINK)
 # lcmpkt: its agent side, world side and shared parts, and the world's reply handlers (host_sim/lcm/transport.c
-# with what it links: the event log, the child supervision, the link counters)
+# with what it links: the event log, the child supervision, the runner's down-agent rule; the link model is in
+# HS_CORE_SRC)
 FUZZ_LCMPKT_OBJ := $(addprefix $(FZ)/t/,fuzz_lcmpkt.o lcmpkt_world.o lcmpkt_util.o) \
-                   $(patsubst host_sim/%.c,$(FZ)/hs/%.o,$(addprefix host_sim/lcm/,transport.c eventlog.c supervise.c) host_sim/world/link.c)
+                   $(patsubst host_sim/%.c,$(FZ)/hs/%.o,$(addprefix host_sim/lcm/,transport.c eventlog.c supervise.c) host_sim/world/runner.c)
 $(FZ)/bin/fuzz_lcmpkt: $(FUZZ_LCMPKT_OBJ) $(FUZZ_HS_OBJ) $(FUZZ_LIBS)
 	$(FUZZ_LINK)
 FUZZ_BINS := $(addprefix $(FZ)/bin/fuzz_,$(FUZZ_TARGETS))

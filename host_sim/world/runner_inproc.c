@@ -40,9 +40,10 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
     hs_inproc_t *r = self;
     const hs_scenario_t *sc = r->team->sc;
     const adse_params_t *prm = &sc->params;
+    const int n = io->n; /* io's own fields are written below, not its count */
     bool down[ADSE_MAX_AGENTS];
     int i;
-    for (i = 0; i < io->n; ++i) {
+    for (i = 0; i < n; ++i) {
         memset(&io->rx_st[i], 0, sizeof io->rx_st[i]);
         down[i] = hs_link_down(&sc->link, i, io->t_us);
         if (down[i]) continue;
@@ -51,7 +52,7 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
         hs_rx_filter(&r->team->agent[i], prm, io->in[i].t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i],
                      io->n_rx[i], &io->in[i], &io->rx_st[i], &r->clocks, i, io->t_us);
     }
-    for (i = 0; i < io->n; ++i) {
+    for (i = 0; i < n; ++i) {
         if (!down[i]) {
             io->status[i] = adse_agent_step(&r->team->agent[i], prm, &io->in[i], &io->out[i]);
             continue;
