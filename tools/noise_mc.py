@@ -18,7 +18,8 @@ Claims (the 30-seed figures are in host_sim/README.md, "Noise"):
      least half below 30: at the measured rate 0.73, 4 of 6 holds with probability 0.80 only (one
      change of the step in five failed it by reshuffling which seeds win), 3 of 6 with 0.95, while
      a method no better than random (rate 0.5) passes 3 of 6 with 0.66; at >= 30 seeds the median active
-     t_scale_1pct_s <= 4 s. Below 30 seeds that median is decided by one or two late excursions
+     t_scale_1pct_s <= 4 s (the issue's figure; this build: 7.29 s, FAIL, host_sim/README.md
+     "Noise"). Below 30 seeds that median is decided by one or two late excursions
      over 1% (the spread of t_scale_1pct_s is 1.2 - 19 s), so there the claim is the median active
      t_conv_s <= 1.5 s (0.87 s at 30 seeds; the paper's constant gains: 16 s)
   B: the gate closes (max k_E at the end < 0.05), e_F_final <= 1e-2 and scale error <= 2% in >= 90%

@@ -71,6 +71,7 @@ adse_status_t adse_agent_init(adse_agent_t *self, const adse_params_t *prm, cons
         (void)adse_energy_init(&n->energy, prm->energy_window_us);
     }
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) adse_consensus_init(&self->cons[c], ADSE_R(0.0));
+    self->lambda_pow_avg = ADSE_R(1.0); /* e^0: that channel runs in ln */
     /* the initial direction: given, else drawn from the agent's stream (always
      * drawn when not given, whatever the mode, so the stream does not depend on it) */
     if (!adse_v3_normalize(&dir, cfg->u0_b, ADSE_R(1e-6))) dir = adse_rng_unit(&self->motion.rng);

@@ -12,15 +12,25 @@
 
 /*
  * Outlier gate (not in the paper, which assumes clean detections): a detection
- * b more than bearing_gate_rad from the held bearing predicted to now with (7)
- * is not used, unless the last bearing_reacquire detections of that neighbour
+ * b farther than the gate from the held bearing predicted to now with (7) is
+ * not used, unless the last bearing_reacquire detections of that neighbour
  * were all refused (then the prediction is what is lost: after an occlusion,
- * say). Why 0.1 rad: between two 50 Hz frames the prediction errs by
+ * say). The gate is sqrt(g^2 + (GATE_SIGMAS sigma_b)^2), g = bearing_gate_rad
+ * for the prediction and sigma_b the stated noise (sfm.sigma_b): 0.03 rad
+ * noise-free, 0.043 at 0.5 deg, 0.068 at 1 deg.
+ * Why g = 0.03 rad: between two 50 Hz frames the prediction errs by
  * |u_ij| |chi-tilde| 20 ms, under 0.01 rad even with the start-up chi-tilde
- * of 0.3 1/m at 1.4 m/s; bearing noise of 1 deg (1 sigma) is 0.017 rad; and a
- * detection in a random direction falls within 0.1 rad of the prediction with
- * probability (1 - cos 0.1)/2 = 0.25%, so 99.75% of such outliers are gated.
+ * of 0.3 1/m at 1.4 m/s. Why 3.5 sigma: the angle of a detection off the
+ * truth exceeds x with probability exp(-x^2 / sigma_b^2) (sigma_b^2 / 2 per
+ * axis), exp(-12.25) = 5e-6 at 3.5 sigma_b, 1.5e-5 with the prediction's own
+ * ~0.3x error. A detection in a random direction falls within the gate with
+ * probability (1 - cos gate) / 2: 0.02% / 0.05% / 0.12% (at 0.1 rad, the gate
+ * before: 0.25%). What one that passes does: paper-1 with 5% outliers, seed
+ * 1, an outlier inside 0.1 rad at t = 11.34 s took the scale error from
+ * 0.02% to 18% and t_conv_s from 1.56 to 11.4 s; at 0.03 rad, t_conv_s
+ * 1.562 s (clean 1.564 s).
  */
+#define GATE_SIGMAS ADSE_R(3.5)
 static bool gated(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, adse_vec3_t b, adse_real_t dt_s,
                   adse_real_t cos_gate)
 {
@@ -78,7 +88,9 @@ static void fuse(adse_nbr_state_t *n, const adse_params_t *prm, adse_vec3_t b, a
 static uint32_t take_frame(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in, adse_real_t dt_s)
 {
     const adse_real_t late_s = (adse_real_t)(in->t_us - in->frame_t_us) * ADSE_R(1e-6);
-    const adse_real_t cos_gate = prm->bearing_gate_rad > ADSE_R(0.0) ? ADSE_COS(prm->bearing_gate_rad) : ADSE_R(1.0);
+    const adse_real_t g = prm->bearing_gate_rad, gn = GATE_SIGMAS * prm->sfm.sigma_b;
+    const adse_real_t cos_gate = g > ADSE_R(0.0) ? ADSE_COS(gn > ADSE_R(0.0) ? ADSE_SQRT(g * g + gn * gn) : g)
+                                                 : ADSE_R(1.0);
     uint32_t taken = 0u; /* bit s: slot s's bearing came from this frame */
     int k;
     for (k = 0; k < (int)in->n_bearings; ++k) {
@@ -131,7 +143,8 @@ void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, cons
 
 /* Everything a neighbour's last message says, extrapolated to now. */
 typedef struct {
-    bool fresh;        /* a message not older than max_msg_age_us */
+    bool held;         /* a message at all: what the observer (8) runs on ('Stale neighbours') */
+    bool fresh;        /* a message not older than max_msg_age_us: the couplings use it */
     int64_t age_us;    /* its age [us] */
     adse_real_t age_s; /* its age [s] */
     adse_pose_t pose;
@@ -151,9 +164,10 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     v->chi_back = ADSE_R(0.0);
     /* the age from our clock only (adse/agent.h, 'Clocks') */
     const int64_t age_us = now_us - (n->msg.t_us + n->off_us) + prm->link_latency_us;
+    v->held = n->have_msg;
     v->fresh = n->have_msg && age_us <= prm->max_msg_age_us;
     v->age_us = age_us;
-    if (!v->fresh) {
+    if (!v->held) {
         v->age_s = ADSE_R(0.0);
         v->pose.p = adse_v3_zero();
         v->pose.psi = ADSE_R(0.0);
@@ -173,7 +187,9 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     v->pose.p = adse_v3_axpy(n->msg.pose.p, age_s, n->msg.p_dot);
     v->pose.psi = adse_wrap_pi(n->msg.pose.psi + age_s * n->msg.psi_dot);
     v->u_b = n->msg.u_b;
-    v->u_now = adse_v3_axpy(n->msg.u_b, age_s, n->msg.u_dot);
+    /* the acceleration no further than max_msg_age_us ('Stale neighbours') */
+    v->u_now = adse_v3_axpy(n->msg.u_b, v->fresh ? age_s : (adse_real_t)prm->max_msg_age_us * ADSE_R(1e-6),
+                            n->msg.u_dot);
     v->w = n->msg.w;
     if (n->msg.has_back) {
         const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, age_s, n->msg.beta_back_rate);
@@ -200,10 +216,20 @@ static adse_real_t chi_of(const adse_nbr_state_t *n, const nbr_view_t *v, adse_p
     return chi_estimate(v, self, prm);
 }
 
+/* psi_ij' = w_j - w_i: the last value carried on with the measured yaw rates. */
+static void carry_yaw(adse_nbr_state_t *n, const nbr_view_t *v, const adse_tick_t *t)
+{
+    if (n->psi_valid) n->psi_ij = adse_wrap_pi(n->psi_ij + t->mv.dt_s * (v->w - t->w_i));
+}
+
 /* Relative yaw psi_ij on a reciprocal edge from (beta_ij, beta_ji) (Sect. III-C). */
 static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, const nbr_view_t *v,
                          adse_tick_t *t)
 {
+    if (n->reciprocal && n->have_bearing && v->held && !v->fresh) {
+        carry_yaw(n, v, t); /* stale: carried, not recomputed from an old beta_ji ('Stale neighbours') */
+        return;
+    }
     if (!(n->reciprocal && n->have_bearing && v->fresh && v->has_beta_back)) {
         n->psi_valid = false;
         return;
@@ -213,9 +239,8 @@ static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_
         return;
     }
     /* Undefined with a bearing along +-z. Not guessed: the last measured value
-     * is propagated with the measured yaw rates, psi_ij' = w_j - w_i, until the
-     * geometry allows again. */
-    if (n->psi_valid) n->psi_ij = adse_wrap_pi(n->psi_ij + t->mv.dt_s * (v->w - t->w_i));
+     * is carried on until the geometry allows again. */
+    carry_yaw(n, v, t);
     self->counters.n_relyaw_degenerate++;
     t->result = ADSE_W_DEGENERATE;
 }

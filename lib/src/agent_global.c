@@ -9,20 +9,31 @@
 
 /* One consensus channel: our input, the states of the neighbours whose
  * messages are fresh (t->fresh, from the pass). The first tick starts the
- * estimate at our own input ([31] is robust to any start). */
-static void channel_step(adse_agent_t *self, const adse_consensus_params_t *cp, int c, const adse_tick_t *t)
+ * estimate at our own input ([31] is robust to any start). lambda^p runs in
+ * ln (adse/consensus.h, 'Log channel'). */
+static void channel_step(adse_agent_t *self, const adse_params_t *prm, const adse_consensus_params_t *cp, int c,
+                         const adse_tick_t *t)
 {
     adse_consensus_t nbr[ADSE_MAX_NEIGHBORS];
     int k, n = 0;
+    const bool log_ch = c == CH_LAMBDA_POW;
     if (!self->started) {
-        adse_consensus_init(&self->cons[c], t->cons_in[c]);
+        if (log_ch)
+            adse_consensus_init_log(&self->cons[c], t->cons_in[c], &self->lambda_pow_avg);
+        else
+            adse_consensus_init(&self->cons[c], t->cons_in[c]);
         self->cons_sent[c] = self->cons[c];
     }
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
         if ((t->fresh & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
     }
     /* the integral terms on what the neighbours hold of us (adse/agent.h, 'Broadcast') */
-    adse_consensus_step_held(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s, &self->cons_sent[c]);
+    if (log_ch) {
+        adse_consensus_step_log_held(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s, &self->cons_sent[c],
+                                     ADSE_R(2.0) * (adse_real_t)prm->n_agents, &self->lambda_pow_avg);
+    } else {
+        adse_consensus_step_held(&self->cons[c], cp, t->cons_in[c], nbr, n, t->mv.dt_s, &self->cons_sent[c]);
+    }
 }
 
 /* N times the average of the owners' sums is sum_edges lambda^p. The average
@@ -30,7 +41,7 @@ static void channel_step(adse_agent_t *self, const adse_consensus_params_t *cp, 
  * estimate from making lambda-bar undefined. */
 static adse_real_t lambda_bar_of(const adse_agent_t *self, const adse_params_t *prm, const adse_tick_t *t)
 {
-    adse_real_t avg = self->cons[CH_LAMBDA_POW].x;
+    adse_real_t avg = self->lambda_pow_avg;
     const adse_real_t own = t->lambda_pow_sum / (adse_real_t)prm->n_agents;
     if (!(avg > own)) avg = own;
     return adse_observ_lambda_bar(avg * (adse_real_t)prm->n_agents, prm->p);
@@ -73,7 +84,7 @@ void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t
     t->cons_in[CH_GRAD_W] = ADSE_R(0.0);
     t->cons_in[CH_ENERGY] = t->energy_sum;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
-        if (c != CH_GRAD_W) channel_step(self, c == CH_ENERGY ? &prm->cons_outer : &prm->cons, c, t);
+        if (c != CH_GRAD_W) channel_step(self, prm, c == CH_ENERGY ? &prm->cons_outer : &prm->cons, c, t);
     }
     t->mv.lambda_bar = lambda_bar_of(self, prm, t);
     t->mv.grad = adse_v3_zero();
@@ -86,6 +97,6 @@ void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t
         t->mv.r_i = adse_nullspace_dir(self->pose.psi, self->pose.p, p_bar);
         t->cons_in[CH_GRAD_W] = adse_v3_dot(t->mv.grad, t->mv.r_i);
     }
-    channel_step(self, &prm->cons_outer, CH_GRAD_W, t);
+    channel_step(self, prm, &prm->cons_outer, CH_GRAD_W, t);
     network_sums(self, prm, t);
 }

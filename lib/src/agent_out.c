@@ -42,6 +42,7 @@ static void emit_telemetry(const adse_agent_t *self, const adse_params_t *prm, c
     adse_real_t est[ADSE_CONS_CHANNELS];
     int c;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) est[c] = self->cons[c].x;
+    est[CH_LAMBDA_POW] = self->lambda_pow_avg; /* the channel runs in ln */
     globals_of(&tel->est, est);
     globals_of(&tel->share, t->cons_in);
     tel->u_F_b = t->mv.u_F;

@@ -97,25 +97,63 @@ void adse_consensus_step(adse_consensus_t *c, const adse_consensus_params_t *prm
     adse_consensus_step_held(c, prm, r, nbrs, n_nbrs, dt_s, &now);
 }
 
-void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
-                              const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent)
+/* [31] on one channel, the input term gamma * pull given: Laplacian rows sum_j
+ * (x - x_j), and the integral ones on our broadcast state `sent`. */
+static void pi_step(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t pull,
+                    const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent)
 {
     adse_real_t sx = ADSE_R(0.0), sx_sent = ADSE_R(0.0), sz_sent = ADSE_R(0.0), x_dot, z_dot;
     int j;
-
-    ADSE_ASSERT(c != NULL && prm != NULL && sent != NULL);
-    ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
-    /* Laplacian rows: sum_j (x_i - x_j), and the integral ones on our broadcast state. */
     for (j = 0; j < n_nbrs; ++j) {
         sx += c->x - nbrs[j].x;
         sx_sent += sent->x - nbrs[j].x;
         sz_sent += sent->z - nbrs[j].z;
     }
-    /* [31] PI estimator: x' = gamma (r - x) - k_p L x + k_i L z, z' = -k_i L x.
-     * Symmetric L makes sum_i z_i invariant, hence avg(x)' = gamma (avg r - avg x)
-     * whatever the initial x, z. Both rates from the old (x, z): plain Euler. */
-    x_dot = prm->gamma * (r - c->x) - prm->k_p * sx + prm->k_i * sz_sent;
+    /* Both rates from the old (x, z): plain Euler. */
+    x_dot = prm->gamma * pull - prm->k_p * sx + prm->k_i * sz_sent;
     z_dot = -prm->k_i * sx_sent;
     c->x += dt_s * x_dot;
     c->z += dt_s * z_dot;
+}
+
+void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                              const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s, const adse_consensus_t *sent)
+{
+    ADSE_ASSERT(c != NULL && prm != NULL && sent != NULL);
+    ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
+    /* [31] PI estimator: x' = gamma (r - x) - k_p L x + k_i L z, z' = -k_i L x.
+     * Symmetric L makes sum_i z_i invariant, hence avg(x)' = gamma (avg r - avg x)
+     * whatever the initial x, z. */
+    pi_step(c, prm, r - c->x, nbrs, n_nbrs, dt_s, sent);
+}
+
+adse_real_t adse_consensus_log_value(const adse_consensus_t *c)
+{
+    adse_real_t y;
+    ADSE_ASSERT(c != NULL);
+    y = c->x;
+    if (y > ADSE_CONSENSUS_LOG_MAX) y = ADSE_CONSENSUS_LOG_MAX;
+    if (y < -ADSE_CONSENSUS_LOG_MAX) y = -ADSE_CONSENSUS_LOG_MAX;
+    return ADSE_EXP(y);
+}
+
+void adse_consensus_init_log(adse_consensus_t *c, adse_real_t r, adse_real_t *value)
+{
+    ADSE_ASSERT(c != NULL && value != NULL);
+    c->x = r > ADSE_R(0.0) ? ADSE_LOG(r) : ADSE_R(0.0);
+    c->z = ADSE_R(0.0);
+    *value = adse_consensus_log_value(c);
+}
+
+void adse_consensus_step_log_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                                  const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s,
+                                  const adse_consensus_t *sent, adse_real_t ratio_max, adse_real_t *value)
+{
+    adse_real_t ratio = ADSE_R(0.0);
+    ADSE_ASSERT(c != NULL && prm != NULL && sent != NULL && value != NULL && ratio_max > ADSE_R(1.0));
+    ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
+    /* r e^{-y} clipped to ratio_max, compared before the division (no overflow) */
+    if (r > ADSE_R(0.0)) ratio = r >= ratio_max * *value ? ratio_max : r / *value;
+    pi_step(c, prm, ratio - ADSE_R(1.0), nbrs, n_nbrs, dt_s, sent);
+    *value = adse_consensus_log_value(c);
 }

@@ -76,6 +76,26 @@ static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm
            adse_consensus_hold_check(cp, dt_s, (int)hold + 1, ADSE_MAX_NEIGHBORS) == ADSE_OK;
 }
 
+/* The gains of the lambda^p channel, which runs in ln (adse/consensus.h,
+ * 'Log channel'): its input term's gain on an agent is gamma r_i e^{-y_i},
+ * in [0, gamma n_agents]. Both ends: gamma n_agents (the agent that holds
+ * the whole sum) and gamma / n_agents (one with a share far below average;
+ * at 0 the average mode is held only by the others, not by itself). */
+static void log_ends(const adse_params_t *prm, adse_consensus_params_t ends[2])
+{
+    ends[0] = ends[1] = prm->cons;
+    ends[0].gamma = prm->cons.gamma * (adse_real_t)prm->n_agents;
+    ends[1].gamma = prm->cons.gamma / (adse_real_t)prm->n_agents;
+}
+
+static bool cons_ok(const adse_params_t *prm)
+{
+    adse_consensus_params_t ends[2];
+    if (!euler_ok(&prm->cons, prm)) return false;
+    log_ends(prm, ends);
+    return euler_ok(&ends[0], prm) && euler_ok(&ends[1], prm);
+}
+
 int adse_params_cons_hold_max(const adse_params_t *prm)
 {
     adse_real_t dt_s;
@@ -85,7 +105,11 @@ int adse_params_cons_hold_max(const adse_params_t *prm)
     dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
     top = (prm->max_msg_age_us + prm->tick_us - 1) / prm->tick_us;
     for (k = 2; k <= top && k < ADSE_CONSENSUS_HOLD_MAX; ++k) {
+        adse_consensus_params_t ends[2];
+        log_ends(prm, ends);
         if (adse_consensus_hold_check(&prm->cons, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
+            adse_consensus_hold_check(&ends[0], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
+            adse_consensus_hold_check(&ends[1], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
             adse_consensus_hold_check(&prm->cons_outer, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK) {
             break;
         }
@@ -109,7 +133,7 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
      * (test_params asserts the leaf checks accept every in-range default) */
     if (!(prm->sfm.chi_min < prm->sfm.chi_max)) return ADSE_PARAM_sfm_chi_max;
     if (!(ADSE_FABS(prm->nullspace.w0) <= prm->nullspace.w_max)) return ADSE_PARAM_nullspace_w0;
-    if (!euler_ok(&prm->cons, prm)) return ADSE_PARAM_cons_k_i;
+    if (!cons_ok(prm)) return ADSE_PARAM_cons_k_i;
     if (!euler_ok(&prm->cons_outer, prm)) return ADSE_PARAM_cons_outer_k_i;
     /* explicit Euler of (15) at the longest accepted tick */
     if (!(prm->nullspace.k_w * max_dt_s < ADSE_R(2.0))) return ADSE_PARAM_nullspace_k_w;

@@ -44,8 +44,10 @@ R = lambda n: list(csv.DictReader(open("%s/%s/timeseries.csv" % (t, n))))
 clean, out = S("clean"), S("outliers")
 # 5% outliers and every other robot in view: the run completes (no rejected tick), the agents
 # drop the other robots' detections by id and gate >= 99% of the outliers among their
-# neighbours' detections (agent_edges.c: 0.25% of random directions pass the 0.1 rad gate),
-# and the convergence time stays within 1.2x of the clean run (measured: equal, 1.422 s)
+# neighbours' detections (agent_edges.c: 0.02% of random directions pass the 0.03 rad gate),
+# and the convergence time stays within 1.2x of the clean run (measured: 1.562 s, clean 1.564 s;
+# at the 0.1 rad gate before, one outlier that passed at t = 11.34 s took the scale error to 18%
+# and t_conv_s to 11.4 s)
 assert out["bearings_unknown"] > 0, out["bearings_unknown"]
 assert out["outliers_injected"] > 100, out["outliers_injected"]
 assert out["bearings_gated"] >= 0.99 * out["outliers_injected"], (out["bearings_gated"], out["outliers_injected"])

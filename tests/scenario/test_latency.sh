@@ -1,6 +1,8 @@
 #!/bin/sh
-# Delay robustness (issue 12; adse/agent.h 'Latency'): paper-1 with 20 ms of latency (10 ticks),
-# 10 ms with 30% loss, and 50 ms at a 50 Hz broadcast, and paper-4 at 20 ms, each with
+# Delay robustness (issue 12; adse/agent.h 'Latency', 'Stale neighbours'): paper-1 with 20 ms of
+# latency (10 ticks), 10 ms with 30% loss, 50 ms at a 50 Hz broadcast, and a 50 Hz broadcast
+# with 20 +- 5 ms and 30% loss (scale error <= 1%: 0.30% measured, 5.3% with the observer stopped
+# while a neighbour's data were past max_msg_age_us), and paper-4 at 20 ms, each with
 # link_latency_us stated to match, converge (t_conv_s within 1.25x of the one-tick run, final
 # scale error and e_L <= 2%; paper-4's scale error <= 1%), and no
 # agent's yaw estimate oscillates: the high-frequency part of its error (the error less its 50 ms
@@ -32,7 +34,10 @@ V = {"base": ({}, {}),
      "lat20": ({"latency_ticks": 10}, {"link_latency_us": 20000}),
      "lat10loss30": ({"latency_ticks": 5, "loss": 0.3}, {"link_latency_us": 10000}),
      "lat50bc50": ({"latency_s": 0.05}, {"link_latency_us": 50000, "broadcast_period_us": 20000,
-                                        "consensus_k_i": 5.0, "consensus_k_i_outer": 5.0})}
+                                        "consensus_k_i": 5.0, "consensus_k_i_outer": 5.0}),
+     "bc50loss30": ({"latency_s": 0.02, "jitter_s": 0.005, "loss": 0.3},
+                    {"link_latency_us": 20000, "broadcast_period_us": 20000,
+                     "consensus_k_i": 5.0, "consensus_k_i_outer": 5.0})}
 V.update({"p4base": ({}, {}), "p4lat20": ({"latency_ticks": 10}, {"link_latency_us": 20000})})
 for n, (link, params) in V.items():
     v = json.loads(json.dumps(d if not n.startswith("p4") else json.load(open("%s/paper-4.json" % t))))
@@ -42,7 +47,7 @@ for n, (link, params) in V.items():
     v["params"].update(params)
     json.dump(v, open("%s/%s.json" % (t, n), "w"))
 PYEOF
-for v in base lat20 lat10loss30 lat50bc50 p4base p4lat20; do
+for v in base lat20 lat10loss30 lat50bc50 bc50loss30 p4base p4lat20; do
     "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" --quiet > /dev/null || ko "run $v"
 done
 
@@ -76,6 +81,7 @@ p4base = json.load(open("%s/p4base/summary.json" % t))
 for v, what, b, scale_max in (("lat20", "paper-1, 20 ms latency", base, 0.02),
                               ("lat10loss30", "paper-1, 10 ms latency, 30% loss", base, 0.02),
                               ("lat50bc50", "paper-1, 50 ms latency, 50 Hz broadcast", base, 0.02),
+                              ("bc50loss30", "paper-1, 50 Hz broadcast, 20 +- 5 ms, 30% loss", base, 0.01),
                               ("p4lat20", "paper-4, 20 ms latency", p4base, 0.01)):
     s = json.load(open("%s/%s/summary.json" % (t, v)))
     hf = yaw_hf(v)
@@ -84,6 +90,12 @@ for v, what, b, scale_max in (("lat20", "paper-1, 20 ms latency", base, 0.02),
     good = (s["t_conv_s"] is not None and s["t_conv_s"] <= 1.25 * b["t_conv_s"] and
             s["scale_err_final"] <= scale_max and s["e_L_final"] <= 0.02 and hf <= 1e-3)
     print(("ok   " if good else "FAIL ") + line)
+# the lambda^p consensus under loss and at a 50 Hz broadcast (adse/consensus.h, 'Log channel'):
+# the agents' lambda-bar within 5% of the network's at the end; measured 0.0009 / 0.0051 (on
+# lambda^p itself 0.59 / 2.6: the start-up residue frozen in float)
+for v in ("lat10loss30", "bc50loss30"):
+    c = json.load(open("%s/%s/summary.json" % (t, v)))["consensus_err_final"]["lambda_bar"]
+    print(("ok   " if c <= 0.05 else "FAIL ") + "%s: lambda-bar consensus error %.4f" % (v, c))
 # the warning (ADSE_W_STALE): the default consensus gains are checked up to 4 ticks of age
 # (adse_params_cons_hold_max), so every agent-tick at 20 ms uses data past the bound; none at one tick
 lat = json.load(open("%s/lat20/summary.json" % t))
@@ -93,6 +105,6 @@ print(("ok   " if good else "FAIL ") + "ADSE_W_STALE: stale_ticks %d at one tick
 PYEOF
 cat "$T/verdicts"
 pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAIL ' "$T/verdicts")))
-[ "$(grep -c '' "$T/verdicts")" -eq 5 ] || ko "expected 5 verdicts"
+[ "$(grep -c '' "$T/verdicts")" -eq 8 ] || ko "expected 8 verdicts"
 echo "test_latency: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -27,9 +27,10 @@ nowall() { grep -vE '"(wall_s|rtf)"' "$1"; }
 import json, sys
 t = sys.argv[1]
 base = json.load(open(t + "/p1.json"))
-def variant(name, link, duration):
+def variant(name, link, duration, params=None):
     d = json.loads(json.dumps(base))
     d["name"], d["link"], d["duration_s"] = name, link, duration
+    d["params"].update(params or {})
     json.dump(d, open("%s/%s.json" % (t, name), "w"))
 # every new key at its default: must be the first link model, byte for byte
 variant("defaults", {"latency_ticks": 1, "loss": 0.0, "duplicate": 0.0, "jitter_s": 0, "burst_loss": 0,
@@ -39,7 +40,10 @@ variant("mix", {"latency_s": 0.02, "jitter_s": 0.01, "loss": 0.2, "burst_loss": 
 variant("bw4", {"bandwidth_Bps": 36500}, 4.0)
 variant("bw2", {"bandwidth_Bps": 73000}, 4.0)
 variant("lat10", {"latency_s": 0.0101}, 3.0)
-variant("lat50", {"latency_s": 0.05}, 3.0)
+# 50 ms stated to the agents (link_latency_us), as adse/agent.h 'Clocks' asks: unstated, the
+# receivers take 50 ms old data for 2 ms old and paper-1 ends 3.5% off in scale (10.7% before the
+# lambda^p consensus ran in ln; its t_conv_s of 1.45 s then was a brief dip of chi-tilde)
+variant("lat50", {"latency_s": 0.05}, 3.0, {"link_latency_us": 50000})
 variant("jit", {"latency_s": 0.02, "jitter_s": 0.01}, 3.0)
 variant("burst", {"loss": 0.3, "burst_loss": 5}, 4.0)
 outage = {"outages": [{"agent": 2, "from_s": 4.0, "duration_s": 2.0}]}

@@ -138,8 +138,8 @@ static void test_gate_off(void **state)
 }
 
 /* Random-direction detections between good ones: the fraction that passes the gate is the
- * solid-angle fraction of the cone, (1 - cos gate)/2 = 0.25% at 0.1 rad. With n = 4000 the
- * binomial standard deviation of the count is sqrt(4000 * 0.0025) = 3.2: passing <= 10 + 5 sigma. */
+ * solid-angle fraction of the cone, (1 - cos gate)/2 = 0.0225% at 0.03 rad. With n = 4000 the
+ * expected count is 0.9, its binomial standard deviation 0.95: passing <= 0.9 + 5 sigma = 6. */
 static void test_random_outliers_gated(void **state)
 {
     adse_test_rng_t rng = adse_test_rng_seeded("test_agent_camera", 0xCA3E4Aull);
@@ -164,7 +164,41 @@ static void test_random_outliers_gated(void **state)
     }
     printf("[ measure  ] %d of %d random-direction detections passed the %.2f rad gate (expected %.1f)\n", passed, n,
            (double)prm.bearing_gate_rad, n * 0.5 * (1.0 - cos((double)prm.bearing_gate_rad)));
-    assert_true(passed <= 26);
+    assert_true(passed <= 6);
+}
+
+/* The stated noise widens the gate to sqrt(g^2 + (3.5 sigma_b)^2): 0.0428 rad at 0.5 deg
+ * (agent_edges.c). A detection 0.036 rad off the prediction is gated noise-free, used at 0.5 deg;
+ * one 0.05 rad off is gated at both. */
+static void test_gate_widens_with_stated_noise(void **state)
+{
+    static const uint8_t id1[1] = {1u};
+    static const double off[2] = {0.036, 0.05};
+    static const uint64_t gated_free[2] = {1u, 1u}, gated_noisy[2] = {0u, 1u};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    double ang;
+    int c, noisy;
+    (void)state;
+    for (noisy = 0; noisy < 2; ++noisy) {
+        for (c = 0; c < 2; ++c) {
+            setup(&a, &prm);
+            if (noisy) {
+                const adse_agent_config_t cfg = a.cfg;
+                prm.sfm.sigma_b = (adse_real_t)(0.5 * 3.14159265358979323846 / 180.0);
+                assert_int_equal(adse_agent_init(&a, &prm, &cfg), ADSE_OK);
+            }
+            ang = 0.3;
+            frame(&in, 1, id1, &ang, 1);
+            assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+            ang = 0.3 + off[c];
+            frame(&in, 2, id1, &ang, 1);
+            assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+            assert_int_equal(a.counters.n_bearings_gated, noisy ? gated_noisy[c] : gated_free[c]);
+        }
+    }
 }
 
 int main(void)
@@ -173,6 +207,7 @@ int main(void)
         cmocka_unit_test(test_unknown_ids_dropped_and_counted),
         cmocka_unit_test(test_outlier_gate),
         cmocka_unit_test(test_gate_off),
+        cmocka_unit_test(test_gate_widens_with_stated_noise),
         cmocka_unit_test(test_random_outliers_gated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

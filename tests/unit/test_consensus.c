@@ -370,6 +370,106 @@ static void test_hold_check_matches_stability(void **state)
     assert_int_equal(adse_consensus_hold_check(&g, (adse_real_t)NAN, 5, 2), ADSE_E_DT);
 }
 
+/*
+ * Log channel (adse/consensus.h): the ring of 6 at paper-1's gains (100, 10,
+ * 10) and 2 ms, every node on its neighbours' current states. Inputs as
+ * lambda^p from a floor of 1e-4 (p = -5): 1e20 for the first 0.3 s (every
+ * edge at the floor), then shares spread over six decades, one node with
+ * none: avg r = 1.7668e3. log_run returns the largest relative error of the
+ * nodes' estimates of avg r at t_end; lin_run the same for the linear step
+ * on x = r (what the channel ran before).
+ */
+static const adse_consensus_params_t PAPER = {ADSE_R(100.0), ADSE_R(10.0), ADSE_R(10.0)};
+static const double LOG_R[N] = {1e4, 400.0, 0.0, 3.0, 200.0, 7.9};
+
+static double rel_err_of(const double *est)
+{
+    double avg = 0.0, e = 0.0;
+    int i;
+    for (i = 0; i < N; ++i) avg += LOG_R[i] / N;
+    for (i = 0; i < N; ++i) e = fmax(e, fabs(est[i] / avg - 1.0));
+    return e;
+}
+
+static double log_run(double t_end, int lin)
+{
+    adse_consensus_t c[N], old[N], nb[2];
+    adse_real_t val[N];
+    double est[N];
+    const int steps = (int)(t_end / 0.002 + 0.5);
+    int i, k;
+    for (i = 0; i < N; ++i) {
+        const adse_real_t r0 = (adse_real_t)(1e20 * pow(1e-3, i));
+        if (lin)
+            adse_consensus_init(&c[i], r0);
+        else
+            adse_consensus_init_log(&c[i], r0, &val[i]);
+    }
+    for (k = 0; k < steps; ++k) {
+        for (i = 0; i < N; ++i) old[i] = c[i];
+        for (i = 0; i < N; ++i) {
+            const adse_real_t r = k < 150 ? (adse_real_t)(1e20 * pow(1e-3, i)) : (adse_real_t)LOG_R[i];
+            nb[0] = old[(i + 1) % N];
+            nb[1] = old[(i + N - 1) % N];
+            c[i] = old[i];
+            if (lin)
+                adse_consensus_step(&c[i], &PAPER, r, nb, 2, DT);
+            else
+                adse_consensus_step_log_held(&c[i], &PAPER, r, nb, 2, DT, &old[i], (adse_real_t)(2 * N), &val[i]);
+        }
+    }
+    for (i = 0; i < N; ++i) {
+        est[i] = lin ? (double)c[i].x : (double)adse_consensus_log_value(&c[i]);
+        if (!lin) ADSE_ASSERT_NEAR(val[i], est[i], 0.0); /* the caller's copy is the value */
+    }
+    return rel_err_of(est);
+}
+
+static void test_log_channel_wide_range(void **state)
+{
+    const double e2 = log_run(2.3, 0), e3 = log_run(3.3, 0), l3 = log_run(3.3, 1), l20 = log_run(20.3, 1);
+    (void)state;
+    print_message("log: %.3g at 2 s, %.3g at 3 s after the step; linear: %.3g at 3 s, %.3g at 20 s\n", e2, e3, l3, l20);
+    /* Measured (float and double alike): 0.91 at 1 s, 0.23 at 2 s, 4.5e-4 at
+     * 3 s after the step; bounds at about twice those. */
+    assert_true(e2 < 0.5);
+    assert_true(e3 < 1e-3);
+    /* the linear step keeps the start-up disagreement (1e20 against 1e5) in
+     * z: 2.8e14 times the average at 3 s, 4.6e7 at 20 s */
+    assert_true(l3 > 1e6);
+    assert_true(l20 > 1e3);
+}
+
+/* The equilibrium is the arithmetic mean, also when one node holds the whole
+ * sum (ratio = N: the clip's bound, reached, never crossed). */
+static void test_log_channel_one_holder(void **state)
+{
+    adse_consensus_t c[N], old[N], nb[2];
+    adse_real_t val[N];
+    int i, k;
+    (void)state;
+    for (i = 0; i < N; ++i) adse_consensus_init_log(&c[i], i == 0 ? ADSE_R(6e3) : ADSE_R(0.0), &val[i]);
+    for (k = 0; k < 15000; ++k) {
+        for (i = 0; i < N; ++i) old[i] = c[i];
+        for (i = 0; i < N; ++i) {
+            nb[0] = old[(i + 1) % N];
+            nb[1] = old[(i + N - 1) % N];
+            c[i] = old[i];
+            adse_consensus_step_log_held(&c[i], &PAPER, i == 0 ? ADSE_R(6e3) : ADSE_R(0.0), nb, 2, DT, &old[i],
+                                         (adse_real_t)(2 * N), &val[i]);
+        }
+    }
+    /* 30 s. Measured: 1000 to 9 digits (double); float 1.0 to 13.9 above
+     * (y within ~30 ulp of ln 1e3, the rounding of 15000 steps); bounds at
+     * twice the float figure, and 1e-6 for double. */
+    for (i = 0; i < N; ++i) ADSE_ASSERT_NEAR(adse_consensus_log_value(&c[i]), 1e3, ADSE_TEST_TOL(3e-2, 1e-6));
+    /* the value is clamped to e^+-80 whatever the state, and init of a non-positive input is ln 1 */
+    c[0].x = ADSE_R(1e3);
+    ADSE_ASSERT_NEAR(adse_consensus_log_value(&c[0]), exp(80.0), exp(80.0) * ADSE_TEST_TOL(1e-6, 1e-12));
+    adse_consensus_init_log(&c[1], ADSE_R(-1.0), &val[1]);
+    ADSE_ASSERT_NEAR(c[1].x, 0.0, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -380,6 +480,8 @@ int main(void)
         cmocka_unit_test(test_init_and_isolated_node),
         cmocka_unit_test(test_held_states_keep_sum_z),
         cmocka_unit_test(test_hold_check_matches_stability),
+        cmocka_unit_test(test_log_channel_wide_range),
+        cmocka_unit_test(test_log_channel_one_holder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

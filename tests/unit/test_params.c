@@ -273,12 +273,19 @@ static void test_check_implies_leaf_checks(void **state)
 }
 
 /* adse_params_cons_hold_max: the largest K with every hold 1..K accepted by
- * the held-state check for both gain sets, against a scan written here; at
- * the top (max_msg_age_us in ticks) when every hold passes; 0 for bad params. */
+ * the held-state check for both gain sets (and the lambda^p channel's gains
+ * at gamma times and divided by n_agents: adse/consensus.h, 'Log channel'),
+ * against a scan written here; at the top (max_msg_age_us in ticks) when
+ * every hold passes; 0 for bad params. */
 static int holds_ok(const adse_params_t *p, int k)
 {
     const adse_real_t dt = (adse_real_t)p->tick_us * ADSE_R(1e-6);
+    adse_consensus_params_t hi = p->cons, lo = p->cons;
+    hi.gamma *= (adse_real_t)p->n_agents;
+    lo.gamma /= (adse_real_t)p->n_agents;
     return adse_consensus_hold_check(&p->cons, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
+           adse_consensus_hold_check(&hi, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
+           adse_consensus_hold_check(&lo, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
            adse_consensus_hold_check(&p->cons_outer, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK;
 }
 
@@ -300,7 +307,8 @@ static void test_cons_hold_max(void **state)
         if (m < top) assert_false(holds_ok(&p, m + 1));
         print_message("consensus_k_i %g: stable up to %d ticks of age\n", ki[c], m);
     }
-    /* measured: 4 ticks at the defaults (degree ADSE_MAX_NEIGHBORS = 6), 19 at k_i 5, all 50 at 2.5 */
+    /* measured: 4 ticks at the defaults (degree ADSE_MAX_NEIGHBORS = 6), 18 at
+     * k_i 5 (19 before the lambda^p channel's gain ends), all 50 at 2.5 */
     adse_params_default(&p);
     assert_int_equal(adse_params_cons_hold_max(&p), 4);
     p.cons.k_i = p.cons_outer.k_i = ADSE_R(2.5);

@@ -31,10 +31,10 @@
  * Cost on the Cortex-M4F (arm-none-eabi-gcc -Os, `make firmware-report`, the
  * recorded paper-1 stream of agent 0, 4 neighbours, 2001 ticks), measured for
  * the whole loop tick (decode of the 4 messages, adse_agent_offer_msg, this
- * step, the message encode): 18.8k instructions per tick mean, 19.8k max
+ * step, the message encode): 19.0k instructions per tick mean, 20.1k max
  * (signing off). Stack: the scratch adse_tick_t of lib/src/agent_tick.h
  * (about 0.7 KiB) is most of adse_agent_step's frame; worst case of the tick
- * 1384 B static, 1336 B measured. Both scale with ADSE_MAX_NEIGHBORS;
+ * 1400 B static, 1344 B measured. Both scale with ADSE_MAX_NEIGHBORS;
  * `make firmware-report` measures them (firmware/README.md: how).
  *
  * Clocks: every time an agent reads is its own (monotonic, from its boot):
@@ -97,7 +97,29 @@
  * check's limit) or speed the link up. Defaults (k_i 10, 2 ms tick): 4
  * ticks (the check takes degree ADSE_MAX_NEIGHBORS; paper-1's degree-4 graph
  * is still stable at 9), so 5 ticks of latency or a 10 ms broadcast warn;
- * k_i 5: 19 ticks (a 20 ms broadcast with 16 ms of latency); k_i 2.5: all 50.
+ * k_i 5: 18 ticks (a 20 ms broadcast with 14 ms of latency; 19 before the
+ * lambda^p channel ran in ln, whose gains are checked at gamma N and
+ * gamma / N: adse/consensus.h, 'Log channel'); k_i 2.5: all 50.
+ *
+ * Stale neighbours: data older than max_msg_age_us leave the couplings (the
+ * terms of (6), the formation law, the consensus), but the observer (8) of
+ * an edge keeps running on the held message: the neighbour's velocity
+ * advanced with its acceleration up to max_msg_age_us and held beyond, the
+ * relative yaw carried on with the measured yaw rates (psi_ij' = w_j - w_i),
+ * and lambda (11) and the held bearing's rate (7) with them. chi moves with
+ * the pair's motion (chi' = -chi^2 u_ij . beta); an observer stopped for the
+ * gap resumed with a stale beta_hat and chi and took the jump into chi. At a
+ * 50 Hz broadcast with 30% loss, three losses in a row (2.7% of the time)
+ * already pass 100 ms. Measured on paper-1 (seed 1, consensus_k_i 5; scale
+ * error, e_L final):
+ *   50 Hz, 20 +- 5 ms latency, 30% loss   5.3% / 3.4e-2 -> 0.30% / 3.2e-3
+ *   50 Hz, 10 ms, 30% loss                2.9% / 1.3e-2 -> 0.21% / 2.1e-3
+ *   50 Hz, one tick, 30% loss             0.41%, t_scale_1pct_s 19.8 -> 0.16%, 2.07 s
+ *   agent 2 silent 2 s from t = 4 s       back under 1% 1.89 -> 0.81 s after it
+ *   agent 2 rebooted at 4 s, 0.5 s down   1.92 -> 1.50 s after the rejoin
+ * With max_msg_age_us 200 ms instead (nothing stale) the first case gave the
+ * same 0.30%. A neighbour gone for longer runs the observer on its last
+ * velocity; its chi then re-converges once the neighbour is back.
  *
  * Time gaps: in->t_us must advance (dt <= 0 is ADSE_E_DT: a repeated call or
  * a clock that went back, which a monotonic clock never does). A tick more
@@ -304,6 +326,7 @@ typedef struct {
     adse_motion_state_t motion; /* the motion mode's state (adse/motion.h) */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
     adse_consensus_t cons_sent[ADSE_CONS_CHANNELS]; /* cons as of the last broadcast ('Broadcast') */
+    adse_real_t lambda_pow_avg;                     /* e^y of the lambda^p channel (adse/consensus.h, 'Log channel') */
     int64_t t_sent_us;                              /* that broadcast's tick time */
     int32_t cons_hold_max;                          /* adse_params_cons_hold_max at init [ticks] ('Latency') */
     adse_nbr_state_t nbr[ADSE_MAX_NEIGHBORS];

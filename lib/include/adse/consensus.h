@@ -121,4 +121,55 @@ void adse_consensus_step_held(adse_consensus_t *c, const adse_consensus_params_t
 adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse_real_t dt_s, int hold_ticks,
                                         int max_degree);
 
+/*
+ * Log channel: the same PI estimator for a positive average whose inputs
+ * span many decades (lambda^p of (11): ~1e20 at start-up with lambda at a
+ * floor of 1e-4, ~10 once the team moves). The state is y = ln x, z its
+ * integral state, and the input term is gamma (r_i e^{-y_i} - 1):
+ *   y_i' = gamma (r_i e^{-y_i} - 1) - k_p sum_j (y_i - y_j) + k_i sum_j (z_i - z_j)
+ *   z_i' = -k_i sum_j (y_i - y_j)
+ * The Laplacian terms sum to zero over the agents as in the linear form, so
+ * at a common y the equilibrium is sum_i (r_i e^{-y} - 1) = 0, e^y = avg r:
+ * exactly the average, any initial (y, z). The term is linear in r (what
+ * makes the equilibrium the arithmetic mean) and bounded by clipping the
+ * ratio r_i e^{-y_i} to ratio_max. At the equilibrium the ratio is
+ * r_i / avg r <= N (N agents: N when one agent holds the whole sum), so pass
+ * ratio_max = 2 N: strictly above N, so that a clipped state is never an
+ * equilibrium (at ratio_max = N every common e^y below avg r was one when a
+ * single agent held the sum: test_consensus caught it converging to 8% of
+ * the average); the sum of the input terms is then decreasing in y, zero
+ * only at e^y = avg r.
+ * Why (a departure from [31] on this channel, measured on paper-1, float):
+ * on x = lambda^p the start-up residue (1e10 at lambda_floor 1e-2) was
+ * stored in z and decayed with the slowest mode k_i^2 mu^2 / (gamma + k_p mu)
+ * (0.9 1/s at mu = 1), and float could not resolve it: at 1 s the agents'
+ * lambda-bar spread 0.03 to 1.5 around a true 0.62; a 30 / 40 / 60 ms
+ * broadcast left consensus errors 2.9 / 6.6 / 10 (scale error 1.5 / 1.8 /
+ * 3.0%), 30% loss at 10 ms latency 0.59, lambda_floor 1e-4 15.8. In ln the
+ * residue is a few units: 0.007 / 0.009 / 0.011 (scale error 0.19 / 0.23 /
+ * 0.25%), 0.0009 with 30% loss (scale error 0.72% -> 0.11%), 0.0009 at
+ * lambda_floor 1e-4.
+ * Stability: at the equilibrium the input term's gain on y_i is gamma r_i /
+ * avg r, in [0, gamma N], not gamma; the caller checks the Euler and
+ * held-state conditions at gamma N and gamma / N (adse/params.c). Above the
+ * equilibrium range the term is bounded (the clip), and per agent the map
+ * q -> q e^{-gamma dt (q - 1)} of its ratio q settles for gamma dt q* < 2.
+ * Cost: one exp and one division per step.
+ */
+#define ADSE_CONSENSUS_LOG_MAX ADSE_R(80.0) /* |y| bound of the value: e^80 ~ 5.5e34 < FLT_MAX */
+
+/* e^y, y clamped to +-ADSE_CONSENSUS_LOG_MAX: the estimate of avg r (> 0, finite). */
+adse_real_t adse_consensus_log_value(const adse_consensus_t *c);
+
+/* y = ln r (0 for r <= 0), z = 0; *value = adse_consensus_log_value(c). */
+void adse_consensus_init_log(adse_consensus_t *c, adse_real_t r, adse_real_t *value);
+
+/* One step of the log channel on held states (as adse_consensus_step_held;
+ * r >= 0 finite, ratio_max > 1: 2 N). *value is the caller's copy of
+ * adse_consensus_log_value(c): read as the e^y of the input term, then
+ * written with the new one (one exp per step, shared with its readers). */
+void adse_consensus_step_log_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
+                                  const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s,
+                                  const adse_consensus_t *sent, adse_real_t ratio_max, adse_real_t *value);
+
 #endif /* ADSE_CONSENSUS_H */

@@ -6,7 +6,11 @@
  * lambda-bar = (sum lambda^p)^(1/p), p < 0 (paper: -5), a smooth minimum.
  * lambda is floored at lambda_floor before the negative power (flagged).
  * Choose the floor so that (number of edges) * floor^p stays finite in
- * float (p = -5: floor >= 1e-7; 1e-6 is a good default).
+ * float (p = -5: floor >= 1e-7). The team's consensus on lambda^p runs in
+ * ln (adse/consensus.h, 'Log channel') and holds any such range; the
+ * default 1e-2 (adse/params.h) is for the gradient: at 1e-4 paper-1's t_conv
+ * median over 10 seeds was 1.95 s against 1.79 s, the weakest edges' weights
+ * (lambda_ij / lambda-bar)^(p-1) taking the whole gradient early on.
  * Integer exponents with |p| <= 16 are computed by multiplication, others by pow.
  * Everything in the yaw frame of the computing agent. Reentrant; no state.
  */

@@ -66,7 +66,7 @@ typedef enum {
     X(top, REAL,   max_pos_m,        "max_pos_m",        1e5,    1.0,   1e7,   "m",         "a neighbour's estimated position beyond this in any axis is rejected (radio range)") \
     X(top, REAL,   max_est_rate,     "max_est_rate",     1e4,    1.0,   1e6,   "m/s",       "a neighbour's estimate or bearing rate beyond this is rejected (the filter's k_L/d_min per edge is 1e3)") \
     X(top, REAL,   relyaw_min_xy,    "relyaw_min_xy",    0.05,   1e-4,  0.99,  "-",         "least horizontal norm of a bearing for the relative yaw (Sect. III-C)") \
-    X(top, REAL,   bearing_gate_rad, "bearing_gate_rad", 0.1,    0,     3.2,   "rad",       "outlier gate: a detection farther than this from the predicted bearing (7) is not used (0: off)") \
+    X(top, REAL,   bearing_gate_rad, "bearing_gate_rad", 0.03,   0,     3.2,   "rad",       "outlier gate at no stated noise: a detection farther than sqrt(this^2 + (3.5 bearing_sigma_rad)^2) from the predicted bearing (7) is not used (0: off)") \
     X(top, U8,     bearing_reacquire, "bearing_reacquire", 5,    1,     200,   "frames",    "after this many gated detections in a row the next one is taken (the prediction is lost)") \
     X(top, BOOL,   predict_bearings, "predict_bearings", 1,      0,     1,     "-",         "propagate held bearings with (7) between camera frames (else hold them)") \
     X(top, REAL,   p,                "p",                -5.0,     -50,   -0.1,  "-",         "exponent of the p-norm (11)") \
