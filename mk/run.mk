@@ -2,21 +2,23 @@
 OUT ?= out
 HOST_SIM := $(B)/bin/host_sim
 
-# make run: paper-1..4 (the paper's Sect. V-A and V-B) with their plots and a comparison table in out/.
+# make run: paper-1..4 (the paper's Sect. V-A and V-B) and field-1 (a real camera and radio at once:
+# host_sim list) with their plots and a comparison table in out/.
 run: $(DEPS_STAMP) $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@mkdir -p $(OUT)
 	$(HOST_SIM) run --scenario paper-1 --out $(OUT)/paper-1
 	$(HOST_SIM) run --scenario paper-2 --out $(OUT)/paper-2
 	$(HOST_SIM) run --scenario paper-3 --out $(OUT)/paper-3
 	$(HOST_SIM) run --scenario paper-4 --out $(OUT)/paper-4
+	$(HOST_SIM) run --scenario field-1 --out $(OUT)/field-1
 	$(PYTHON) tools/plot_fig3.py --case1 $(OUT)/paper-1 --case2 $(OUT)/paper-2 --out $(OUT)/fig3.png
 	$(PYTHON) tools/plot_fig4.py --case3 $(OUT)/paper-3 --case4 $(OUT)/paper-4 --out $(OUT)/fig4.png
 	$(HOST_SIM) show paper-1 > $(OUT)/paper-1/scenario.json
 	$(HOST_SIM) show paper-4 > $(OUT)/paper-4/scenario.json
 	$(PYTHON) tools/plot_traj.py $(OUT)/paper-1 --scenario $(OUT)/paper-1/scenario.json --out $(OUT)/traj-paper-1.png --gif $(OUT)/team-paper-1.gif
 	$(PYTHON) tools/plot_traj.py $(OUT)/paper-4 --scenario $(OUT)/paper-4/scenario.json --out $(OUT)/traj-paper-4.png
-	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 $(OUT)/paper-3 $(OUT)/paper-4 --markdown $(OUT)/comparison.md
-	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, plots: $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/traj-paper-1.png $(OUT)/traj-paper-4.png $(OUT)/team-paper-1.gif, table: $(OUT)/comparison.md"
+	$(PYTHON) tools/compare.py $(OUT)/paper-1 $(OUT)/paper-2 $(OUT)/paper-3 $(OUT)/paper-4 $(OUT)/field-1 --markdown $(OUT)/comparison.md
+	@echo "results: $(OUT)/paper-1 .. $(OUT)/paper-4, $(OUT)/field-1, plots: $(OUT)/fig3.png $(OUT)/fig4.png $(OUT)/traj-paper-1.png $(OUT)/traj-paper-4.png $(OUT)/team-paper-1.gif, table: $(OUT)/comparison.md"
 .PHONY: run
 
 # Scenario tests: the CLI contract, then the paper-level outcomes, then the golden CSVs

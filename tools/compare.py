@@ -61,8 +61,15 @@ class Run(object):
             if key in SKIP:
                 continue
             if isinstance(v, dict):
-                # a group of metrics (e.g. consensus_err_final): one row per member, 'key.member'
+                # a group of metrics (e.g. consensus_err_final): one row per member, 'key.member';
+                # a per-agent list in it (link.held_age_max_s) as its largest value, 'key.member (max)'
                 for sub, x in v.items():
+                    if isinstance(x, list):
+                        if not all(runio.is_number(e) for e in x):
+                            raise RunError("%s: field '%s.%s' is a list with a non-number, expected numbers"
+                                           % (self.path, key, sub))
+                        self.values["%s.%s (max)" % (key, sub)] = float(max(x)) if x else None
+                        continue
                     if x is not None and not runio.is_number(x):
                         raise RunError("%s: field '%s.%s' is %s %r, expected a number or null"
                                        % (self.path, key, sub, type(x).__name__, x))

@@ -159,6 +159,18 @@ class CompareTest(ToolTest):
         self.assertNotIn("paper-1 / paper-3", out)
         self.assertEqual(len(re.findall(r" vs case ", out)), 4)
 
+    def test_per_agent_list_in_a_group(self):
+        # host_sim's summary.json carries link.held_age_max_s, one value per agent: shown as its max
+        a = self.make_run("a", summary(link={"sent": 10, "held_age_max_s": [0.002, 0.16, 0.004]}))
+        rc, out, err = run(COMPARE, a)
+        self.assertEqual(rc, 0, err)
+        self.assertRegex(out, r"link\.held_age_max_s \(max\)\s+0\.16")
+        self.assertRegex(out, r"link\.sent\s+10")
+        b = self.make_run("b", summary(link={"held_age_max_s": [0.1, "x"]}))
+        rc, out, err = run(COMPARE, b)
+        self.assertEqual(rc, 2)
+        self.assertIn("link.held_age_max_s", err)
+
     def test_other_scenarios_no_ratios(self):
         a = self.make_run("a", summary(scenario="mine"))
         b = self.make_run("b", summary(scenario="theirs", t_conv_s=None))

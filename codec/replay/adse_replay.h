@@ -55,7 +55,7 @@
 #include "adse/params.h"
 #include "adse_sensor.h"
 
-#define ADSE_REPLAY_VERSION 9u
+#define ADSE_REPLAY_VERSION 10u
 #define ADSE_REPLAY_IN_MAGIC 0x49524441u  /* "ADRI" as a little-endian u32 */
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */

@@ -52,12 +52,34 @@ static const char FORMATION_JSON[] = "["
                                      " {\"p\": [0.9, -1.7, 1.5],  \"psi_deg\": -130}"
                                      "]";
 
+/*
+ * field-1 (issue 12): paper-1's team under a real camera and a real radio at
+ * once: 0.5 deg of bearing noise (stated to the agents), 5% outliers, every
+ * robot in view detected, a 60 deg half-angle field of view (the agents yaw
+ * toward their neighbours: adse/agent.h, 'Field of view'), a 50 Hz broadcast
+ * with 20 +- 5 ms of latency (stated) and 30% loss, per-agent clocks (+-1 s,
+ * +-200 ppm), and a randomised initial estimate. consensus_k_i 5 for the
+ * 50 Hz broadcast (adse/consensus.h, 'Stability of held states'). Not yet the
+ * issue's <= 64 B frames: the 292 B message (117 kbit/s per agent).
+ * field-1-random: the same with paper-2's random motion, the comparison.
+ */
+static const char FIELD_JSON[] =
+    "{"
+    "\"sensors\": {\"bearing_noise_deg\": 0.5, \"velocity_noise_mps\": 0.0, \"fov_half_angle_deg\": 60.0,"
+    "            \"outlier_fraction\": 0.05, \"detect_all\": true},"
+    "\"link\": {\"latency_s\": 0.02, \"jitter_s\": 0.005, \"loss\": 0.3},"
+    "\"clocks\": {\"offset_s\": 1.0, \"drift_ppm\": 200.0},"
+    "\"randomize\": {\"p_hat0_sigma_m\": 0.1, \"psi_hat0_sigma_deg\": 3.0},"
+    "\"params\": {\"broadcast_period_us\": 20000, \"link_latency_us\": 20000, \"consensus_k_i\": 5.0,"
+    "           \"consensus_k_i_outer\": 5.0}"
+    "}";
+
 typedef struct {
     const char *name;
     const char *motion;
     const char *description;
-    double duration_s;       /* 0: the base's */
-    const char *params_json; /* NULL: paper defaults */
+    double duration_s;      /* 0: the base's */
+    const char *extra_json; /* NULL: the base; else an object whose sections replace the base's */
 } builtin_t;
 
 /*
@@ -73,10 +95,16 @@ static const builtin_t BUILTINS[] = {
     {"paper-4", "formation-active", "Sect. V-B case 4: formation control + null-space active perception (13)-(16)",
      30.0, NULL},
     {"hold", "hold", "static team: localization from the initial estimate, no motion (no scale)", 0.0, NULL},
+    {"field-1", "active",
+     "paper-1's team with a real camera and radio: 0.5 deg noise, 5% outliers, 60 deg field of view, 50 Hz "
+     "broadcast, 20 +- 5 ms, 30% loss, own clocks",
+     0.0, FIELD_JSON},
+    {"field-1-random", "random", "field-1 with paper-2's random motion (the comparison)", 0.0, FIELD_JSON},
 };
 #define N_BUILTINS (sizeof BUILTINS / sizeof BUILTINS[0])
 
-static const char *const BUILTIN_NAMES[] = {"paper-1", "paper-2", "paper-3", "paper-4", "hold", NULL};
+static const char *const BUILTIN_NAMES[] = {"paper-1", "paper-2", "paper-3",        "paper-4",
+                                            "hold",    "field-1", "field-1-random", NULL};
 
 const char *const *hs_scenario_builtin_names(void) { return BUILTIN_NAMES; }
 
@@ -113,13 +141,14 @@ static json_t *builtin_doc(const builtin_t *b)
         }
         json_object_set_new(root, "formation", f);
     }
-    if (b->params_json != NULL) {
-        json_t *f = json_loads(b->params_json, 0, &je);
-        if (f == NULL) {
+    if (b->extra_json != NULL) {
+        json_t *f = json_loads(b->extra_json, 0, &je);
+        if (f == NULL || json_object_update(root, f) != 0) {
+            json_decref(f);
             json_decref(root);
             return NULL;
         }
-        json_object_set_new(root, "params", f);
+        json_decref(f);
     }
     return root;
 }
@@ -130,7 +159,8 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
     json_error_t je;
     if (b == NULL) {
         snprintf(err, errlen,
-                 "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, paper-3, paper-4, hold; "
+                 "scenario '%s': unknown built-in scenario (expected one of: paper-1, paper-2, paper-3, paper-4, hold, "
+                 "field-1, field-1-random; "
                  "see 'host_sim list', or pass a JSON file with --scenario-file)",
                  name);
         return -1;

@@ -1,6 +1,7 @@
 /*
  * cmd_scenarios.c - `host_sim list` and `host_sim show NAME` (see commands.h).
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,7 +24,18 @@ int hs_cmd_list(int argc, char **argv)
     return 0;
 }
 
-/* Every agent parameter a scenario may set (the rows not set by the scenario itself), with sc's values. */
+/* A parameter that follows the camera unless params gives it (scenario_params.c) and equals it:
+ * not written, so that an edited sensors section still carries it. */
+static bool follows_camera(const hs_scenario_t *sc, adse_param_id_t id, double v)
+{
+    if (id == ADSE_PARAM_sfm_sigma_b) return v == (double)(adse_real_t)sc->bearing_noise_rad;
+    if (id == ADSE_PARAM_top_camera_fov_rad) return v == (double)(adse_real_t)sc->fov_half_angle_rad;
+    return false;
+}
+
+/* Every agent parameter a scenario may set (the rows not set by the scenario itself), with sc's
+ * values; but those that follow the camera (bearing_sigma_rad, camera_fov_half_angle_rad) only
+ * where they differ from it. */
 static json_t *all_params(const hs_scenario_t *sc)
 {
     json_t *o = json_object();
@@ -33,7 +45,7 @@ static json_t *all_params(const hs_scenario_t *sc)
         const adse_param_info_t *r = adse_param_info(id);
         const double v = adse_param_get(&sc->params, id);
         char s[40];
-        if (hs_param_is_scenario_level(id)) continue;
+        if (hs_param_is_scenario_level(id) || follows_camera(sc, id, v)) continue;
         if (r->type == ADSE_PT_BOOL) {
             json_object_set_new(o, adse_param_desc(id)->key, json_boolean(v != 0.0));
         } else if (r->type == ADSE_PT_REAL) {

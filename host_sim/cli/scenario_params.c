@@ -80,6 +80,8 @@ int hs_scenario_parse_params(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     /* The agents are told the camera's noise unless params says otherwise
      * (sensors were parsed before): adse/sfm.h, "Under noise". */
     sc->params.sfm.sigma_b = (adse_real_t)sc->bearing_noise_rad;
+    /* and its field of view (adse/agent.h, 'Field of view') */
+    sc->params.camera_fov_rad = (adse_real_t)sc->fov_half_angle_rad;
     if (o == NULL) return 0;
     if (!json_is_object(o)) return hs_json_fail(c, "params", "is %s, expected an object", hs_json_type_name(o));
     json_object_foreach(o, key, v)

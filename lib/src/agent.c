@@ -102,11 +102,53 @@ static void localize(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *
     }
 }
 
-/* Phase 7: the motion mode. */
+/* The azimuth (own yaw frame) of the middle of the smallest arc that holds
+ * the azimuths of the sensed neighbours: their held bearings, else (never
+ * seen: out of view from the start) the direction of their estimates. 0 when
+ * there is none. adse/agent.h, 'Field of view'. */
+static adse_real_t view_centre(const adse_agent_t *self)
+{
+    adse_real_t az[ADSE_MAX_NEIGHBORS], gap = ADSE_R(-1.0), centre = ADSE_R(0.0);
+    int n = 0, k, i;
+    for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
+        const adse_nbr_state_t *nb = &self->nbr[k];
+        adse_real_t a;
+        if ((self->cfg.nbr[k].flags & ADSE_NBR_SENSES) == 0u) continue;
+        if (nb->have_bearing) {
+            a = ADSE_ATAN2(nb->beta.y, nb->beta.x);
+        } else if (nb->have_msg) {
+            const adse_vec3_t d = adse_v3_sub(nb->msg.pose.p, self->pose.p);
+            a = adse_wrap_pi(ADSE_ATAN2(d.y, d.x) - self->pose.psi);
+        } else {
+            continue;
+        }
+        for (i = n++; i > 0 && az[i - 1] > a; --i) az[i] = az[i - 1]; /* insertion: sorted */
+        az[i] = a;
+    }
+    if (n <= 1) return n == 1 ? az[0] : ADSE_R(0.0);
+    /* the largest gap between neighbouring azimuths (around the circle); the arc is the rest */
+    for (i = 0; i < n; ++i) {
+        const adse_real_t a = az[i], b = i + 1 < n ? az[i + 1] : az[0] + ADSE_R(2.0) * ADSE_PI;
+        if (b - a > gap) {
+            gap = b - a;
+            centre = a + ADSE_R(0.5) * gap + ADSE_PI; /* opposite the middle of the gap */
+        }
+    }
+    return adse_wrap_pi(centre);
+}
+
+/* Phase 7: the motion mode, then (a camera with a stated field of view) the
+ * yaw toward the sensed neighbours (adse/agent.h, 'Field of view'). */
 static void move(adse_agent_t *self, const adse_params_t *prm, adse_tick_t *t)
 {
     const adse_status_t st = adse_motion_step(prm->motion, &self->motion, prm, &t->mv, &self->counters.motion);
     if (st != ADSE_OK) t->result = st;
+    if (prm->camera_fov_rad > ADSE_R(0.0)) {
+        adse_real_t a = view_centre(self);
+        if (a > prm->camera_fov_rad) a = prm->camera_fov_rad;
+        if (a < -prm->camera_fov_rad) a = -prm->camera_fov_rad;
+        self->motion.w_cmd += prm->k_yaw_fov * a;
+    }
 }
 
 /* A tick after a gap beyond max_dt_us: one nominal tick; the neighbours' held

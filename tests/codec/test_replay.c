@@ -24,15 +24,17 @@
 /* The sizes of version 5, counted by hand from the field lists (a change here is a new version).
  * Version 4: the parameters bearing_gate_rad and bearing_reacquire (the outlier gate); version 5:
  * max_speed_mps, max_rate_rad_s, max_pos_m, max_est_rate (physical bounds of the inputs); version 6:
- * bearing_sigma_rad, sfm_sigma_u, sfm_chi0_sigma (the observer under stated noise); version 7: k_w_excite; version 8: link_latency_us, clock_drift_ppm (per-agent clocks); version 9: broadcast_period_us (the broadcast decoupled from the tick). */
-static void test_layout_sizes_of_version_9(void **state)
+ * bearing_sigma_rad, sfm_sigma_u, sfm_chi0_sigma (the observer under stated noise); version 7: k_w_excite; version 8: link_latency_us, clock_drift_ppm (per-agent clocks); version 9: broadcast_period_us (the broadcast decoupled from the tick); version 10:
+ * camera_fov_half_angle_rad, k_yaw_fov (the field of view), and the lambda^p consensus channel's
+ * states in ln (adse/consensus.h, 'Log channel': an older stream's messages carry the linear ones). */
+static void test_layout_sizes_of_version_10(void **state)
 {
     (void)state;
-    assert_int_equal(ADSE_REPLAY_VERSION, 9);
-    /* lib's 53 parameters today: n_agents, motion, bearing_reacquire, predict_bearings 1 byte; 6 i64, 1 int,
-     * 42 real */
-    assert_int_equal(ADSE_PARAM_COUNT, 53);
-    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 6 * 8 + 4 + 42 * 4);
+    assert_int_equal(ADSE_REPLAY_VERSION, 10);
+    /* lib's 55 parameters today: n_agents, motion, bearing_reacquire, predict_bearings 1 byte; 6 i64, 1 int,
+     * 44 real */
+    assert_int_equal(ADSE_PARAM_COUNT, 55);
+    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 6 * 8 + 4 + 44 * 4);
     assert_int_equal(ADSE_REPLAY_NBR_SIZE, 1 + 1 + 12 + 12);
     assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 2 + 6 * 26 + 16 + 12 + 8);
     assert_int_equal(ADSE_REPLAY_STATE_SIZE, 8 + 3 * 4 + 3 * 4 + 3 * 4);
@@ -175,8 +177,8 @@ static void test_header_round_trip(void **state)
     (void)state;
     fixture_header(&prm, &cfg);
     adse_replay_put_in_header(buf, &prm, &cfg);
-    /* "ADRI", version 9 little-endian, the sizes */
-    assert_memory_equal(buf, "ADRI\x09\x00", 6);
+    /* "ADRI", version 10 little-endian, the sizes */
+    assert_memory_equal(buf, "ADRI\x0a\x00", 6);
     assert_int_equal(buf[6] | (buf[7] << 8), ADSE_REPLAY_IN_HDR_SIZE);
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params], 5); /* n_agents: the first parameter */
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_id], 3);
@@ -346,7 +348,7 @@ static void test_writer_writes_header_and_zeroed_records(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_layout_sizes_of_version_9),
+        cmocka_unit_test(test_layout_sizes_of_version_10),
         cmocka_unit_test(test_put_writes_every_byte),
         cmocka_unit_test(test_params_block_follows_the_descriptors),
         cmocka_unit_test(test_header_round_trip),

@@ -16,9 +16,11 @@ ko() { fail=$((fail + 1)); echo "FAIL $*"; }
 import json, sys
 t = sys.argv[1]
 base = json.load(open(t + "/p1.json"))
-def variant(name, sensors=None, randomize=None, duration=None):
+def variant(name, sensors=None, randomize=None, duration=None, params=None):
     d = json.loads(json.dumps(base))
     d["name"] = name
+    # (show leaves out the parameters that follow the camera: host_sim/README.md)
+    d["params"].update(params or {})
     if sensors: d.setdefault("sensors", {}).update(sensors)
     if randomize: d["randomize"] = randomize
     if duration: d["duration_s"] = duration
@@ -27,6 +29,8 @@ variant("outliers", {"outlier_fraction": 0.05, "detect_all": True})
 variant("occlusion", {"occlusions": [{"agent": 0, "target": 1, "from_s": 5.0, "duration_s": 2.0}]}, duration=12.0)
 variant("dropout", {"frame_dropout": 0.2})
 variant("rand", randomize={"p_hat0_sigma_m": 0.2, "psi_hat0_sigma_deg": 5.0}, duration=2.0)
+variant("fov", {"fov_half_angle_deg": 60.0})
+variant("fov_noyaw", {"fov_half_angle_deg": 60.0}, params={"k_yaw_fov": 0.0})
 PYEOF
 
 "$HS" run --scenario paper-1 --out "$T/clean" > /dev/null || ko "clean paper-1"
@@ -35,6 +39,7 @@ PYEOF
 "$HS" run --scenario-file "$T/dropout.json" --out "$T/dropout" > /dev/null || ko "dropout: the run failed"
 for s in 1 2; do "$HS" run --scenario-file "$T/rand.json" --seed $s --out "$T/rand$s" > /dev/null || ko "rand seed $s"; done
 "$HS" run --scenario-file "$T/rand.json" --seed 1 --out "$T/rand1b" > /dev/null || ko "rand seed 1 again"
+for v in fov fov_noyaw; do "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" > /dev/null || ko "$v: the run failed"; done
 
 "$PY" - "$T" <<'PYEOF' && ok "camera claims" || ko "camera claims"
 import csv, json, sys
@@ -68,6 +73,14 @@ assert d["t_conv_s"] is not None and d["scale_err_final"] < 0.01, d
 a, b, a2 = (open("%s/%s/timeseries.csv" % (t, n)).read() for n in ("rand1", "rand2", "rand1b"))
 assert a == a2, "same seed, different bytes"
 assert a != b, "seeds 1 and 2 gave the same run"
+# a 60 deg half-angle field of view (3 of paper-1's 16 edges in view at t = 0): the yaw law toward
+# the sensed neighbours (adse/agent.h, 'Field of view') localizes the team (measured: scale error
+# 0.40%, e_L 4.6e-3); without it the team never localizes (19%, e_L 0.63)
+f, f0 = S("fov"), S("fov_noyaw")
+assert f["scale_err_final"] <= 0.01 and f["e_L_final"] <= 0.01, (f["scale_err_final"], f["e_L_final"])
+assert f0["scale_err_final"] > 0.1, f0["scale_err_final"]
+print("     field of view 60 deg: scale error %.4f, e_L %.2e (no yaw law: %.4f, %.2e)"
+      % (f["scale_err_final"], f["e_L_final"], f0["scale_err_final"], f0["e_L_final"]))
 PYEOF
 
 echo "camera: $pass passed, $fail failed"

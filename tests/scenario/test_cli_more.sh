@@ -24,7 +24,9 @@ check "run --help exits 0 and lists --quiet, --progress, --transport" \
 # show: shortest round-trip numbers, every parameter with its value, and it runs as the built-in does
 check "show: no long decimal expansions (0.1, not 0.10000000000000001)" \
     sh -c "! grep -Eq '[0-9]\.[0-9]{8,}|e\+' '$T/good.json'"
-"$HS" params | awk '{print $1}' | grep -vx -e n_agents -e motion -e tick_us > "$T/keys"
+# (but the two that follow the camera, equal to it here: host_sim/README.md, "Scenario documents")
+"$HS" params | awk '{print $1}' | grep -vx -e n_agents -e motion -e tick_us \
+    -e bearing_sigma_rad -e camera_fov_half_angle_rad > "$T/keys"
 missing=$(/usr/bin/python3 -c "
 import json; d=json.load(open('$T/good.json'))['params']
 print(' '.join(k for k in open('$T/keys').read().split() if k not in d))")

@@ -183,6 +183,14 @@ else
     same "$T/sri" "$T/srl" "a reboot over LCM: summary.json (\"reboots\": 1) as in-process"
     "$RP" --log "$T/rl.lcmlog" --scenario-file "$T/reboot.json" --out "$T/rr" > /dev/null 2> "$T/rr.err" || { ko "adse_replay of the reboot's log"; cat "$T/rr.err"; }
     same "$T/reboot/timeseries.csv" "$T/rr/timeseries.csv" "adse_replay of the reboot run's LCM log: timeseries.csv as in-process"
+    # field-1 (camera and radio at once: noise, outliers, field of view, 50 Hz, loss, own clocks),
+    # 4 s: in-process, over LCM and replayed from the LCM log, the same bytes
+    "$HS" show field-1 | "$PY" -c 'import json, sys; d = json.load(sys.stdin); d["duration_s"] = 4.0; json.dump(d, sys.stdout)' > "$T/field.json" || ko "show field-1"
+    "$HS" run --scenario-file "$T/field.json" --out "$T/field" --quiet > /dev/null 2> "$T/field.err" || { ko "field-1 in-process"; cat "$T/field.err"; }
+    run_ns field --out "$T/fieldl" --lcm-log "$T/field.lcmlog"
+    for f in timeseries.csv trajectories.csv; do same "$T/field/$f" "$T/fieldl/$f" "field-1 over LCM: $f as in-process"; done
+    "$RP" --log "$T/field.lcmlog" --scenario-file "$T/field.json" --out "$T/fieldr" > /dev/null 2> "$T/fr.err" || { ko "adse_replay of field-1's log"; cat "$T/fr.err"; }
+    same "$T/field/timeseries.csv" "$T/fieldr/timeseries.csv" "adse_replay of field-1's LCM log: timeseries.csv as in-process"
 fi
 
 echo "link: $pass passed, $fail failed"

@@ -70,5 +70,15 @@ cmp -s "$T/p1/timeseries.csv" "$T/p1b/timeseries.csv" && ok "same seed: identica
 "$HS" run --scenario paper-1 --seed 2 --out "$T/p1c" > /dev/null
 cmp -s "$T/p1/timeseries.csv" "$T/p1c/timeseries.csv" && ko "another seed gave identical output" || ok "another seed: different timeseries.csv"
 
+# make run's comparison table over real host_sim summaries (every field they carry; a per-agent list
+# in one, link.held_age_max_s, once stopped it with exit 2)
+"$HS" run --scenario field-1 --duration 2 --out "$T/f1" > /dev/null || ko "field-1 run"
+if "$PY" "$(dirname "$0")/../../tools/compare.py" "$T/p1" "$T/p2" "$T/f1" --markdown "$T/cmp.md" > /dev/null 2> "$T/cmp.err" &&
+    grep -q '^| metric | paper-1 | paper-2 | field-1 |' "$T/cmp.md" && grep -q 'link.held_age_max_s (max)' "$T/cmp.md"; then
+    ok "compare.py on paper-1, paper-2, field-1: comparison.md written"
+else
+    ko "compare.py on real summaries: $(cat "$T/cmp.err")"
+fi
+
 echo "paper: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -201,6 +201,41 @@ static void test_gate_widens_with_stated_noise(void **state)
     }
 }
 
+/* Field of view (adse/agent.h): with a stated half-angle the yaw command gains k_yaw_fov times
+ * the azimuth of the middle of the smallest arc holding the sensed neighbours' bearings,
+ * saturated at the half-angle. Neighbours 1 and 2 are sensed (3 is not: its detection is
+ * dropped, and it would not count). Hold motion commands no yaw of its own. */
+static void test_fov_yaw_law(void **state)
+{
+    static const uint8_t ids[2] = {1u, 2u};
+    /* azimuths, the arc's middle expected, the command (k 1, half-angle 1.0 rad) */
+    static const double ang[4][2] = {{0.5, 1.3}, {-0.2, -1.0}, {2.8, -2.9}, {0.4, 0.4}};
+    static const double want[4] = {0.9, -0.6, 1.0, 0.4};
+    adse_params_t prm;
+    adse_agent_t a;
+    adse_agent_input_t in;
+    adse_agent_output_t out;
+    int c;
+    (void)state;
+    for (c = 0; c < 4; ++c) {
+        adse_agent_config_t cfg;
+        setup(&a, &prm);
+        cfg = a.cfg;
+        prm.camera_fov_rad = ADSE_R(1.0);
+        prm.k_yaw_fov = ADSE_R(1.0);
+        assert_int_equal(adse_agent_init(&a, &prm, &cfg), ADSE_OK);
+        frame(&in, 1, ids, ang[c], 2);
+        assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+        /* {2.8, -2.9}: the arc crosses +-pi, its middle 3.09 rad, saturated at 1.0 */
+        ADSE_ASSERT_NEAR(out.w_cmd, want[c], ADSE_TEST_TOL(1e-5, 1e-12));
+    }
+    /* no stated field of view: the paper's, no yaw */
+    setup(&a, &prm);
+    frame(&in, 1, ids, ang[0], 2);
+    assert_true(adse_agent_step(&a, &prm, &in, &out) >= 0);
+    ADSE_ASSERT_NEAR(out.w_cmd, 0.0, 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +243,7 @@ int main(void)
         cmocka_unit_test(test_outlier_gate),
         cmocka_unit_test(test_gate_off),
         cmocka_unit_test(test_gate_widens_with_stated_noise),
+        cmocka_unit_test(test_fov_yaw_law),
         cmocka_unit_test(test_random_outliers_gated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -34,7 +34,7 @@
  * step, the message encode): 19.0k instructions per tick mean, 20.1k max
  * (signing off). Stack: the scratch adse_tick_t of lib/src/agent_tick.h
  * (about 0.7 KiB) is most of adse_agent_step's frame; worst case of the tick
- * 1400 B static, 1344 B measured. Both scale with ADSE_MAX_NEIGHBORS;
+ * 1408 B static, 1352 B measured. Both scale with ADSE_MAX_NEIGHBORS;
  * `make firmware-report` measures them (firmware/README.md: how).
  *
  * Clocks: every time an agent reads is its own (monotonic, from its boot):
@@ -120,6 +120,21 @@
  * With max_msg_age_us 200 ms instead (nothing stale) the first case gave the
  * same 0.30%. A neighbour gone for longer runs the observer on its last
  * velocity; its chi then re-converges once the neighbour is back.
+ *
+ * Field of view (not in the paper, whose cameras see every neighbour): with
+ * a stated half-angle camera_fov_rad > 0 around body x, the agent adds
+ *   w_cmd += k_yaw_fov * clamp(a, +-camera_fov_rad)
+ * to its mode's yaw command, a the azimuth (own yaw frame) of the middle of
+ * the smallest arc that holds its sensed neighbours' held bearings (a
+ * neighbour never seen yet counts with the direction of its estimate). A
+ * neighbour out of view is the camera's business (held, predicted with (7),
+ * reacquired: the outlier gate above). The command turns the view by at
+ * most k_yaw_fov camera_fov_rad per second: with k_yaw_fov 1 and 60 deg,
+ * 0.021 rad per 50 Hz frame, inside the gate's 0.03 rad. Measured on paper-1
+ * with a 60 deg half-angle (3 of its 16 edges in view at t = 0), seeds 1-3,
+ * final scale error: no yaw law 19% / 99% / 25% (e_L 0.5-1.9, never
+ * localized); k_yaw_fov 1: 0.40% / 0.38% / 0.07%; 2: 0.17% / 0.34% / 1.07%;
+ * 5: 1.5% / 1.1% / 9.3% (the view turning faster than the gate allows).
  *
  * Time gaps: in->t_us must advance (dt <= 0 is ADSE_E_DT: a repeated call or
  * a clock that went back, which a monotonic clock never does). A tick more

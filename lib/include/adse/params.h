@@ -69,6 +69,8 @@ typedef enum {
     X(top, REAL,   bearing_gate_rad, "bearing_gate_rad", 0.03,   0,     3.2,   "rad",       "outlier gate at no stated noise: a detection farther than sqrt(this^2 + (3.5 bearing_sigma_rad)^2) from the predicted bearing (7) is not used (0: off)") \
     X(top, U8,     bearing_reacquire, "bearing_reacquire", 5,    1,     200,   "frames",    "after this many gated detections in a row the next one is taken (the prediction is lost)") \
     X(top, BOOL,   predict_bearings, "predict_bearings", 1,      0,     1,     "-",         "propagate held bearings with (7) between camera frames (else hold them)") \
+    X(top, REAL,   camera_fov_rad,   "camera_fov_half_angle_rad", 0.0, 0, 3.1416, "rad",    "stated half-angle of the camera's view around body x (default: sensors.fov_half_angle_deg); > 0: the agent also yaws toward its sensed neighbours (adse/agent.h, 'Field of view'); 0: omnidirectional, the paper's") \
+    X(top, REAL,   k_yaw_fov,        "k_yaw_fov",        1.0,    0,     100,   "1/s",       "gain of that yaw law: w_cmd += k_yaw_fov x (the azimuth of the middle of the smallest arc holding the sensed neighbours' bearings, saturated at camera_fov_half_angle_rad)") \
     X(top, REAL,   p,                "p",                -5.0,     -50,   -0.1,  "-",         "exponent of the p-norm (11)") \
     X(top, REAL,   lambda_floor,     "lambda_floor",     1e-2,   1e-12, 1,     "m^2/s^2",   "floor of lambda_ij before the negative power of (11)") \
     X(top, I64,    energy_window_us, "energy_window_us", 1e6,    1e3,   1e9,   "us",        "window T of the innovation energy (10), a multiple of 50 us") \
