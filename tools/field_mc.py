@@ -14,23 +14,18 @@ import json
 import math
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
+
+sys.dont_write_bytecode = True  # keep tools/ free of __pycache__
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import runio  # noqa: E402
+from runio import never  # noqa: E402
 
 
 def run(hs, tmp, name, seed):
     out = os.path.join(tmp, "%s-%d" % (name, seed))
-    r = subprocess.run([hs, "run", "--scenario", name, "--seed", str(seed), "--out", out, "--quiet"],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit("field_mc: %s seed %d failed (exit %d): %s" % (name, seed, r.returncode, r.stderr.strip()))
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
-
-
-def never(x):
-    return math.inf if x is None else x
+    return runio.run_summary(hs, out, ["--scenario", name, "--seed", str(seed)], "field_mc: %s seed %d" % (name, seed))
 
 
 def main():

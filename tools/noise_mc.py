@@ -37,6 +37,11 @@ import subprocess
 import sys
 import tempfile
 
+sys.dont_write_bytecode = True  # keep tools/ free of __pycache__
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import runio  # noqa: E402
+from runio import never  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCEN_DIR = os.path.join(HERE, "..", "tests", "scenario")
 RAND = {"p_hat0_sigma_m": 0.1, "psi_hat0_sigma_deg": 3.0}
@@ -67,16 +72,8 @@ def run(hs, tmp, key, scen, seed):
     fn = out + ".json"
     with open(fn, "w") as f:
         json.dump(scen, f)
-    r = subprocess.run([hs, "run", "--scenario-file", fn, "--seed", str(seed), "--out", out, "--quiet"],
-                       capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit("noise_mc: %s seed %d failed (exit %d): %s" % (key, seed, r.returncode, r.stderr.strip()))
-    with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
-
-
-def never(x):
-    return math.inf if x is None else x
+    return runio.run_summary(hs, out, ["--scenario-file", fn, "--seed", str(seed)],
+                             "noise_mc: %s seed %d" % (key, seed))
 
 
 def fmt(x, spec="%.3g"):

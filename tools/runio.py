@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import subprocess
 
 import numpy as np
 
@@ -26,6 +27,24 @@ NULL_IS_INF = ("t_conv_s",)
 
 class RunError(Exception):
     """A run folder, file or field is missing or malformed."""
+
+
+def run_summary(host_sim, out, args, what):
+    """Run `host_sim run ARGS --out OUT --quiet` and return OUT/summary.json as a dict.
+
+    A failed run ends the calling study: SystemExit with `what` (e.g. "noise_mc: paper-1 seed 3"),
+    the exit code and host_sim's stderr.
+    """
+    r = subprocess.run([host_sim, "run"] + list(args) + ["--out", out, "--quiet"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit("%s failed (exit %d): %s" % (what, r.returncode, r.stderr.strip()))
+    with open(os.path.join(out, "summary.json")) as f:
+        return json.load(f)
+
+
+def never(x):
+    """A time that may be null (never happened) as a number: +inf for null."""
+    return math.inf if x is None else x
 
 
 def summary_path(run_dir):
