@@ -80,7 +80,11 @@ static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm
  * 'Log channel'): its input term's gain on an agent is gamma r_i e^{-y_i},
  * in [0, gamma n_agents]. Both ends: gamma n_agents (the agent that holds
  * the whole sum) and gamma / n_agents (one with a share far below average;
- * at 0 the average mode is held only by the others, not by itself). */
+ * at 0 the average mode is held only by the others, not by itself). At the
+ * 2 ms tick with the default gains the upper end keeps Euler stable up to
+ * n_agents = 8 (dt (gamma N + 2 k_p max_degree) < 2); a larger team needs a
+ * smaller consensus_gamma, or the input term taken implicitly in y (its
+ * fixed point is the same; see the closing note of session 8). */
 static void log_ends(const adse_params_t *prm, adse_consensus_params_t ends[2])
 {
     ends[0] = ends[1] = prm->cons;

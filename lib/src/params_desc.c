@@ -31,9 +31,9 @@ const char *adse_params_relation(adse_param_id_t id)
     case ADSE_PARAM_nullspace_w0: return "|w_lambda0| must not exceed w_lambda_max";
     case ADSE_PARAM_cons_k_i:
         return "consensus_gamma, consensus_k_p and consensus_k_i must keep explicit Euler stable at tick_us, with the "
-               "neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS, and with "
-               "consensus_gamma "
-               "times and divided by n_agents (the lambda^p channel's gains, adse/consensus.h 'Log channel')";
+               "neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS, also with "
+               "consensus_gamma times and divided by n_agents (the lambda^p channel's gains, adse/consensus.h "
+               "'Log channel')";
     case ADSE_PARAM_cons_outer_k_i:
         return "consensus_gamma_outer, consensus_k_p_outer and consensus_k_i_outer must keep explicit Euler stable "
                "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS "
