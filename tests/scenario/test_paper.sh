@@ -80,5 +80,15 @@ else
     ko "compare.py on real summaries: $(cat "$T/cmp.err")"
 fi
 
+# tools/field_mc.py over one seed: both runs, the table and the issue's two claims (ok or FAIL each;
+# 30 seeds in host_sim/README.md, "field-1")
+if "$PY" "$(dirname "$0")/../../tools/field_mc.py" "$HS" --seeds 1 > "$T/fmc" 2> "$T/fmc.err" &&
+    grep -q '^| field-1 (active) |' "$T/fmc" && grep -q '^| field-1-random |' "$T/fmc" &&
+    grep -q 'active reaches 1% first in [01] of 1 seeds' "$T/fmc" && [ "$(grep -c -e '^- ok ' -e '^- FAIL ' "$T/fmc")" -eq 2 ]; then
+    ok "field_mc.py --seeds 1: the table and both claims"
+else
+    ko "field_mc.py --seeds 1: $(cat "$T/fmc.err") $(tail -3 "$T/fmc")"
+fi
+
 echo "paper: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
