@@ -102,15 +102,15 @@ static bool cons_ok(const adse_params_t *prm)
 
 int adse_params_cons_hold_max(const adse_params_t *prm)
 {
+    adse_consensus_params_t ends[2];
     adse_real_t dt_s;
     int64_t top;
     int k;
     if (adse_params_check(prm) != ADSE_OK) return 0; /* before the division: tick_us > 0 */
     dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
     top = (prm->max_msg_age_us + prm->tick_us - 1) / prm->tick_us;
+    log_ends(prm, ends);
     for (k = 2; k <= top && k < ADSE_CONSENSUS_HOLD_MAX; ++k) {
-        adse_consensus_params_t ends[2];
-        log_ends(prm, ends);
         if (adse_consensus_hold_check(&prm->cons, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
             adse_consensus_hold_check(&ends[0], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
             adse_consensus_hold_check(&ends[1], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
@@ -150,7 +150,10 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
           prm->max_speed_mps >= ADSE_R(2.0) * prm->u_F_max)) {
         return ADSE_PARAM_top_max_speed_mps;
     }
-    if (!(prm->max_rate_rad_s >= ADSE_R(3.0) * prm->nullspace.w_max)) return ADSE_PARAM_top_max_rate_rad_s;
+    /* the yaw rates the laws command: (15)'s and the field-of-view law's bound (adse/agent.h) */
+    if (!(prm->max_rate_rad_s >= ADSE_R(3.0) * (prm->nullspace.w_max + prm->k_yaw_fov * prm->camera_fov_rad))) {
+        return ADSE_PARAM_top_max_rate_rad_s;
+    }
     return ADSE_PARAM_COUNT;
 }
 

@@ -42,7 +42,9 @@ const char *adse_params_relation(adse_param_id_t id)
     case ADSE_PARAM_sfm_h: return "h * tick_us must stay below 2 (explicit Euler of (8))";
     case ADSE_PARAM_top_max_speed_mps:
         return "max_speed_mps must be at least twice the commanded speed, max(sqrt(2 nu_star), u_F_max)";
-    case ADSE_PARAM_top_max_rate_rad_s: return "max_rate_rad_s must be at least 3 w_lambda_max";
+    case ADSE_PARAM_top_max_rate_rad_s:
+        return "max_rate_rad_s must be at least 3 (w_lambda_max + k_yaw_fov camera_fov_half_angle_rad), 3 times the "
+               "yaw rate the laws command";
     default: return "it must be inside the range of its row (adse/params.h)";
     }
 }

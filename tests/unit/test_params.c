@@ -148,6 +148,14 @@ static void test_cross_field_named(void **state)
     p.nullspace.w_max = ADSE_R(1.0);
     p.max_rate_rad_s = ADSE_R(2.9);
     expect_rejected(&p, ADSE_PARAM_top_max_rate_rad_s, "max_rate_rad_s < 3 w_max");
+    /* the field-of-view yaw law commands up to k_yaw_fov camera_fov: 3 (0.6 + 10 x 1.5) = 46.8 */
+    adse_params_default(&p);
+    p.camera_fov_rad = ADSE_R(1.5);
+    p.k_yaw_fov = ADSE_R(10.0);
+    p.max_rate_rad_s = ADSE_R(46.0);
+    expect_rejected(&p, ADSE_PARAM_top_max_rate_rad_s, "max_rate_rad_s < 3 (w_max + k_yaw_fov fov)");
+    p.max_rate_rad_s = ADSE_R(47.0);
+    assert_int_equal(adse_params_check(&p), ADSE_OK);
 }
 
 /* Bytes of the leaf struct at prefix covered by rows (each byte at most once). */
