@@ -75,7 +75,7 @@ assert a == a2, "same seed, different bytes"
 assert a != b, "seeds 1 and 2 gave the same run"
 # a 60 deg half-angle field of view (3 of paper-1's 16 edges in view at t = 0): the yaw law toward
 # the sensed neighbours (adse/agent.h, 'Field of view') localizes the team (measured: scale error
-# 0.40%, e_L 4.6e-3); without it the team never localizes (19%, e_L 0.63)
+# 0.40%, e_L 4.6e-3); without it the team never localizes (26%, e_L 0.63)
 f, f0 = S("fov"), S("fov_noyaw")
 assert f["scale_err_final"] <= 0.01 and f["e_L_final"] <= 0.01, (f["scale_err_final"], f["e_L_final"])
 assert f0["scale_err_final"] > 0.1, f0["scale_err_final"]

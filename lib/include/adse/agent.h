@@ -128,11 +128,11 @@
  * the smallest arc that holds its sensed neighbours' held bearings (a
  * neighbour never seen yet counts with the direction of its estimate). A
  * neighbour out of view is the camera's business (held, predicted with (7),
- * reacquired: the outlier gate above). The command turns the view by at
+ * reacquired: the outlier gate, lib/src/agent_edges.c). The command turns the view by at
  * most k_yaw_fov camera_fov_rad per second: with k_yaw_fov 1 and 60 deg,
  * 0.021 rad per 50 Hz frame, inside the gate's 0.03 rad. Measured on paper-1
  * with a 60 deg half-angle (3 of its 16 edges in view at t = 0), seeds 1-3,
- * final scale error: no yaw law 19% / 99% / 25% (e_L 0.5-1.9, never
+ * final scale error: no yaw law 26% / 99% / 19% (e_L 0.5-1.9, never
  * localized); k_yaw_fov 1: 0.40% / 0.38% / 0.07%; 2: 0.17% / 0.34% / 1.07%;
  * 5: 1.5% / 1.1% / 9.3% (the view turning faster than the gate allows).
  *

@@ -146,9 +146,9 @@ adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse
  * lambda-bar spread 0.03 to 1.5 around a true 0.62; a 30 / 40 / 60 ms
  * broadcast left consensus errors 2.9 / 6.6 / 10 (scale error 1.5 / 1.8 /
  * 3.0%), 30% loss at 10 ms latency 0.59, lambda_floor 1e-4 15.8. In ln the
- * residue is a few units: 0.007 / 0.009 / 0.011 (scale error 0.19 / 0.23 /
- * 0.25%), 0.0009 with 30% loss (scale error 0.72% -> 0.11%), 0.0009 at
- * lambda_floor 1e-4.
+ * residue is a few units: 0.0070 / 0.0087 / 0.0094 (scale error 0.19 /
+ * 0.23 / 0.26%), 0.0009 with 30% loss (scale error 0.72% -> 0.13%), 0.0009
+ * at lambda_floor 1e-4 (t_conv_s 10.7 -> 1.674 s).
  * Stability: at the equilibrium the input term's gain on y_i is gamma r_i /
  * avg r, in [0, gamma N], not gamma; the caller checks the Euler and
  * held-state conditions at gamma N and gamma / N (adse/params.c). Above the
