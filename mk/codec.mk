@@ -3,6 +3,7 @@
 #   codec/replay/   the replay stream format (adse_replay.h) and its host-side writer
 #   codec/sensor/   body-frame sensor data -> adse_agent_input_t (the de-rotation)
 #   codec/auth/     SipHash-2-4 and the signing envelope (adse_auth.h)
+#   codec/frame/    the message as radio frames of a stated MTU, with the sender's scheduler (adse_frame.h)
 # One archive per variant, $(B)/<variant>/libadse_codec.a; the host variants also hold the
 # stream writer (stdio), the m4f one does not.
 LCM_TYPES := $(wildcard codec/lcm/*.lcm)
@@ -10,7 +11,7 @@ GEN_DIR := $(B)/gen
 GEN_STAMP := $(GEN_DIR)/.stamp
 # Generated code is not ours: compile it without the strict warning set.
 GEN_CFLAGS := -std=c99 -O2 -g -w -I$(GEN_DIR)
-CODEC_INC := -Icodec/lcm -Icodec/replay -Icodec/sensor -Icodec/auth -I$(GEN_DIR)
+CODEC_INC := -Icodec/lcm -Icodec/replay -Icodec/sensor -Icodec/auth -Icodec/frame -I$(GEN_DIR)
 CODEC_HDR := $(wildcard codec/*/*.h)
 
 $(GEN_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
@@ -20,7 +21,8 @@ $(GEN_STAMP): $(LCM_TYPES) | $(DEPS_STAMP)
 MSG_GEN_C = $(GEN_DIR)/adse_agent_msg.c
 
 # Our codec sources per directory (replay_write.c: host variants only).
-CODEC_SRC := codec/lcm/adse_msg_lcm.c codec/replay/replay_fmt.c codec/sensor/sensor.c codec/auth/siphash.c codec/auth/auth.c
+CODEC_SRC := codec/lcm/adse_msg_lcm.c codec/replay/replay_fmt.c codec/sensor/sensor.c codec/auth/siphash.c codec/auth/auth.c \
+             codec/frame/frame.c
 CODEC_HOST_SRC := codec/replay/replay_write.c
 
 define codec_cc
@@ -39,6 +41,8 @@ $(B)/$(1)/codec/%.o: codec/replay/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 $(B)/$(1)/codec/%.o: codec/sensor/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 	$$(codec_cc)
 $(B)/$(1)/codec/%.o: codec/auth/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
+	$$(codec_cc)
+$(B)/$(1)/codec/%.o: codec/frame/%.c $(CODEC_HDR) $(GEN_STAMP) $(LIB_HDR)
 	$$(codec_cc)
 $(B)/$(1)/codec/%.o: CODEC_CC := $(2) $(3) $(CODEC_INC)
 $(B)/$(1)/libadse_codec.a: $(B)/$(1)/codec/gen_agent_msg.o $(patsubst %.c,$(B)/$(1)/codec/%.o,$(notdir $(6)))

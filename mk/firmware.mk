@@ -102,6 +102,11 @@ $(FW_T)/compare_replay: tests/target/compare_replay.c $(B)/host/libadse_codec.a 
 FW_PAPER1 := $(FW_T)/paper1/replay_agent_0.adri
 $(FW_PAPER1): $(B)/bin/host_sim
 	@$(B)/bin/host_sim run --scenario paper-1 --duration 4 --record-agent 0 --out $(FW_T)/paper1 > /dev/null
+# field-1's stream of agent 0, 4 s: 64-byte radio frames (codec/frame) at 50 Hz, camera noise,
+# outliers, field of view, loss and own clocks, through the same images
+FW_FIELD1 := $(FW_T)/field1/replay_agent_0.adri
+$(FW_FIELD1): $(B)/bin/host_sim
+	@$(B)/bin/host_sim run --scenario field-1 --duration 4 --record-agent 0 --out $(FW_T)/field1 > /dev/null
 # The test programs run-tests.sh runs: wrappers with the paths baked in (rewritten every time:
 # FW_STREAM may change between runs). An empty stream = the synthetic one of make_stream.
 # $(call fw_target_test,test name,variable holding the QEMU command,image,stream)
@@ -116,6 +121,7 @@ endef
 FW_STM32_ELF := $(FW_OUT)/stm32f405-replay/adse-stm32f405-replay.elf
 $(eval $(call fw_target_test,target_replay,FW_QEMU,$(FW_QEMU_ELF),$(FW_STREAM)))
 $(eval $(call fw_target_test,target_paper1,FW_QEMU,$(FW_QEMU_ELF),$(FW_PAPER1)))
+$(eval $(call fw_target_test,target_field1,FW_QEMU,$(FW_QEMU_ELF),$(FW_FIELD1)))
 $(eval $(call fw_target_test,target_stm32_replay,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_STREAM)))
 $(eval $(call fw_target_test,target_stm32_paper1,FW_QEMU_STM32,$(FW_STM32_ELF),$(FW_PAPER1)))
 # Signed replays of the paper-1 stream (tests/target/run_signed.sh): signed == unsigned on the host

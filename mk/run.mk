@@ -34,6 +34,7 @@ test-scenario: $(HOST_SIM) $(LCM_BINS) $(B)/bin/bench_fleet
 	@sh scripts/run-tests.sh cmd scenario-clocks -- sh tests/scenario/test_clocks.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-broadcast -- sh tests/scenario/test_broadcast.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-latency -- sh tests/scenario/test_latency.sh $(HOST_SIM) $(PYTHON)
+	@sh scripts/run-tests.sh cmd scenario-frames -- sh tests/scenario/test_frames.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-params-sweep -- sh tests/scenario/test_params_sweep.sh $(HOST_SIM) $(PYTHON)
 	@sh scripts/run-tests.sh cmd scenario-golden -- $(PYTHON) tools/golden.py --check $(HOST_SIM)
 	@sh scripts/run-tests.sh cmd install -- sh tests/scenario/test_install.sh

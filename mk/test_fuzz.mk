@@ -6,12 +6,12 @@
 #                      (new inputs go to build/fuzz/corpus/<t>/, crashes to build/fuzz/crash-<t>-*)
 #   make test-fuzz     (part of make test) replay every committed corpus, then fuzz each target
 #                      FUZZ_TEST_SECONDS (4)
-#   FUZZ_TARGETS=...   a subset (msg agent scenario replay lcmlog lcmpkt)
+#   FUZZ_TARGETS=...   a subset (msg frame agent scenario replay lcmlog lcmpkt)
 FUZZ_CC ?= $(or $(shell command -v clang-14 2>/dev/null),clang)
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?=
 FUZZ_TEST_SECONDS ?= 4
-FUZZ_TARGETS ?= msg agent scenario replay lcmlog lcmpkt
+FUZZ_TARGETS ?= msg frame agent scenario replay lcmlog lcmpkt
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS := $(WARN) -O1 -g -fno-fast-math -Ilib/include -I$(B)/gen -fsanitize=fuzzer-no-link $(FUZZ_SAN)
 FUZZ_HS_CFLAGS := $(FUZZ_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC) $(SPARSE_CFLAGS)

@@ -92,6 +92,8 @@ adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len
     m->u_b = v3f(w.vel);
     m->w = (adse_real_t)w.vel[3];
     m->n_bearings = (uint8_t)w.n_bearings;
+    m->cons_absent = 0u; /* the whole message: every item carried */
+    m->flags = 0u;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
         m->bearing_id[k] = (uint8_t)w.bearing_id[k];
         m->bearing[k] = v3f(w.bearing[k]);

@@ -9,6 +9,7 @@
 #include "loop.h"
 
 #include <string.h>
+#include "adse_frame.h"
 #include "adse_hal.h"
 #include "adse_msg_lcm.h"
 #include "adse_sensor.h"
@@ -23,6 +24,10 @@ static const char radio_ad[] = ADSE_LOOP_RADIO_AD;
 #else
 #define FRAME_CAP ADSE_MSG_WIRE_SIZE
 #endif
+#if ADSE_LOOP_FRAME_MTU > 0 &&                                                                                         \
+    (ADSE_LOOP_FRAME_MTU < ADSE_FRAME_HEADER + 17 * ADSE_LOOP_AUTH || ADSE_LOOP_FRAME_MTU > FRAME_CAP)
+#error "ADSE_LOOP_FRAME_MTU must hold a frame's header and state (and the signing envelope's 17 B), and fit the buffers"
+#endif
 
 typedef struct {
     adse_params_t prm;
@@ -34,6 +39,9 @@ typedef struct {
     adse_hal_frame_t frame;
     uint8_t rx_buf[FRAME_CAP + 1]; /* one spare byte: a longer frame is detected, not truncated */
     uint8_t tx_buf[FRAME_CAP];
+#if ADSE_LOOP_FRAME_MTU > 0
+    adse_frame_tx_t tx; /* the frame scheduler (ADSE_LOOP_FRAME_MTU) */
+#endif
     uint32_t hal_frames_dropped;
     adse_loop_counters_t cnt;
     adse_loop_report_t rep;
@@ -90,19 +98,20 @@ static int auth_open(const uint8_t **p, size_t *n)
     return -1;
 }
 
-/* The encoded message in tx_buf, signed when signing: the frame's length, or 0. */
+/* The encoded message or frame (enc bytes, < 0: failed) in tx_buf, signed when signing: the frame's length, or 0. */
 static size_t auth_seal(int enc)
 {
     size_t n = 0;
-    if (enc != ADSE_MSG_WIRE_SIZE) return 0;
-    if (!L.signing) return ADSE_MSG_WIRE_SIZE;
+    if (enc <= 0) return 0;
+    if (!L.signing) return (size_t)enc;
     if (L.sg.seq + 1u >= L.seq_end) return 0; /* this session's sequences are used up: reboot */
-    if (adse_auth_sign(&L.sg, radio_ad, RADIO_AD_LEN, L.tx_buf + ADSE_AUTH_HDR_SIZE, ADSE_MSG_WIRE_SIZE, L.tx_buf,
+    if (adse_auth_sign(&L.sg, radio_ad, RADIO_AD_LEN, L.tx_buf + ADSE_AUTH_HDR_SIZE, (size_t)enc, L.tx_buf,
                        sizeof L.tx_buf, &n) != ADSE_AUTH_OK)
         return 0;
     return n;
 }
 #define TX_PAYLOAD (L.signing ? L.tx_buf + ADSE_AUTH_HDR_SIZE : L.tx_buf)
+#define SIGNING L.signing
 #define SENDER_OK(m, p) (!L.signing || (m)->sender == L.rx_buf[2]) /* the envelope's sender byte */
 #else
 static adse_status_t auth_init(const adse_agent_config_t *cfg)
@@ -116,8 +125,9 @@ static int auth_open(const uint8_t **p, size_t *n)
     (void)n;
     return 0;
 }
-static size_t auth_seal(int enc) { return enc == ADSE_MSG_WIRE_SIZE ? ADSE_MSG_WIRE_SIZE : 0u; }
+static size_t auth_seal(int enc) { return enc > 0 ? (size_t)enc : 0u; }
 #define TX_PAYLOAD L.tx_buf
+#define SIGNING false
 #define SENDER_OK(m, p) true
 #endif
 
@@ -129,10 +139,34 @@ adse_status_t adse_loop_init(const adse_params_t *prm, const adse_agent_config_t
     L.prm = *prm;
     s = adse_agent_init(&L.agent, &L.prm, cfg);
     if (s == ADSE_OK) s = auth_init(cfg);
+#if ADSE_LOOP_FRAME_MTU > 0
+    adse_frame_tx_init(&L.tx, adse_agent_cons_channels(&L.prm));
+#endif
     L.ready = (s == ADSE_OK);
     L.rep.status = ADSE_E_STATE;
     L.rep.out = &L.out;
     return s;
+}
+
+/* A whole message (by its length) or a frame, its time unwrapped against the sender's held one. */
+static int decode(adse_msg_t *m, const uint8_t *p, size_t n)
+{
+    int32_t from;
+    if (n == ADSE_MSG_WIRE_SIZE) return adse_msg_decode(m, p, n) == ADSE_WIRE_OK ? 0 : -1;
+    from = adse_frame_sender(p, n);
+    if (from < 0 || from > UINT8_MAX) return -1;
+    return adse_frame_decode(m, p, n, adse_agent_held_t_us(&L.agent, (uint8_t)from)) == ADSE_FRAME_OK ? 0 : -1;
+}
+
+/* The tick's broadcast: the whole message, or its next frame (ADSE_LOOP_FRAME_MTU). */
+static int encode(void)
+{
+#if ADSE_LOOP_FRAME_MTU > 0
+    const size_t mtu = (size_t)ADSE_LOOP_FRAME_MTU - (SIGNING ? (size_t)ADSE_AUTH_OVERHEAD : 0u);
+    return adse_frame_encode(&L.tx, TX_PAYLOAD, mtu, &L.out.msg);
+#else
+    return adse_msg_encode(TX_PAYLOAD, ADSE_MSG_WIRE_SIZE, &L.out.msg);
+#endif
 }
 
 /*
@@ -154,11 +188,11 @@ static void receive(int64_t now_us)
         if (got == 0) break;
         L.cnt.n_rx++;
         if (got > 0 && auth_open(&p, &n) != 0) continue;
-        if (got < 0 || n != ADSE_MSG_WIRE_SIZE) {
+        if (got < 0 || !(n == ADSE_MSG_WIRE_SIZE || (n >= ADSE_FRAME_HEADER && n <= ADSE_FRAME_MAX))) {
             L.cnt.n_rx_size++;
             continue;
         }
-        if (adse_msg_decode(m, p, n) != ADSE_WIRE_OK) {
+        if (decode(m, p, n) != 0) {
             L.cnt.n_rx_decode++;
             continue;
         }
@@ -238,7 +272,7 @@ adse_status_t adse_loop_tick(void)
     u[2] = (float)L.out.u_cmd_b.z;
     command(u, (float)L.out.w_cmd);
     if (!L.out.send) return s; /* not a broadcast tick (adse/agent.h, 'Broadcast') */
-    n_tx = auth_seal(adse_msg_encode(TX_PAYLOAD, ADSE_MSG_WIRE_SIZE, &L.out.msg));
+    n_tx = auth_seal(encode());
     if (n_tx == 0 || adse_hal_radio_send(L.tx_buf, n_tx) != 0) L.cnt.n_tx_fail++;
     return s;
 }

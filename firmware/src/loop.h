@@ -37,6 +37,18 @@
 #endif
 
 /*
+ * The radio's frame size (codec/frame/adse_frame.h): 0 sends the whole
+ * message (the LCM encoding, ADSE_MSG_WIRE_SIZE bytes) at every broadcast
+ * tick; a size >= ADSE_FRAME_HEADER (+ ADSE_AUTH_OVERHEAD when signing) sends
+ * one frame of at most that many bytes instead, the items that waited longest
+ * (the signing envelope inside it). Received frames of both kinds are taken
+ * whatever this is: a whole message by its length, a frame otherwise.
+ */
+#ifndef ADSE_LOOP_FRAME_MTU
+#define ADSE_LOOP_FRAME_MTU 0
+#endif
+
+/*
  * Associated data of every signed radio frame (adse_auth.h's ad): a fixed
  * short tag, not the empty string. The team key may also sign other links
  * (host_sim's LCM channels put their channel name there: ADSE_IN_<i>,
@@ -57,7 +69,7 @@ typedef struct {
     uint64_t n_steps_rejected; /* steps that returned a negative status (hover commanded) */
     uint64_t n_state_invalid;  /* adse_hal_state_read returned false (step skipped, hover) */
     uint64_t n_rx;             /* frames received */
-    uint64_t n_rx_size;        /* dropped: too long or not ADSE_MSG_WIRE_SIZE bytes */
+    uint64_t n_rx_size;        /* dropped: too long, or neither ADSE_MSG_WIRE_SIZE bytes nor a frame's */
     uint64_t n_rx_decode;      /* dropped: LCM fingerprint/field error */
     uint64_t n_rx_invalid;     /* dropped: adse_agent_check_msg refused (bad field, unknown, stale...) */
     uint64_t n_rx_superseded;  /* dropped: a newer message from the same sender in the same tick */

@@ -10,6 +10,7 @@
  * added to the digest. Inside the tick the HAL only copies.
  */
 #include <string.h>
+#include "adse_frame.h"
 #include "adse_msg_lcm.h"
 #include "loop.h"
 #include "replay_hal.h"
@@ -104,6 +105,8 @@ static uint8_t sender_of(const uint8_t *raw, size_t len)
 {
     static adse_msg_t m;
     const adse_agent_t *a = adse_loop_agent();
+    const int32_t from = len == ADSE_MSG_WIRE_SIZE ? -1 : adse_frame_sender(raw, len); /* a frame's */
+    if (from >= 0 && from < ADSE_AUTH_MAX_SENDERS) return (uint8_t)from;
     if (adse_msg_decode(&m, raw, len) == ADSE_WIRE_OK && m.sender < ADSE_AUTH_MAX_SENDERS) return m.sender;
     return a->cfg.n_nbrs > 0 ? a->cfg.nbr[0].id : 0u;
 }

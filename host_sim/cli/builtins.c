@@ -59,15 +59,16 @@ static const char FORMATION_JSON[] = "["
  * toward their neighbours: adse/agent.h, 'Field of view'), a 50 Hz broadcast
  * with 20 +- 5 ms of latency (stated) and 30% loss, per-agent clocks (+-1 s,
  * +-200 ppm), and a randomised initial estimate. consensus_k_i 5 for the
- * 50 Hz broadcast (adse/consensus.h, 'Stability of held states'). Not yet the
- * issue's <= 64 B frames: the 292 B message (117 kbit/s per agent).
+ * 50 Hz broadcast (adse/consensus.h, 'Stability of held states'). The
+ * broadcast is one 64-byte frame (codec/frame/adse_frame.h): the pose and
+ * some of the items, 25.6 kbit/s per agent.
  * field-1-random: the same with paper-2's random motion, the comparison.
  */
 static const char FIELD_JSON[] =
     "{"
     "\"sensors\": {\"bearing_noise_deg\": 0.5, \"velocity_noise_mps\": 0.0, \"fov_half_angle_deg\": 60.0,"
     "            \"outlier_fraction\": 0.05, \"detect_all\": true},"
-    "\"link\": {\"latency_s\": 0.02, \"jitter_s\": 0.005, \"loss\": 0.3},"
+    "\"link\": {\"latency_s\": 0.02, \"jitter_s\": 0.005, \"loss\": 0.3, \"frame_mtu\": 64},"
     "\"clocks\": {\"offset_s\": 1.0, \"drift_ppm\": 200.0},"
     "\"randomize\": {\"p_hat0_sigma_m\": 0.1, \"psi_hat0_sigma_deg\": 3.0},"
     "\"params\": {\"broadcast_period_us\": 20000, \"link_latency_us\": 20000, \"consensus_k_i\": 5.0,"

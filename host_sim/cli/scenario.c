@@ -321,9 +321,9 @@ static int parse_models(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
     static const char *const sensor_keys[] = {
         "bearing_noise_deg", "velocity_noise_mps", "fov_half_angle_deg", "outlier_fraction",
         "detect_all",        "frame_dropout",      "occlusions",         NULL};
-    static const char *const link_keys[] = {
-        "latency_ticks", "latency_s",         "jitter_s", "loss",    "burst_loss", "duplicate",
-        "bandwidth_Bps", "bandwidth_burst_B", "outages",  "reboots", NULL};
+    static const char *const link_keys[] = {"latency_ticks", "latency_s", "jitter_s",      "loss",
+                                            "burst_loss",    "duplicate", "bandwidth_Bps", "bandwidth_burst_B",
+                                            "outages",       "reboots",   "frame_mtu",     NULL};
     static const char *const integ_keys[] = {"rtol", "atol", NULL};
     json_t *v;
     double d;

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "adse_frame.h"
 #include "scenario_json.h"
 
 static int64_t to_us(double s) { return (int64_t)llround(s * 1e6); }
@@ -106,7 +107,7 @@ static int parse_losses(hs_json_ctx_t *c, hs_link_t *lk, json_t *v)
 
 int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
 {
-    long long bw = 0, burst = 0;
+    long long bw = 0, burst = 0, mtu = 0;
     memset(&sc->link, 0, sizeof sc->link);
     sc->link.latency_ticks = 1;
     sc->link.latency_us = sc->tick_us;
@@ -116,5 +117,11 @@ int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
     if (hs_json_get_int(c, v, "bandwidth_burst_B", "link.bandwidth_burst_B", 0, 1000000000, &burst, false)) return -1;
     sc->link.bandwidth_Bps = bw;
     sc->link.bandwidth_burst_B = burst;
+    if (hs_json_get_int(c, v, "frame_mtu", "link.frame_mtu", 0, 65535, &mtu, false)) return -1;
+    if (mtu != 0 && mtu < ADSE_FRAME_HEADER)
+        return hs_json_fail(c, "link.frame_mtu",
+                            "%lld: a frame holds at least its %d-byte header and state (0: the whole message)", mtu,
+                            ADSE_FRAME_HEADER);
+    sc->link.frame_mtu = (int)mtu;
     return parse_events(c, sc, v, 0) || parse_events(c, sc, v, 1);
 }

@@ -90,7 +90,7 @@ typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) == AD
 typedef char check_lcm_rx[(sizeof(((adse_tick_input *)0)->rx) == (size_t)HS_RX_MAX * ADSE_MSG_WIRE_SIZE) ? 1 : -1];
 
 void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t tick, const adse_agent_input_t *in,
-                     const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n_rx)
+                     const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], const uint16_t *rx_len, int n_rx)
 {
     int k;
     memset(L, 0, sizeof *L);
@@ -112,7 +112,10 @@ void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t t
         L->bearing[k][2] = (double)in->bearing[k].beta.z;
     }
     L->n_rx = (int8_t)n_rx;
-    for (k = 0; k < n_rx; ++k) memcpy(L->rx[k], rx[k], ADSE_MSG_WIRE_SIZE);
+    for (k = 0; k < n_rx; ++k) {
+        L->rx_len[k] = (int16_t)rx_len[k];
+        memcpy(L->rx[k], rx[k], rx_len[k]);
+    }
 }
 
 int hs_input_from_lcm(const adse_tick_input *L, int n_agents, adse_agent_input_t *in, const char **why)
@@ -126,6 +129,12 @@ int hs_input_from_lcm(const adse_tick_input *L, int n_agents, adse_agent_input_t
     if (L->n_rx < 0 || L->n_rx > HS_RX_MAX) {
         *why = "n_rx out of [0, 12]";
         return -1;
+    }
+    for (k = 0; k < L->n_rx; ++k) {
+        if (L->rx_len[k] < 1 || L->rx_len[k] > ADSE_MSG_WIRE_SIZE) {
+            *why = "rx_len out of [1, 292]";
+            return -1;
+        }
     }
     for (k = 0; k < L->n_bearings; ++k) {
         if (L->bearing_id[k] < 0 || L->bearing_id[k] >= n_agents) {

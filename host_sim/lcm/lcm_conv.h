@@ -26,7 +26,7 @@
 
 /* The input of tick `tick` for agent in's owner, with the n_rx wire messages due to it. */
 void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t tick, const adse_agent_input_t *in,
-                     const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n_rx);
+                     const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], const uint16_t *rx_len, int n_rx);
 
 /*
  * The sensor part of *L into *in (messages: hs_rx_filter on L->rx). -1 with a

@@ -113,8 +113,10 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
     adse_agent_input_t in;
     adse_agent_output_t out;
     hs_rx_stats_t st;
+    uint16_t rx_len[HS_RX_MAX];
     const char *why = "";
     adse_status_t s;
+    int k;
     int r = n->auth != NULL ? hs_auth_open(n->auth, n->in_ch, data, len, &data, &len, NULL) : 0;
     if (r == 0) r = hs_lcm_check(data, len, __adse_tick_input_get_hash(), HS_LCM_SIZE(adse_tick_input));
     if (r == 0 && adse_tick_input_decode(data, 0, (int)len, &L) != (int)len) r = HS_REJ_SIZE;
@@ -144,8 +146,9 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
         return HS_NODE_IGNORED;
     }
     memset(&st, 0, sizeof st);
-    hs_rx_filter(&n->agent, &n->prm, in.t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])L.rx, L.n_rx, &in, &st, &n->clocks,
-                 n->id, INT64_MAX);
+    for (k = 0; k < L.n_rx; ++k) rx_len[k] = (uint16_t)L.rx_len[k]; /* in [1, 292]: hs_input_from_lcm */
+    hs_rx_filter(&n->agent, &n->prm, in.t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])L.rx, rx_len, L.n_rx, &in, &st,
+                 &n->clocks, n->id, INT64_MAX);
     out = n->out;
     s = adse_agent_step(&n->agent, &n->prm, &in, &out);
     memset(reply, 0, sizeof *reply);

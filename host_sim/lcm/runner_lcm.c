@@ -13,8 +13,9 @@ static int runner_start(void *self, hs_team_t *team, int64_t n_ticks, char *err,
 
 static int runner_step(void *self, hs_tick_t *io, char *err, size_t errlen)
 {
-    return hs_lcm_world_tick(self, io->k, io->in, (const uint8_t(*)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE])io->rx, io->n_rx,
-                             io->out, io->rx_st, io->status, err, errlen);
+    return hs_lcm_world_tick(self, io->k, io->in, (const uint8_t(*)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE])io->rx,
+                             (const uint16_t(*)[HS_RX_MAX])io->rx_len, io->n_rx, io->out, io->rx_st, io->status, err,
+                             errlen);
 }
 
 static int runner_end_tick(void *self, const hs_tick_t *io, char *err, size_t errlen)

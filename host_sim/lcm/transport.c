@@ -302,10 +302,10 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
 }
 
 static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
-                         const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n_rx)
+                         const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], const uint16_t *rx_len, int n_rx)
 {
     char ch[32];
-    hs_input_to_lcm(&t->in_pkt, t->run_id, i, t->tick, in, rx, n_rx);
+    hs_input_to_lcm(&t->in_pkt, t->run_id, i, t->tick, in, rx, rx_len, n_rx);
     snprintf(ch, sizeof ch, "ADSE_IN_%d", i);
     return hs_lcm_publish(t, ch, t->buf, adse_tick_input_encode(t->buf, 0, (int)sizeof t->buf, &t->in_pkt));
 }
@@ -314,12 +314,13 @@ static int publish_input(hs_lcm_world_t *t, int i, const adse_agent_input_t *in,
  * as in-process (hs_runner_hold_down); its input is still published (the log keeps what its
  * sensors read: adse_replay), once, and no reply is awaited. */
 static int publish_inputs(hs_lcm_world_t *t, const adse_agent_input_t *in,
-                          const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, char *err, size_t errlen)
+                          const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const uint16_t (*rx_len)[HS_RX_MAX],
+                          const int *n_rx, char *err, size_t errlen)
 {
     int i;
     for (i = 0; i < t->n; ++i) {
         const bool down = t->link != NULL && hs_link_down(t->link, i, t->tick * t->tick_us);
-        if (publish_input(t, i, &in[i], rx[i], down ? 0 : n_rx[i]) != 0) {
+        if (publish_input(t, i, &in[i], rx[i], rx_len[i], down ? 0 : n_rx[i]) != 0) {
             snprintf(err, errlen, "LCM publish of ADSE_IN_%d failed on %s", i, t->url);
             return -1;
         }
@@ -331,8 +332,9 @@ static int publish_inputs(hs_lcm_world_t *t, const adse_agent_input_t *in,
 }
 
 int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t *in,
-                      const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, adse_agent_output_t *out,
-                      hs_rx_stats_t *st, adse_status_t *status, char *err, size_t errlen)
+                      const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const uint16_t (*rx_len)[HS_RX_MAX],
+                      const int *n_rx, adse_agent_output_t *out, hs_rx_stats_t *st, adse_status_t *status, char *err,
+                      size_t errlen)
 {
     double t0, last_send;
     int i;
@@ -345,7 +347,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
     memset(t->have, 0, sizeof t->have);
     memset(t->refused, 0, sizeof t->refused);
     memset(t->invalid, 0, sizeof t->invalid);
-    if (publish_inputs(t, in, rx, n_rx, err, errlen) != 0) return -1;
+    if (publish_inputs(t, in, rx, rx_len, n_rx, err, errlen) != 0) return -1;
     t0 = last_send = now_s();
     for (;;) {
         bool all = true;
@@ -378,7 +380,7 @@ int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t 
             /* a lost packet (or a reply lost): ask again; the agent answers from its cache */
             for (i = 0; i < t->n; ++i) {
                 if (!t->have[i]) {
-                    (void)publish_input(t, i, &in[i], rx[i], n_rx[i]);
+                    (void)publish_input(t, i, &in[i], rx[i], rx_len[i], n_rx[i]);
                     t->n_resent++;
                 }
             }

@@ -53,13 +53,14 @@ int hs_lcm_world_start(hs_lcm_world_t *t, int n, const uint64_t *digest, double 
                        int64_t n_ticks, const hs_link_t *link, char *err, size_t errlen);
 
 /*
- * One tick: agent i gets in[i] and the n_rx[i] wire messages rx[i][0..n_rx[i]);
+ * One tick: agent i gets in[i] and the n_rx[i] wire messages rx[i][0..n_rx[i]) of rx_len[i][..] bytes;
  * on return out[i] is its output and st[i] what it did with the messages
  * (both only on success). status[i] the step's status (>= 0).
  */
 int hs_lcm_world_tick(hs_lcm_world_t *t, int64_t tick, const adse_agent_input_t *in,
-                      const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const int *n_rx, adse_agent_output_t *out,
-                      hs_rx_stats_t *st, adse_status_t *status, char *err, size_t errlen);
+                      const uint8_t (*rx)[HS_RX_MAX][ADSE_MSG_WIRE_SIZE], const uint16_t (*rx_len)[HS_RX_MAX],
+                      const int *n_rx, adse_agent_output_t *out, hs_rx_stats_t *st, adse_status_t *status, char *err,
+                      size_t errlen);
 
 /* Row-major R_w_b[i][9]; the link counters (cumulative). */
 int hs_lcm_world_state(hs_lcm_world_t *t, int64_t tick, int64_t t_us, int n, const double (*p_w)[3],

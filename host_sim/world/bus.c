@@ -36,6 +36,7 @@ int hs_bus_init(hs_bus_t *bus, const hs_scenario_t *sc, char *err, size_t errlen
             bus->newest_us[i][j] = -1;
         }
         hs_bucket_init(&bus->bucket[i]);
+        adse_frame_tx_init(&bus->tx[i], adse_agent_cons_channels(&sc->params));
         if (popcount(bus->comm[i]) > most) most = popcount(bus->comm[i]);
     }
     /* one frame per sender and tick, twice, over the longest delay (and the tick it was sent in) */
@@ -106,6 +107,7 @@ static void note_tick(hs_bus_t *bus, int i, int64_t t_us, bool silent, hs_link_c
     if (hs_link_reboot_due(lk, i, t_us, bus->sc->tick_us)) {
         cnt->reboots++;
         for (j = 0; j < bus->n; ++j) bus->newest_us[i][j] = -1; /* what it held is gone */
+        adse_frame_tx_init(&bus->tx[i], bus->tx[i].chan_mask);  /* and what it had sent */
     }
     if (silent) return;
     for (j = 0; j < bus->n; ++j) {
@@ -115,7 +117,8 @@ static void note_tick(hs_bus_t *bus, int i, int64_t t_us, bool silent, hs_link_c
     }
 }
 
-void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int *n_rx, hs_link_counts_t *cnt)
+void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], uint16_t *rx_len, int *n_rx,
+                hs_link_counts_t *cnt)
 {
     const bool silent = hs_link_silent(&bus->sc->link, i, t_us);
     int k, m = 0, n_due = 0;
@@ -139,15 +142,16 @@ void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_
             cnt->max_age_us = (unsigned long long)(t_us - b->sent_us);
         if (b->sent_us < *newest) cnt->reordered++;
         if (b->sent_us > *newest) *newest = b->sent_us;
-        memcpy(rx[k], b->bytes, sizeof b->bytes);
+        memcpy(rx[k], b->bytes, b->len);
+        rx_len[k] = b->len;
     }
     *n_rx = n_due;
     note_tick(bus, i, t_us, silent, cnt);
 }
 
 /* One frame of sender i on its link to j: lost, once or twice into j's inbox. */
-static int to_link(hs_bus_t *bus, int i, int j, int64_t t_us, const uint8_t *bytes, bool on_air, hs_link_counts_t *cnt,
-                   char *err, size_t errlen)
+static int to_link(hs_bus_t *bus, int i, int j, int64_t t_us, const uint8_t *bytes, int n_bytes, bool on_air,
+                   hs_link_counts_t *cnt, char *err, size_t errlen)
 {
     const hs_link_t *lk = &bus->sc->link;
     rng_t *r = &bus->link_rng[i][j];
@@ -176,7 +180,8 @@ static int to_link(hs_bus_t *bus, int i, int j, int64_t t_us, const uint8_t *byt
         slot->deliver_us = t_us + hs_link_delay_us(lk, u_delay[c]);
         slot->sent_us = t_us;
         slot->from = (uint8_t)i;
-        memcpy(slot->bytes, bytes, sizeof slot->bytes);
+        slot->len = (uint16_t)n_bytes;
+        memcpy(slot->bytes, bytes, (size_t)n_bytes);
     }
     return 0;
 }
@@ -186,11 +191,17 @@ int hs_bus_send(hs_bus_t *bus, int i, int64_t t_us, const adse_msg_t *msg, hs_li
 {
     uint8_t bytes[ADSE_MSG_WIRE_SIZE];
     const hs_link_t *lk = &bus->sc->link;
-    const int n_bytes = adse_msg_encode(bytes, sizeof bytes, msg);
-    bool on_air = true;
+    const size_t mtu = lk->frame_mtu < ADSE_MSG_WIRE_SIZE ? (size_t)lk->frame_mtu : sizeof bytes;
+    /* the scheduler moves on when the frame goes out (or the sender believes it does:
+     * an outage), not when its budget refuses it */
+    adse_frame_tx_t next = bus->tx[i];
+    const int n_bytes = lk->frame_mtu > 0 ? adse_frame_encode(&next, bytes, mtu, msg)
+                                          : adse_msg_encode(bytes, sizeof bytes, msg);
+    bool on_air = true, refused = false;
     int j, fits;
-    if (n_bytes != ADSE_MSG_WIRE_SIZE) {
-        snprintf(err, errlen, "agent %d: message encoding failed", i);
+    if (n_bytes <= 0) {
+        snprintf(err, errlen, "agent %d: %s encoding failed (status %d)", i, lk->frame_mtu > 0 ? "frame" : "message",
+                 n_bytes);
         return -1;
     }
     cnt->offered++;
@@ -205,11 +216,13 @@ int hs_bus_send(hs_bus_t *bus, int i, int64_t t_us, const adse_msg_t *msg, hs_li
         }
         cnt->dropped_bw++;
         on_air = false;
+        refused = true;
     }
     if (on_air) cnt->bytes_sent += (unsigned long long)n_bytes;
+    if (!refused) bus->tx[i] = next;
     for (j = 0; j < bus->n; ++j) {
         if ((bus->comm[i] & (1u << j)) == 0u) continue;
-        if (to_link(bus, i, j, t_us, bytes, on_air, cnt, err, errlen) != 0) return -1;
+        if (to_link(bus, i, j, t_us, bytes, n_bytes, on_air, cnt, err, errlen) != 0) return -1;
     }
     return 0;
 }

@@ -18,6 +18,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "adse/agent.h"
+#include "adse_frame.h"
 #include "adse_msg_lcm.h"
 #include "link.h"
 #include "rng.h"
@@ -27,7 +28,8 @@
 typedef struct {
     int64_t deliver_us, sent_us;
     uint8_t from;
-    uint8_t bytes[ADSE_MSG_WIRE_SIZE];
+    uint16_t len;
+    uint8_t bytes[ADSE_MSG_WIRE_SIZE]; /* the whole message, or a frame (link.frame_mtu <= this) */
 } hs_bus_msg_t;
 
 typedef struct {
@@ -39,6 +41,7 @@ typedef struct {
     rng_t delay_rng[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS]; /* jitter, one draw per copy */
     hs_burst_t burst[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS];
     hs_bucket_t bucket[ADSE_MAX_AGENTS];
+    adse_frame_tx_t tx[ADSE_MAX_AGENTS];                 /* each sender's frame scheduler (link.frame_mtu > 0) */
     int64_t newest_us[ADSE_MAX_AGENTS][ADSE_MAX_AGENTS]; /* [i][j]: send time of j's newest frame delivered to i, -1 */
     struct {
         hs_bus_msg_t *slot; /* cap of them */
@@ -51,12 +54,13 @@ typedef struct {
 int hs_bus_init(hs_bus_t *bus, const hs_scenario_t *sc, char *err, size_t errlen);
 void hs_bus_free(hs_bus_t *bus);
 
-/* The frames due to agent i at t_us into rx[0..*n_rx), in delivery order (none when i is silent);
- * counts deliveries, outages and reboots into cnt. */
-void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int *n_rx,
+/* The frames due to agent i at t_us into rx[0..*n_rx) with their lengths rx_len, in delivery
+ * order (none when i is silent); counts deliveries, outages and reboots into cnt. */
+void hs_bus_due(hs_bus_t *bus, int i, int64_t t_us, uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], uint16_t *rx_len, int *n_rx,
                 hs_link_counts_t *cnt);
 
-/* Agent i's message of t_us to every agent it communicates with; counts what the links did. */
+/* Agent i's message of t_us to every agent it communicates with - whole, or its next frame
+ * (adse_frame_encode) when link.frame_mtu is set; counts what the links did. */
 int hs_bus_send(hs_bus_t *bus, int i, int64_t t_us, const adse_msg_t *msg, hs_link_counts_t *cnt, char *err,
                 size_t errlen);
 

@@ -72,8 +72,8 @@ static int live_sense(void *self, hs_tick_t *io, char *err, size_t errlen)
             }
             hs_recorder_sensed(&w->rec, i, &st, frame ? &f : NULL);
         }
-        hs_bus_due(&w->bus, i, io->t_us, io->rx[i], &io->n_rx[i], &io->link);
-        hs_recorder_rx(&w->rec, i, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->n_rx[i]);
+        hs_bus_due(&w->bus, i, io->t_us, io->rx[i], io->rx_len[i], &io->n_rx[i], &io->link);
+        hs_recorder_rx(&w->rec, i, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i], io->rx_len[i], io->n_rx[i]);
     }
     return hs_recorder_tick(&w->rec, err, errlen);
 }

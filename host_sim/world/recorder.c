@@ -24,11 +24,11 @@ void hs_recorder_begin(hs_recorder_t *r, int64_t t_us)
     if (r->agent >= 0) adse_replay_in_clear(&r->rec, t_us);
 }
 
-void hs_recorder_rx(hs_recorder_t *r, int i, const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n)
+void hs_recorder_rx(hs_recorder_t *r, int i, const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], const uint16_t *rx_len, int n)
 {
     int k;
     if (i != r->agent) return;
-    for (k = 0; k < n; ++k) (void)adse_replay_in_add_rx(&r->rec, rx[k], ADSE_MSG_WIRE_SIZE);
+    for (k = 0; k < n; ++k) (void)adse_replay_in_add_rx(&r->rec, rx[k], rx_len[k]);
 }
 
 void hs_recorder_sensed(hs_recorder_t *r, int i, const adse_sensor_state_t *st, const adse_sensor_frame_t *f)

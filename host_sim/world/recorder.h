@@ -28,7 +28,7 @@ int hs_recorder_open(hs_recorder_t *r, const char *path, int agent, const adse_p
 /* A new tick at t_us. */
 void hs_recorder_begin(hs_recorder_t *r, int64_t t_us);
 /* The n wire messages delivered to agent i this tick. */
-void hs_recorder_rx(hs_recorder_t *r, int i, const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], int n);
+void hs_recorder_rx(hs_recorder_t *r, int i, const uint8_t (*rx)[ADSE_MSG_WIRE_SIZE], const uint16_t *rx_len, int n);
 /* What agent i's sensors gave its HAL this tick (f: the camera frame, NULL if none):
  * the record holds exactly what the shared adapter received. */
 void hs_recorder_sensed(hs_recorder_t *r, int i, const adse_sensor_state_t *st, const adse_sensor_frame_t *f);

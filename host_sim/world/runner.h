@@ -43,6 +43,7 @@ typedef struct {
     adse_agent_input_t in[ADSE_MAX_AGENTS];
     /* the wire messages due to each agent this tick, in delivery order */
     uint8_t rx[ADSE_MAX_AGENTS][HS_RX_MAX][ADSE_MSG_WIRE_SIZE];
+    uint16_t rx_len[ADSE_MAX_AGENTS][HS_RX_MAX]; /* their lengths: a whole message, or a frame */
     int n_rx[ADSE_MAX_AGENTS];
     adse_agent_output_t out[ADSE_MAX_AGENTS];
     hs_rx_stats_t rx_st[ADSE_MAX_AGENTS];

@@ -50,7 +50,7 @@ static int inproc_step(void *self, hs_tick_t *io, char *err, size_t errlen)
         if (hs_link_reboot_due(&sc->link, i, io->t_us, sc->tick_us) && reboot(r->team, i, io->t_us, err, errlen) != 0)
             return -1;
         hs_rx_filter(&r->team->agent[i], prm, io->in[i].t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])io->rx[i],
-                     io->n_rx[i], &io->in[i], &io->rx_st[i], &r->clocks, i, io->t_us);
+                     io->rx_len[i], io->n_rx[i], &io->in[i], &io->rx_st[i], &r->clocks, i, io->t_us);
     }
     for (i = 0; i < n; ++i) {
         if (!down[i]) {

@@ -152,6 +152,7 @@ typedef struct {
     adse_vec3_t u_now; /* the same advanced over the age with its acceleration ('Latency') */
     adse_real_t w;
     bool has_beta_back;    /* the neighbour measures us */
+    bool back_old;         /* it does, but its bearing of us is past max_msg_age_us ('Frames') */
     adse_vec3_t beta_back; /* beta_ji, its yaw frame */
     adse_real_t chi_back;  /* chi_hat the neighbour estimates of our edge, 0 if none */
 } nbr_view_t;
@@ -160,6 +161,7 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
 {
     adse_real_t age_s;
     v->has_beta_back = false;
+    v->back_old = false;
     v->beta_back = adse_v3_zero();
     v->chi_back = ADSE_R(0.0);
     /* the age from our clock only (adse/agent.h, 'Clocks') */
@@ -191,10 +193,17 @@ static void view_of(nbr_view_t *v, const adse_nbr_state_t *n, int64_t now_us, co
     v->u_now = adse_v3_axpy(n->msg.u_b, v->fresh ? age_s : (adse_real_t)prm->max_msg_age_us * ADSE_R(1e-6),
                             n->msg.u_dot);
     v->w = n->msg.w;
-    if (n->msg.has_back) {
-        const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, age_s, n->msg.beta_back_rate);
+    /* a back bearing from an earlier frame than the pose ('Frames') ages from
+     * its own frame, and is dropped past max_msg_age_us; one as old as the
+     * held message is as good as the rest of it ('Stale neighbours') */
+    if (n->msg.has_back && (n->msg.back_lag_us == 0u || age_us + (int64_t)n->msg.back_lag_us <= prm->max_msg_age_us)) {
+        const int64_t back_us = age_us + (int64_t)n->msg.back_lag_us;
+        const adse_real_t back_s = (adse_real_t)(back_us < 0 ? 0 : back_us) * ADSE_R(1e-6);
+        const adse_vec3_t b = adse_v3_axpy(n->msg.beta_back, back_s, n->msg.beta_back_rate);
         v->has_beta_back = adse_v3_normalize(&v->beta_back, b, ADSE_R(0.5));
         v->chi_back = n->msg.chi_back;
+    } else {
+        v->back_old = n->msg.has_back;
     }
 }
 
@@ -226,8 +235,10 @@ static void carry_yaw(adse_nbr_state_t *n, const nbr_view_t *v, const adse_tick_
 static void relative_yaw(adse_agent_t *self, const adse_params_t *prm, adse_nbr_state_t *n, const nbr_view_t *v,
                          adse_tick_t *t)
 {
-    if (n->reciprocal && n->have_bearing && v->held && !v->fresh) {
-        carry_yaw(n, v, t); /* stale: carried, not recomputed from an old beta_ji ('Stale neighbours') */
+    if (n->reciprocal && n->have_bearing && v->held && (!v->fresh || v->back_old)) {
+        /* stale, or only its bearing of us is ('Frames'): carried, not recomputed from an old
+         * beta_ji ('Stale neighbours') */
+        carry_yaw(n, v, t);
         return;
     }
     if (!(n->reciprocal && n->have_bearing && v->fresh && v->has_beta_back)) {
@@ -338,9 +349,21 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
     bool metric;
     view_of(&v, n, now_us, prm);
     if (n->have_msg && !v.fresh) self->counters.n_msgs_ignored++;
-    if (v.fresh) t->fresh |= 1u << k;
-    /* older than cons_hold_max ticks, i.e. more than that many ticks when rounded up */
-    if (v.fresh && v.age_us > (int64_t)self->cons_hold_max * prm->tick_us) t->stale = true;
+    if (v.fresh) {
+        /* each channel's state ages from its own frame ('Frames'); the oldest one
+         * used is what the consensus's age bound is about: older than
+         * cons_hold_max ticks, i.e. more than that many ticks when rounded up */
+        int64_t oldest = v.age_us;
+        int c;
+        t->fresh |= 1u << k;
+        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
+            const uint32_t lag = n->msg.cons_lag_us[c];
+            if (lag != 0u && (lag == ADSE_LAG_NEVER || v.age_us + (int64_t)lag > prm->max_msg_age_us)) continue;
+            t->cons_fresh[c] |= 1u << k;
+            if (v.age_us + (int64_t)lag > oldest) oldest = v.age_us + (int64_t)lag;
+        }
+        if (oldest > (int64_t)self->cons_hold_max * prm->tick_us) t->stale = true;
+    }
     relative_yaw(self, prm, n, &v, t);
     psi_ij = n->psi_valid ? n->psi_ij : v.pose.psi - self->pose.psi; /* estimate-based fallback */
     adse_sincos(psi_ij, &s_ij, &c_ij);

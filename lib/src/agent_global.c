@@ -25,7 +25,7 @@ static void channel_step(adse_agent_t *self, const adse_params_t *prm, const ads
         self->cons_sent[c] = self->cons[c];
     }
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        if ((t->fresh & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
+        if ((t->cons_fresh[c] & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
     }
     /* the integral terms on what the neighbours hold of us (adse/agent.h, 'Broadcast') */
     if (log_ch) {
@@ -99,4 +99,12 @@ void adse_agent_global(adse_agent_t *self, const adse_params_t *prm, adse_tick_t
     }
     channel_step(self, prm, &prm->cons_outer, CH_GRAD_W, t);
     network_sums(self, prm, t);
+}
+
+uint8_t adse_agent_cons_channels(const adse_params_t *prm)
+{
+    ADSE_ASSERT(prm != NULL);
+    if ((adse_motion_uses(prm->motion) & ADSE_MOTION_USES_NULLSPACE) != 0u)
+        return (uint8_t)((1u << ADSE_CONS_CHANNELS) - 1u);
+    return (uint8_t)(1u << CH_LAMBDA_POW);
 }

@@ -85,6 +85,39 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
     return ADSE_OK;
 }
 
+/* Two frames of one sender in one batch (adse/agent.h, 'Frames'): the newer
+ * one, *dst, takes the channels and bearings it lacks from the older one,
+ * taken as of its time (an error of the two frames' spacing, at most the
+ * link's jitter since both arrived in the same tick). */
+static void merge_items(adse_msg_t *dst, const adse_msg_t *src)
+{
+    int c, k, j;
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
+        const uint8_t bit = (uint8_t)(1u << c);
+        if ((dst->cons_absent & bit) != 0u && (src->cons_absent & bit) == 0u) {
+            dst->cons[c] = src->cons[c];
+            dst->cons_absent = (uint8_t)(dst->cons_absent & ~bit);
+        }
+    }
+    if ((dst->flags & ADSE_MSG_PARTIAL) == 0u) return; /* it has them all */
+    for (k = 0; k < (int)src->n_bearings && dst->n_bearings < ADSE_MAX_NEIGHBORS; ++k) {
+        for (j = 0; j < (int)dst->n_bearings && dst->bearing_id[j] != src->bearing_id[k]; ++j) {}
+        if (j < (int)dst->n_bearings) continue;
+        dst->bearing_id[j] = src->bearing_id[k];
+        dst->bearing[j] = src->bearing[k];
+        dst->bearing_rate[j] = src->bearing_rate[k];
+        dst->chi_hat[j] = src->chi_hat[k];
+        dst->n_bearings++;
+    }
+}
+
+int64_t adse_agent_held_t_us(const adse_agent_t *self, uint8_t id)
+{
+    const int k = adse_agent_slot(self, id);
+    ADSE_ASSERT(self != NULL);
+    return k >= 0 && self->nbr[k].have_msg ? self->nbr[k].msg.t_us : 0;
+}
+
 adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t *prm, adse_agent_input_t *in,
                                    const adse_msg_t *m, int64_t now_us)
 {
@@ -94,8 +127,15 @@ adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t
     if (st != ADSE_OK) return st;
     for (j = 0; j < (int)in->n_msgs; ++j) {
         if (in->msg[j].sender == m->sender) {
-            /* a duplicate or an older one in the same batch: keep the newest */
-            if (m->t_us > in->msg[j].t_us) in->msg[j] = *m;
+            /* a duplicate or an older one in the same batch: keep the newest, with
+             * the items only the other one carries ('Frames') */
+            if (m->t_us > in->msg[j].t_us) {
+                const adse_msg_t older = in->msg[j];
+                in->msg[j] = *m;
+                merge_items(&in->msg[j], &older);
+            } else {
+                merge_items(&in->msg[j], m);
+            }
             return ADSE_E_DUPLICATE;
         }
     }
@@ -157,30 +197,55 @@ adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_par
     return ADSE_OK;
 }
 
-/* Keep what the step reads of an accepted message m (from the neighbour, to us). */
-static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id)
+/* An item's lag once the held message moves on by dt_us (0: a new run, the item is gone). */
+static uint32_t lag_after(uint32_t lag, uint64_t dt_us)
 {
+    if (dt_us == 0u || lag == ADSE_LAG_NEVER || dt_us >= (uint64_t)(ADSE_LAG_NEVER - lag)) return ADSE_LAG_NEVER;
+    return lag + (uint32_t)dt_us;
+}
+
+/* Keep what the step reads of an accepted message m (from the neighbour, to
+ * us), merged with what it holds when m carries only some items (adse/msg.h,
+ * adse/agent.h 'Frames'): an item m does not carry stays, one message older
+ * each time; a new run of the sender (first message, or a reboot: m not newer
+ * than the held one) drops them. */
+static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id, bool held)
+{
+    const uint64_t dt_us = held && m->t_us > s->t_us ? (uint64_t)(m->t_us - s->t_us) : 0u;
     int k, c;
+    bool back = false;
     s->t_us = m->t_us;
     s->pose = m->pose;
     s->p_dot = m->p_dot;
     s->psi_dot = m->psi_dot;
     s->u_b = m->u_b;
     s->w = m->w;
-    s->has_back = false;
-    s->beta_back = adse_v3_zero();
-    s->beta_back_rate = adse_v3_zero();
-    s->chi_back = ADSE_R(0.0);
-    for (k = 0; k < (int)m->n_bearings; ++k) {
+    for (k = 0; k < (int)m->n_bearings && !back; ++k) {
         if (m->bearing_id[k] == my_id) {
+            back = true;
             s->has_back = true;
+            s->back_lag_us = 0u;
             s->beta_back = m->bearing[k];
             s->beta_back_rate = m->bearing_rate[k];
             s->chi_back = m->chi_hat[k];
-            break;
         }
     }
-    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
+    if (!back) s->back_lag_us = (m->flags & ADSE_MSG_PARTIAL) != 0u ? lag_after(s->back_lag_us, dt_us) : ADSE_LAG_NEVER;
+    if (s->back_lag_us == ADSE_LAG_NEVER) {
+        s->has_back = false;
+        s->beta_back = adse_v3_zero();
+        s->beta_back_rate = adse_v3_zero();
+        s->chi_back = ADSE_R(0.0);
+    }
+    for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
+        if ((m->cons_absent & (1u << c)) == 0u) {
+            s->cons[c] = m->cons[c];
+            s->cons_lag_us[c] = 0u;
+        } else {
+            s->cons_lag_us[c] = lag_after(s->cons_lag_us[c], dt_us);
+            if (s->cons_lag_us[c] == ADSE_LAG_NEVER) adse_consensus_init(&s->cons[c], ADSE_R(0.0));
+        }
+    }
 }
 
 /* The neighbour's acceleration (adse/agent.h, 'Latency'): the difference of
@@ -225,7 +290,7 @@ void adse_agent_intake(adse_agent_t *self, const adse_params_t *prm, const adse_
         adse_nbr_state_t *n = &self->nbr[adse_agent_slot(self, in->msg[k].sender)];
         track_rates(n, prm, &in->msg[k]);
         track_offset(n, prm, &in->msg[k], in->t_us);
-        keep_msg(&n->msg, &in->msg[k], self->cfg.id);
+        keep_msg(&n->msg, &in->msg[k], self->cfg.id, n->have_msg);
         n->have_msg = true;
         self->counters.n_msgs++;
     }

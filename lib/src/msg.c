@@ -36,6 +36,8 @@ adse_status_t adse_msg_validate(const adse_msg_t *m, int n_agents, adse_real_t n
     ADSE_ASSERT(m != NULL);
     nb = (int)m->n_bearings;
     if ((int)m->sender >= n_agents || nb > ADSE_MAX_NEIGHBORS) return ADSE_E_MSG_FIELD;
+    if ((m->cons_absent >> ADSE_CONS_CHANNELS) != 0u || (m->flags & (uint8_t)~ADSE_MSG_PARTIAL) != 0u)
+        return ADSE_E_MSG_FIELD;
     acc = nf3(nf3(nf3(m->pose.psi * ADSE_R(0.0), m->pose.p), m->p_dot), m->u_b) + m->psi_dot * ADSE_R(0.0) +
           m->w * ADSE_R(0.0);
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) acc += m->cons[c].x * ADSE_R(0.0) + m->cons[c].z * ADSE_R(0.0);

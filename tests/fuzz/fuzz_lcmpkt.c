@@ -87,6 +87,7 @@ static void rx_message(src_t *s, int si, const hs_node_t *n, int64_t t_us, uint8
 static int make_input(src_t *s, int si, int64_t t_last, uint8_t *out)
 {
     static uint8_t rx[HS_RX_MAX][ADSE_MSG_WIRE_SIZE];
+    uint16_t rx_len[HS_RX_MAX];
     const uint8_t how = u8(s), dt = u8(s);
     const int64_t tick_us = fx.sc[si].tick_us;
     adse_agent_input_t in;
@@ -100,9 +101,12 @@ static int make_input(src_t *s, int si, int64_t t_last, uint8_t *out)
     in.w = real(s);
     bearings(s, &node, &in);
     n_rx = u8(s) % (HS_RX_MAX + 2);
-    for (k = 0; k < n_rx && k < HS_RX_MAX; ++k) rx_message(s, si, &node, in.t_us, rx[k]);
+    for (k = 0; k < n_rx && k < HS_RX_MAX; ++k) {
+        rx_message(s, si, &node, in.t_us, rx[k]);
+        rx_len[k] = ADSE_MSG_WIRE_SIZE;
+    }
     hs_input_to_lcm(&L, (how & 0xf0) == 0xa0 ? RUN + 1 : RUN, (how & 0xf0) == 0xb0 ? node.id + 1 : node.id, tick, &in,
-                    (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])rx, n_rx < HS_RX_MAX ? n_rx : HS_RX_MAX);
+                    (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])rx, rx_len, n_rx < HS_RX_MAX ? n_rx : HS_RX_MAX);
     L.n_rx = (int8_t)n_rx;
     return adse_tick_input_encode(out, 0, PKT_CAP, &L);
 }

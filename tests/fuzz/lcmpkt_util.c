@@ -38,7 +38,7 @@ static void genuine_tick0(fixture_t *fx, int si, int id)
         in.bearing[in.n_bearings].beta = adse_v3(ADSE_R(0.6), ADSE_R(0.8), ADSE_R(0.0));
         in.n_bearings++;
     }
-    hs_input_to_lcm(&L, RUN, id, 0, &in, NULL, 0);
+    hs_input_to_lcm(&L, RUN, id, 0, &in, NULL, NULL, 0);
     len = adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
     if (len <= 0 || hs_node_input(&n, buf, (size_t)len, &fx->reply[si][id]) != HS_NODE_STEPPED ||
         adse_msg_encode(fx->msg[si][id], ADSE_MSG_WIRE_SIZE, &n.out.msg) != ADSE_MSG_WIRE_SIZE) {

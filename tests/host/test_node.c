@@ -40,7 +40,7 @@ static int make_input(int64_t k)
             in.n_bearings++;
         }
     }
-    hs_input_to_lcm(&L, RUN, 0, k, &in, NULL, 0);
+    hs_input_to_lcm(&L, RUN, 0, k, &in, NULL, NULL, 0);
     return adse_tick_input_encode(buf, 0, (int)sizeof buf, &L);
 }
 

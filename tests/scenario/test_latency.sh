@@ -8,6 +8,7 @@
 # agent's yaw estimate oscillates: the high-frequency part of its error (the error less its 50 ms
 # moving average), RMS over each 2.5 s window from t = 5 s, stays <= 1e-3 rad; and the step warns
 # (ADSE_W_STALE, summary.json stale_ticks) when the data are older than the consensus's bound.
+# The three paper-1 delay cases run again over 64-byte frames (link.frame_mtu 64), same bounds.
 # Why 1e-3: measured at its largest agent, 1.0e-4 rad for the healthy 30%-loss run (the jumps of
 # lost messages; 8.6e-6 without loss) and 1.2e-2 / 4.4e-2 rad for the 20 ms / 50 ms runs that
 # oscillated at the camera's 50 Hz before the fix (neighbour estimates extrapolated with their
@@ -39,6 +40,10 @@ V = {"base": ({}, {}),
                     {"link_latency_us": 20000, "broadcast_period_us": 20000,
                      "consensus_k_i": 5.0, "consensus_k_i_outer": 5.0})}
 V.update({"p4base": ({}, {}), "p4lat20": ({"latency_ticks": 10}, {"link_latency_us": 20000})})
+# the same delays over 64-byte radio frames (link.frame_mtu, codec/frame/adse_frame.h): a frame
+# per broadcast carries the pose and some of the items, the rest wait for the next ones
+for n in ("lat10loss30", "lat50bc50", "bc50loss30"):
+    V["f64" + n] = (dict(V[n][0], frame_mtu=64), V[n][1])
 for n, (link, params) in V.items():
     v = json.loads(json.dumps(d if not n.startswith("p4") else json.load(open("%s/paper-4.json" % t))))
     v["name"], v["log_every"] = n, 1
@@ -47,7 +52,7 @@ for n, (link, params) in V.items():
     v["params"].update(params)
     json.dump(v, open("%s/%s.json" % (t, n), "w"))
 PYEOF
-for v in base lat20 lat10loss30 lat50bc50 bc50loss30 p4base p4lat20; do
+for v in base lat20 lat10loss30 lat50bc50 bc50loss30 p4base p4lat20 f64lat10loss30 f64lat50bc50 f64bc50loss30; do
     "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" --quiet > /dev/null || ko "run $v"
 done
 
@@ -82,7 +87,10 @@ for v, what, b, scale_max in (("lat20", "paper-1, 20 ms latency", base, 0.02),
                               ("lat10loss30", "paper-1, 10 ms latency, 30% loss", base, 0.02),
                               ("lat50bc50", "paper-1, 50 ms latency, 50 Hz broadcast", base, 0.02),
                               ("bc50loss30", "paper-1, 50 Hz broadcast, 20 +- 5 ms, 30% loss", base, 0.01),
-                              ("p4lat20", "paper-4, 20 ms latency", p4base, 0.01)):
+                              ("p4lat20", "paper-4, 20 ms latency", p4base, 0.01),
+                              ("f64lat10loss30", "paper-1, 64 B frames, 10 ms latency, 30% loss", base, 0.02),
+                              ("f64lat50bc50", "paper-1, 64 B frames at 50 Hz, 50 ms latency", base, 0.02),
+                              ("f64bc50loss30", "paper-1, 64 B frames at 50 Hz, 20 +- 5 ms, 30% loss", base, 0.01)):
     s = json.load(open("%s/%s/summary.json" % (t, v)))
     hf = yaw_hf(v)
     line = ("%s: t_conv %s s (one tick %.3f), scale error %.4f, e_L %.2e, yaw HF rms %.1e rad"
@@ -93,7 +101,7 @@ for v, what, b, scale_max in (("lat20", "paper-1, 20 ms latency", base, 0.02),
 # the lambda^p consensus under loss and at a 50 Hz broadcast (adse/consensus.h, 'Log channel'):
 # the agents' lambda-bar within 5% of the network's at the end; measured 0.0009 / 0.0051 (on
 # lambda^p itself 0.59 / 2.6: the start-up residue frozen in float)
-for v in ("lat10loss30", "bc50loss30"):
+for v in ("lat10loss30", "bc50loss30", "f64bc50loss30"):
     c = json.load(open("%s/%s/summary.json" % (t, v)))["consensus_err_final"]["lambda_bar"]
     print(("ok   " if c <= 0.05 else "FAIL ") + "%s: lambda-bar consensus error %.4f" % (v, c))
 # the warning (ADSE_W_STALE): the default consensus gains are checked up to 4 ticks of age
@@ -105,6 +113,6 @@ print(("ok   " if good else "FAIL ") + "ADSE_W_STALE: stale_ticks %d at one tick
 PYEOF
 cat "$T/verdicts"
 pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAIL ' "$T/verdicts")))
-[ "$(grep -c '' "$T/verdicts")" -eq 8 ] || ko "expected 8 verdicts"
+[ "$(grep -c '' "$T/verdicts")" -eq 12 ] || ko "expected 12 verdicts"
 echo "test_latency: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

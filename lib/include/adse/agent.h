@@ -121,6 +121,23 @@
  * same 0.30%. A neighbour gone for longer runs the observer on its last
  * velocity; its chi then re-converges once the neighbour is back.
  *
+ * Frames (issue 12): over a narrow radio a message arrives as frames, each
+ * with the sender's pose and velocity and some of its items
+ * (codec/frame/adse_frame.h; adse/msg.h cons_absent, ADSE_MSG_PARTIAL). The
+ * step keeps every item it holds and ages each from the frame that brought
+ * it: adse_nbr_msg_t's back_lag_us and cons_lag_us say how much older than
+ * the held pose an item is. A back bearing is extrapolated with its rate
+ * (7) over its own age and dropped past max_msg_age_us (one as old as the
+ * pose is as good as the rest of the held message: 'Stale neighbours'); a
+ * channel's state is used while its own age is within max_msg_age_us, and
+ * the consensus's age bound (ADSE_W_STALE, 'Latency') is checked on the
+ * oldest one used. A whole message, or a frame that carries all of the
+ * sender's bearings without ours, drops the back bearing (it does not see
+ * us); a new run of the sender (a reboot) drops everything held. Two frames
+ * of one sender in one batch merge (adse_agent_offer_msg). The scheduler
+ * sends the channels adse_agent_cons_channels names, and a receiver's
+ * unsent channels run on its own state alone.
+ *
  * Field of view (not in the paper, whose cameras see every neighbour): with
  * a stated half-angle camera_fov_rad > 0 around body x, the agent adds
  *   w_cmd += k_yaw_fov * clamp(a, +-camera_fov_rad)
@@ -301,7 +318,13 @@ typedef struct {
     adse_vec3_t beta_back_rate; /* and its rate by (7) */
     adse_real_t chi_back;       /* its chi_hat of our edge, 0 if none */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];
+    /* how much older than t_us each item is, from the message that brought it
+     * ('Frames'); ADSE_LAG_NEVER: not held (0 for every item of a whole message) */
+    uint32_t back_lag_us;
+    uint32_t cons_lag_us[ADSE_CONS_CHANNELS];
 } adse_nbr_msg_t;
+
+#define ADSE_LAG_NEVER UINT32_MAX
 
 /* Per-neighbour state (internal; documented for size and debugging). Slot k
  * is the neighbour cfg.nbr[k] of the agent's configuration. */
@@ -380,5 +403,19 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
  */
 adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t *prm, adse_agent_input_t *in,
                                    const adse_msg_t *m, int64_t now_us);
+
+/*
+ * The sender's time of the newest message held from neighbour id, 0 if none
+ * (what a frame's 32-bit time is unwrapped against: codec/frame/adse_frame.h).
+ */
+int64_t adse_agent_held_t_us(const adse_agent_t *self, uint8_t id);
+
+/*
+ * The consensus channels (bit c: cons[c]) that agents running prm->motion
+ * read of their neighbours: what a frame scheduler must send ('Frames'). The
+ * lambda^p channel always (lambda-bar is reported in every mode), the others
+ * for the null-space law.
+ */
+uint8_t adse_agent_cons_channels(const adse_params_t *prm);
 
 #endif /* ADSE_AGENT_H */

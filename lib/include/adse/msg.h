@@ -34,7 +34,22 @@ typedef struct {
     adse_real_t chi_hat[ADSE_MAX_NEIGHBORS];      /* inverse distance estimated by the sender (the
                                                         edge's owner), 0 when it does not estimate it [1/m] */
     adse_consensus_t cons[ADSE_CONS_CHANNELS];    /* sender's consensus states */
+    uint8_t cons_absent;                          /* bit c: cons[c] not carried (a frame, adse_frame.h) */
+    uint8_t flags;                                /* ADSE_MSG_PARTIAL */
 } adse_msg_t;
+
+/*
+ * A message decoded from one radio frame (codec/frame/adse_frame.h) may carry
+ * only some of the sender's items. cons_absent names the consensus channels it
+ * does not carry; ADSE_MSG_PARTIAL says its bearings are some of the sender's
+ * (a receiver not among them learns nothing of its back bearing), without it
+ * they are all (a receiver not among them is not seen). Zero in both - what
+ * the whole message of the LCM codec and every agent's own output has -
+ * means everything is carried. The step keeps what a message does not carry
+ * and ages each item from the message that brought it (adse/agent.h,
+ * 'Frames').
+ */
+#define ADSE_MSG_PARTIAL 1u
 
 /*
  * Self-contained validation of a decoded message (no agent state needed):
@@ -43,7 +58,8 @@ typedef struct {
  * (|bearing| off 1 by more than norm_tol, 0 < norm_tol < 1; compared as
  * (1 - tol)^2 <= |b|^2 <= (1 + tol)^2, i.e. without a square root, so a norm
  * within an ulp or so of 1 +- tol may be classified either way),
- * ADSE_E_MSG_FIELD for a negative chi_hat. ADSE_OK otherwise. Only the first
+ * ADSE_E_MSG_FIELD for a negative chi_hat, a cons_absent bit beyond
+ * ADSE_CONS_CHANNELS or an unknown flag. ADSE_OK otherwise. Only the first
  * n_bearings bearing slots are read. A message with several defects gets one
  * status: sender/count first, then any non-finite value, then the bearings in
  * order (id, norm, chi_hat).
