@@ -146,14 +146,16 @@ TEST_EXTRA += test-target
 FW_STREAM ?=
 FW_REPORT_QEMU = $(FW_QEMU) -icount shift=0,sleep=off -kernel $(FW_QEMU_ELF)
 FW_REPORT_QEMU_STM32 = $(FW_QEMU_STM32) -icount shift=0,sleep=off -kernel $(FW_STM32_ELF)
-firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
+firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1) $(FW_FIELD1)
 	@mkdir -p $(FW_OUT)/report
 	@if [ -n "$(FW_STREAM)" ]; then cp "$(FW_STREAM)" $(FW_OUT)/report/in.adri; \
 	 else cp $(FW_PAPER1) $(FW_OUT)/report/in.adri; echo "== stream: paper-1, agent 0 (4 neighbours), 4 s"; fi
 	@r=$(FW_OUT)/report; for a in :"" -signed:signed; do \
 	    $(FW_REPORT_QEMU) -append "$$r/in.adri $$r/out$${a%%:*}.adro $${a#*:}" > $$r/qemu$${a%%:*}.txt 2>&1 && \
 	    $(FW_REPORT_QEMU_STM32) -append "$$r/in.adri $$r/out-stm32$${a%%:*}.adro $${a#*:}" \
-	        > $$r/qemu-stm32$${a%%:*}.txt 2>&1 || { echo "firmware-report: a QEMU run failed ($$r/qemu*$${a%%:*}.txt)"; exit 1; }; \
+	        > $$r/qemu-stm32$${a%%:*}.txt 2>&1 && \
+	    $(FW_REPORT_QEMU) -append "$(FW_FIELD1) $$r/out-radio$${a%%:*}.adro $${a#*:}" > $$r/qemu-radio$${a%%:*}.txt 2>&1 || \
+	    { echo "firmware-report: a QEMU run failed ($$r/qemu*$${a%%:*}.txt)"; exit 1; }; \
 	done
 	@$(PYTHON) firmware/tools/size_report.py $(FW_OUT)/stm32f405/adse-stm32f405.map \
 	    $(FW_OUT)/stm32f405-noauth/adse-stm32f405-noauth.map \
@@ -169,6 +171,7 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1)
 	    --noauth-map $(FW_OUT)/stm32f405-noauth/adse-stm32f405-noauth.map \
 	    --qemu $(FW_OUT)/report/qemu.txt --qemu-stm32 $(FW_OUT)/report/qemu-stm32.txt \
 	    --qemu-signed $(FW_OUT)/report/qemu-signed.txt --qemu-stm32-signed $(FW_OUT)/report/qemu-stm32-signed.txt \
+	    --qemu-radio $(FW_OUT)/report/qemu-radio.txt --qemu-radio-signed $(FW_OUT)/report/qemu-radio-signed.txt \
 	    --stack $(FW_OUT)/report/stack.json --stack-noauth $(FW_OUT)/report/stack-noauth.json
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \

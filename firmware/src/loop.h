@@ -37,15 +37,15 @@
 #endif
 
 /*
- * The radio's frame size (codec/frame/adse_frame.h): 0 sends the whole
- * message (the LCM encoding, ADSE_MSG_WIRE_SIZE bytes) at every broadcast
- * tick; a size >= ADSE_FRAME_HEADER (+ ADSE_AUTH_OVERHEAD when signing) sends
- * one frame of at most that many bytes instead, the items that waited longest
- * (the signing envelope inside it). Received frames of both kinds are taken
- * whatever this is: a whole message by its length, a frame otherwise.
+ * The radio's frame size (codec/frame/adse_frame.h), default 64 B (CAN-FD;
+ * 60 for Crazyflie P2P, 250 ESP-NOW, 255 MAVLink): at every broadcast tick one
+ * frame of at most that many bytes, the signing envelope's 17 inside it, with
+ * the items that waited longest; 0 sends the whole message instead (the LCM
+ * encoding, ADSE_MSG_WIRE_SIZE bytes). Received frames of both kinds are
+ * taken whatever this is: a whole message by its length, a frame otherwise.
  */
 #ifndef ADSE_LOOP_FRAME_MTU
-#define ADSE_LOOP_FRAME_MTU 0
+#define ADSE_LOOP_FRAME_MTU 64
 #endif
 
 /*

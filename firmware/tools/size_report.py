@@ -188,17 +188,19 @@ def budget_rows(a):
             rows.append(('tick stack, measured high-water (%s) [B]' % label.split()[0],
                          off['stack_hwm_below_tick_entry_bytes'], on['stack_hwm_below_tick_entry_bytes'],
                          TARGETS['stack'], 'painted stack, this stream'))
-    rows += radio_rows(q['qemu'], q['qemu_signed'])
+    rows += radio_rows(q['qemu'], q['qemu_signed'], 'this stream')
+    if a.qemu_radio and a.qemu_radio_signed:
+        rows += radio_rows(qemu_figures(a.qemu_radio), qemu_figures(a.qemu_radio_signed), 'field-1, 50 Hz')
     return rows, q['qemu']
 
 
-def radio_rows(off, on):
+def radio_rows(off, on, label):
     """Bytes per second the loop hands to the radio (the stream's broadcast period and frame size)."""
     if 'tx_bytes' not in off or 'tx_bytes' not in on or not off.get('ticks') or not off.get('tick_us'):
         return []
     secs = lambda q: q['ticks'] * q['tick_us'] * 1e-6
-    return [('radio, bytes/s per agent [B/s]', round(off['tx_bytes'] / secs(off)), round(on['tx_bytes'] / secs(on)),
-             TARGETS['radio'], '%d frames of %d B off, %d B on, in %.2f s' %
+    return [('radio, bytes/s per agent (%s) [B/s]' % label, round(off['tx_bytes'] / secs(off)),
+             round(on['tx_bytes'] / secs(on)), TARGETS['radio'], '%d frames of %d B off, %d B on, in %.2f s' %
              (off['tx_frames'], off['tx_bytes'] // max(1, off['tx_frames']), on['tx_bytes'] // max(1, on['tx_frames']),
               secs(off)))]
 
@@ -234,6 +236,8 @@ def main():
     ap.add_argument('--qemu-signed')
     ap.add_argument('--qemu-stm32-signed')
     ap.add_argument('--stack-noauth')
+    ap.add_argument('--qemu-radio', help='a QEMU run of the field-1 stream (50 Hz broadcast): its radio row')
+    ap.add_argument('--qemu-radio-signed')
     a = ap.parse_args()
     if a.summary:
         return summary(a)

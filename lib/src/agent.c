@@ -175,7 +175,6 @@ adse_status_t adse_agent_step(adse_agent_t *self, const adse_params_t *prm, cons
     /* the scratch's sums and counts start at zero; its arrays are written before they are read */
     t.uses = adse_motion_uses(prm->motion);
     t.fresh = 0u;
-    memset(t.cons_fresh, 0, sizeof t.cons_fresh);
     t.stale = false;
     t.result = ADSE_OK;
     t.lambda_pow_sum = ADSE_R(0.0);

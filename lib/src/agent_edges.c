@@ -356,11 +356,14 @@ static void edge(adse_agent_t *self, const adse_params_t *prm, int k, int64_t no
         int64_t oldest = v.age_us;
         int c;
         t->fresh |= 1u << k;
-        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
-            const uint32_t lag = n->msg.cons_lag_us[c];
-            if (lag != 0u && (lag == ADSE_LAG_NEVER || v.age_us + (int64_t)lag > prm->max_msg_age_us)) continue;
-            t->cons_fresh[c] |= 1u << k;
-            if (v.age_us + (int64_t)lag > oldest) oldest = v.age_us + (int64_t)lag;
+        t->cons_skip[k] = 0u;
+        for (c = 0; n->msg.cons_lagging != 0u && c < ADSE_CONS_CHANNELS; ++c) {
+            const int64_t age = v.age_us + (int64_t)n->msg.cons_lag_us[c];
+            if ((n->msg.cons_lagging & (1u << c)) == 0u) continue;
+            if (n->msg.cons_lag_us[c] == ADSE_LAG_NEVER || age > prm->max_msg_age_us)
+                t->cons_skip[k] = (uint8_t)(t->cons_skip[k] | (1u << c));
+            else if (age > oldest)
+                oldest = age;
         }
         if (oldest > (int64_t)self->cons_hold_max * prm->tick_us) t->stale = true;
     }

@@ -25,7 +25,7 @@ static void channel_step(adse_agent_t *self, const adse_params_t *prm, const ads
         self->cons_sent[c] = self->cons[c];
     }
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
-        if ((t->cons_fresh[c] & (1u << k)) != 0u) nbr[n++] = self->nbr[k].msg.cons[c];
+        if ((t->fresh & (1u << k)) != 0u && (t->cons_skip[k] & (1u << c)) == 0u) nbr[n++] = self->nbr[k].msg.cons[c];
     }
     /* the integral terms on what the neighbours hold of us (adse/agent.h, 'Broadcast') */
     if (log_ch) {

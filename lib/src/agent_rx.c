@@ -6,6 +6,7 @@
 #include "agent_tick.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Time stamps are accepted in [0, 2^62] us (146,000 years): differences of two
  * accepted stamps can then never overflow int64_t, whatever arrives on the wire. */
@@ -237,14 +238,22 @@ static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id, bool
         s->beta_back_rate = adse_v3_zero();
         s->chi_back = ADSE_R(0.0);
     }
+    if (m->cons_absent == 0u) { /* every channel: the whole message's path */
+        for (c = 0; c < ADSE_CONS_CHANNELS; ++c) s->cons[c] = m->cons[c];
+        if (s->cons_lagging != 0u) memset(s->cons_lag_us, 0, sizeof s->cons_lag_us);
+        s->cons_lagging = 0u;
+        return;
+    }
+    s->cons_lagging = 0u;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {
         if ((m->cons_absent & (1u << c)) == 0u) {
             s->cons[c] = m->cons[c];
             s->cons_lag_us[c] = 0u;
-        } else {
-            s->cons_lag_us[c] = lag_after(s->cons_lag_us[c], dt_us);
-            if (s->cons_lag_us[c] == ADSE_LAG_NEVER) adse_consensus_init(&s->cons[c], ADSE_R(0.0));
+            continue;
         }
+        s->cons_lag_us[c] = lag_after(s->cons_lag_us[c], dt_us);
+        s->cons_lagging = (uint8_t)(s->cons_lagging | (1u << c));
+        if (s->cons_lag_us[c] == ADSE_LAG_NEVER) adse_consensus_init(&s->cons[c], ADSE_R(0.0));
     }
 }
 

@@ -36,13 +36,13 @@ enum {
 typedef struct {
     unsigned uses; /* the motion mode's ADSE_MOTION_USES_* */
     int64_t dt_us;
-    adse_vec3_t u_i;                         /* measured own velocity (yaw frame) */
-    adse_real_t w_i;                         /* measured own yaw rate */
-    uint32_t fresh;                          /* bit k: neighbour slot k's message is fresh */
-    uint32_t cons_fresh[ADSE_CONS_CHANNELS]; /* bit k: and so is its state of channel c ('Frames') */
-    bool stale;                              /* a fresh message older than self->cons_hold_max ticks ('Latency') */
-    uint32_t taken;                          /* bit k: slot k's bearing came from this tick's frame */
-    adse_status_t result;                    /* ADSE_OK or the last ADSE_W_* of the tick */
+    adse_vec3_t u_i;                       /* measured own velocity (yaw frame) */
+    adse_real_t w_i;                       /* measured own yaw rate */
+    uint32_t fresh;                        /* bit k: neighbour slot k's message is fresh */
+    uint8_t cons_skip[ADSE_MAX_NEIGHBORS]; /* [k] bit c: but its state of channel c is not ('Frames') */
+    bool stale;                            /* a fresh message older than self->cons_hold_max ticks ('Latency') */
+    uint32_t taken;                        /* bit k: slot k's bearing came from this tick's frame */
+    adse_status_t result;                  /* ADSE_OK or the last ADSE_W_* of the tick */
     /* from the pass over neighbours */
     adse_vec3_t u_ij[ADSE_MAX_NEIGHBORS];
     adse_real_t lambda_pow_sum; /* sum over owned edges of lambda^p */

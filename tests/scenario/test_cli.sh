@@ -49,7 +49,7 @@ expect 2 "field 'motion': value \"dance\" is unknown" run --scenario-file "$T/mo
 sed 's/"seed": 1,/"seed": 1, "sede": 2,/' "$T/good.json" > "$T/typo.json"
 expect 2 "field 'sede': unknown key (allowed here: name, description, motion, duration_s, seed, tick_us, frame_us, log_every, n_agents, agents, edges, formation, sensors, link, integrator, params, randomize, generate, metrics, clocks)" run --scenario-file "$T/typo.json" --out "$T/o2"
 sed 's/"loss": 0.0/"los": 0.0/' "$T/good.json" > "$T/typo2.json"
-expect 2 "field 'link.los': unknown key (allowed here: latency_ticks, latency_s, jitter_s, loss, burst_loss, duplicate, bandwidth_Bps, bandwidth_burst_B, outages, reboots)" run --scenario-file "$T/typo2.json" --out "$T/o2"
+expect 2 "field 'link.los': unknown key (allowed here: latency_ticks, latency_s, jitter_s, loss, burst_loss, duplicate, bandwidth_Bps, bandwidth_burst_B, outages, reboots, frame_mtu)" run --scenario-file "$T/typo2.json" --out "$T/o2"
 sed 's/"n_agents": 6/"n_agents": 5/' "$T/good.json" > "$T/nag.json"
 expect 2 "field 'n_agents': is 5 but \"agents\" has 6 entries" run --scenario-file "$T/nag.json" --out "$T/o2"
 /usr/bin/python3 -c "

@@ -16,7 +16,7 @@
  * paper's closed-loop result.
  *
  * Hostile traffic at fixed ticks exercises every drop path and a rejected
- * step: a truncated frame, a frame with a broken fingerprint, a message from
+ * step: a truncated message, a radio frame and one cut short, a message with a broken fingerprint, a message from
  * an unknown sender, an older duplicate of a sender in the same tick, a NaN
  * velocity and a tick without a state estimate.
  * Deterministic (no RNG): same binary, same bytes.
@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "adse/agent.h"
+#include "adse_frame.h"
 #include "adse_msg_lcm.h"
 #include "replay_write.h"
 
@@ -210,13 +211,26 @@ int main(int argc, char **argv)
             }
         }
         /* hostile traffic */
-        if (k == 200) { /* truncated frame */
+        if (k == 200) { /* truncated message: 200 B is neither a whole message nor a radio frame */
             message(&m, 1, t_us - TICK_US, (uint32_t)k);
             {
                 uint8_t buf[ADSE_MSG_WIRE_SIZE];
                 (void)adse_msg_encode(buf, sizeof buf, &m);
-                (void)adse_replay_in_add_rx(&r, buf, 100);
+                (void)adse_replay_in_add_rx(&r, buf, 200);
             }
+        }
+        if (k == 250 || k == 260) { /* a radio frame (codec/frame) of sender 3, then one cut short */
+            adse_frame_tx_t tx;
+            uint8_t buf[ADSE_FRAME_MAX];
+            int n;
+            message(&m, 3, t_us - TICK_US / 2, (uint32_t)k);
+            adse_frame_tx_init(&tx, ADSE_FRAME_ALL_CHANNELS);
+            n = adse_frame_encode(&tx, buf, 64, &m);
+            if (n <= 0) {
+                fprintf(stderr, "make_stream: frame encoding failed (%d)\n", n);
+                return 1;
+            }
+            (void)adse_replay_in_add_rx(&r, buf, (size_t)(k == 250 ? n : n - 5));
         }
         if (k == 300) { /* broken fingerprint */
             uint8_t buf[ADSE_MSG_WIRE_SIZE];

@@ -322,6 +322,7 @@ typedef struct {
      * ('Frames'); ADSE_LAG_NEVER: not held (0 for every item of a whole message) */
     uint32_t back_lag_us;
     uint32_t cons_lag_us[ADSE_CONS_CHANNELS];
+    uint8_t cons_lagging; /* bit c: cons_lag_us[c] != 0 (none for a whole message: the fast path) */
 } adse_nbr_msg_t;
 
 #define ADSE_LAG_NEVER UINT32_MAX
