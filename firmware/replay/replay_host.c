@@ -25,10 +25,11 @@ static void print_auth(const adse_loop_counters_t *c)
 {
     const adse_replay_auth_stats_t *a = adse_replay_hal_auth_stats();
     printf("replay_host: signing %d unsigned %llu bad-tag %llu replayed %llu unknown %llu tx-verified %u tx-bad %u "
-           "tx-digest %016llx\n",
+           "tx-digest %016llx tx-max %u frame-mtu %d\n",
            adse_loop_signing() ? 1 : 0, (unsigned long long)c->n_rx_unsigned, (unsigned long long)c->n_rx_bad_tag,
            (unsigned long long)c->n_rx_replayed, (unsigned long long)c->n_rx_unknown, (unsigned)a->n_tx_ok,
-           (unsigned)a->n_tx_bad, (unsigned long long)a->tx_digest);
+           (unsigned)a->n_tx_bad, (unsigned long long)a->tx_digest, (unsigned)adse_replay_hal_tx_max(),
+           ADSE_LOOP_FRAME_MTU);
 }
 
 /* The stream's header read and the loop initialised from it: the stream, or NULL with the

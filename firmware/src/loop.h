@@ -39,8 +39,10 @@
 /*
  * The radio's frame size (codec/frame/adse_frame.h), default 64 B (CAN-FD;
  * 60 for Crazyflie P2P, 250 ESP-NOW, 255 MAVLink): at every broadcast tick one
- * frame of at most that many bytes, the signing envelope's 17 inside it, with
- * the items that waited longest; 0 sends the whole message instead (the LCM
+ * frame of at most that many bytes, with the items that waited longest; when
+ * signing, the envelope's 17 B inside it (47 B of payload at 64: paper-1
+ * then needs 5 frames per message instead of 2, paper-4 7 instead of 3;
+ * host_sim/README.md, 'Radio frames', has what that costs); 0 sends the whole message instead (the LCM
  * encoding, ADSE_MSG_WIRE_SIZE bytes). Received frames of both kinds are
  * taken whatever this is: a whole message by its length, a frame otherwise.
  */

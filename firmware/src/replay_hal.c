@@ -12,6 +12,7 @@ static struct {
     bool frame_taken;
     uint32_t n_sent;
     uint64_t n_sent_bytes; /* what the loop handed to the radio, envelopes included */
+    uint32_t max_sent;     /* the longest frame of them */
     int64_t last_t_us;
 } H;
 
@@ -80,6 +81,7 @@ int adse_hal_radio_send(const uint8_t *buf, size_t len)
     adse_replay_auth_sent(buf, len);
     H.n_sent++;
     H.n_sent_bytes += len;
+    if (len > H.max_sent) H.max_sent = (uint32_t)len;
     return 0;
 }
 
@@ -91,6 +93,7 @@ void adse_hal_setpoint(const float u_y[3], float yaw_rate_rad_s)
 
 uint32_t adse_replay_hal_n_sent(void) { return H.n_sent; }
 uint64_t adse_replay_hal_tx_bytes(void) { return H.n_sent_bytes; }
+uint32_t adse_replay_hal_tx_max(void) { return H.max_sent; }
 
 void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index)
 {

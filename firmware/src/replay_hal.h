@@ -25,6 +25,8 @@ void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index);
 uint32_t adse_replay_hal_n_sent(void);
 /* Bytes handed to adse_hal_radio_send so far (the radio's load: make firmware-report's bytes/s). */
 uint64_t adse_replay_hal_tx_bytes(void);
+/* The longest frame handed to adse_hal_radio_send so far (envelope included). */
+uint32_t adse_replay_hal_tx_max(void);
 
 /*
  * Signing in a replay: a replay option, not a stream field. The stream holds

@@ -5,8 +5,10 @@
 #   run_signed.sh "QEMU CMD" IMAGE.elf REPLAY_HOST FAULT_STREAM WORKDIR STREAM
 # Checks:
 #   - signed == unsigned: the output streams byte-identical, and the frames the
-#     loop sent (verified and stripped by the replay HAL) the same bytes (digest),
-#     on the host and under QEMU; no frame rejected, none sent unverifiable
+#     loop sent (verified and stripped by the replay HAL) the same bytes (digest)
+#     when they are whole messages; radio frames (ADSE_LOOP_FRAME_MTU) within the
+#     MTU both ways (signed, the envelope inside it: other items per frame); no
+#     frame rejected, none sent unverifiable
 #   - faults of the signed link in records [FROM, FROM + N): each kind dropped
 #     and counted under its reason, one count per frame of the window, and the
 #     run's outputs equal to the unsigned run without those frames (fault_stream
@@ -41,8 +43,14 @@ if host u && host s signed; then
     check "host: unsigned replay has signing off" '[ "$(sig "$dir/u.txt")" = 0 ]'
     check "host: signed replay has signing on" '[ "$(sig "$dir/s.txt")" = 1 ]'
     check "host: signed output stream byte-identical to unsigned" 'cmp "$dir/u.adro" "$dir/s.adro"'
-    check "host: frames sent, verified and stripped, equal to the unsigned frames (digest)" \
-        '[ -n "$(field tx-digest "$dir/s.txt")" ] && [ "$(field tx-digest "$dir/s.txt")" = "$(field tx-digest "$dir/u.txt")" ]'
+    mtu=$(field frame-mtu "$dir/s.txt")
+    if [ "${mtu:-0}" = 0 ]; then # whole messages: the envelope around the same bytes
+        check "host: frames sent, verified and stripped, equal to the unsigned frames (digest)" \
+            '[ -n "$(field tx-digest "$dir/s.txt")" ] && [ "$(field tx-digest "$dir/s.txt")" = "$(field tx-digest "$dir/u.txt")" ]'
+    else # radio frames (ADSE_LOOP_FRAME_MTU): the envelope inside the MTU, so fewer items per frame
+        check "host: every frame on the air within the $mtu-byte MTU, signed ($(field tx-max "$dir/s.txt") B) and unsigned ($(field tx-max "$dir/u.txt") B)" \
+            '[ "$(field tx-max "$dir/s.txt")" -le "$mtu" ] && [ "$(field tx-max "$dir/u.txt")" -le "$mtu" ] && [ "$(field tx-max "$dir/s.txt")" -gt 17 ]'
+    fi
     check "host: every frame sent verified ($(field tx-verified "$dir/s.txt")), none bad" \
         '[ "$(field tx-bad "$dir/s.txt")" = 0 ] && [ "$(field tx-verified "$dir/s.txt")" -gt 0 ]'
     for r in unsigned bad-tag replayed unknown; do
@@ -83,8 +91,13 @@ fi
 if target tu && target ts signed && target tt "signed:tamper:$FROM:$N"; then
     check "QEMU: signing off unsigned, on signed" '[ "$(fw signing "$dir/tu.txt")" = 0 ] && [ "$(fw signing "$dir/ts.txt")" = 1 ]'
     check "QEMU: signed output stream byte-identical to unsigned" 'cmp "$dir/tu.adro" "$dir/ts.adro"'
-    check "QEMU: frames sent, verified and stripped, equal to the unsigned frames (digest)" \
-        '[ -n "$(fw tx_digest "$dir/ts.txt")" ] && [ "$(fw tx_digest "$dir/ts.txt")" = "$(fw tx_digest "$dir/tu.txt")" ]'
+    if [ "${mtu:-0}" = 0 ]; then
+        check "QEMU: frames sent, verified and stripped, equal to the unsigned frames (digest)" \
+            '[ -n "$(fw tx_digest "$dir/ts.txt")" ] && [ "$(fw tx_digest "$dir/ts.txt")" = "$(fw tx_digest "$dir/tu.txt")" ]'
+    else
+        check "QEMU: every frame on the air within the $mtu-byte MTU, signed ($(fw tx_max "$dir/ts.txt") B) and unsigned ($(fw tx_max "$dir/tu.txt") B)" \
+            '[ "$(fw tx_max "$dir/ts.txt")" -le "$mtu" ] && [ "$(fw tx_max "$dir/tu.txt")" -le "$mtu" ] && [ "$(fw tx_max "$dir/ts.txt")" -gt 17 ]'
+    fi
     check "QEMU: none sent unverifiable, none received rejected" \
         '[ "$(fw tx_bad "$dir/ts.txt")$(fw rx_unsigned "$dir/ts.txt")$(fw rx_bad_tag "$dir/ts.txt")$(fw rx_replayed "$dir/ts.txt")$(fw rx_unknown "$dir/ts.txt")" = 00000 ]'
     check "QEMU tamper: $(fw rx_bad_tag "$dir/tt.txt") frames rejected as bad-tag, expected $win" \

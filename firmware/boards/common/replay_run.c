@@ -254,6 +254,7 @@ static void report(void)
     say("adse-fw: rx_dropped ", k->n_rx_size + k->n_rx_decode + k->n_rx_invalid + k->n_rx_superseded);
     say("adse-fw: tx_frames ", adse_replay_hal_n_sent());
     say("adse-fw: tx_bytes ", adse_replay_hal_tx_bytes());
+    say("adse-fw: tx_max ", adse_replay_hal_tx_max());
     say("adse-fw: tick_us ", (uint64_t)R.tick_us);
     auth_report(k);
     /* The spin is CAL_INSN (+ ~10) instructions: expected CAL_INSN * hz / 1e9 counts. */
