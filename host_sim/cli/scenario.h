@@ -30,6 +30,9 @@ typedef struct {
 
 #define HS_MAX_LINK_EVENTS 16
 
+/* link.frame_mtu when a scenario does not say (issue 12: a wire frame of <= 64 B by default) */
+#define HS_FRAME_MTU_DEFAULT 64
+
 /* The link model (world/link.h; host_sim/README.md "Link model"). */
 typedef struct {
     int latency_ticks;         /* the scenario's latency_ticks (>= 1), 0 when latency_s was given */

@@ -107,10 +107,11 @@ static int parse_losses(hs_json_ctx_t *c, hs_link_t *lk, json_t *v)
 
 int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
 {
-    long long bw = 0, burst = 0, mtu = 0;
+    long long bw = 0, burst = 0, mtu = HS_FRAME_MTU_DEFAULT;
     memset(&sc->link, 0, sizeof sc->link);
     sc->link.latency_ticks = 1;
     sc->link.latency_us = sc->tick_us;
+    sc->link.frame_mtu = HS_FRAME_MTU_DEFAULT;
     if (v == NULL) return 0;
     if (parse_delay(c, sc, v) || parse_losses(c, &sc->link, v)) return -1;
     if (hs_json_get_int(c, v, "bandwidth_Bps", "link.bandwidth_Bps", 0, 1000000000, &bw, false)) return -1;

@@ -37,8 +37,8 @@ variant("defaults", {"latency_ticks": 1, "loss": 0.0, "duplicate": 0.0, "jitter_
                      "bandwidth_Bps": 0, "bandwidth_burst_B": 0, "outages": [], "reboots": []}, 20.0)
 variant("mix", {"latency_s": 0.02, "jitter_s": 0.01, "loss": 0.2, "burst_loss": 3, "duplicate": 0.05,
                 "bandwidth_Bps": 100000, "outages": [{"agent": 4, "from_s": 1.0, "duration_s": 0.5}]}, 3.0)
-variant("bw4", {"bandwidth_Bps": 36500}, 4.0)
-variant("bw2", {"bandwidth_Bps": 73000}, 4.0)
+variant("bw4", {"bandwidth_Bps": 8000}, 4.0)
+variant("bw2", {"bandwidth_Bps": 16000}, 4.0)
 variant("lat10", {"latency_s": 0.0101}, 3.0)
 # 50 ms stated to the agents (link_latency_us), as adse/agent.h 'Clocks' asks: unstated, the
 # receivers take 50 ms old data for 2 ms old and paper-1 ends 3.5% off in scale (10.7% before the

@@ -29,6 +29,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "adse_frame.h"
 #include "adse_msg_lcm.h"
 #include "adse_replay.h"
 
@@ -44,15 +45,23 @@ static int fail(const char *what, const char *path)
     return 1;
 }
 
+/* The sender of a received frame - a whole message (LCM, by its length) or a radio frame
+ * (codec/frame) - or -1 if it does not decode. */
+static int sender_of(const uint8_t *b, size_t len)
+{
+    adse_msg_t m;
+    if (len != ADSE_MSG_WIRE_SIZE) return adse_frame_decode(&m, b, len, 0) == ADSE_FRAME_OK ? (int)m.sender : -1;
+    return adse_msg_decode(&m, b, len) == ADSE_WIRE_OK ? (int)m.sender : -1;
+}
+
 /* The newest frame of sender `from` in the record REPLAY_BACK before, or -1. */
 static int old_frame_of(uint32_t index, int from, uint8_t *out)
 {
     const adse_replay_in_t *o = &hist[index % REPLAY_BACK];
-    adse_msg_t m;
     int k, found = -1;
     if (index < REPLAY_BACK) return -1;
     for (k = 0; k < o->n_rx; ++k) {
-        if (adse_msg_decode(&m, o->rx[k], o->rx_len[k]) == ADSE_WIRE_OK && (int)m.sender == from) {
+        if (sender_of(o->rx[k], o->rx_len[k]) == from) {
             memcpy(out, o->rx[k], o->rx_len[k]);
             found = o->rx_len[k];
         }
@@ -70,6 +79,17 @@ static void rx_fault(adse_replay_in_t *r, const char *kind)
             if (r->rx_len[k] > 0) r->rx_len[k]--;
         } else if (strcmp(kind, "rx-fingerprint") == 0) {
             r->rx[k][3] ^= 0x10u;
+        } else if (r->rx_len[k] != ADSE_MSG_WIRE_SIZE && sender_of(r->rx[k], r->rx_len[k]) >= 0) {
+            if (strcmp(kind, "rx-nan") == 0 || strcmp(kind, "rx-huge") == 0) {
+                /* a radio frame's u_b.x (binary16 at byte 24): NaN, or the largest half (65504 m/s:
+                 * finite and beyond every physical bound, as 1e20 is for the whole message) */
+                const unsigned h = kind[3] == 'n' ? 0x7E00u : 0x7BFFu;
+                r->rx[k][24] = (uint8_t)(h & 0xFFu);
+                r->rx[k][25] = (uint8_t)(h >> 8);
+            } else if (r->n_rx < ADSE_REPLAY_MAX_RX) {
+                const int n = old_frame_of(r->index, sender_of(r->rx[k], r->rx_len[k]), r->rx[r->n_rx]);
+                if (n > 0) r->rx_len[r->n_rx++] = (uint16_t)n;
+            }
         } else if (adse_msg_decode(&m, r->rx[k], r->rx_len[k]) == ADSE_WIRE_OK) {
             if (strcmp(kind, "rx-nan") == 0 || strcmp(kind, "rx-huge") == 0) {
                 m.u_b.x = kind[3] == 'n' ? (adse_real_t)NAN : (adse_real_t)1e20f; /* huge: finite, issue 16 */
