@@ -128,7 +128,11 @@
  * it: adse_nbr_msg_t's back_lag_us and cons_lag_us say how much older than
  * the held pose an item is. A back bearing is extrapolated with its rate
  * (7) over its own age and dropped past max_msg_age_us (one as old as the
- * pose is as good as the rest of the held message: 'Stale neighbours'); a
+ * pose is as good as the rest of the held message: 'Stale neighbours'),
+ * the relative yaw then carried with the yaw rates as for a stale
+ * neighbour: falling back to the estimates' yaw was a jump each time, and
+ * paper-1 at 50 Hz, 20 +- 5 ms, 30% loss over 64 B frames ended at 13%
+ * scale error (0.33% carried; 0.30% with the whole message); a
  * channel's state is used while its own age is within max_msg_age_us, and
  * the consensus's age bound (ADSE_W_STALE, 'Latency') is checked on the
  * oldest one used. A whole message, or a frame that carries all of the
