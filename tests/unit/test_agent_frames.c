@@ -19,28 +19,14 @@
 
 #include "adse/agent.h"
 #include "adse_test.h"
+#include "agent_fixture.h"
 
 #define N_AG 5
 #define T_US 1000000
 #define ALL ((uint8_t)((1u << ADSE_CONS_CHANNELS) - 1u))
 
 /* Agent 0 with neighbours 1, 2, 3 (all reciprocal). */
-static void setup_agent(adse_agent_t *a, adse_params_t *prm)
-{
-    adse_agent_config_t cfg;
-    int k;
-    adse_params_default(prm);
-    prm->n_agents = N_AG;
-    memset(&cfg, 0, sizeof cfg);
-    cfg.id = 0u;
-    cfg.n_nbrs = 3u;
-    for (k = 0; k < 3; ++k) {
-        cfg.nbr[k].id = (uint8_t)(k + 1);
-        cfg.nbr[k].flags = ADSE_NBR_SENSES | ADSE_NBR_SENSED;
-    }
-    cfg.pose0.p = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
-    assert_int_equal(adse_agent_init(a, prm, &cfg), ADSE_OK);
-}
+static void setup_agent(adse_agent_t *a, adse_params_t *prm) { adse_fixture_agent0(a, prm, N_AG); }
 
 /* From agent 1 at t_us: a bearing of agent 0 and the channel states cons[c] = (c + 1, 0.1 c). */
 static adse_msg_t whole_from_1(int64_t t_us)
