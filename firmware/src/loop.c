@@ -24,9 +24,10 @@ static const char radio_ad[] = ADSE_LOOP_RADIO_AD;
 #else
 #define FRAME_CAP ADSE_MSG_WIRE_SIZE
 #endif
-#if ADSE_LOOP_FRAME_MTU > 0 &&                                                                                         \
-    (ADSE_LOOP_FRAME_MTU < ADSE_FRAME_HEADER + 17 * ADSE_LOOP_AUTH || ADSE_LOOP_FRAME_MTU > FRAME_CAP)
-#error "ADSE_LOOP_FRAME_MTU must hold a frame's header and state (and the signing envelope's 17 B), and fit the buffers"
+#if ADSE_LOOP_FRAME_MTU > 0 && (ADSE_LOOP_FRAME_MTU < ADSE_FRAME_HEADER + ADSE_FRAME_BEARING + 17 * ADSE_LOOP_AUTH ||  \
+                                ADSE_LOOP_FRAME_MTU > FRAME_CAP)
+#error                                                                                                                 \
+    "ADSE_LOOP_FRAME_MTU must hold a frame's header, state and one bearing (and the signing envelope's 17 B), and fit the buffers"
 #endif
 
 typedef struct {

@@ -119,10 +119,13 @@ int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
     sc->link.bandwidth_Bps = bw;
     sc->link.bandwidth_burst_B = burst;
     if (hs_json_get_int(c, v, "frame_mtu", "link.frame_mtu", 0, 65535, &mtu, false)) return -1;
-    if (mtu != 0 && mtu < ADSE_FRAME_HEADER)
+    /* a frame that cannot hold the largest item would never carry a bearing: the neighbours'
+     * back bearings would silently never arrive */
+    if (mtu != 0 && mtu < ADSE_FRAME_HEADER + ADSE_FRAME_BEARING)
         return hs_json_fail(c, "link.frame_mtu",
-                            "%lld: a frame holds at least its %d-byte header and state (0: the whole message)", mtu,
-                            ADSE_FRAME_HEADER);
+                            "%lld: a frame must hold its %d-byte header and state and one %d-byte bearing, at least "
+                            "%d bytes (0: the whole message)",
+                            mtu, ADSE_FRAME_HEADER, ADSE_FRAME_BEARING, ADSE_FRAME_HEADER + ADSE_FRAME_BEARING);
     sc->link.frame_mtu = (int)mtu;
     return parse_events(c, sc, v, 0) || parse_events(c, sc, v, 1);
 }

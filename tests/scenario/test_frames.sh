@@ -5,7 +5,8 @@
 #  - no frame on the air is longer than the MTU, and the radio carries <= 32 kbit/s per agent;
 #  - a bandwidth budget under the frames' rate drops frames as the token bucket says;
 #  - one agent silent for 2 s, and one rebooted: the team is back under 1% scale error;
-#  - frame_mtu out of range: exit 2, the field named.
+#  - frame_mtu out of range (below 44 B, the header and one bearing, or over 65535): exit 2, the
+#    field named; 44 runs.
 # (The delay cases over frames: test_latency.sh; field-1, which flies 64-byte frames, in-process
 # = LCM = adse_replay: test_link.sh; its firmware replay: make test-target.)
 # Usage: test_frames.sh HOST_SIM PYTHON
@@ -38,7 +39,8 @@ variant("p4", "paper-4", {"frame_mtu": 64}, bc50)
 variant("bw", "paper-1", {"frame_mtu": 64, "bandwidth_Bps": 2000}, bc50, 6.0)
 variant("outage", "paper-1", {"frame_mtu": 64, "outages": [{"agent": 2, "from_s": 4.0, "duration_s": 2.0}]}, bc50, 12.0)
 variant("reboot", "paper-1", {"frame_mtu": 64, "reboots": [{"agent": 2, "at_s": 4.0, "down_s": 0.5}]}, bc50, 12.0)
-for n, m in (("small", 31), ("huge", 70000)): variant("bad_" + n, "paper-1", {"frame_mtu": m}, None, 1.0)
+for n, m in (("small", 43), ("huge", 70000)): variant("bad_" + n, "paper-1", {"frame_mtu": m}, None, 1.0)
+variant("least", "paper-1", {"frame_mtu": 44}, None, 1.0)
 PYEOF
 for v in p1 p4 bw outage reboot; do
     "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" --quiet > /dev/null 2> "$T/$v.err" || { ko "run $v"; cat "$T/$v.err"; }
@@ -82,6 +84,7 @@ cat "$T/verdicts"
 pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAIL ' "$T/verdicts")))
 [ "$(grep -c '' "$T/verdicts")" -eq 7 ] || ko "expected 7 verdicts"
 
+"$HS" run --scenario-file "$T/least.json" --out "$T/least" --quiet > /dev/null 2> "$T/least.err" && ok "frame_mtu 44 (header, state and one bearing): runs" || ko "frame_mtu 44: $(cat "$T/least.err")"
 for n in small huge; do
     "$HS" run --scenario-file "$T/bad_$n.json" --out "$T/bad_$n" > /dev/null 2> "$T/bad.err"; rc=$?
     [ $rc -eq 2 ] && grep -q "link.frame_mtu" "$T/bad.err" && ok "frame_mtu ($n): exit 2, $(head -c 160 "$T/bad.err")" || ko "frame_mtu ($n): rc $rc: $(cat "$T/bad.err")"
