@@ -39,12 +39,15 @@
 /*
  * The radio's frame size (codec/frame/adse_frame.h), default 64 B (CAN-FD;
  * 60 for Crazyflie P2P, 250 ESP-NOW, 255 MAVLink): at every broadcast tick one
- * frame of at most that many bytes, with the items that waited longest; when
- * signing, the envelope's 17 B inside it (47 B of payload at 64: paper-1
- * then needs 5 frames per message instead of 2, paper-4 7 instead of 3;
- * host_sim/README.md, 'Radio frames', has what that costs); 0 sends the whole message instead (the LCM
- * encoding, ADSE_MSG_WIRE_SIZE bytes). Received frames of both kinds are
- * taken whatever this is: a whole message by its length, a frame otherwise.
+ * frame of at most that many bytes, with the items that waited longest. When
+ * signing, the envelope's 17 B are inside it: 47 B of payload at 64, one item
+ * per frame, so paper-1 needs 5 frames per message instead of 2 and paper-4
+ * 8-9 instead of 3 (measured in host_sim, paper-4 at 50 Hz: 1.1% scale error
+ * over 47 B, 0.044% over 64, 0.045% over 81; a keyed team wants 81 or more).
+ * 0 sends the whole message instead (the LCM encoding, ADSE_MSG_WIRE_SIZE
+ * bytes). Received frames of both kinds are taken whatever this is: a whole
+ * message by its length, a frame otherwise. At least 44 (61 when signing):
+ * the header, the state and one bearing.
  */
 #ifndef ADSE_LOOP_FRAME_MTU
 #define ADSE_LOOP_FRAME_MTU 64
