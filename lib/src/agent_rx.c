@@ -88,7 +88,7 @@ adse_status_t adse_agent_check_msg(const adse_agent_t *self, const adse_params_t
 
 /* Two frames of one sender in one batch (adse/agent.h, 'Frames'): the newer
  * one, *dst, takes the channels and bearings it lacks from the older one,
- * taken as of its time (an error of the two frames' spacing, at most the
+ * kept as if sent with it (an error of the two frames' spacing, at most the
  * link's jitter since both arrived in the same tick). */
 static void merge_items(adse_msg_t *dst, const adse_msg_t *src)
 {

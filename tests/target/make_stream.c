@@ -125,16 +125,96 @@ static void add_msg(adse_replay_in_t *r, const adse_msg_t *m)
     }
 }
 
+/* The camera frame of tick t_us: agent 0's bearings of the others, exposed FRAME_LAG_US before. */
+static void camera_frame(adse_replay_in_t *r, int64_t t_us)
+{
+    int j;
+    const int64_t te_us = t_us > FRAME_LAG_US ? t_us - FRAME_LAG_US : t_us;
+    const double te = (double)te_us * 1e-6;
+    int n = 0;
+    r->has_frame = true;
+    r->frame.t_us = te_us;
+    r->frame.roll_rad = (float)roll0(te);
+    r->frame.pitch_rad = (float)pitch0(te);
+    for (j = 1; j < N_AG; ++j) {
+        const v3 b = bearing_y(0, j, te);
+        r->frame.b[n].id = (uint8_t)j;
+        adse_sensor_rotate_to_body(r->frame.b[n].beta_b, adse_v3((adse_real_t)b.x, (adse_real_t)b.y, (adse_real_t)b.z),
+                                   r->frame.roll_rad, r->frame.pitch_rad);
+        n++;
+    }
+    r->frame.n = (uint8_t)n;
+}
+
+/* The messages the team sent at the previous tick (an occasional loss of sender 2's). */
+static void team_messages(adse_replay_in_t *r, long k, int64_t t_us)
+{
+    adse_msg_t m;
+    int j;
+    for (j = 1; j < N_AG; ++j) {
+        if (k % 97 == 13 && j == 2) continue; /* occasional loss */
+        message(&m, j, t_us - TICK_US, (uint32_t)k);
+        add_msg(r, &m);
+    }
+}
+
+/* The hostile traffic of tick k (t_us): every drop path of the loop. 0, or -1 if a frame
+ * could not be encoded. */
+static int hostile(adse_replay_in_t *r, long k, int64_t t_us)
+{
+    adse_msg_t m;
+    if (k == 200) { /* truncated message: 200 B is neither a whole message nor a radio frame */
+        message(&m, 1, t_us - TICK_US, (uint32_t)k);
+        {
+            uint8_t buf[ADSE_MSG_WIRE_SIZE];
+            (void)adse_msg_encode(buf, sizeof buf, &m);
+            (void)adse_replay_in_add_rx(r, buf, 200);
+        }
+    }
+    if (k == 250 || k == 260) { /* a radio frame (codec/frame) of sender 3, then one cut short */
+        adse_frame_tx_t tx;
+        uint8_t buf[ADSE_FRAME_MAX];
+        int n;
+        message(&m, 3, t_us - TICK_US / 2, (uint32_t)k);
+        adse_frame_tx_init(&tx, ADSE_FRAME_ALL_CHANNELS);
+        n = adse_frame_encode(&tx, buf, 64, &m);
+        if (n <= 0) {
+            fprintf(stderr, "make_stream: frame encoding failed (%d)\n", n);
+            return -1;
+        }
+        (void)adse_replay_in_add_rx(r, buf, (size_t)(k == 250 ? n : n - 5));
+    }
+    if (k == 300) { /* broken fingerprint */
+        uint8_t buf[ADSE_MSG_WIRE_SIZE];
+        message(&m, 2, t_us - TICK_US, (uint32_t)k);
+        (void)adse_msg_encode(buf, sizeof buf, &m);
+        buf[0] ^= 0x5Au;
+        (void)adse_replay_in_add_rx(r, buf, sizeof buf);
+    }
+    if (k == 400) { /* unknown sender */
+        message(&m, 1, t_us - TICK_US, (uint32_t)k);
+        m.sender = 7;
+        add_msg(r, &m);
+    }
+    if (k == 500) { /* a second, older message of sender 1 in the same tick (newer than the last accepted) */
+        message(&m, 1, t_us - TICK_US - 1000, (uint32_t)k);
+        add_msg(r, &m);
+    }
+    if (k == 550) { /* a stale message of sender 2 (older than the one accepted last tick) */
+        message(&m, 2, t_us - 3 * TICK_US, (uint32_t)k - 2u);
+        add_msg(r, &m);
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     adse_params_t prm;
     adse_agent_config_t cfg;
     adse_replay_writer_t w;
     static adse_replay_in_t r;
-    adse_msg_t m;
     long n_ticks = argc > 2 ? strtol(argv[2], NULL, 10) : 3000;
     long k;
-    int j;
 
     if (argc < 2 || n_ticks <= 0) {
         fprintf(stderr, "usage: %s OUT.adri [N_TICKS [seed]]\n", argv[0]);
@@ -184,74 +264,9 @@ int main(int argc, char **argv)
         r.state.rate_b[1] = (float)(th_dot * cos(ph) + ps_dot * cos(th) * sin(ph));
         r.state.rate_b[2] = (float)(-th_dot * sin(ph) + ps_dot * cos(th) * cos(ph));
 
-        if (k % FRAME_EVERY == 0) {
-            const int64_t te_us = t_us > FRAME_LAG_US ? t_us - FRAME_LAG_US : t_us;
-            const double te = (double)te_us * 1e-6;
-            int n = 0;
-            r.has_frame = true;
-            r.frame.t_us = te_us;
-            r.frame.roll_rad = (float)roll0(te);
-            r.frame.pitch_rad = (float)pitch0(te);
-            for (j = 1; j < N_AG; ++j) {
-                const v3 b = bearing_y(0, j, te);
-                r.frame.b[n].id = (uint8_t)j;
-                adse_sensor_rotate_to_body(r.frame.b[n].beta_b,
-                                           adse_v3((adse_real_t)b.x, (adse_real_t)b.y, (adse_real_t)b.z),
-                                           r.frame.roll_rad, r.frame.pitch_rad);
-                n++;
-            }
-            r.frame.n = (uint8_t)n;
-        }
-        /* messages sent at the previous tick (none before the first) */
-        if (k > 0) {
-            for (j = 1; j < N_AG; ++j) {
-                if (k % 97 == 13 && j == 2) continue; /* occasional loss */
-                message(&m, j, t_us - TICK_US, (uint32_t)k);
-                add_msg(&r, &m);
-            }
-        }
-        /* hostile traffic */
-        if (k == 200) { /* truncated message: 200 B is neither a whole message nor a radio frame */
-            message(&m, 1, t_us - TICK_US, (uint32_t)k);
-            {
-                uint8_t buf[ADSE_MSG_WIRE_SIZE];
-                (void)adse_msg_encode(buf, sizeof buf, &m);
-                (void)adse_replay_in_add_rx(&r, buf, 200);
-            }
-        }
-        if (k == 250 || k == 260) { /* a radio frame (codec/frame) of sender 3, then one cut short */
-            adse_frame_tx_t tx;
-            uint8_t buf[ADSE_FRAME_MAX];
-            int n;
-            message(&m, 3, t_us - TICK_US / 2, (uint32_t)k);
-            adse_frame_tx_init(&tx, ADSE_FRAME_ALL_CHANNELS);
-            n = adse_frame_encode(&tx, buf, 64, &m);
-            if (n <= 0) {
-                fprintf(stderr, "make_stream: frame encoding failed (%d)\n", n);
-                return 1;
-            }
-            (void)adse_replay_in_add_rx(&r, buf, (size_t)(k == 250 ? n : n - 5));
-        }
-        if (k == 300) { /* broken fingerprint */
-            uint8_t buf[ADSE_MSG_WIRE_SIZE];
-            message(&m, 2, t_us - TICK_US, (uint32_t)k);
-            (void)adse_msg_encode(buf, sizeof buf, &m);
-            buf[0] ^= 0x5Au;
-            (void)adse_replay_in_add_rx(&r, buf, sizeof buf);
-        }
-        if (k == 400) { /* unknown sender */
-            message(&m, 1, t_us - TICK_US, (uint32_t)k);
-            m.sender = 7;
-            add_msg(&r, &m);
-        }
-        if (k == 500) { /* a second, older message of sender 1 in the same tick (newer than the last accepted) */
-            message(&m, 1, t_us - TICK_US - 1000, (uint32_t)k);
-            add_msg(&r, &m);
-        }
-        if (k == 550) { /* a stale message of sender 2 (older than the one accepted last tick) */
-            message(&m, 2, t_us - 3 * TICK_US, (uint32_t)k - 2u);
-            add_msg(&r, &m);
-        }
+        if (k % FRAME_EVERY == 0) camera_frame(&r, t_us);
+        if (k > 0) team_messages(&r, k, t_us);
+        if (hostile(&r, k, t_us) != 0) return 1; /* hostile traffic */
         if (k == 600) r.state.v_b[0] = nanf(""); /* rejected step: ADSE_E_VEL_NONFINITE */
         if (k == 700) r.state_valid = false;     /* no estimate: step skipped */
         if (adse_replay_writer_tick(&w, &r) != 0) {
