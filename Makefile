@@ -14,7 +14,16 @@ SHELL := /bin/sh
 .SUFFIXES:
 .DELETE_ON_ERROR:
 
+# The build's maxima (lib/include/adse/config.h): neighbours per agent and host_sim's team.
+# Another size builds out of its own tree: make NBR=16 (build/nbr16/).
+NBR     ?= 6
+AGENTS  ?= 8
+ifeq ($(NBR)-$(AGENTS),6-8)
 B       ?= build
+else
+B       ?= build/nbr$(NBR)-agents$(AGENTS)
+endif
+CFG_DEFS := -DADSE_MAX_NEIGHBORS=$(NBR) -DADSE_MAX_AGENTS=$(AGENTS)
 PREFIX  ?= /usr/local
 DESTDIR ?=
 PYTHON  ?= /usr/bin/python3
@@ -32,13 +41,13 @@ VERSION := 0.1.0
 WARN := -std=c99 -pedantic -Wall -Wextra -Werror -Wdouble-promotion -Wconversion -Wshadow \
         -Wundef -Wcast-align -Wmissing-prototypes -Wstrict-prototypes -Wvla
 OPT  ?= -O2
-HOST_CFLAGS := $(WARN) $(OPT) -g -fno-fast-math -Ilib/include -I$(B)/gen
+HOST_CFLAGS := $(WARN) $(OPT) -g -fno-fast-math $(CFG_DEFS) -Ilib/include -I$(B)/gen
 CROSS_ARCH := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 # -fno-math-errno: sqrtf becomes the M4F's vsqrt.f32 instead of a call to newlib's wrapper
 # (which only adds an errno store for negative arguments; adse never reads errno). It changes
 # no result: vsqrt is IEEE correctly rounded, as is the libm sqrtf it replaces.
 CROSS_CFLAGS := $(WARN) -Os -g -ffunction-sections -fdata-sections -fstack-usage -fno-math-errno $(CROSS_ARCH) \
-                -Ilib/include
+                $(CFG_DEFS) -Ilib/include
 
 DEPS_STAMP := $(B)/.deps-ok
 
@@ -125,7 +134,7 @@ all: lib $(ALL_EXTRA)
 # One result file per `make test`; the summary prints the closing line and fails on any failure.
 test: $(DEPS_STAMP)
 	@rm -f $(B)/test-results
-	@$(MAKE) --no-print-directory -k test-all; rc=$$?; sh scripts/run-tests.sh summary && exit $$rc
+	@$(MAKE) --no-print-directory -k test-all; rc=$$?; sh scripts/run-tests.sh summary $$rc && exit $$rc
 test-all: test-unit $(TEST_EXTRA)
 .PHONY: test-all
 check: $(DEPS_STAMP) check-lib lib-m4f $(CHECK_EXTRA)

@@ -6,9 +6,20 @@
 #   codec/frame/    the message as radio frames of a stated MTU, with the sender's scheduler (adse_frame.h)
 # One archive per variant, $(B)/<variant>/libadse_codec.a; the host variants also hold the
 # stream writer (stdio), the m4f one does not.
-LCM_TYPES := $(wildcard codec/lcm/*.lcm)
 GEN_DIR := $(B)/gen
 GEN_STAMP := $(GEN_DIR)/.stamp
+# The .lcm types are templates sized by the build's maxima (codec/lcm/adse_agent_msg.lcm.in):
+# one encoded adse.agent_msg is 119 + 30 NBR bytes (adse_msg_lcm.h, ADSE_MSG_WIRE_SIZE).
+LCM_WIRE := $(shell echo $$((119 + 30 * $(NBR))))
+LCM_SUBST := sed -e 's/@NBR@/$(NBR)/g' -e 's/@AGENTS@/$(AGENTS)/g' -e 's/@RX@/$(shell echo $$((2 * $(NBR))))/g' \
+             -e 's/@WIRE@/$(LCM_WIRE)/g'
+LCM_TYPES := $(GEN_DIR)/lcm/adse_agent_msg.lcm
+$(GEN_DIR)/lcm/%.lcm: codec/lcm/%.lcm.in mk/codec.mk
+	@mkdir -p $(@D)
+	$(LCM_SUBST) $< > $@.tmp && mv $@.tmp $@
+$(GEN_DIR)/lcm/%.lcm: host_sim/lcm/%.lcm.in mk/codec.mk
+	@mkdir -p $(@D)
+	$(LCM_SUBST) $< > $@.tmp && mv $@.tmp $@
 # Generated code is not ours: compile it without the strict warning set.
 GEN_CFLAGS := -std=c99 -O2 -g -w -I$(GEN_DIR)
 CODEC_INC := -Icodec/lcm -Icodec/replay -Icodec/sensor -Icodec/auth -Icodec/frame -I$(GEN_DIR)

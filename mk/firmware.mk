@@ -173,6 +173,12 @@ firmware-report: firmware $(FW_T)/make_stream $(FW_PAPER1) $(FW_FIELD1)
 	    --qemu-signed $(FW_OUT)/report/qemu-signed.txt --qemu-stm32-signed $(FW_OUT)/report/qemu-stm32-signed.txt \
 	    --qemu-radio $(FW_OUT)/report/qemu-radio.txt --qemu-radio-signed $(FW_OUT)/report/qemu-radio-signed.txt \
 	    --stack $(FW_OUT)/report/stack.json --stack-noauth $(FW_OUT)/report/stack-noauth.json
+ifeq ($(NBR)-$(AGENTS),6-8)
+	@echo "== the same budget for a 16-neighbour build (ADSE_MAX_NEIGHBORS 16: make NBR=16 firmware-report)"
+	@$(MAKE) --no-print-directory NBR=16 firmware-report > $(FW_OUT)/report/nbr16.txt 2>&1 || \
+	    { echo "firmware-report: the 16-neighbour build failed ($(FW_OUT)/report/nbr16.txt)"; exit 1; }
+	@sed -n '/^== budget/,/^  (OVER/p' $(FW_OUT)/report/nbr16.txt
+endif
 .PHONY: firmware-report
 FW_STACK_ARGS = --elf $(FW_OUT)/stm32f405/adse-stm32f405.elf --su-dir $(B)/m4f/lib --su-dir $(FW_OUT)/m4f \
     --su-dir $(B)/m4f/codec --root adse_loop_tick

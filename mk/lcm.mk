@@ -5,7 +5,7 @@
 #   build/bin/adse_lcmlog2csv  an LCM log as CSV files
 #   make test-lcm           byte-identical LCM / replay runs, hostile traffic (ASan+UBSan), netns, signed runs
 #   make check-lcm-types    (part of make check) no strings, no variable-length arrays in any .lcm
-TP_TYPES := $(wildcard host_sim/lcm/*.lcm)
+TP_TYPES := $(GEN_DIR)/lcm/adse_transport.lcm
 TP_STAMP := $(GEN_DIR)/.stamp-transport
 TP_GEN_C := $(addprefix $(GEN_DIR)/,adse_sim_ctrl.c adse_agent_status.c adse_tick_input.c adse_nbr_telemetry.c \
               adse_agent_telemetry.c adse_tick_output.c adse_world_state.c)
@@ -117,11 +117,11 @@ test-outputs: $(LCM_BINS) $(B)/bin/host_sim
 TEST_EXTRA += test-outputs
 # lcm-gen's C, Python and Java targets accept the types; a recorded log decodes with the Python ones
 test-pydecode: $(B)/bin/host_sim $(B)/bin/adse_agent
-	@sh scripts/run-tests.sh cmd lcm-pydecode -- $(PYTHON) tests/lcm/test_pydecode.py $(B)/bin $(TP_TYPES) codec/lcm/adse_agent_msg.lcm
+	@sh scripts/run-tests.sh cmd lcm-pydecode -- $(PYTHON) tests/lcm/test_pydecode.py $(B)/bin $(TP_TYPES) $(LCM_TYPES)
 .PHONY: test-pydecode
 TEST_EXTRA += test-pydecode
 
-check-lcm-types:
+check-lcm-types: $(LCM_TYPES) $(TP_TYPES)
 	@sh scripts/check-lcm-types.sh --self-test
 	@sh scripts/check-lcm-types.sh $(LCM_TYPES) $(TP_TYPES)
 .PHONY: check-lcm-types

@@ -13,7 +13,7 @@ FUZZ_RUNS ?=
 FUZZ_TEST_SECONDS ?= 4
 FUZZ_TARGETS ?= msg frame agent scenario replay lcmlog lcmpkt
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-FUZZ_CFLAGS := $(WARN) -O1 -g -fno-fast-math -Ilib/include -I$(B)/gen -fsanitize=fuzzer-no-link $(FUZZ_SAN)
+FUZZ_CFLAGS := $(WARN) -O1 -g -fno-fast-math $(CFG_DEFS) -Ilib/include -I$(B)/gen -fsanitize=fuzzer-no-link $(FUZZ_SAN)
 FUZZ_HS_CFLAGS := $(FUZZ_CFLAGS) -D_POSIX_C_SOURCE=200809L $(addprefix -Ihost_sim/,$(HS_DIRS)) $(CODEC_INC) $(SPARSE_CFLAGS)
 FZ := $(B)/fuzz
 

@@ -1,7 +1,9 @@
 #!/bin/sh
 # Run test binaries, tally them, and print one closing line.
 #   run-tests.sh GROUP BIN...   run each binary (cmocka or any program: exit 0 = pass)
-#   run-tests.sh summary        print the totals of every group run so far
+#   run-tests.sh summary [RC]   print the totals of every group run so far; RC, make's
+#       exit status: non-zero with no failed test means something that is no test
+#       (a build) failed, and the summary says so and fails
 #   run-tests.sh cmd NAME -- COMMAND ARGS...   run one command as a test; its
 #       counts come from a closing 'N passed, N failed' line, else its exit code
 # Results accumulate in build/test-results (one line per binary).
@@ -13,9 +15,14 @@ if [ "${1:-}" = "summary" ]; then
     p=$(awk '{p+=$2} END {print p+0}' "$R"); f=$(awk '{f+=$3} END {print f+0}' "$R")
     echo "== test summary (by test case) =="
     awk '{printf "  %-60s %4d passed %4d failed\n", $1, $2, $3}' "$R"
-    echo "adse: $p passed, $f failed"
+    rc=${2:-0}
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+        echo "adse: $p passed, $f failed; make failed outside the tests (a build error: grep the log for '***')"
+    else
+        echo "adse: $p passed, $f failed"
+    fi
     rm -f "$R"
-    [ "$f" -eq 0 ] && [ "$p" -gt 0 ]
+    [ "$f" -eq 0 ] && [ "$p" -gt 0 ] && [ "$rc" -eq 0 ]
     exit $?
 fi
 if [ "${1:-}" = "cmd" ]; then

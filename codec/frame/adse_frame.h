@@ -65,8 +65,11 @@
 #define ADSE_FRAME_CHAN 8    /* bytes per consensus channel */
 #define ADSE_FRAME_BEARING 12
 /* the longest frame: every channel and bearing (152 B) */
+/* Bearings in one frame: the header's count is a nibble. A build with more
+ * neighbours (ADSE_MAX_NEIGHBORS > 15) sends its bearings over several frames. */
+#define ADSE_FRAME_BEAR_MAX (ADSE_MAX_NEIGHBORS < 15 ? ADSE_MAX_NEIGHBORS : 15)
 #define ADSE_FRAME_MAX                                                                                                 \
-    (ADSE_FRAME_HEADER + ADSE_FRAME_CHAN * ADSE_CONS_CHANNELS + ADSE_FRAME_BEARING * ADSE_MAX_NEIGHBORS)
+    (ADSE_FRAME_HEADER + ADSE_FRAME_CHAN * ADSE_CONS_CHANNELS + ADSE_FRAME_BEARING * ADSE_FRAME_BEAR_MAX)
 #define ADSE_FRAME_ALL_CHANNELS ((uint8_t)((1u << ADSE_CONS_CHANNELS) - 1u))
 
 typedef enum {
@@ -74,7 +77,7 @@ typedef enum {
     ADSE_FRAME_E_ARG = -1,     /* NULL pointer, or an MTU below ADSE_FRAME_HEADER */
     ADSE_FRAME_E_SIZE = -2,    /* decode: len is not what the header's counts make */
     ADSE_FRAME_E_VERSION = -3, /* decode: another version */
-    ADSE_FRAME_E_FIELD = -4,   /* decode: reserved bit set, id beyond uint8_t, n_b > ADSE_MAX_NEIGHBORS;
+    ADSE_FRAME_E_FIELD = -4,   /* decode: reserved bit set, id beyond ADSE_ID_MAX, n_b > ADSE_FRAME_BEAR_MAX;
                                   encode: a value the format cannot hold (non-finite, |u|, |w|, chi,
                                   |rate| beyond f16, id beyond u16) */
 } adse_frame_status_t;
@@ -88,7 +91,7 @@ typedef struct {
     uint8_t chan_mask;
     int64_t chan_sent_us[ADSE_CONS_CHANNELS];
     uint8_t n_bear;
-    uint8_t bear_id[ADSE_MAX_NEIGHBORS];
+    adse_id_t bear_id[ADSE_MAX_NEIGHBORS];
     int64_t bear_sent_us[ADSE_MAX_NEIGHBORS];
 } adse_frame_tx_t;
 

@@ -250,7 +250,7 @@ static void get_bearing(adse_msg_t *m, int k, const uint8_t *p)
     adse_vec3_t e1, e2;
     const adse_vec3_t b = oct_decode(get_i16(p + 2), get_i16(p + 4));
     tangent_basis(b, &e1, &e2);
-    m->bearing_id[k] = (uint8_t)get_u16(p); /* <= 255: checked by the caller */
+    m->bearing_id[k] = (adse_id_t)get_u16(p); /* <= ADSE_ID_MAX: checked by the caller */
     m->bearing[k] = b;
     m->bearing_rate[k] = adse_v3_add(adse_v3_scale(e1, get_f16(p + 6)), adse_v3_scale(e2, get_f16(p + 8)));
     m->chi_hat[k] = get_f16(p + 10);
@@ -283,7 +283,7 @@ static int64_t unwrap_t(uint32_t t32, int64_t ref)
 
 static void get_state(adse_msg_t *m, const uint8_t *buf, int64_t ref_t_us)
 {
-    m->sender = (uint8_t)get_u16(buf + 2); /* <= 255: checked by the caller */
+    m->sender = (adse_id_t)get_u16(buf + 2); /* <= ADSE_ID_MAX: checked by the caller */
     m->seq = get_u16(buf + 4);
     m->t_us = unwrap_t(get_u32(buf + 6), ref_t_us);
     m->pose.p = adse_v3(get_f32(buf + 10), get_f32(buf + 14), get_f32(buf + 18));
@@ -297,7 +297,7 @@ static void get_state(adse_msg_t *m, const uint8_t *buf, int64_t ref_t_us)
 /* ---------------------------------------------------------------- the scheduler */
 static int bit(uint32_t v, int i) { return ((v >> i) & 1u) != 0u; }
 
-static int64_t bear_last(const adse_frame_tx_t *tx, uint8_t id)
+static int64_t bear_last(const adse_frame_tx_t *tx, adse_id_t id)
 {
     const int n = tx->n_bear > ADSE_MAX_NEIGHBORS ? ADSE_MAX_NEIGHBORS : (int)tx->n_bear;
     int i;
@@ -315,7 +315,7 @@ static void schedule(const adse_frame_tx_t *tx, const adse_msg_t *m, size_t room
                      uint8_t sent[ADSE_MAX_NEIGHBORS])
 {
     int64_t last[N_CAND];
-    int tag[N_CAND], n = 0, i, j, c, k;
+    int tag[N_CAND], n = 0, n_bear = 0, i, j, c, k;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c)
         if (bit(tx->chan_mask, c)) {
             last[n] = tx->chan_sent_us[c];
@@ -338,8 +338,9 @@ static void schedule(const adse_frame_tx_t *tx, const adse_msg_t *m, size_t room
     memset(sent, 0, ADSE_MAX_NEIGHBORS);
     for (i = 0; i < n; ++i) {
         const size_t size = tag[i] < ADSE_CONS_CHANNELS ? (size_t)ADSE_FRAME_CHAN : (size_t)ADSE_FRAME_BEARING;
-        if (size > room) continue;
+        if (size > room || (tag[i] >= ADSE_CONS_CHANNELS && n_bear >= ADSE_FRAME_BEAR_MAX)) continue;
         room -= size;
+        n_bear += tag[i] >= ADSE_CONS_CHANNELS;
         if (tag[i] < ADSE_CONS_CHANNELS) *chans = (uint8_t)(*chans | (1u << (unsigned)tag[i]));
         if (tag[i] >= ADSE_CONS_CHANNELS) sent[tag[i] - ADSE_CONS_CHANNELS] = 1u;
     }
@@ -348,7 +349,7 @@ static void schedule(const adse_frame_tx_t *tx, const adse_msg_t *m, size_t room
 /* After a frame: the channels sent now, the bearing table rebuilt from the message's ids. */
 static void tx_commit(adse_frame_tx_t *tx, const adse_msg_t *m, uint8_t chans, const uint8_t *sent)
 {
-    uint8_t id[ADSE_MAX_NEIGHBORS];
+    adse_id_t id[ADSE_MAX_NEIGHBORS];
     int64_t t[ADSE_MAX_NEIGHBORS];
     int c, k;
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c)
@@ -426,13 +427,13 @@ adse_frame_status_t adse_frame_decode(adse_msg_t *m, const uint8_t *buf, size_t 
     if ((buf[0] >> 4) != ADSE_FRAME_VERSION) return ADSE_FRAME_E_VERSION;
     mask = buf[1] & CHAN_BITS;
     n_b = buf[0] & 0x0F;
-    if ((buf[1] & BYTE1_RSVD) != 0u || (mask & ~(uint32_t)ADSE_FRAME_ALL_CHANNELS) != 0u || n_b > ADSE_MAX_NEIGHBORS)
+    if ((buf[1] & BYTE1_RSVD) != 0u || (mask & ~(uint32_t)ADSE_FRAME_ALL_CHANNELS) != 0u || n_b > ADSE_FRAME_BEAR_MAX)
         return ADSE_FRAME_E_FIELD;
     if (len != off + (size_t)(ADSE_FRAME_CHAN * popcount(mask) + ADSE_FRAME_BEARING * n_b)) return ADSE_FRAME_E_SIZE;
-    if (get_u16(buf + 2) > 255u) return ADSE_FRAME_E_FIELD;
+    if (get_u16(buf + 2) > ADSE_ID_MAX) return ADSE_FRAME_E_FIELD;
     items = buf + off + (size_t)(ADSE_FRAME_CHAN * popcount(mask));
     for (k = 0; k < n_b; ++k)
-        if (get_u16(items + (size_t)(ADSE_FRAME_BEARING * k)) > 255u) return ADSE_FRAME_E_FIELD;
+        if (get_u16(items + (size_t)(ADSE_FRAME_BEARING * k)) > ADSE_ID_MAX) return ADSE_FRAME_E_FIELD;
     memset(&d, 0, sizeof d);
     get_state(&d, buf, ref_t_us);
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) {

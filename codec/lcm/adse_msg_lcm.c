@@ -5,15 +5,20 @@
 
 #include "adse_agent_msg.h"
 
-/* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
-typedef char check_nbr_size[(sizeof(((adse_agent_msg *)0)->bearing_id) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+/* The generated arrays are sized by the build's maxima (mk/codec.mk): keep them equal. */
+typedef char check_nbr_size[(sizeof(((adse_agent_msg *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_cons_size[(sizeof(((adse_agent_msg *)0)->cons_x) / sizeof(float) == ADSE_CONS_CHANNELS) ? 1 : -1];
+
+/* An id's 16 bits in LCM's int16_t (LCM has no unsigned types): the bit
+ * pattern, read back by id_of; 0xFFFF (above ADSE_ID_MAX) is refused. */
+static int16_t wire_id(adse_id_t id) { return (int16_t)(id > 0x7FFFu ? (int32_t)id - 0x10000 : (int32_t)id); }
+static adse_id_t id_of(int16_t w) { return (adse_id_t)(w < 0 ? (int32_t)w + 0x10000 : (int32_t)w); }
 
 static void to_wire(adse_agent_msg *w, const adse_msg_t *m)
 {
     int k, c;
     /* Every field is assigned below (the encoder reads fields, never padding): no memset. */
-    w->sender = (int8_t)m->sender;
+    w->sender = wire_id(m->sender);
     w->seq = (int32_t)m->seq;
     w->t_us = m->t_us;
     w->pose[0] = (float)m->pose.p.x;
@@ -30,7 +35,7 @@ static void to_wire(adse_agent_msg *w, const adse_msg_t *m)
     w->vel[3] = (float)m->w;
     w->n_bearings = (int8_t)m->n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        w->bearing_id[k] = (int8_t)m->bearing_id[k];
+        w->bearing_id[k] = wire_id(m->bearing_id[k]);
         w->bearing[k][0] = (float)m->bearing[k].x;
         w->bearing[k][1] = (float)m->bearing[k].y;
         w->bearing[k][2] = (float)m->bearing[k].z;
@@ -60,7 +65,7 @@ int adse_msg_encode(uint8_t *buf, size_t cap, const adse_msg_t *m)
 uint64_t adse_msg_fingerprint(void) { return (uint64_t)__adse_agent_msg_get_hash(); }
 
 /*
- * Cost: the wire struct w lives on the stack (about 290 B) and the generated decoder
+ * Cost: the wire struct w lives on the stack (about ADSE_MSG_WIRE_SIZE B) and the generated decoder
  * fills it element by element; everything after that is one pass straight
  * into *m (no intermediate adse_msg_t, no memset, no struct copy: at 500 Hz
  * with several neighbours those copies cost as much as the checks). All
@@ -79,10 +84,10 @@ adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len
     if (__int64_t_decode_array(buf, 0, 8, &hash, 1) != 8) return ADSE_WIRE_E_SIZE;
     if ((uint64_t)hash != adse_msg_fingerprint()) return ADSE_WIRE_E_FINGERPRINT;
     if (__adse_agent_msg_decode_array(buf, 8, (int)len - 8, &w, 1) != ADSE_MSG_WIRE_SIZE - 8) return ADSE_WIRE_E_SIZE;
-    neg = (w.sender < 0) | (w.n_bearings < 0) | (w.seq < 0);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) neg |= w.bearing_id[k] < 0;
+    neg = (id_of(w.sender) > ADSE_ID_MAX) | (w.n_bearings < 0) | (w.seq < 0);
+    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) neg |= id_of(w.bearing_id[k]) > ADSE_ID_MAX;
     if (neg) return ADSE_WIRE_E_FIELD;
-    m->sender = (uint8_t)w.sender;
+    m->sender = id_of(w.sender);
     m->seq = (uint32_t)w.seq;
     m->t_us = w.t_us;
     m->pose.p = v3f(w.pose);
@@ -95,7 +100,7 @@ adse_wire_status_t adse_msg_decode(adse_msg_t *m, const uint8_t *buf, size_t len
     m->cons_absent = 0u; /* the whole message: every item carried */
     m->flags = 0u;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        m->bearing_id[k] = (uint8_t)w.bearing_id[k];
+        m->bearing_id[k] = id_of(w.bearing_id[k]);
         m->bearing[k] = v3f(w.bearing[k]);
         m->bearing_rate[k] = v3f(w.bearing_rate[k]);
         m->chi_hat[k] = (adse_real_t)w.chi_hat[k];

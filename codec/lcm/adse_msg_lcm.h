@@ -12,14 +12,16 @@
 #include <stdint.h>
 #include "adse/msg.h"
 
-/* Bytes of one encoded message, LCM fingerprint included. */
-#define ADSE_MSG_WIRE_SIZE 292
+/* Bytes of one encoded message, LCM fingerprint included: 119 fixed, 30 per
+ * bearing slot (id 2, bearing 12, rate 12, chi 4); 299 at 6 neighbours. The
+ * generated type is sized by the same build constant (mk/codec.mk). */
+#define ADSE_MSG_WIRE_SIZE (119 + 30 * ADSE_MAX_NEIGHBORS)
 
 typedef enum {
     ADSE_WIRE_OK = 0,
     ADSE_WIRE_E_SIZE = -1,        /* buffer too small, or a packet that is not exactly one message */
     ADSE_WIRE_E_FINGERPRINT = -2, /* not an adse.agent_msg (LCM fingerprint mismatch) */
-    ADSE_WIRE_E_FIELD = -3        /* a field does not fit adse_msg_t (negative id or count) */
+    ADSE_WIRE_E_FIELD = -3        /* a field does not fit adse_msg_t (negative id or count, id above ADSE_ID_MAX) */
 } adse_wire_status_t;
 
 /* Encode *m into buf (cap >= ADSE_MSG_WIRE_SIZE). Returns the byte count or ADSE_WIRE_E_SIZE. */

@@ -55,13 +55,13 @@
 #include "adse/params.h"
 #include "adse_sensor.h"
 
-#define ADSE_REPLAY_VERSION 10u
+#define ADSE_REPLAY_VERSION 11u
 #define ADSE_REPLAY_IN_MAGIC 0x49524441u  /* "ADRI" as a little-endian u32 */
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */
 
 #define ADSE_REPLAY_MAX_RX 8     /* received frames per tick that a record can hold */
-#define ADSE_REPLAY_RX_CAP 300   /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE) */
+#define ADSE_REPLAY_RX_CAP (120 + 30 * ADSE_MAX_NEIGHBORS) /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE): 300 */
 #define ADSE_REPLAY_N_COUNTERS 8 /* loop counters in an output record */
 
 typedef enum {
@@ -93,8 +93,8 @@ typedef struct {
     float pose[4]; /* x y z psi */
     float lambda_bar;
     uint8_t n_nbrs;
-    uint8_t owned_mask, sfm_mask; /* bit k: neighbour slot k owned / SfM active */
-    uint8_t nbr_id[ADSE_MAX_NEIGHBORS];
+    uint32_t owned_mask, sfm_mask; /* bit k: neighbour slot k owned / SfM active */
+    adse_id_t nbr_id[ADSE_MAX_NEIGHBORS];
     float chi_hat[ADSE_MAX_NEIGHBORS];
     uint32_t cnt[ADSE_REPLAY_N_COUNTERS]; /* loop counters: rx, rx_size, rx_decode, rx_invalid,
                                              rx_superseded, steps_rejected, frame_bad, tx_fail */
@@ -114,7 +114,7 @@ typedef struct {
     X(t, wire_size,    U32,    1, f.wire_size)   /* ADSE_MSG_WIRE_SIZE */ \
     X(t, fingerprint,  U64,    1, f.fingerprint) /* LCM fingerprint of adse.agent_msg */ \
     X(t, params,       PARAMS, 1, *prm) \
-    X(t, id,           U8,     1, cfg->id)       /* adse_agent_config_t from here */ \
+    X(t, id,           U16,    1, cfg->id)       /* adse_agent_config_t from here */ \
     X(t, n_nbrs,       U8,     1, cfg->n_nbrs) \
     X(t, nbr,          NBR,    ADSE_MAX_NEIGHBORS, cfg->nbr[k]) \
     X(t, pose0_p,      REAL,   3, ADSE_REPLAY_V3(cfg->pose0.p, k)) \
@@ -125,7 +125,7 @@ typedef struct {
 
 /* clang-format off */
 #define ADSE_REPLAY_NBR_TABLE(X, t) \
-    X(t, id,           U8,     1, r->id) \
+    X(t, id,           U16,    1, r->id) \
     X(t, flags,        U8,     1, r->flags) \
     X(t, beta_des,     REAL,   3, ADSE_REPLAY_V3(r->beta_des, k)) \
     X(t, beta_des_in,  REAL,   3, ADSE_REPLAY_V3(r->beta_des_in, k))
@@ -167,7 +167,7 @@ typedef struct {
 
 /* clang-format off */
 #define ADSE_REPLAY_BEARING_TABLE(X, t) \
-    X(t, id,           U8,     1, r->id) \
+    X(t, id,           U16,    1, r->id) \
     X(t, beta_b,       F32,    3, r->beta_b[k])
 /* clang-format on */
 
@@ -177,7 +177,7 @@ typedef struct {
     X(t, version,      U16,    1, f.version) \
     X(t, hdr_size,     U16,    1, f.hdr_size) \
     X(t, rec_size,     U32,    1, f.rec_size) \
-    X(t, agent_id,     U8,     1, *agent_id) \
+    X(t, agent_id,     U16,    1, *agent_id) \
     X(t, n_nbrs,       U8,     1, *n_nbrs)
 /* clang-format on */
 
@@ -192,9 +192,9 @@ typedef struct {
     X(t, pose,         F32,    4, r->pose[k]) \
     X(t, lambda_bar,   F32,    1, r->lambda_bar) \
     X(t, n_nbrs,       U8,     1, r->n_nbrs) \
-    X(t, owned_mask,   U8,     1, r->owned_mask) \
-    X(t, sfm_mask,     U8,     1, r->sfm_mask) \
-    X(t, nbr_id,       U8,     ADSE_MAX_NEIGHBORS, r->nbr_id[k]) \
+    X(t, owned_mask,   U32,    1, r->owned_mask) \
+    X(t, sfm_mask,     U32,    1, r->sfm_mask) \
+    X(t, nbr_id,       U16,    ADSE_MAX_NEIGHBORS, r->nbr_id[k]) \
     X(t, chi_hat,      F32,    ADSE_MAX_NEIGHBORS, r->chi_hat[k]) \
     X(t, cnt,          U32,    ADSE_REPLAY_N_COUNTERS, r->cnt[k])
 /* clang-format on */
@@ -256,8 +256,8 @@ void adse_replay_put_in(uint8_t buf[ADSE_REPLAY_IN_REC_SIZE], const adse_replay_
 adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[ADSE_REPLAY_IN_REC_SIZE],
                                         uint32_t expected_index);
 
-void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t agent_id, uint8_t n_nbrs);
-adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nbrs,
+void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], adse_id_t agent_id, uint8_t n_nbrs);
+adse_replay_status_t adse_replay_get_out_header(adse_id_t *agent_id, uint8_t *n_nbrs,
                                                 const uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE]);
 void adse_replay_put_out(uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE], const adse_replay_out_t *r);
 adse_replay_status_t adse_replay_get_out(adse_replay_out_t *r, const uint8_t buf[ADSE_REPLAY_OUT_REC_SIZE]);

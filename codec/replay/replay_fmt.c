@@ -305,14 +305,15 @@ adse_replay_status_t adse_replay_get_in(adse_replay_in_t *r, const uint8_t buf[A
 }
 
 /* ------------------------------------------------------------------ output stream */
-void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], uint8_t agent_id_v, uint8_t n_nbrs_v)
+void adse_replay_put_out_header(uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE], adse_id_t agent_id_v, uint8_t n_nbrs_v)
 {
     const frame_t f = framing(ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE);
-    const uint8_t *const agent_id = &agent_id_v, *const n_nbrs = &n_nbrs_v;
+    const adse_id_t *const agent_id = &agent_id_v;
+    const uint8_t *const n_nbrs = &n_nbrs_v;
     PUT_TABLE(ADSE_REPLAY_OUT_HDR_TABLE, ADSE_REPLAY_OUT_HDR);
 }
 
-adse_replay_status_t adse_replay_get_out_header(uint8_t *agent_id, uint8_t *n_nbrs,
+adse_replay_status_t adse_replay_get_out_header(adse_id_t *agent_id, uint8_t *n_nbrs,
                                                 const uint8_t buf[ADSE_REPLAY_OUT_HDR_SIZE])
 {
     if (!framing_ok(buf, ADSE_REPLAY_OUT_MAGIC, ADSE_REPLAY_OUT_HDR_SIZE, ADSE_REPLAY_OUT_REC_SIZE)) {

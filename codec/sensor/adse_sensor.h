@@ -36,7 +36,7 @@ typedef struct {
 
 /* One detection in a camera frame. */
 typedef struct {
-    uint8_t id;      /* the neighbour recognised (marker / LED code) */
+    adse_id_t id;    /* the robot recognised (marker / LED code) */
     float beta_b[3]; /* unit bearing towards it, body frame B */
 } adse_sensor_bearing_t;
 

@@ -15,9 +15,6 @@
 #include "adse_sensor.h"
 
 #if ADSE_LOOP_AUTH
-#if ADSE_MAX_AGENTS > ADSE_AUTH_MAX_SENDERS
-#error "agent ids must fit the signing envelope's sender ids (ADSE_AUTH_MAX_SENDERS)"
-#endif
 static const char radio_ad[] = ADSE_LOOP_RADIO_AD;
 #define RADIO_AD_LEN (sizeof radio_ad - 1u)
 #define FRAME_CAP (ADSE_MSG_WIRE_SIZE + ADSE_AUTH_OVERHEAD)
@@ -64,6 +61,10 @@ static loop_t L;
  * boot session is refused (ADSE_E_STATE): restarting at sequence 1 would make
  * every neighbour reject this board as a replay until it passed its old
  * sequence, and running unsigned on a keyed team would be dropped anyway.
+ * The envelope's sender is one byte with a replay window per sender id
+ * (codec/auth/adse_auth.h): a keyed team's ids, ours and the neighbours',
+ * must be below ADSE_AUTH_MAX_SENDERS (16), else ADSE_E_PARAM. Unsigned
+ * teams take any 16-bit id.
  */
 static adse_status_t auth_init(const adse_agent_config_t *cfg)
 {
@@ -76,9 +77,20 @@ static adse_status_t auth_init(const adse_agent_config_t *cfg)
         memset(key, 0, sizeof key);
         return ADSE_E_STATE;
     }
-    for (k = 0; k < cfg->n_nbrs; ++k) known = (uint16_t)(known | (1u << cfg->nbr[k].id)); /* ids < 8 */
+    /* the envelope names its sender in one byte, below ADSE_AUTH_MAX_SENDERS: a keyed team's ids must fit */
+    if (cfg->id >= ADSE_AUTH_MAX_SENDERS) {
+        memset(key, 0, sizeof key);
+        return ADSE_E_PARAM;
+    }
+    for (k = 0; k < cfg->n_nbrs; ++k) {
+        if (cfg->nbr[k].id >= ADSE_AUTH_MAX_SENDERS) {
+            memset(key, 0, sizeof key);
+            return ADSE_E_PARAM;
+        }
+        known = (uint16_t)(known | (1u << cfg->nbr[k].id));
+    }
     L.seq_end = ((uint64_t)session + 1u) << ADSE_HAL_SESSION_SHIFT;
-    L.signing = adse_auth_signer_init(&L.sg, key, 0, cfg->id, (uint64_t)session << ADSE_HAL_SESSION_SHIFT) ==
+    L.signing = adse_auth_signer_init(&L.sg, key, 0, (uint8_t)cfg->id, (uint64_t)session << ADSE_HAL_SESSION_SHIFT) ==
                     ADSE_AUTH_OK &&
                 adse_auth_verifier_init(&L.ver, key, 0, known, 0) == ADSE_AUTH_OK;
     memset(key, 0, sizeof key);

@@ -107,8 +107,8 @@ static uint8_t sender_of(const uint8_t *raw, size_t len)
     const adse_agent_t *a = adse_loop_agent();
     const int32_t from = len == ADSE_MSG_WIRE_SIZE ? -1 : adse_frame_sender(raw, len); /* a frame's */
     if (from >= 0 && from < ADSE_AUTH_MAX_SENDERS) return (uint8_t)from;
-    if (adse_msg_decode(&m, raw, len) == ADSE_WIRE_OK && m.sender < ADSE_AUTH_MAX_SENDERS) return m.sender;
-    return a->cfg.n_nbrs > 0 ? a->cfg.nbr[0].id : 0u;
+    if (adse_msg_decode(&m, raw, len) == ADSE_WIRE_OK && m.sender < ADSE_AUTH_MAX_SENDERS) return (uint8_t)m.sender;
+    return a->cfg.n_nbrs > 0 && a->cfg.nbr[0].id < ADSE_AUTH_MAX_SENDERS ? (uint8_t)a->cfg.nbr[0].id : 0u;
 }
 
 /* Sign raw[0..len) into slot A.n_rx as its sender would, with the fault of this record. */

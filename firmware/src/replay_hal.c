@@ -117,8 +117,8 @@ void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index)
         o->n_nbrs = t->n_nbrs > ADSE_MAX_NEIGHBORS ? (uint8_t)ADSE_MAX_NEIGHBORS : t->n_nbrs;
         for (k = 0; k < o->n_nbrs; ++k) {
             o->nbr_id[k] = t->nbr[k].id;
-            if (t->nbr[k].owned) o->owned_mask = (uint8_t)(o->owned_mask | (1u << k));
-            if (t->nbr[k].sfm_active) o->sfm_mask = (uint8_t)(o->sfm_mask | (1u << k));
+            if (t->nbr[k].owned) o->owned_mask |= 1u << k;
+            if (t->nbr[k].sfm_active) o->sfm_mask |= 1u << k;
             o->chi_hat[k] = (t->nbr[k].owned && t->nbr[k].sfm_active) ? (float)t->nbr[k].chi_hat : 0.0f;
         }
     } else {
@@ -131,8 +131,8 @@ void adse_replay_out_fill(adse_replay_out_t *o, uint32_t index)
         for (k = 0; k < o->n_nbrs; ++k) {
             const adse_nbr_state_t *n = &a->nbr[k];
             o->nbr_id[k] = a->cfg.nbr[k].id;
-            if (n->owner) o->owned_mask = (uint8_t)(o->owned_mask | (1u << k));
-            if (n->sfm_active) o->sfm_mask = (uint8_t)(o->sfm_mask | (1u << k));
+            if (n->owner) o->owned_mask |= 1u << k;
+            if (n->sfm_active) o->sfm_mask |= 1u << k;
             o->chi_hat[k] = (n->owner && n->sfm_active) ? (float)n->sfm.chi_hat : 0.0f;
         }
     }

@@ -215,13 +215,14 @@ def summary(a):
                                                     ('OVER' if off <= lim else 'OVER*'), how))
     print('  (OVER: signing on exceeds the target; OVER*: both do)')
     print('== MAC cost per message (codec/auth, SipHash-2-4, -Os; QEMU mps2-an386, mean of 64 calls)')
-    for n in (292, 64):
-        if 'auth_sign_insn_%d' % n in q:
+    # the whole message (its size is the build's: 299 B at 6 neighbours), then a 64 B frame
+    for tag, n in (('msg', q.get('auth_msg_bytes')), ('64', 64)):
+        if 'auth_sign_insn_' + tag in q:
             print('  %3d B payload: sign %5d + verify %5d instructions (in place, ad "ADSE_RADIO_MSG")' %
-                  (n, q['auth_sign_insn_%d' % n], q['auth_verify_insn_%d' % n]))
-    if 'auth_sign_insn_292' in q:
+                  (n, q['auth_sign_insn_' + tag], q['auth_verify_insn_' + tag]))
+    if 'auth_sign_insn_msg' in q:
         print('  per tick with 4 neighbours: 1 sign + 4 verifies = %d instructions' %
-              (q['auth_sign_insn_292'] + 4 * q['auth_verify_insn_292']))
+              (q['auth_sign_insn_msg'] + 4 * q['auth_verify_insn_msg']))
     return 0
 
 

@@ -135,8 +135,10 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
         if (deg[k] > ADSE_MAX_NEIGHBORS) {
             char f[32];
             snprintf(f, sizeof f, "edges");
-            return hs_json_fail(c, f, "agent %zu has %d neighbours, at most %d are supported (ADSE_MAX_NEIGHBORS)", k,
-                                deg[k], ADSE_MAX_NEIGHBORS);
+            return hs_json_fail(c, f,
+                                "agent %zu has %d neighbours; this build supports at most %d (ADSE_MAX_NEIGHBORS, "
+                                "lib/include/adse/config.h): expected fewer, or a build with more (make NBR=%d)",
+                                k, deg[k], ADSE_MAX_NEIGHBORS, deg[k]);
         }
         if (deg[k] == 0) return hs_json_fail(c, "edges", "agent %zu has no neighbour", k);
     }

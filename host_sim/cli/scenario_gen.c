@@ -293,8 +293,8 @@ int hs_gen_expand(hs_json_ctx_t *c, json_t *root)
         hs_gen_free(&t);
         return hs_json_fail(c, "generate.graph",
                             "agent %d gets %d neighbours; this build supports at most %d (ADSE_MAX_NEIGHBORS, "
-                            "lib/include/adse/config.h): expected a sparser graph",
-                            agent, deg, ADSE_MAX_NEIGHBORS);
+                            "lib/include/adse/config.h): expected a sparser graph, or a build with more (make NBR=%d)",
+                            agent, deg, ADSE_MAX_NEIGHBORS, deg);
     }
     if (to_doc(root, &t)) {
         hs_gen_free(&t);

@@ -82,11 +82,11 @@ typedef char check_out_fields
       sizeof(adse_agent_output_t) - (offsetof(adse_agent_output_t, tel) + sizeof(adse_agent_telemetry_t)) < 8)
          ? 1
          : -1];
-/* The .lcm arrays are literals: keep them equal to the compile-time maxima. */
+/* The generated arrays are sized by the build's maxima (mk/codec.mk): keep them equal. */
 typedef char check_lcm_nbr[(sizeof(((adse_agent_telemetry *)0)->nbr) / sizeof(adse_nbr_telemetry) == ADSE_MAX_NEIGHBORS)
                                ? 1
                                : -1];
-typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_lcm_rx[(sizeof(((adse_tick_input *)0)->rx) == (size_t)HS_RX_MAX * ADSE_MSG_WIRE_SIZE) ? 1 : -1];
 
 void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t tick, const adse_agent_input_t *in,
@@ -106,7 +106,7 @@ void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t t
     L->frame_t_us = in->frame_t_us;
     L->n_bearings = (int8_t)in->n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        L->bearing_id[k] = (int8_t)in->bearing[k].id;
+        L->bearing_id[k] = (int16_t)in->bearing[k].id; /* < n_agents <= ADSE_MAX_AGENTS */
         L->bearing[k][0] = (double)in->bearing[k].beta.x;
         L->bearing[k][1] = (double)in->bearing[k].beta.y;
         L->bearing[k][2] = (double)in->bearing[k].beta.z;
@@ -123,16 +123,16 @@ int hs_input_from_lcm(const adse_tick_input *L, int n_agents, adse_agent_input_t
     adse_agent_input_t r = *in; /* keeps the message slots: hs_rx_filter fills them */
     int k;
     if (L->n_bearings < 0 || L->n_bearings > ADSE_MAX_NEIGHBORS) {
-        *why = "n_bearings out of [0, 6]";
+        *why = "n_bearings out of [0, ADSE_MAX_NEIGHBORS]";
         return -1;
     }
     if (L->n_rx < 0 || L->n_rx > HS_RX_MAX) {
-        *why = "n_rx out of [0, 12]";
+        *why = "n_rx out of [0, HS_RX_MAX]";
         return -1;
     }
     for (k = 0; k < L->n_rx; ++k) {
         if (L->rx_len[k] < 1 || L->rx_len[k] > ADSE_MSG_WIRE_SIZE) {
-            *why = "rx_len out of [1, 292]";
+            *why = "rx_len out of [1, ADSE_MSG_WIRE_SIZE]";
             return -1;
         }
     }
@@ -149,7 +149,7 @@ int hs_input_from_lcm(const adse_tick_input *L, int n_agents, adse_agent_input_t
     r.frame_t_us = L->frame_t_us;
     r.n_bearings = (uint8_t)L->n_bearings;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        r.bearing[k].id = (uint8_t)L->bearing_id[k];
+        r.bearing[k].id = (adse_id_t)(L->bearing_id[k] < 0 ? 0 : L->bearing_id[k]); /* checked above for k < n */
         r.bearing[k].beta = adse_v3((adse_real_t)L->bearing[k][0], (adse_real_t)L->bearing[k][1],
                                     (adse_real_t)L->bearing[k][2]);
     }
@@ -244,7 +244,7 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
     TEL_COUNTS(FROM)
 #undef FROM
     if (L->tel.n_nbrs < 0 || L->tel.n_nbrs > ADSE_MAX_NEIGHBORS) {
-        *why = "tel.n_nbrs out of [0, 6]";
+        *why = "tel.n_nbrs out of [0, ADSE_MAX_NEIGHBORS]";
         return -1;
     }
     t->n_nbrs = (uint8_t)L->tel.n_nbrs;
@@ -253,7 +253,7 @@ int hs_output_from_lcm(const adse_tick_output *L, int n_agents, adse_agent_outpu
             *why = "tel.nbr[].id out of range";
             return -1;
         }
-        t->nbr[k].id = (uint8_t)L->tel.nbr[k].id;
+        t->nbr[k].id = (adse_id_t)L->tel.nbr[k].id;
 #define FROM(name, c, l) t->nbr[k].c = rd(L->tel.nbr[k].l, &bad, "tel.nbr[]." #name " is not finite");
         NBR_REALS(FROM)
 #undef FROM

@@ -146,7 +146,7 @@ hs_node_result_t hs_node_input(hs_node_t *n, const void *data, size_t len, adse_
         return HS_NODE_IGNORED;
     }
     memset(&st, 0, sizeof st);
-    for (k = 0; k < L.n_rx; ++k) rx_len[k] = (uint16_t)L.rx_len[k]; /* in [1, 292]: hs_input_from_lcm */
+    for (k = 0; k < L.n_rx; ++k) rx_len[k] = (uint16_t)L.rx_len[k]; /* in [1, ADSE_MSG_WIRE_SIZE]: hs_input_from_lcm */
     hs_rx_filter(&n->agent, &n->prm, in.t_us, (const uint8_t(*)[ADSE_MSG_WIRE_SIZE])L.rx, rx_len, L.n_rx, &in, &st,
                  &n->clocks, n->id, INT64_MAX);
     out = n->out;

@@ -15,11 +15,16 @@
 
 /* ------------------------------------------------------------------ init */
 
-static adse_status_t check_nbr(const adse_params_t *prm, const adse_agent_config_t *cfg, const adse_nbr_config_t *n,
-                               uint32_t seen)
+/* Neighbour k of cfg: a valid id, not ours, not one of the k before it. */
+static adse_status_t check_nbr(const adse_params_t *prm, const adse_agent_config_t *cfg, int k)
 {
     const bool formation = (adse_motion_uses(prm->motion) & ADSE_MOTION_USES_FORMATION) != 0u;
-    if (n->id >= prm->n_agents || n->id == cfg->id || (seen & (1u << n->id)) != 0u) return ADSE_E_PARAM;
+    const adse_nbr_config_t *n = &cfg->nbr[k];
+    int j;
+    if ((int)n->id >= prm->n_agents || n->id == cfg->id) return ADSE_E_PARAM;
+    for (j = 0; j < k; ++j) {
+        if (cfg->nbr[j].id == n->id) return ADSE_E_PARAM;
+    }
     if ((n->flags & (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) == 0u || (n->flags & ~3u) != 0u) return ADSE_E_PARAM;
     if (!adse_v3_isfinite(n->beta_des) || !adse_v3_isfinite(n->beta_des_in)) return ADSE_E_PARAM;
     if (formation) {
@@ -36,15 +41,13 @@ static adse_status_t check_nbr(const adse_params_t *prm, const adse_agent_config
 
 static adse_status_t check_config(const adse_params_t *prm, const adse_agent_config_t *cfg)
 {
-    uint32_t seen = 0u;
     int k;
-    if (cfg->id >= prm->n_agents || cfg->n_nbrs > ADSE_MAX_NEIGHBORS) return ADSE_E_PARAM;
+    if ((int)cfg->id >= prm->n_agents || cfg->n_nbrs > ADSE_MAX_NEIGHBORS) return ADSE_E_PARAM;
     if (!adse_v3_isfinite(cfg->pose0.p) || !isfinite(cfg->pose0.psi) || !adse_v3_isfinite(cfg->u0_b)) {
         return ADSE_E_PARAM;
     }
     for (k = 0; k < (int)cfg->n_nbrs; ++k) {
-        if (check_nbr(prm, cfg, &cfg->nbr[k], seen) != ADSE_OK) return ADSE_E_PARAM;
-        seen |= 1u << cfg->nbr[k].id;
+        if (check_nbr(prm, cfg, k) != ADSE_OK) return ADSE_E_PARAM;
     }
     return ADSE_OK;
 }

@@ -43,7 +43,7 @@ static bool msg_in_range(const adse_msg_t *m, const adse_params_t *prm)
     return c2 <= ADSE_R(1e36);
 }
 
-int adse_agent_slot(const adse_agent_t *self, uint8_t id)
+int adse_agent_slot(const adse_agent_t *self, adse_id_t id)
 {
     int k;
     for (k = 0; k < (int)self->cfg.n_nbrs; ++k) {
@@ -112,7 +112,7 @@ static void merge_items(adse_msg_t *dst, const adse_msg_t *src)
     }
 }
 
-int64_t adse_agent_held_t_us(const adse_agent_t *self, uint8_t id)
+int64_t adse_agent_held_t_us(const adse_agent_t *self, adse_id_t id)
 {
     const int k = adse_agent_slot(self, id);
     ADSE_ASSERT(self != NULL);
@@ -161,8 +161,8 @@ static adse_status_t validate_frame(const adse_agent_t *self, const adse_params_
         adse_status_t st;
         /* a robot that is not a sensed neighbour: dropped (and counted) by the step */
         if (s < 0 || (self->cfg.nbr[s].flags & ADSE_NBR_SENSES) == 0u) continue;
-        if ((seen & (1u << b->id)) != 0u) return ADSE_E_DUPLICATE;
-        seen |= 1u << b->id;
+        if ((seen & (1u << s)) != 0u) return ADSE_E_DUPLICATE; /* seen: by neighbour slot */
+        seen |= 1u << s;
         st = adse_agent_check_bearing(b->beta, prm);
         if (st != ADSE_OK) return st;
     }
@@ -191,9 +191,11 @@ adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_par
     for (k = 0; k < (int)in->n_msgs; ++k) {
         const adse_msg_t *m = &in->msg[k];
         const adse_status_t st = adse_agent_check_msg(self, prm, m, in->t_us);
+        int s;
         if (st != ADSE_OK) return st;
-        if ((seen & (1u << m->sender)) != 0u) return ADSE_E_DUPLICATE;
-        seen |= 1u << m->sender;
+        s = adse_agent_slot(self, m->sender); /* >= 0: adse_agent_check_msg found it */
+        if ((seen & (1u << s)) != 0u) return ADSE_E_DUPLICATE;
+        seen |= 1u << s;
     }
     return ADSE_OK;
 }
@@ -210,7 +212,7 @@ static uint32_t lag_after(uint32_t lag, uint64_t dt_us)
  * adse/agent.h 'Frames'): an item m does not carry stays, one message older
  * each time; a new run of the sender (first message, or a reboot: m not newer
  * than the held one) drops them. */
-static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, uint8_t my_id, bool held)
+static void keep_msg(adse_nbr_msg_t *s, const adse_msg_t *m, adse_id_t my_id, bool held)
 {
     const uint64_t dt_us = held && m->t_us > s->t_us ? (uint64_t)(m->t_us - s->t_us) : 0u;
     int k, c;

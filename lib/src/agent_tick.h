@@ -73,7 +73,7 @@ adse_status_t adse_agent_validate_input(const adse_agent_t *self, const adse_par
                                         const adse_agent_input_t *in);
 void adse_agent_intake(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in);
 adse_status_t adse_agent_check_bearing(adse_vec3_t b, const adse_params_t *prm);
-int adse_agent_slot(const adse_agent_t *self, uint8_t id);
+int adse_agent_slot(const adse_agent_t *self, adse_id_t id);
 
 /* agent_edges.c */
 void adse_agent_take_bearings(adse_agent_t *self, const adse_params_t *prm, const adse_agent_input_t *in,

@@ -30,8 +30,7 @@ adse_status_t adse_msg_validate(const adse_msg_t *m, int n_agents, adse_real_t n
     const adse_real_t lo2 = (ADSE_R(1.0) - norm_tol) * (ADSE_R(1.0) - norm_tol);
     const adse_real_t hi2 = (ADSE_R(1.0) + norm_tol) * (ADSE_R(1.0) + norm_tol);
     adse_real_t acc;
-    int k, c, nb;
-    uint32_t seen = 0u;
+    int k, j, c, nb;
 
     ADSE_ASSERT(m != NULL);
     nb = (int)m->n_bearings;
@@ -44,10 +43,12 @@ adse_status_t adse_msg_validate(const adse_msg_t *m, int n_agents, adse_real_t n
     for (k = 0; k < nb; ++k) acc = nf3(nf3(acc, m->bearing[k]), m->bearing_rate[k]) + m->chi_hat[k] * ADSE_R(0.0);
     if (isnan(acc)) return ADSE_E_MSG_NONFINITE;
     for (k = 0; k < nb; ++k) {
-        const uint8_t id = m->bearing_id[k];
+        const adse_id_t id = m->bearing_id[k];
         const adse_real_t n2 = adse_v3_norm2(m->bearing[k]);
-        if ((int)id >= n_agents || id == m->sender || (seen & (1u << id)) != 0u) return ADSE_E_MSG_FIELD;
-        seen |= 1u << id;
+        if ((int)id >= n_agents || id == m->sender) return ADSE_E_MSG_FIELD;
+        for (j = 0; j < k; ++j) {
+            if (m->bearing_id[j] == id) return ADSE_E_MSG_FIELD; /* nb <= ADSE_MAX_NEIGHBORS: O(nb^2) is small */
+        }
         if (!(n2 >= lo2 && n2 <= hi2)) return ADSE_E_MSG_BEARING;
         if (m->chi_hat[k] < ADSE_R(0.0)) return ADSE_E_MSG_FIELD;
     }

@@ -65,15 +65,23 @@ static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *
 /* Euler at the tick, and the neighbours' states held over the broadcast
  * period: its ticks, and one more for a jittery clock (adse/consensus.h,
  * 'Stability of held states'). */
+/* The largest degree an agent of this team can have: the consensus checks'
+ * bound (a 32-neighbour build of an 8-agent team is as stable as a 7). */
+static int degree_max(const adse_params_t *prm)
+{
+    return prm->n_agents - 1 < ADSE_MAX_NEIGHBORS ? prm->n_agents - 1 : ADSE_MAX_NEIGHBORS;
+}
+
 static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm)
 {
     const adse_real_t dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
     const int64_t hold = (prm->broadcast_period_us + prm->tick_us - 1) / prm->tick_us;
-    if (adse_consensus_params_check(cp, dt_s, ADSE_MAX_NEIGHBORS) != ADSE_OK) return false;
+    const int deg = degree_max(prm);
+    if (adse_consensus_params_check(cp, dt_s, deg) != ADSE_OK) return false;
     if (hold <= 1) return true;
     if (hold >= ADSE_CONSENSUS_HOLD_MAX) return false;
-    return adse_consensus_hold_check(cp, dt_s, (int)hold, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
-           adse_consensus_hold_check(cp, dt_s, (int)hold + 1, ADSE_MAX_NEIGHBORS) == ADSE_OK;
+    return adse_consensus_hold_check(cp, dt_s, (int)hold, deg) == ADSE_OK &&
+           adse_consensus_hold_check(cp, dt_s, (int)hold + 1, deg) == ADSE_OK;
 }
 
 /* The gains of the lambda^p channel, which runs in ln (adse/consensus.h,
@@ -105,16 +113,17 @@ int adse_params_cons_hold_max(const adse_params_t *prm)
     adse_consensus_params_t ends[2];
     adse_real_t dt_s;
     int64_t top;
-    int k;
+    int k, deg;
     if (adse_params_check(prm) != ADSE_OK) return 0; /* before the division: tick_us > 0 */
+    deg = degree_max(prm);
     dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6);
     top = (prm->max_msg_age_us + prm->tick_us - 1) / prm->tick_us;
     log_ends(prm, ends);
     for (k = 2; k <= top && k < ADSE_CONSENSUS_HOLD_MAX; ++k) {
-        if (adse_consensus_hold_check(&prm->cons, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
-            adse_consensus_hold_check(&ends[0], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
-            adse_consensus_hold_check(&ends[1], dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK ||
-            adse_consensus_hold_check(&prm->cons_outer, dt_s, k, ADSE_MAX_NEIGHBORS) != ADSE_OK) {
+        if (adse_consensus_hold_check(&prm->cons, dt_s, k, deg) != ADSE_OK ||
+            adse_consensus_hold_check(&ends[0], dt_s, k, deg) != ADSE_OK ||
+            adse_consensus_hold_check(&ends[1], dt_s, k, deg) != ADSE_OK ||
+            adse_consensus_hold_check(&prm->cons_outer, dt_s, k, deg) != ADSE_OK) {
             break;
         }
     }
@@ -128,7 +137,7 @@ static adse_param_id_t cross_check(const adse_params_t *prm)
     if (prm->max_dt_us < prm->tick_us) return ADSE_PARAM_top_max_dt_us;
     if (prm->broadcast_period_us > prm->max_msg_age_us) return ADSE_PARAM_top_broadcast_period_us;
     /* the largest possible sum of floored powers must stay finite */
-    if (!isfinite(ADSE_POW(prm->lambda_floor, prm->p) * (adse_real_t)(ADSE_MAX_AGENTS * ADSE_MAX_NEIGHBORS))) {
+    if (!isfinite(ADSE_POW(prm->lambda_floor, prm->p) * (adse_real_t)prm->n_agents * (adse_real_t)degree_max(prm))) {
         return ADSE_PARAM_top_lambda_floor;
     }
     if (prm->energy_window_us % ADSE_ENERGY_BLOCKS != 0) return ADSE_PARAM_top_energy_window_us;

@@ -31,12 +31,12 @@ const char *adse_params_relation(adse_param_id_t id)
     case ADSE_PARAM_nullspace_w0: return "|w_lambda0| must not exceed w_lambda_max";
     case ADSE_PARAM_cons_k_i:
         return "consensus_gamma, consensus_k_p and consensus_k_i must keep explicit Euler stable at tick_us, with the "
-               "neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS, also with "
+               "neighbours' states held broadcast_period_us, for degree <= min(ADSE_MAX_NEIGHBORS, n_agents - 1), also with "
                "consensus_gamma times and divided by n_agents (the lambda^p channel's gains, adse/consensus.h "
                "'Log channel')";
     case ADSE_PARAM_cons_outer_k_i:
         return "consensus_gamma_outer, consensus_k_p_outer and consensus_k_i_outer must keep explicit Euler stable "
-               "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= ADSE_MAX_NEIGHBORS "
+               "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= min(ADSE_MAX_NEIGHBORS, n_agents - 1) "
                "(adse/consensus.h)";
     case ADSE_PARAM_nullspace_k_w: return "k_w * max_dt_us must stay below 2 (explicit Euler of (15))";
     case ADSE_PARAM_sfm_h: return "h * tick_us must stay below 2 (explicit Euler of (8))";

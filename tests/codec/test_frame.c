@@ -59,7 +59,7 @@ static adse_msg_t fixture(int n_b)
     m.n_bearings = (uint8_t)n_b;
     for (k = 0; k < n_b; ++k) {
         const adse_vec3_t b = unit3(1.0 + k, 0.5 - k, k % 2 ? -0.3 : 0.4);
-        m.bearing_id[k] = (uint8_t)(k + 1);
+        m.bearing_id[k] = (adse_id_t)(k + 1);
         m.bearing[k] = b;
         m.bearing_rate[k] = adse_v3_project(b, adse_v3(ADSE_R(0.3), ADSE_R(-0.1) * (adse_real_t)k, ADSE_R(0.05)));
         m.chi_hat[k] = (adse_real_t)(0.1 + 0.05 * k);
@@ -393,15 +393,20 @@ static void assert_f16_near(adse_real_t got, adse_real_t want)
 
 static void test_whole_message_at_255(void **state)
 {
-    const adse_msg_t m = fixture(ADSE_MAX_NEIGHBORS);
+/* every bearing slot, up to the 14 that 255 B hold (32 + 48 + 14 x 12) */
+#define WHOLE_N (ADSE_FRAME_BEAR_MAX < 14 ? ADSE_FRAME_BEAR_MAX : 14)
+    const adse_msg_t m = fixture(WHOLE_N);
     uint8_t buf[ADSE_FRAME_MAX];
     adse_msg_t d;
     int len, k, c;
     (void)state;
     d = round_trip(&m, buf, &len);
+    assert_int_equal(len, ADSE_FRAME_HEADER + ADSE_FRAME_CHAN * ADSE_CONS_CHANNELS + ADSE_FRAME_BEARING * WHOLE_N);
+#if ADSE_MAX_NEIGHBORS == 6
     assert_int_equal(len, ADSE_FRAME_MAX);
     assert_int_equal(len, 152);
-    assert_int_equal(buf[0], (ADSE_FRAME_VERSION << 4) | ADSE_MAX_NEIGHBORS);
+#endif
+    assert_int_equal(buf[0], (ADSE_FRAME_VERSION << 4) | WHOLE_N);
     assert_int_equal(buf[1], 0x40u | ADSE_FRAME_ALL_CHANNELS);
     assert_int_equal(adse_frame_sender(buf, (size_t)len), 0);
     assert_int_equal(d.flags, 0u);
@@ -422,14 +427,34 @@ static void test_whole_message_at_255(void **state)
     }
     for (c = 0; c < ADSE_CONS_CHANNELS; ++c) assert_memory_equal(&d.cons[c], &m.cons[c], sizeof d.cons[c]);
     assert_int_equal(d.n_bearings, m.n_bearings);
-    for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
+    for (k = 0; k < (int)m.n_bearings; ++k) {
         const double rn = norm_d(m.bearing_rate[k]), th = angle_between(d.bearing[k], m.bearing[k]);
         assert_int_equal(d.bearing_id[k], m.bearing_id[k]);
         assert_true(th <= OCT_BOUND);
         assert_true(dist_d(d.bearing_rate[k], m.bearing_rate[k]) <= rn * (F16_REL + th + FLT_SLACK) + 2.0 * F16_ABS);
         assert_f16_near(d.chi_hat[k], m.chi_hat[k]);
     }
-    assert_int_equal(adse_msg_validate(&d, 8, ADSE_R(1e-3)), ADSE_OK);
+    assert_int_equal(adse_msg_validate(&d, WHOLE_N + 1, ADSE_R(1e-3)), ADSE_OK);
+}
+
+/* Ids are 16 bits on the frame and in adse_msg_t: a team past 255 agents. */
+static void test_16_bit_ids_round_trip(void **state)
+{
+    adse_msg_t m = fixture(3), d;
+    uint8_t buf[ADSE_FRAME_MAX];
+    int len;
+    (void)state;
+    m.sender = 40000u;
+    m.bearing_id[0] = (adse_id_t)ADSE_ID_MAX;
+    m.bearing_id[1] = 256u;
+    m.bearing_id[2] = 3u;
+    d = round_trip(&m, buf, &len);
+    assert_int_equal(adse_frame_sender(buf, (size_t)len), 40000);
+    assert_int_equal(d.sender, 40000);
+    assert_int_equal(d.bearing_id[0], ADSE_ID_MAX);
+    assert_int_equal(d.bearing_id[1], 256);
+    assert_int_equal(d.bearing_id[2], 3);
+    assert_int_equal(adse_msg_validate(&d, 65535, ADSE_R(1e-3)), ADSE_OK);
 }
 
 /* A frame computed by hand from the layout: every field's offset, byte order and encoding. */
@@ -662,17 +687,20 @@ static void test_decode_refusals_leave_m_untouched(void **state)
     memcpy(bad, buf, len);
     bad[1] |= 0x80u;
     expect_refused(bad, len, ADSE_FRAME_E_FIELD);
-    /* n_b 7: E_FIELD, before the length is compared (whatever len is, from 32 up) */
+#if ADSE_FRAME_BEAR_MAX < 15 /* a nibble above the build's maximum exists */
+    /* n_b one above the maximum: E_FIELD, before the length is compared (whatever len is, from 32 up) */
     memcpy(bad, buf, len);
-    bad[0] = (uint8_t)((ADSE_FRAME_VERSION << 4) | 7u);
+    bad[0] = (uint8_t)((ADSE_FRAME_VERSION << 4) | (ADSE_FRAME_BEAR_MAX + 1u));
     expect_refused(bad, len, ADSE_FRAME_E_FIELD);
-    expect_refused(bad, 32u + 16u + 84u, ADSE_FRAME_E_FIELD);
+    expect_refused(bad, 32u + 16u + 12u * (ADSE_FRAME_BEAR_MAX + 1u), ADSE_FRAME_E_FIELD);
+#endif
     memcpy(bad, buf, len);
-    bad[2] = 0x2Cu; /* sender 300 */
-    bad[3] = 0x01u;
+    bad[2] = 0xFFu; /* sender 0xFFFF: above ADSE_ID_MAX */
+    bad[3] = 0xFFu;
     expect_refused(bad, len, ADSE_FRAME_E_FIELD);
     memcpy(bad, buf, len);
-    bad[32 + 16 + 12 * 2 + 1] = 0x01u; /* the third bearing's id: 256 + 3 */
+    bad[32 + 16 + 12 * 2] = 0xFFu; /* the third bearing's id: 0xFFFF */
+    bad[32 + 16 + 12 * 2 + 1] = 0xFFu;
     expect_refused(bad, len, ADSE_FRAME_E_FIELD);
     memcpy(bad, buf, len);
     bad[1] = (uint8_t)(bad[1] | 0x02u); /* one channel more than the bytes */
@@ -775,6 +803,7 @@ int main(void)
         cmocka_unit_test(test_oct_bound_over_the_sphere),
         cmocka_unit_test(test_rate_round_trip_and_radial_part),
         cmocka_unit_test(test_whole_message_at_255),
+        cmocka_unit_test(test_16_bit_ids_round_trip),
         cmocka_unit_test(test_golden_frame),
         cmocka_unit_test(test_scheduler_paper1_at_64),
         cmocka_unit_test(test_scheduler_ties),

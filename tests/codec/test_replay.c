@@ -26,27 +26,32 @@
  * max_speed_mps, max_rate_rad_s, max_pos_m, max_est_rate (physical bounds of the inputs); version 6:
  * bearing_sigma_rad, sfm_sigma_u, sfm_chi0_sigma (the observer under stated noise); version 7: k_w_excite; version 8: link_latency_us, clock_drift_ppm (per-agent clocks); version 9: broadcast_period_us (the broadcast decoupled from the tick); version 10:
  * camera_fov_half_angle_rad, k_yaw_fov (the field of view), and the lambda^p consensus channel's
- * states in ln (adse/consensus.h, 'Log channel': an older stream's messages carry the linear ones). */
-static void test_layout_sizes_of_version_10(void **state)
+ * states in ln (adse/consensus.h, 'Log channel': an older stream's messages carry the linear ones);
+ * version 11: 16-bit agent ids (n_agents an int, every id u16), 32-bit neighbour masks, and rows
+ * of ADSE_MAX_NEIGHBORS (N below) of this build. */
+#define N ADSE_MAX_NEIGHBORS
+static void test_layout_sizes_of_version_11(void **state)
 {
     (void)state;
-    assert_int_equal(ADSE_REPLAY_VERSION, 10);
-    /* lib's 55 parameters today: n_agents, motion, bearing_reacquire, predict_bearings 1 byte; 6 i64, 1 int,
-     * 44 real */
+    assert_int_equal(ADSE_REPLAY_VERSION, 11);
+    /* lib's 55 parameters today: motion, bearing_reacquire, predict_bearings 1 byte; 6 i64, 2 int
+     * (n_agents, loc_max_substeps), 44 real */
     assert_int_equal(ADSE_PARAM_COUNT, 55);
-    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 4 + 6 * 8 + 4 + 44 * 4);
-    assert_int_equal(ADSE_REPLAY_NBR_SIZE, 1 + 1 + 12 + 12);
-    assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 2 + 6 * 26 + 16 + 12 + 8);
+    assert_int_equal(ADSE_REPLAY_PARAMS_SIZE, 3 + 6 * 8 + 2 * 4 + 44 * 4);
+    assert_int_equal(ADSE_REPLAY_NBR_SIZE, 2 + 1 + 12 + 12);
+    assert_int_equal(ADSE_REPLAY_IN_HDR_SIZE, 24 + ADSE_REPLAY_PARAMS_SIZE + 3 + N * 27 + 16 + 12 + 8);
     assert_int_equal(ADSE_REPLAY_STATE_SIZE, 8 + 3 * 4 + 3 * 4 + 3 * 4);
-    assert_int_equal(ADSE_REPLAY_FRAME_SIZE, 8 + 4 + 4 + 1 + 6 * 13);
-    assert_int_equal(ADSE_REPLAY_IN_REC_SIZE, 16 + 1 + 44 + 1 + 95 + 1 + 8 * 2 + 8 * 300);
-    assert_int_equal(ADSE_REPLAY_OUT_HDR_SIZE, 14);
-    assert_int_equal(ADSE_REPLAY_OUT_REC_SIZE, 20 + 12 + 4 + 16 + 4 + 3 + 6 + 24 + 32);
+    assert_int_equal(ADSE_REPLAY_FRAME_SIZE, 8 + 4 + 4 + 1 + N * 14);
+    assert_int_equal(ADSE_REPLAY_RX_CAP, 120 + 30 * N); /* 300 at N = 6 */
+    assert_int_equal(ADSE_REPLAY_IN_REC_SIZE,
+                     16 + 1 + 44 + 1 + ADSE_REPLAY_FRAME_SIZE + 1 + 8 * 2 + 8 * ADSE_REPLAY_RX_CAP);
+    assert_int_equal(ADSE_REPLAY_OUT_HDR_SIZE, 15);
+    assert_int_equal(ADSE_REPLAY_OUT_REC_SIZE, 20 + 12 + 4 + 16 + 4 + 1 + 8 + N * 2 + N * 4 + 32);
     /* the framing words every reader looks at first */
     assert_int_equal(ADSE_REPLAY_IN_HDR_version, 4);
     assert_int_equal(ADSE_REPLAY_IN_HDR_params, 24);
     assert_int_equal(ADSE_REPLAY_IN_REC_t_us, 8);
-    assert_int_equal(ADSE_REPLAY_IN_REC_rx, ADSE_REPLAY_IN_REC_SIZE - 8 * 300);
+    assert_int_equal(ADSE_REPLAY_IN_REC_rx, ADSE_REPLAY_IN_REC_SIZE - 8 * ADSE_REPLAY_RX_CAP);
     PRINT_TABLE(ADSE_REPLAY_IN_HDR_TABLE, ADSE_REPLAY_IN_HDR);
     PRINT_TABLE(ADSE_REPLAY_IN_REC_TABLE, ADSE_REPLAY_IN_REC);
     PRINT_TABLE(ADSE_REPLAY_OUT_REC_TABLE, ADSE_REPLAY_OUT_REC);
@@ -165,7 +170,10 @@ static void test_params_block_follows_the_descriptors(void **state)
         assert_true(a != 0.0);
     }
     /* the first and last rows at their offsets */
-    assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params + ADSE_REPLAY_PARAMS_top_n_agents], prm.n_agents);
+    {
+        const uint8_t *na = buf + ADSE_REPLAY_IN_HDR_params + ADSE_REPLAY_PARAMS_top_n_agents; /* int: I32 LE */
+        assert_int_equal(na[0] | (na[1] << 8) | (na[2] << 16) | (na[3] << 24), prm.n_agents);
+    }
     assert_int_equal(ADSE_REPLAY_PARAMS_nullspace_k_x, ADSE_REPLAY_PARAMS_SIZE - 4);
 }
 
@@ -177,8 +185,8 @@ static void test_header_round_trip(void **state)
     (void)state;
     fixture_header(&prm, &cfg);
     adse_replay_put_in_header(buf, &prm, &cfg);
-    /* "ADRI", version 10 little-endian, the sizes */
-    assert_memory_equal(buf, "ADRI\x0a\x00", 6);
+    /* "ADRI", version 11 little-endian, the sizes */
+    assert_memory_equal(buf, "ADRI\x0b\x00", 6);
     assert_int_equal(buf[6] | (buf[7] << 8), ADSE_REPLAY_IN_HDR_SIZE);
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_params], 5); /* n_agents: the first parameter */
     assert_int_equal(buf[ADSE_REPLAY_IN_HDR_id], 3);
@@ -220,7 +228,8 @@ static void test_output_round_trip(void **state)
 {
     adse_replay_out_t o, o2;
     uint8_t hdr[ADSE_REPLAY_OUT_HDR_SIZE], buf[ADSE_REPLAY_OUT_REC_SIZE], buf2[ADSE_REPLAY_OUT_REC_SIZE];
-    uint8_t id = 0, n = 0;
+    adse_id_t id = 0;
+    uint8_t n = 0;
     int k;
     (void)state;
     memset(&o, 0, sizeof o);
@@ -248,7 +257,8 @@ static void test_output_round_trip(void **state)
 static void test_other_versions_and_sizes_are_refused(void **state)
 {
     static uint8_t buf[ADSE_REPLAY_IN_HDR_SIZE], bad[ADSE_REPLAY_IN_HDR_SIZE];
-    uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE], id = 77, n = 77;
+    uint8_t ohdr[ADSE_REPLAY_OUT_HDR_SIZE], n = 77;
+    adse_id_t id = 77;
     adse_params_t prm, out_prm;
     adse_agent_config_t cfg, out_cfg;
     static const size_t patch[] = {ADSE_REPLAY_IN_HDR_magic,     ADSE_REPLAY_IN_HDR_version,
@@ -348,7 +358,7 @@ static void test_writer_writes_header_and_zeroed_records(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_layout_sizes_of_version_10),
+        cmocka_unit_test(test_layout_sizes_of_version_11),
         cmocka_unit_test(test_put_writes_every_byte),
         cmocka_unit_test(test_params_block_follows_the_descriptors),
         cmocka_unit_test(test_header_round_trip),

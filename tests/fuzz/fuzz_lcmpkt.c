@@ -49,7 +49,7 @@ static sealer_t z;
 /* The bearings of n's next input: usually to the neighbours it senses, unit. */
 static void bearings(src_t *s, const hs_node_t *n, adse_agent_input_t *in)
 {
-    uint8_t sensed[ADSE_MAX_NEIGHBORS];
+    adse_id_t sensed[ADSE_MAX_NEIGHBORS];
     int k, ns = 0;
     for (k = 0; k < (int)n->agent.cfg.n_nbrs; ++k)
         if ((n->agent.cfg.nbr[k].flags & ADSE_NBR_SENSES) != 0u) sensed[ns++] = n->agent.cfg.nbr[k].id;

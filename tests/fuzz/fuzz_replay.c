@@ -41,7 +41,8 @@ static void in_stream(const uint8_t *p, size_t n)
 
 static void out_stream(const uint8_t *p, size_t n)
 {
-    uint8_t id, n_nbrs, h[ADSE_REPLAY_OUT_HDR_SIZE];
+    adse_id_t id;
+    uint8_t n_nbrs, h[ADSE_REPLAY_OUT_HDR_SIZE];
     uint32_t k;
     if (n < ADSE_REPLAY_OUT_HDR_SIZE || adse_replay_get_out_header(&id, &n_nbrs, p) != ADSE_REPLAY_OK) return;
     adse_replay_put_out_header(h, id, n_nbrs);

@@ -215,7 +215,7 @@ check "... no log left of the interrupted run" sh -c "! ls -A '$T' | grep -q 'bi
     --out "$T/wl" > /dev/null 2> "$T/w.err"
 proj=$(sed -n 's/.*MiB (\([0-9]*\) bytes.*/\1/p' "$T/w.err"); real=$(wc -c < "$T/w.lcmlog")
 # the projection leaves out what a loaded machine adds: inputs the world sent again (no reply in
-# time) and the late duplicate replies, each at most one tick input (< 5000 B: 14 messages of 292 B)
+# time) and the late duplicate replies, each at most one tick input (< 5000 B: 14 messages of 299 B)
 extra=$(sed -n 's/^lcm: world: \([0-9]*\) duplicate replies, \([0-9]*\) inputs sent again.*/\1 \2/p' "$T/w.err" | awk '{print $1 + $2}')
 check "--lcm-log-warn 1: warned; projected ${proj:-?} bytes, written $real (within 2% + ${extra:-?} resent events)" \
     sh -c "[ -n '$proj' ] && [ -n '$extra' ] && awk 'BEGIN { d = $proj - $real; if (d < 0) d = -d; exit !(d <= 0.02 * $real + 5000 * $extra) }'"

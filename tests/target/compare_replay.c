@@ -37,7 +37,8 @@
 #define N_FLOATS (9 + ADSE_MAX_NEIGHBORS)
 
 typedef struct {
-    uint8_t id, n_nbrs;
+    adse_id_t id;
+    uint8_t n_nbrs;
     size_t n;
     adse_replay_out_t *r;
 } stream_t;

@@ -189,7 +189,8 @@ static bool finite_out(const adse_replay_out_t *o)
 
 static FILE *open_out(const char *path)
 {
-    uint8_t hdr[ADSE_REPLAY_OUT_HDR_SIZE], id, nn;
+    uint8_t hdr[ADSE_REPLAY_OUT_HDR_SIZE], nn;
+    adse_id_t id;
     FILE *f = fopen(path, "rb");
     if (f == NULL || fread(hdr, 1, sizeof hdr, f) != sizeof hdr ||
         adse_replay_get_out_header(&id, &nn, hdr) != ADSE_REPLAY_OK) {

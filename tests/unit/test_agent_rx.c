@@ -62,7 +62,7 @@ static void test_keeps_newest_per_sender(void **state)
         }
         for (k = 0; k < n; ++k) {
             const adse_status_t st = adse_agent_offer_msg(&a, &prm, &in, &arrivals[k], T_US);
-            const uint8_t s = arrivals[k].sender;
+            const adse_id_t s = arrivals[k].sender;
             if (newest[s] == 0) {
                 assert_int_equal(st, ADSE_OK);
                 n_ok++;

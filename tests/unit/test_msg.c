@@ -60,15 +60,16 @@ static void test_valid_passes(void **state)
     assert_int_equal(adse_msg_validate(&m, N_AGENTS, NORM_TOL), ADSE_OK);
 
     full = valid_msg();
-    full.sender = (uint8_t)(ADSE_MAX_AGENTS - 1);
+    /* every bearing slot used, in a team of ADSE_MAX_NEIGHBORS + 1 */
+    full.sender = (adse_id_t)ADSE_MAX_NEIGHBORS;
     full.n_bearings = ADSE_MAX_NEIGHBORS;
     for (k = 0; k < ADSE_MAX_NEIGHBORS; ++k) {
-        full.bearing_id[k] = (uint8_t)k;
+        full.bearing_id[k] = (adse_id_t)k;
         full.bearing[k] = adse_v3(ADSE_R(0.0), ADSE_R(0.0), ADSE_R(1.0));
         full.bearing_rate[k] = adse_v3_zero();
         full.chi_hat[k] = ADSE_R(0.0);
     }
-    assert_int_equal(adse_msg_validate(&full, ADSE_MAX_AGENTS, NORM_TOL), ADSE_OK);
+    assert_int_equal(adse_msg_validate(&full, ADSE_MAX_NEIGHBORS + 1, NORM_TOL), ADSE_OK);
 
     m = valid_msg();
     m.bearing[1] = adse_v3_scale(m.bearing[1], ADSE_R(1.0) + ADSE_R(0.5) * NORM_TOL);

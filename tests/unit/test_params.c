@@ -288,13 +288,14 @@ static void test_check_implies_leaf_checks(void **state)
 static int holds_ok(const adse_params_t *p, int k)
 {
     const adse_real_t dt = (adse_real_t)p->tick_us * ADSE_R(1e-6);
+    /* the largest degree in a team of n_agents, at most the build's maximum */
+    const int deg = p->n_agents - 1 < ADSE_MAX_NEIGHBORS ? p->n_agents - 1 : ADSE_MAX_NEIGHBORS;
     adse_consensus_params_t hi = p->cons, lo = p->cons;
     hi.gamma *= (adse_real_t)p->n_agents;
     lo.gamma /= (adse_real_t)p->n_agents;
-    return adse_consensus_hold_check(&p->cons, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
-           adse_consensus_hold_check(&hi, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
-           adse_consensus_hold_check(&lo, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK &&
-           adse_consensus_hold_check(&p->cons_outer, dt, k, ADSE_MAX_NEIGHBORS) == ADSE_OK;
+    return adse_consensus_hold_check(&p->cons, dt, k, deg) == ADSE_OK &&
+           adse_consensus_hold_check(&hi, dt, k, deg) == ADSE_OK && adse_consensus_hold_check(&lo, dt, k, deg) == ADSE_OK &&
+           adse_consensus_hold_check(&p->cons_outer, dt, k, deg) == ADSE_OK;
 }
 
 static void test_cons_hold_max(void **state)
@@ -315,10 +316,10 @@ static void test_cons_hold_max(void **state)
         if (m < top) assert_false(holds_ok(&p, m + 1));
         print_message("consensus_k_i %g: stable up to %d ticks of age\n", ki[c], m);
     }
-    /* measured: 4 ticks at the defaults (degree ADSE_MAX_NEIGHBORS = 6), 18 at
-     * k_i 5 (19 before the lambda^p channel's gain ends), all 50 at 2.5 */
+    /* measured: 5 ticks at the defaults (6 agents: degree 5; 4 when the bound was
+     * the build's ADSE_MAX_NEIGHBORS = 6), 23 at k_i 5, all 50 at 2.5 */
     adse_params_default(&p);
-    assert_int_equal(adse_params_cons_hold_max(&p), 4);
+    assert_int_equal(adse_params_cons_hold_max(&p), 5);
     p.cons.k_i = p.cons_outer.k_i = ADSE_R(2.5);
     assert_int_equal(adse_params_cons_hold_max(&p), 50);
     p.tick_us = 0;

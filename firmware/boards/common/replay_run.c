@@ -317,7 +317,8 @@ void adse_replay_run(uint32_t systick_hz)
     }
     (void)sh_close(fi);
     (void)sh_close(fo);
-    auth_cost(ADSE_MSG_WIRE_SIZE, "adse-fw: auth_sign_insn_292 ", "adse-fw: auth_verify_insn_292 ");
+    say("adse-fw: auth_msg_bytes ", (uint64_t)ADSE_MSG_WIRE_SIZE);
+    auth_cost(ADSE_MSG_WIRE_SIZE, "adse-fw: auth_sign_insn_msg ", "adse-fw: auth_verify_insn_msg ");
     auth_cost(64u, "adse-fw: auth_sign_insn_64 ", "adse-fw: auth_verify_insn_64 ");
     report();
     sh_exit(0);

@@ -210,7 +210,7 @@
 #define ADSE_NBR_SENSED 2u /* the neighbour measures this agent's bearing */
 
 typedef struct {
-    uint8_t id;
+    adse_id_t id;
     uint8_t flags;           /* ADSE_NBR_* (at least one) */
     adse_vec3_t beta_des;    /* desired beta^d_ij, own yaw frame (formation modes, SENSES edges) */
     adse_vec3_t beta_des_in; /* desired beta^d_ji, the neighbour's frame (formation modes, SENSED edges) */
@@ -218,7 +218,7 @@ typedef struct {
 
 /* One agent's configuration. */
 typedef struct {
-    uint8_t id;     /* < n_agents */
+    adse_id_t id;   /* < n_agents */
     uint8_t n_nbrs; /* <= ADSE_MAX_NEIGHBORS */
     adse_nbr_config_t nbr[ADSE_MAX_NEIGHBORS];
     adse_pose_t pose0; /* initial estimate q_hat_i(0) */
@@ -228,7 +228,7 @@ typedef struct {
 
 /* One bearing of a camera frame. */
 typedef struct {
-    uint8_t id;       /* the neighbour seen */
+    adse_id_t id;     /* the robot seen (one that is not a sensed neighbour is dropped and counted) */
     adse_vec3_t beta; /* unit bearing in this agent's yaw frame */
 } adse_bearing_meas_t;
 
@@ -246,7 +246,7 @@ typedef struct {
 
 /* Per-neighbour telemetry. */
 typedef struct {
-    uint8_t id;
+    adse_id_t id;
     bool owned; /* this agent runs the SfM observer of the edge */
     bool sfm_active;
     adse_real_t chi_hat; /* [1/m], 0 if not owned/active */
@@ -413,7 +413,7 @@ adse_status_t adse_agent_offer_msg(const adse_agent_t *self, const adse_params_t
  * The sender's time of the newest message held from neighbour id, 0 if none
  * (what a frame's 32-bit time is unwrapped against: codec/frame/adse_frame.h).
  */
-int64_t adse_agent_held_t_us(const adse_agent_t *self, uint8_t id);
+int64_t adse_agent_held_t_us(const adse_agent_t *self, adse_id_t id);
 
 /*
  * The consensus channels (bit c: cons[c]) that agents running prm->motion

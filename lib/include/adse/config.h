@@ -52,26 +52,32 @@ typedef float adse_real_t;
 #define ADSE_REAL_EPS 1.1920929e-07f
 #endif
 
-/* Largest team one agent state can describe (ids are 0 .. ADSE_MAX_AGENTS-1). */
-#ifndef ADSE_MAX_AGENTS
-#define ADSE_MAX_AGENTS 8
-#endif
-/* Largest number of neighbours (agents it senses, is sensed by, or talks to). */
+/*
+ * Agent ids are 16 bits (0 .. ADSE_ID_MAX): nothing in an agent's state, its
+ * step or its messages is sized by the team, only by its neighbours.
+ */
+typedef uint16_t adse_id_t;
+#define ADSE_ID_MAX 65534u
+/* Largest number of neighbours (agents it senses, is sensed by, or talks to).
+ * Every per-agent array is this long: memory and time per tick grow with it.
+ * 6 keeps the firmware budgets (firmware/README.md); the build takes
+ * ADSE_MAX_NEIGHBORS=N (make NBR=N), up to 32 (neighbour masks are 32 bits). */
 #ifndef ADSE_MAX_NEIGHBORS
 #define ADSE_MAX_NEIGHBORS 6
+#endif
+/* Largest team host_sim and the LCM transport hold (their arrays over the
+ * team; not used by lib/, whose team size is the parameter n_agents). */
+#ifndef ADSE_MAX_AGENTS
+#define ADSE_MAX_AGENTS 8
 #endif
 /* Number of dynamic-average-consensus channels carried in every message. */
 #define ADSE_CONS_CHANNELS 6
 
 #if ADSE_MAX_AGENTS < 2 || ADSE_MAX_AGENTS > 32
-#error "ADSE_MAX_AGENTS must be in [2, 32]"
+#error "ADSE_MAX_AGENTS must be in [2, 32] (host_sim's team masks are 32 bits)"
 #endif
-#if ADSE_MAX_NEIGHBORS < 1 || ADSE_MAX_NEIGHBORS >= ADSE_MAX_AGENTS
-#error "ADSE_MAX_NEIGHBORS must be in [1, ADSE_MAX_AGENTS-1]"
-#endif
-#if ADSE_MAX_NEIGHBORS != 6
-/* The LCM message type (codec/lcm/adse_agent_msg.lcm) fixes its arrays at 6. */
-#error "ADSE_MAX_NEIGHBORS must match the array size of the LCM message (6)"
+#if ADSE_MAX_NEIGHBORS < 1 || ADSE_MAX_NEIGHBORS > 32
+#error "ADSE_MAX_NEIGHBORS must be in [1, 32] (neighbour masks are 32 bits)"
 #endif
 
 /*

@@ -19,7 +19,7 @@
 #include "adse/consensus.h"
 
 typedef struct {
-    uint8_t sender;                               /* sender id, < n_agents */
+    adse_id_t sender;                             /* sender id, < n_agents */
     uint32_t seq;                                 /* per-sender sequence number */
     int64_t t_us;                                 /* sender's tick time */
     adse_pose_t pose;                             /* sender's estimate q_hat (shared estimation frame) */
@@ -28,7 +28,7 @@ typedef struct {
     adse_vec3_t u_b;                              /* sender's measured yaw-frame velocity [m/s] */
     adse_real_t w;                                /* sender's measured yaw rate [rad/s] */
     uint8_t n_bearings;                           /* <= ADSE_MAX_NEIGHBORS */
-    uint8_t bearing_id[ADSE_MAX_NEIGHBORS];       /* the agent each bearing points to */
+    adse_id_t bearing_id[ADSE_MAX_NEIGHBORS];     /* the agent each bearing points to */
     adse_vec3_t bearing[ADSE_MAX_NEIGHBORS];      /* sender's (predicted) bearing, unit, its yaw frame */
     adse_vec3_t bearing_rate[ADSE_MAX_NEIGHBORS]; /* d bearing/dt by (7) [1/s] */
     adse_real_t chi_hat[ADSE_MAX_NEIGHBORS];      /* inverse distance estimated by the sender (the

@@ -51,7 +51,7 @@ typedef enum {
 
 /* clang-format off */
 #define ADSE_PARAMS_TABLE(X) \
-    X(top, U8,     n_agents,         "n_agents",         6,      2,     ADSE_MAX_AGENTS, "-",       "team size N") \
+    X(top, INT,    n_agents,         "n_agents",         6,      2,     65535, "-",       "team size N (agent ids 0 .. N-1)") \
     X(top, MOTION, motion,           "motion",           1,      0,     4,     "-",         "motion mode (adse_motion_t; scenario: active, random, formation, formation-active, hold)") \
     X(top, I64,    tick_us,          "tick_us",          2000,   100,   1e6,   "us",        "nominal tick, dt of the first tick (paper: 2 ms)") \
     X(top, I64,    max_dt_us,        "max_dt_us",        100000, 100,   1e7,   "us",        "a tick later than this after the previous one resumes (ADSE_W_RESUMED)") \
