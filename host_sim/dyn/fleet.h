@@ -42,7 +42,13 @@
 #include "autopilot.h"
 #include "quad.h"
 
+#ifndef HS_FLEET_MAX
+#ifdef ADSE_MAX_AGENTS /* the build's team size (make AGENTS=N passes it on the command line) */
+#define HS_FLEET_MAX ADSE_MAX_AGENTS
+#else
 #define HS_FLEET_MAX 8
+#endif
+#endif
 #define HS_FLEET_QNORM_REPROJECT 1e-3
 
 typedef enum { HS_FLEET_FOH = 0, HS_FLEET_ZOH = 1 } hs_fleet_mode_t;

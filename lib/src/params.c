@@ -85,24 +85,42 @@ static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm
 }
 
 /* The gains of the lambda^p channel, which runs in ln (adse/consensus.h,
- * 'Log channel'): its input term's gain on an agent is gamma r_i e^{-y_i},
- * in [0, gamma n_agents]. Both ends: gamma n_agents (the agent that holds
- * the whole sum) and gamma / n_agents (one with a share far below average;
- * at 0 the average mode is held only by the others, not by itself). At the
- * 2 ms tick with the default gains the upper end keeps Euler stable up to
- * n_agents = 8 (dt (gamma N + 2 k_p max_degree) < 2); a larger team needs a
- * smaller consensus_gamma, or the input term taken implicitly in y (its
- * fixed point is the same; see the closing note of session 8). */
+ * 'Log channel', 'Team size'): its input term's slope in y_i is gamma dt q per
+ * tick, q = r_i e^{-y_i} in [0, n_agents] at the equilibrium, and the step
+ * cuts it into n sub-steps of slope gamma dt q / n <= 1 each. The checks take
+ * the channel at both ends of q as a linear one of the same per-tick slope
+ * 1 - (1 - gamma dt q / n)^n: q = n_agents (the agent that holds the whole
+ * sum) and q = 1 / n_agents (one with a share far below average; at 0 the
+ * average mode is held only by the others, not by itself). Before the
+ * sub-steps the upper end was gamma n_agents itself, which bounded the team to
+ * n_agents = 8 at the 2 ms tick and the default gains. */
+static adse_real_t log_gain(const adse_params_t *prm, adse_real_t q)
+{
+    const adse_real_t dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6), gdt = prm->cons.gamma * dt_s;
+    const int n = gdt * q > ADSE_CONSENSUS_LOG_SLOPE ? adse_consensus_log_substeps(gdt, q) : 1;
+    const adse_real_t s = gdt * q / (adse_real_t)n;
+    adse_real_t keep = ADSE_R(1.0);
+    int k;
+    for (k = 0; k < n; ++k) keep *= ADSE_R(1.0) - s;
+    return (ADSE_R(1.0) - keep) / dt_s;
+}
+
 static void log_ends(const adse_params_t *prm, adse_consensus_params_t ends[2])
 {
     ends[0] = ends[1] = prm->cons;
-    ends[0].gamma = prm->cons.gamma * (adse_real_t)prm->n_agents;
-    ends[1].gamma = prm->cons.gamma / (adse_real_t)prm->n_agents;
+    ends[0].gamma = log_gain(prm, (adse_real_t)prm->n_agents);
+    ends[1].gamma = log_gain(prm, ADSE_R(1.0) / (adse_real_t)prm->n_agents);
 }
 
 static bool cons_ok(const adse_params_t *prm)
 {
     adse_consensus_params_t ends[2];
+    const adse_real_t gdt = prm->cons.gamma * (adse_real_t)prm->tick_us * ADSE_R(1e-6);
+    /* the clip's ratio, 2 n_agents, within the sub-step bound */
+    if (!(gdt * ADSE_R(2.0) * (adse_real_t)prm->n_agents <=
+          ADSE_CONSENSUS_LOG_SLOPE * (adse_real_t)(ADSE_CONSENSUS_LOG_SUBSTEPS_MAX - 1))) {
+        return false;
+    }
     if (!euler_ok(&prm->cons, prm)) return false;
     log_ends(prm, ends);
     return euler_ok(&ends[0], prm) && euler_ok(&ends[1], prm);

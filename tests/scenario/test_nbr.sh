@@ -1,7 +1,9 @@
 #!/bin/sh
-# A build of another neighbour maximum runs a team the default build refuses (issue 13):
-# a complete graph on 8 agents (7 neighbours each) in the 32-neighbour build converges, and the
-# default build refuses it naming the limit.
+# A build of other maxima runs teams the default build refuses (issue 13): a complete graph
+# on 8 agents (7 neighbours each) in the 32-neighbour build converges, and the default build
+# refuses it naming the limit; a random team of 15 (k-nearest, k = 3) converges, active motion
+# before random (teams beyond 8 need the lambda^p channel's sub-steps: adse/consensus.h,
+# 'Team size').
 # Usage: test_nbr.sh DEFAULT_HOST_SIM WIDE_HOST_SIM
 set -u
 HS=$1
@@ -35,4 +37,25 @@ print("test_nbr: %s complete-8 in the 32-neighbour build: t_conv_s %s, scale_err
 sys.exit(0 if ok else 1)
 PY
 fi
+# a random team of 15: active (law (12)) and random motion, seed 1
+for m in active random; do
+    cat > "$T/g15$m.json" <<JSON
+{"name": "random-15-$m", "description": "15 agents, random layout, 3-nearest graph", "motion": "$m",
+ "duration_s": 20.0, "seed": 1, "generate": {"n_agents": 15, "layout": {"kind": "random", "box_m": [6, 6, 3],
+ "min_sep_m": 1.2, "center_m": [0, 0, 2]}, "graph": {"kind": "knn", "k": 3}}}
+JSON
+    "$WIDE" run --scenario-file "$T/g15$m.json" --out "$T/g15$m" --quiet > "$T/out" 2>&1 ||
+        { echo "test_nbr: FAIL random-15-$m: $(cat "$T/out")"; fail=1; }
+done
+[ -f "$T/g15active/summary.json" ] && [ -f "$T/g15random/summary.json" ] &&
+/usr/bin/python3 - "$T/g15active/summary.json" "$T/g15random/summary.json" <<'PY' || fail=1
+import json, sys
+a, r = (json.load(open(p)) for p in sys.argv[1:3])
+inf = float("inf")
+ta, tr = a["t_conv_s"] or inf, r["t_conv_s"] or inf
+ok = ta < inf and a["scale_err_final"] <= 0.01 and ta < tr
+print("test_nbr: %s random team of 15: active t_conv_s %s, scale_err_final %.4g; random t_conv_s %s, %.4g"
+      % ("ok  " if ok else "FAIL", a["t_conv_s"], a["scale_err_final"], r["t_conv_s"], r["scale_err_final"]))
+sys.exit(0 if ok else 1)
+PY
 exit $fail

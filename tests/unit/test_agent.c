@@ -156,7 +156,7 @@ typedef struct {
 } param_case_t;
 
 static void pm_n1(adse_params_t *p) { p->n_agents = 1u; }
-static void pm_nmax(adse_params_t *p) { p->n_agents = (uint8_t)(ADSE_MAX_AGENTS + 1); }
+static void pm_nmax(adse_params_t *p) { p->n_agents = 65536; } /* ids are 16 bits: 0 .. 65534 */
 static void pm_wmax(adse_params_t *p) { p->nullspace.w_max = ADSE_R(0.0); }
 static void pm_motion_bad(adse_params_t *p) { p->motion = (adse_motion_t)99; }
 static void pm_tick0(adse_params_t *p) { p->tick_us = 0; }

@@ -459,15 +459,54 @@ static void test_log_channel_one_holder(void **state)
                                          (adse_real_t)(2 * N), &val[i]);
         }
     }
-    /* 30 s. Measured: 1000 to 9 digits (double); float 1.0 to 13.9 above
-     * (y within ~30 ulp of ln 1e3, the rounding of 15000 steps); bounds at
-     * twice the float figure, and 1e-6 for double. */
-    for (i = 0; i < N; ++i) ADSE_ASSERT_NEAR(adse_consensus_log_value(&c[i]), 1e3, ADSE_TEST_TOL(3e-2, 1e-6));
+    /* 30 s. Measured: 1000 to 9 digits (double); float 0.043 above (y within
+     * ~90 ulp of ln 1e3: the rounding of 15000 steps, the holder's in 2
+     * sub-steps each, adse/consensus.h 'Team size'; 0.0139 in one step);
+     * bounds at twice the float figure, and 1e-6 for double. */
+    for (i = 0; i < N; ++i) ADSE_ASSERT_NEAR(adse_consensus_log_value(&c[i]), 1e3, ADSE_TEST_TOL(9e-2, 1e-6));
     /* the value is clamped to e^+-80 whatever the state, and init of a non-positive input is ln 1 */
     c[0].x = ADSE_R(1e3);
     ADSE_ASSERT_NEAR(adse_consensus_log_value(&c[0]), exp(80.0), exp(80.0) * ADSE_TEST_TOL(1e-6, 1e-12));
     adse_consensus_init_log(&c[1], ADSE_R(-1.0), &val[1]);
     ADSE_ASSERT_NEAR(c[1].x, 0.0, 0.0);
+}
+
+/* A team of 50 (degree 6: i +- 1, 2, 3 on a ring), one agent holding the whole
+ * sum: its ratio reaches 50 and gamma dt q = 10, where one Euler step per tick
+ * diverged (the reason teams stopped at 8); in 11 sub-steps it converges to
+ * the arithmetic mean (adse/consensus.h, 'Team size'). */
+#define NB 50
+static void test_log_channel_team_of_50(void **state)
+{
+    static adse_consensus_t c[NB], old[NB];
+    adse_consensus_t nb[6];
+    adse_real_t val[NB];
+    double worst = 0.0;
+    int i, j, k;
+    (void)state;
+    assert_int_equal(adse_consensus_log_substeps(PAPER.gamma * DT, ADSE_R(50.0)), 11);
+    assert_int_equal(adse_consensus_log_substeps(PAPER.gamma * DT, ADSE_R(4.0)), 1); /* slope 0.8 */
+    for (i = 0; i < NB; ++i) adse_consensus_init_log(&c[i], i == 0 ? ADSE_R(5e4) : ADSE_R(0.0), &val[i]);
+    for (k = 0; k < 40000; ++k) {
+        for (i = 0; i < NB; ++i) old[i] = c[i];
+        for (i = 0; i < NB; ++i) {
+            for (j = 0; j < 3; ++j) {
+                nb[2 * j] = old[(i + j + 1) % NB];
+                nb[2 * j + 1] = old[(i + NB - j - 1) % NB];
+            }
+            c[i] = old[i];
+            adse_consensus_step_log_held(&c[i], &PAPER, i == 0 ? ADSE_R(5e4) : ADSE_R(0.0), nb, 6, DT, &old[i],
+                                         (adse_real_t)(2 * NB), &val[i]);
+        }
+    }
+    for (i = 0; i < NB; ++i) {
+        const double e = fabs((double)adse_consensus_log_value(&c[i]) / 1e3 - 1.0);
+        if (e > worst) worst = e;
+    }
+    /* 80 s (the ring's slow integral mode, k_i^2 mu^2 / (gamma + k_p mu) at mu = 0.2: 0.12 at 20 s).
+     * Measured: 1.6e-10 (double); bound 1%: the arithmetic mean, not another fixed point */
+    print_message("team of 50, one holder: largest relative error %.3g after 80 s\n", worst);
+    assert_true(worst < 1e-2);
 }
 
 int main(void)
@@ -482,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_hold_check_matches_stability),
         cmocka_unit_test(test_log_channel_wide_range),
         cmocka_unit_test(test_log_channel_one_holder),
+        cmocka_unit_test(test_log_channel_team_of_50),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

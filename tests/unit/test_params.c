@@ -285,14 +285,23 @@ static void test_check_implies_leaf_checks(void **state)
  * at gamma times and divided by n_agents: adse/consensus.h, 'Log channel'),
  * against a scan written here; at the top (max_msg_age_us in ticks) when
  * every hold passes; 0 for bad params. */
+static adse_real_t substepped_gain(adse_real_t gamma, adse_real_t dt, adse_real_t q)
+{
+    const double x = (double)(gamma * dt * q);
+    const int n = x > 1.0 ? (int)floor(x) + 1 : 1;
+    return (adse_real_t)((1.0 - pow(1.0 - x / n, n)) / (double)dt);
+}
+
 static int holds_ok(const adse_params_t *p, int k)
 {
     const adse_real_t dt = (adse_real_t)p->tick_us * ADSE_R(1e-6);
     /* the largest degree in a team of n_agents, at most the build's maximum */
     const int deg = p->n_agents - 1 < ADSE_MAX_NEIGHBORS ? p->n_agents - 1 : ADSE_MAX_NEIGHBORS;
+    /* the lambda^p channel's ends (adse/consensus.h, 'Team size'): n sub-steps of slope
+     * gamma dt q / n, the per-tick slope 1 - (1 - gamma dt q / n)^n, at q = N and 1 / N */
     adse_consensus_params_t hi = p->cons, lo = p->cons;
-    hi.gamma *= (adse_real_t)p->n_agents;
-    lo.gamma /= (adse_real_t)p->n_agents;
+    hi.gamma = substepped_gain(p->cons.gamma, dt, (adse_real_t)p->n_agents);
+    lo.gamma = substepped_gain(p->cons.gamma, dt, ADSE_R(1.0) / (adse_real_t)p->n_agents);
     return adse_consensus_hold_check(&p->cons, dt, k, deg) == ADSE_OK &&
            adse_consensus_hold_check(&hi, dt, k, deg) == ADSE_OK && adse_consensus_hold_check(&lo, dt, k, deg) == ADSE_OK &&
            adse_consensus_hold_check(&p->cons_outer, dt, k, deg) == ADSE_OK;

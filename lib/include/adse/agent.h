@@ -94,12 +94,13 @@
  * A tick that uses a neighbour's consensus states older than that (a slow
  * broadcast, latency, losses) still runs, returns ADSE_W_STALE and counts
  * n_stale: the link is slower than the gains allow; lower consensus_k_i (the
- * check's limit) or speed the link up. Defaults (k_i 10, 2 ms tick): 4
- * ticks (the check takes degree ADSE_MAX_NEIGHBORS; paper-1's degree-4 graph
- * is still stable at 9), so 5 ticks of latency or a 10 ms broadcast warn;
- * k_i 5: 18 ticks (a 20 ms broadcast with 14 ms of latency; 19 before the
- * lambda^p channel ran in ln, whose gains are checked at gamma N and
- * gamma / N: adse/consensus.h, 'Log channel'); k_i 2.5: all 50.
+ * check's limit) or speed the link up. Defaults (k_i 10, 2 ms tick, 6
+ * agents): 5 ticks (the check takes the largest degree a team of n_agents
+ * can have in this build, min(ADSE_MAX_NEIGHBORS, n_agents - 1): 4 ticks at
+ * degree 6; paper-1's degree-4 graph is still stable at 9), so 6 ticks of
+ * latency or a 12 ms broadcast warn; k_i 5: 23 ticks; k_i 2.5: all 50 (the
+ * lambda^p channel's gains are checked at its ends: adse/consensus.h, 'Log
+ * channel', 'Team size').
  *
  * Stale neighbours: data older than max_msg_age_us leave the couplings (the
  * terms of (6), the formation law, the consensus), but the observer (8) of

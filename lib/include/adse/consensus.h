@@ -150,13 +150,34 @@ adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse
  * 0.23 / 0.26%), 0.0009 with 30% loss (scale error 0.72% -> 0.13%), 0.0009
  * at lambda_floor 1e-4 (t_conv_s 10.7 -> 1.674 s).
  * Stability: at the equilibrium the input term's gain on y_i is gamma r_i /
- * avg r, in [0, gamma N], not gamma; the caller checks the Euler and
- * held-state conditions at gamma N and gamma / N (adse/params.c). Above the
+ * avg r, in [0, gamma N], not gamma; the step is cut into sub-steps of
+ * slope at most 1 ('Team size' below) and the caller checks the Euler and
+ * held-state conditions at the sub-stepped slopes of q = N and q = 1 / N
+ * (adse/params.c). Above the
  * equilibrium range the term is bounded (the clip), and per agent the map
  * q -> q e^{-gamma dt (q - 1)} of its ratio q settles for gamma dt q* < 2.
  * Cost: one exp and one division per step.
  */
 #define ADSE_CONSENSUS_LOG_MAX ADSE_R(80.0) /* |y| bound of the value: e^80 ~ 5.5e34 < FLT_MAX */
+/*
+ * Team size: the input term's slope in y_i over one Euler step is gamma dt q,
+ * q = r_i e^{-y_i} (up to N at the equilibrium, ratio_max = 2 N above it):
+ * 2.4 for N = 6 at the 2 ms tick and gamma 100 at the clip, and plain Euler
+ * bounded the team to N = 8 (the caller's checks at gamma N). The step is
+ * therefore cut into n sub-steps of dt / n with the neighbours held, n the
+ * least with gamma dt q / n <= ADSE_CONSENSUS_LOG_SLOPE (1: the input term
+ * alone never overshoots); each sub-step takes q anew. The sub-steps are Euler
+ * steps of the same equations, so the fixed point is the same (at the
+ * equilibrium every rate is zero): the arithmetic mean, which any nonlinear
+ * treatment of the term loses (the exact solution of the input term over dt,
+ * ln(1 + (q - 1)(1 - e^{-gamma dt})), put one holder of the whole sum of 6
+ * agents at 572 instead of 1000: measured, not kept). Cost: n - 1 more exps
+ * and divisions; n = 1 while gamma dt q <= 1, i.e. q <= 5 at the defaults.
+ */
+#define ADSE_CONSENSUS_LOG_SLOPE ADSE_R(1.0)
+#define ADSE_CONSENSUS_LOG_SUBSTEPS_MAX 4096 /* gamma dt ratio_max <= 4096: the caller's check (params.c) */
+/* The sub-steps of one step: 1 + floor(gamma_dt ratio / ADSE_CONSENSUS_LOG_SLOPE), at most ..._MAX. */
+int adse_consensus_log_substeps(adse_real_t gamma_dt, adse_real_t ratio);
 
 /* e^y, y clamped to +-ADSE_CONSENSUS_LOG_MAX: the estimate of avg r (> 0, finite). */
 adse_real_t adse_consensus_log_value(const adse_consensus_t *c);
