@@ -306,11 +306,9 @@ static int64_t bear_last(const adse_frame_tx_t *tx, adse_id_t id)
     return NEVER;
 }
 
-/*
- * The items of this frame: every candidate (tag c < ADSE_CONS_CHANNELS: a
- * channel, else bearing tag - ADSE_CONS_CHANNELS), oldest first (a stable
- * sort of candidates listed in the tie order), taken while it still fits.
- */
+/* The items of this frame: every candidate (tag c < ADSE_CONS_CHANNELS: a channel, else bearing
+ * tag - ADSE_CONS_CHANNELS), oldest first (a stable sort of candidates listed in the tie order),
+ * taken while it still fits, at most ADSE_FRAME_BEAR_MAX bearings (the header's nibble). */
 static void schedule(const adse_frame_tx_t *tx, const adse_msg_t *m, size_t room, uint8_t *chans,
                      uint8_t sent[ADSE_MAX_NEIGHBORS])
 {

@@ -6,7 +6,8 @@
 #include "adse_agent_msg.h"
 
 /* The generated arrays are sized by the build's maxima (mk/codec.mk): keep them equal. */
-typedef char check_nbr_size[(sizeof(((adse_agent_msg *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+typedef char
+    check_nbr_size[(sizeof(((adse_agent_msg *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_cons_size[(sizeof(((adse_agent_msg *)0)->cons_x) / sizeof(float) == ADSE_CONS_CHANNELS) ? 1 : -1];
 
 /* An id's 16 bits in LCM's int16_t (LCM has no unsigned types): the bit

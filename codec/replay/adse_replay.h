@@ -60,9 +60,9 @@
 #define ADSE_REPLAY_OUT_MAGIC 0x4F524441u /* "ADRO" */
 #define ADSE_REPLAY_SYNC 0x4B434954u      /* "TICK" */
 
-#define ADSE_REPLAY_MAX_RX 8     /* received frames per tick that a record can hold */
+#define ADSE_REPLAY_MAX_RX 8                               /* received frames per tick that a record can hold */
 #define ADSE_REPLAY_RX_CAP (120 + 30 * ADSE_MAX_NEIGHBORS) /* bytes per recorded frame (>= ADSE_MSG_WIRE_SIZE): 300 */
-#define ADSE_REPLAY_N_COUNTERS 8 /* loop counters in an output record */
+#define ADSE_REPLAY_N_COUNTERS 8                           /* loop counters in an output record */
 
 typedef enum {
     ADSE_REPLAY_OK = 0,

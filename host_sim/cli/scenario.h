@@ -43,7 +43,7 @@ typedef struct {
     double duplicate;          /* probability a frame is delivered twice, [0, 1) */
     int64_t bandwidth_Bps;     /* per sending agent, 0: unlimited */
     int64_t bandwidth_burst_B; /* token bucket depth, 0: two frames */
-    int frame_mtu;             /* 0: the whole message (LCM, ADSE_MSG_WIRE_SIZE: 299 B); else radio frames of at most this (adse_frame.h) */
+    int frame_mtu; /* 0: the whole message (LCM, ADSE_MSG_WIRE_SIZE: 299 B); else radio frames of at most this (adse_frame.h) */
     int n_outages;
     struct {
         int agent;

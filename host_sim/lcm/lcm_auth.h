@@ -29,7 +29,8 @@
 
 #define HS_AUTH_WORLD ADSE_MAX_AGENTS /* the world's sender id */
 #if HS_AUTH_WORLD >= ADSE_AUTH_MAX_SENDERS
-#error "the LCM transport signs with one envelope sender id per agent and the world: ADSE_MAX_AGENTS must stay below ADSE_AUTH_MAX_SENDERS (16)"
+#error                                                                                                                 \
+    "the LCM transport signs with one envelope sender id per agent and the world: ADSE_MAX_AGENTS must stay below ADSE_AUTH_MAX_SENDERS (16)"
 #endif
 
 typedef struct {

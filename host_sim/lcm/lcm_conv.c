@@ -86,7 +86,8 @@ typedef char check_out_fields
 typedef char check_lcm_nbr[(sizeof(((adse_agent_telemetry *)0)->nbr) / sizeof(adse_nbr_telemetry) == ADSE_MAX_NEIGHBORS)
                                ? 1
                                : -1];
-typedef char check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
+typedef char
+    check_lcm_bearing[(sizeof(((adse_tick_input *)0)->bearing_id) / sizeof(int16_t) == ADSE_MAX_NEIGHBORS) ? 1 : -1];
 typedef char check_lcm_rx[(sizeof(((adse_tick_input *)0)->rx) == (size_t)HS_RX_MAX * ADSE_MSG_WIRE_SIZE) ? 1 : -1];
 
 void hs_input_to_lcm(adse_tick_input *L, int64_t run_id, int agent_id, int64_t tick, const adse_agent_input_t *in,

@@ -31,12 +31,15 @@ const char *adse_params_relation(adse_param_id_t id)
     case ADSE_PARAM_nullspace_w0: return "|w_lambda0| must not exceed w_lambda_max";
     case ADSE_PARAM_cons_k_i:
         return "consensus_gamma, consensus_k_p and consensus_k_i must keep explicit Euler stable at tick_us, with the "
-               "neighbours' states held broadcast_period_us, for degree <= min(ADSE_MAX_NEIGHBORS, n_agents - 1), also at "
+               "neighbours' states held broadcast_period_us, for degree <= min(ADSE_MAX_NEIGHBORS, n_agents - 1), also "
+               "at "
                "the lambda^p channel's sub-stepped gains for a share of n_agents and of 1 / n_agents, and "
-               "consensus_gamma x tick x 2 n_agents within 4096 sub-steps (adse/consensus.h, 'Log channel', 'Team size')";
+               "consensus_gamma x tick x 2 n_agents within 4096 sub-steps (adse/consensus.h, 'Log channel', 'Team "
+               "size')";
     case ADSE_PARAM_cons_outer_k_i:
         return "consensus_gamma_outer, consensus_k_p_outer and consensus_k_i_outer must keep explicit Euler stable "
-               "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= min(ADSE_MAX_NEIGHBORS, n_agents - 1) "
+               "at tick_us, with the neighbours' states held broadcast_period_us, for degree <= "
+               "min(ADSE_MAX_NEIGHBORS, n_agents - 1) "
                "(adse/consensus.h)";
     case ADSE_PARAM_nullspace_k_w: return "k_w * max_dt_us must stay below 2 (explicit Euler of (15))";
     case ADSE_PARAM_sfm_h: return "h * tick_us must stay below 2 (explicit Euler of (8))";

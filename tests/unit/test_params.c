@@ -303,7 +303,8 @@ static int holds_ok(const adse_params_t *p, int k)
     hi.gamma = substepped_gain(p->cons.gamma, dt, (adse_real_t)p->n_agents);
     lo.gamma = substepped_gain(p->cons.gamma, dt, ADSE_R(1.0) / (adse_real_t)p->n_agents);
     return adse_consensus_hold_check(&p->cons, dt, k, deg) == ADSE_OK &&
-           adse_consensus_hold_check(&hi, dt, k, deg) == ADSE_OK && adse_consensus_hold_check(&lo, dt, k, deg) == ADSE_OK &&
+           adse_consensus_hold_check(&hi, dt, k, deg) == ADSE_OK &&
+           adse_consensus_hold_check(&lo, dt, k, deg) == ADSE_OK &&
            adse_consensus_hold_check(&p->cons_outer, dt, k, deg) == ADSE_OK;
 }
 
