@@ -65,6 +65,8 @@ static int check_args(run_t *r)
         return HS_EXIT_USAGE;
     }
     if (a->have_seed) r->sc.seed = a->seed;
+    if (hs_link_age_warning(&r->sc, r->err, sizeof r->err))
+        fprintf(stderr, "%s: warning: %s: %s\n", a->prog, r->sc.name, r->err);
     if (a->have_global_every) {
         if (a->global_every < 1) return usage_error(r, "--global-every 0: expected an integer in [1, 1000000]");
         r->sc.global_every = (int)a->global_every;

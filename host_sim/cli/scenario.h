@@ -111,6 +111,10 @@ int hs_scenario_load_builtin(hs_scenario_t *sc, const char *name, char *err, siz
 int hs_scenario_load_file(hs_scenario_t *sc, const char *path, char *err, size_t errlen);
 int hs_scenario_load_string(hs_scenario_t *sc, const char *json, const char *source, char *err, size_t errlen);
 
+/* 1 and the reason in msg when link.frame_mtu's frames make some item older than
+ * params.max_msg_age_us at its receivers (scenario_link.c), else 0. A warning, not an error. */
+int hs_link_age_warning(const hs_scenario_t *sc, char *msg, size_t n);
+
 /* The JSON document of a built-in (for `host_sim show`; the caller's to json_decref), NULL if unknown. */
 json_t *hs_scenario_builtin_doc(const char *name);
 

@@ -6,7 +6,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "adse/agent.h"
 #include "adse_frame.h"
+#include "scenario.h"
 #include "scenario_json.h"
 
 static int64_t to_us(double s) { return (int64_t)llround(s * 1e6); }
@@ -128,4 +130,45 @@ int hs_scenario_parse_link(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *v)
                             mtu, ADSE_FRAME_HEADER, ADSE_FRAME_BEARING, ADSE_FRAME_HEADER + ADSE_FRAME_BEARING);
     sc->link.frame_mtu = (int)mtu;
     return parse_events(c, sc, v, 0) || parse_events(c, sc, v, 1);
+}
+
+/*
+ * Frames and max_msg_age_us (issue 12; host_sim/README.md "Radio frames"): an
+ * item a frame does not carry waits for a later one, and its receiver drops
+ * it once older than max_msg_age_us. Agent i's message has c consensus
+ * channels (8 B each) and one bearing per neighbour it senses (12 B), k =
+ * ceil(items / (frame_mtu - header)) frames; an item is then up to
+ * latency + jitter + k x broadcast_period_us old. Measured: paper-4 at 50 ms
+ * and 50 Hz over 64 B frames, 50 + 3 x 20 = 110 ms > 100 ms: 2.9% scale
+ * error, 0.23% with max_msg_age_us 200 ms.
+ */
+int hs_link_age_warning(const hs_scenario_t *sc, char *msg, size_t n)
+{
+    const int room = sc->link.frame_mtu - ADSE_FRAME_HEADER;
+    const uint8_t chans = adse_agent_cons_channels(&sc->params);
+    int c = 0, i, e, worst = -1, worst_b = 0, worst_k = 0;
+    int64_t age = 0;
+    if (sc->link.frame_mtu <= 0 || room <= 0) return 0;
+    for (i = 0; i < ADSE_CONS_CHANNELS; ++i) c += (chans >> i) & 1;
+    for (i = 0; i < sc->n_agents; ++i) {
+        int b = 0, k;
+        for (e = 0; e < sc->n_edges; ++e) b += sc->edge[e].i == i;
+        k = (ADSE_FRAME_CHAN * c + ADSE_FRAME_BEARING * b + room - 1) / room;
+        if (k > worst_k) {
+            worst = i;
+            worst_b = b;
+            worst_k = k;
+        }
+    }
+    if (worst < 0) return 0;
+    age = sc->link.latency_us + sc->link.jitter_us + (int64_t)worst_k * sc->params.broadcast_period_us;
+    if (age <= sc->params.max_msg_age_us) return 0;
+    snprintf(msg, n,
+             "link: agent %d's message takes %d frames of %d B (%d channels, %d bearings); with a broadcast every "
+             "%.3g ms and up to %.3g ms of latency its items are up to %.3g ms old, over max_msg_age_us %.3g ms: "
+             "receivers drop them as stale (raise params.max_msg_age_us or link.frame_mtu, or broadcast faster)",
+             worst, worst_k, sc->link.frame_mtu, c, worst_b, (double)sc->params.broadcast_period_us * 1e-3,
+             (double)(sc->link.latency_us + sc->link.jitter_us) * 1e-3, (double)age * 1e-3,
+             (double)sc->params.max_msg_age_us * 1e-3);
+    return 1;
 }

@@ -41,6 +41,9 @@ variant("outage", "paper-1", {"frame_mtu": 64, "outages": [{"agent": 2, "from_s"
 variant("reboot", "paper-1", {"frame_mtu": 64, "reboots": [{"agent": 2, "at_s": 4.0, "down_s": 0.5}]}, bc50, 12.0)
 for n, m in (("small", 43), ("huge", 70000)): variant("bad_" + n, "paper-1", {"frame_mtu": m}, None, 1.0)
 variant("least", "paper-1", {"frame_mtu": 44}, None, 1.0)
+# 50 ms of latency at 50 Hz: paper-4's 3 frames per message make items 50 + 3 x 20 = 110 ms old
+variant("stale", "paper-4", {"frame_mtu": 64, "latency_s": 0.05}, dict(bc50, link_latency_us=50000), 0.5)
+d = json.load(open("%s/stale.json" % t)); d["link"].pop("latency_ticks", None); json.dump(d, open("%s/stale.json" % t, "w"))
 PYEOF
 for v in p1 p4 bw outage reboot; do
     "$HS" run --scenario-file "$T/$v.json" --out "$T/$v" --quiet > /dev/null 2> "$T/$v.err" || { ko "run $v"; cat "$T/$v.err"; }
@@ -88,6 +91,13 @@ pass=$((pass + $(grep -c '^ok ' "$T/verdicts"))); fail=$((fail + $(grep -c '^FAI
 for n in small huge; do
     "$HS" run --scenario-file "$T/bad_$n.json" --out "$T/bad_$n" > /dev/null 2> "$T/bad.err"; rc=$?
     [ $rc -eq 2 ] && grep -q "link.frame_mtu" "$T/bad.err" && ok "frame_mtu ($n): exit 2, $(head -c 160 "$T/bad.err")" || ko "frame_mtu ($n): rc $rc: $(cat "$T/bad.err")"
+done
+# the load-time warning: items older than max_msg_age_us by construction (scenario_link.c)
+"$HS" run --scenario-file "$T/stale.json" --out "$T/stale" --quiet > /dev/null 2> "$T/stale.err" || ko "run stale: $(cat "$T/stale.err")"
+grep -q "warning: .*3 frames of 64 B.*up to 110 ms old, over max_msg_age_us 100 ms" "$T/stale.err" &&
+    ok "items older than max_msg_age_us warned at load: $(head -c 200 "$T/stale.err")" || ko "no age warning: $(cat "$T/stale.err")"
+for v in p1 p4; do
+    grep -q "max_msg_age_us" "$T/$v.err" && ko "$v warned: $(cat "$T/$v.err")" || ok "$v (no latency): no age warning"
 done
 echo "test_frames: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
