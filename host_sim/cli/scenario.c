@@ -117,12 +117,12 @@ static int parse_edges(hs_json_ctx_t *c, hs_scenario_t *sc, json_t *root)
                                 sc->n_agents - 1);
         }
         for (m = 0; m < k; ++m) {
-            if (sc->edge[m].i == (uint8_t)i && sc->edge[m].j == (uint8_t)j) {
+            if (sc->edge[m].i == (adse_id_t)i && sc->edge[m].j == (adse_id_t)j) {
                 return hs_json_fail(c, f, "[%lld, %lld] repeats edges[%zu]", i, j, m);
             }
         }
-        sc->edge[k].i = (uint8_t)i;
-        sc->edge[k].j = (uint8_t)j;
+        sc->edge[k].i = (adse_id_t)i;
+        sc->edge[k].j = (adse_id_t)j;
         nbrs[i] |= 1u << j;
         nbrs[j] |= 1u << i;
     }

@@ -33,10 +33,10 @@ void hs_agent_config(const hs_scenario_t *sc, int i, adse_agent_config_t *cfg)
         if (sc->edge[e].j == i) flags[sc->edge[e].i] |= ADSE_NBR_SENSED;
     }
     memset(cfg, 0, sizeof *cfg);
-    cfg->id = (uint8_t)i;
+    cfg->id = (adse_id_t)i;
     for (j = 0; j < sc->n_agents; ++j) {
         if (flags[j] == 0u || cfg->n_nbrs >= ADSE_MAX_NEIGHBORS) continue; /* too many: adse_agent_init says so */
-        cfg->nbr[cfg->n_nbrs].id = (uint8_t)j;
+        cfg->nbr[cfg->n_nbrs].id = (adse_id_t)j;
         cfg->nbr[cfg->n_nbrs].flags = flags[j];
         for (e = 0; e < sc->n_edges && sc->has_formation; ++e) {
             double b[3];

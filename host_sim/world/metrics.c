@@ -28,8 +28,8 @@ int hs_metrics_init(hs_metrics_t *mt, const hs_scenario_t *sc, FILE *csv, hs_res
         for (s = 0; s < (int)cfg.n_nbrs; ++s) {
             const int j = cfg.nbr[s].id;
             if (i < j && cfg.nbr[s].flags == (ADSE_NBR_SENSES | ADSE_NBR_SENSED)) {
-                mt->recip[mt->n_recip].i = (uint8_t)i;
-                mt->recip[mt->n_recip].j = (uint8_t)j;
+                mt->recip[mt->n_recip].i = (adse_id_t)i;
+                mt->recip[mt->n_recip].j = (adse_id_t)j;
                 mt->owner_slot[mt->n_recip] = s;
                 mt->n_recip++;
             }

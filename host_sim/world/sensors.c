@@ -102,7 +102,7 @@ static int detect(const hs_scenario_t *sc, const hs_truth_t *tr, int i, int j, i
         for (k = 0; k < 3; ++k) b_body[k] = un > 1e-12 ? u[k] / un : (k == 0 ? 1.0 : 0.0);
         outlier = 1;
     }
-    f->b[f->n].id = (uint8_t)j;
+    f->b[f->n].id = (adse_id_t)j;
     for (k = 0; k < 3; ++k) f->b[f->n].beta_b[k] = (float)b_body[k];
     f->n++;
     return outlier;

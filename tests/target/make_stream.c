@@ -90,7 +90,7 @@ static void message(adse_msg_t *m, int j, int64_t t_us, uint32_t seq)
     const double t = (double)t_us * 1e-6;
     int k, n = 0, c;
     memset(m, 0, sizeof *m);
-    m->sender = (uint8_t)j;
+    m->sender = (adse_id_t)j;
     m->seq = seq;
     m->t_us = t_us;
     /* Estimation frame = world shifted by 0.1 m (no common frame is assumed anyway). */

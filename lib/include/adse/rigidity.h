@@ -15,7 +15,7 @@
 
 /* A directed sensing edge: agent i measures the bearing of agent j. */
 typedef struct {
-    uint8_t i, j;
+    adse_id_t i, j;
 } adse_edge_t;
 
 /*
