@@ -15,7 +15,7 @@ SHELL := /bin/sh
 .DELETE_ON_ERROR:
 
 # The build's maxima (lib/include/adse/config.h): neighbours per agent and host_sim's team.
-# Another size builds out of its own tree: make NBR=16 (build/nbr16/).
+# Another size builds out of its own tree: make NBR=16 (build/nbr16-agents8/).
 NBR     ?= 6
 AGENTS  ?= 8
 ifeq ($(NBR)-$(AGENTS),6-8)

@@ -66,6 +66,14 @@ static loop_t L;
  * must be below ADSE_AUTH_MAX_SENDERS (16), else ADSE_E_PARAM. Unsigned
  * teams take any 16-bit id.
  */
+static bool ids_fit_envelope(const adse_agent_config_t *cfg)
+{
+    int k;
+    for (k = 0; k < cfg->n_nbrs; ++k)
+        if (cfg->nbr[k].id >= ADSE_AUTH_MAX_SENDERS) return false;
+    return cfg->id < ADSE_AUTH_MAX_SENDERS;
+}
+
 static adse_status_t auth_init(const adse_agent_config_t *cfg)
 {
     uint8_t key[ADSE_AUTH_KEY_SIZE];
@@ -77,18 +85,11 @@ static adse_status_t auth_init(const adse_agent_config_t *cfg)
         memset(key, 0, sizeof key);
         return ADSE_E_STATE;
     }
-    /* the envelope names its sender in one byte, below ADSE_AUTH_MAX_SENDERS: a keyed team's ids must fit */
-    if (cfg->id >= ADSE_AUTH_MAX_SENDERS) {
+    if (!ids_fit_envelope(cfg)) {
         memset(key, 0, sizeof key);
         return ADSE_E_PARAM;
     }
-    for (k = 0; k < cfg->n_nbrs; ++k) {
-        if (cfg->nbr[k].id >= ADSE_AUTH_MAX_SENDERS) {
-            memset(key, 0, sizeof key);
-            return ADSE_E_PARAM;
-        }
-        known = (uint16_t)(known | (1u << cfg->nbr[k].id));
-    }
+    for (k = 0; k < cfg->n_nbrs; ++k) known = (uint16_t)(known | (1u << cfg->nbr[k].id));
     L.seq_end = ((uint64_t)session + 1u) << ADSE_HAL_SESSION_SHIFT;
     L.signing = adse_auth_signer_init(&L.sg, key, 0, (uint8_t)cfg->id, (uint64_t)session << ADSE_HAL_SESSION_SHIFT) ==
                     ADSE_AUTH_OK &&

@@ -147,32 +147,37 @@ void adse_consensus_init_log(adse_consensus_t *c, adse_real_t r, adse_real_t *va
 
 int adse_consensus_log_substeps(adse_real_t gamma_dt, adse_real_t ratio)
 {
-    const adse_real_t n = ADSE_FLOOR(gamma_dt * ratio / ADSE_CONSENSUS_LOG_SLOPE) + ADSE_R(1.0);
+    const adse_real_t x = gamma_dt * ratio / ADSE_CONSENSUS_LOG_SLOPE;
+    adse_real_t n;
+    if (!(x > ADSE_R(1.0))) return 1; /* the usual case, without the floor */
+    n = ADSE_FLOOR(x);
+    if (n < x) n += ADSE_R(1.0); /* the least n with x / n <= 1 */
     return n > (adse_real_t)ADSE_CONSENSUS_LOG_SUBSTEPS_MAX ? ADSE_CONSENSUS_LOG_SUBSTEPS_MAX : (int)n;
+}
+
+/* r e^{-y} clipped to ratio_max, compared before the division (no overflow); 0 for r <= 0 */
+static adse_real_t clipped_ratio(adse_real_t r, adse_real_t value, adse_real_t ratio_max)
+{
+    if (!(r > ADSE_R(0.0))) return ADSE_R(0.0);
+    return r >= ratio_max * value ? ratio_max : r / value;
 }
 
 void adse_consensus_step_log_held(adse_consensus_t *c, const adse_consensus_params_t *prm, adse_real_t r,
                                   const adse_consensus_t *nbrs, int n_nbrs, adse_real_t dt_s,
                                   const adse_consensus_t *sent, adse_real_t ratio_max, adse_real_t *value)
 {
-    adse_real_t ratio = ADSE_R(0.0);
+    adse_real_t ratio, h;
+    int n, s;
     ADSE_ASSERT(c != NULL && prm != NULL && sent != NULL && value != NULL && ratio_max > ADSE_R(1.0));
     ADSE_ASSERT(n_nbrs >= 0 && (n_nbrs == 0 || nbrs != NULL));
-    /* r e^{-y} clipped to ratio_max, compared before the division (no overflow) */
-    if (r > ADSE_R(0.0)) ratio = r >= ratio_max * *value ? ratio_max : r / *value;
-    {
-        /* sub-steps with the neighbours held, each of input slope gamma dt_s / n ratio <= 1
-         * ('Log channel', 'Team size') */
-        const adse_real_t slope = prm->gamma * dt_s * ratio;
-        const int n = slope > ADSE_CONSENSUS_LOG_SLOPE ? adse_consensus_log_substeps(prm->gamma * dt_s, ratio) : 1;
-        const adse_real_t h = dt_s / (adse_real_t)n;
-        int s;
+    /* n sub-steps with the neighbours held, each of input slope <= 1, each taking
+     * the ratio anew ('Log channel', 'Team size'); n = 1 in the usual case */
+    ratio = clipped_ratio(r, *value, ratio_max);
+    n = adse_consensus_log_substeps(prm->gamma * dt_s, ratio);
+    h = dt_s / (adse_real_t)n;
+    for (s = 0; s < n; ++s) {
+        if (s > 0) ratio = clipped_ratio(r, adse_consensus_log_value(c), ratio_max);
         pi_step(c, prm, ratio - ADSE_R(1.0), nbrs, n_nbrs, h, sent);
-        for (s = 1; s < n; ++s) {
-            *value = adse_consensus_log_value(c);
-            ratio = r <= ADSE_R(0.0) ? ADSE_R(0.0) : r >= ratio_max * *value ? ratio_max : r / *value;
-            pi_step(c, prm, ratio - ADSE_R(1.0), nbrs, n_nbrs, h, sent);
-        }
     }
     *value = adse_consensus_log_value(c);
 }

@@ -62,15 +62,16 @@ static adse_real_t row_value(const adse_params_t *prm, const adse_param_info_t *
 
 /* ------------------------------------------------------------------ checks */
 
-/* Euler at the tick, and the neighbours' states held over the broadcast
- * period: its ticks, and one more for a jittery clock (adse/consensus.h,
- * 'Stability of held states'). */
 /* The largest degree an agent of this team can have: the consensus checks'
  * bound (a 32-neighbour build of an 8-agent team is as stable as a 7). */
 static int degree_max(const adse_params_t *prm)
 {
     return prm->n_agents - 1 < ADSE_MAX_NEIGHBORS ? prm->n_agents - 1 : ADSE_MAX_NEIGHBORS;
 }
+
+/* Euler at the tick, and the neighbours' states held over the broadcast
+ * period: its ticks, and one more for a jittery clock (adse/consensus.h,
+ * 'Stability of held states'). */
 
 static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm)
 {
@@ -97,12 +98,8 @@ static bool euler_ok(const adse_consensus_params_t *cp, const adse_params_t *prm
 static adse_real_t log_gain(const adse_params_t *prm, adse_real_t q)
 {
     const adse_real_t dt_s = (adse_real_t)prm->tick_us * ADSE_R(1e-6), gdt = prm->cons.gamma * dt_s;
-    const int n = gdt * q > ADSE_CONSENSUS_LOG_SLOPE ? adse_consensus_log_substeps(gdt, q) : 1;
-    const adse_real_t s = gdt * q / (adse_real_t)n;
-    adse_real_t keep = ADSE_R(1.0);
-    int k;
-    for (k = 0; k < n; ++k) keep *= ADSE_R(1.0) - s;
-    return (ADSE_R(1.0) - keep) / dt_s;
+    const adse_real_t n = (adse_real_t)adse_consensus_log_substeps(gdt, q);
+    return (ADSE_R(1.0) - ADSE_POW(ADSE_R(1.0) - gdt * q / n, n)) / dt_s;
 }
 
 static void log_ends(const adse_params_t *prm, adse_consensus_params_t ends[2])

@@ -484,8 +484,13 @@ static void test_log_channel_team_of_50(void **state)
     double worst = 0.0;
     int i, j, k;
     (void)state;
-    assert_int_equal(adse_consensus_log_substeps(PAPER.gamma * DT, ADSE_R(50.0)), 11);
-    assert_int_equal(adse_consensus_log_substeps(PAPER.gamma * DT, ADSE_R(4.0)), 1); /* slope 0.8 */
+    /* the sub-step count is the least n with slope / n <= 1, over the range of ratios a team of 50 reaches */
+    for (k = 0; k <= 1000; ++k) {
+        const adse_real_t q = (adse_real_t)k * ADSE_R(0.1), x = PAPER.gamma * DT * q;
+        const int m = adse_consensus_log_substeps(PAPER.gamma * DT, q);
+        assert_true(m >= 1 && x / (adse_real_t)m <= ADSE_R(1.0));
+        if (m > 1) assert_true(x / (adse_real_t)(m - 1) > ADSE_R(1.0));
+    }
     for (i = 0; i < NB; ++i) adse_consensus_init_log(&c[i], i == 0 ? ADSE_R(5e4) : ADSE_R(0.0), &val[i]);
     for (k = 0; k < 40000; ++k) {
         for (i = 0; i < NB; ++i) old[i] = c[i];

@@ -288,7 +288,7 @@ static void test_check_implies_leaf_checks(void **state)
 static adse_real_t substepped_gain(adse_real_t gamma, adse_real_t dt, adse_real_t q)
 {
     const double x = (double)(gamma * dt * q);
-    const int n = x > 1.0 ? (int)floor(x) + 1 : 1;
+    const int n = x > 1.0 ? (int)ceil(x) : 1; /* the least n with x / n <= 1 */
     return (adse_real_t)((1.0 - pow(1.0 - x / n, n)) / (double)dt);
 }
 

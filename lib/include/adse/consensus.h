@@ -176,7 +176,8 @@ adse_status_t adse_consensus_hold_check(const adse_consensus_params_t *prm, adse
  */
 #define ADSE_CONSENSUS_LOG_SLOPE ADSE_R(1.0)
 #define ADSE_CONSENSUS_LOG_SUBSTEPS_MAX 4096 /* gamma dt ratio_max <= 4096: the caller's check (params.c) */
-/* The sub-steps of one step: 1 + floor(gamma_dt ratio / ADSE_CONSENSUS_LOG_SLOPE), at most ..._MAX. */
+/* The sub-steps of one step: the least n with gamma_dt ratio / n <= ADSE_CONSENSUS_LOG_SLOPE (1 for any
+ * smaller product, without a floor), at most ADSE_CONSENSUS_LOG_SUBSTEPS_MAX. */
 int adse_consensus_log_substeps(adse_real_t gamma_dt, adse_real_t ratio);
 
 /* e^y, y clamped to +-ADSE_CONSENSUS_LOG_MAX: the estimate of avg r (> 0, finite). */
